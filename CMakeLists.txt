@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.20)
+project(lakecast VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LAKECAST_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(LAKECAST_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+# --- Dependencies (all from Debian 12 packages) -------------------------------------
+find_package(embree 3.13 REQUIRED)
+find_package(CGAL 5.5 REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenImageIO 2.4 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(hwy REQUIRED)
+find_package(netCDF REQUIRED)
+find_package(GDAL REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(toml11 REQUIRED)
+find_package(Freetype REQUIRED)
+
+# Debian's OIIO config names /usr/include/opencv4 as an include directory even when
+# OpenCV is not installed; drop it so a machine without libopencv-core-dev configures.
+foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
+  if(_dirs)
+    list(FILTER _dirs EXCLUDE REGEX "opencv4")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_dirs}")
+  endif()
+endforeach()
+
+# --- Flags --------------------------------------------------------------------------
+add_library(lakecast_warnings INTERFACE)
+target_compile_options(lakecast_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+
+# Where the embedded demo data and fonts live at run time.
+set(LAKECAST_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+
+if(LAKECAST_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  enable_testing()
+  include(Catch)
+endif()
+
+add_subdirectory(geometry)
+add_subdirectory(render)
+add_subdirectory(src)
+
+if(LAKECAST_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(LAKECAST_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

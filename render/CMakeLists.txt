@@ -1,0 +1,14 @@
+# lakecast_render: volume sampling, histogram, palettes, transfer functions, camera,
+# marchers (scalar reference + Highway SIMD), framebuffer, renderFrame, overlays, output.
+add_library(lakecast_render STATIC
+    # -- core / output
+    framebuffer.cpp
+    image_io.cpp
+    # -- transfer functions, palettes, charts, text (TF work)
+    # -- volume, camera, marchers, renderFrame (renderer work)
+)
+add_library(lakecast::render ALIAS lakecast_render)
+target_include_directories(lakecast_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lakecast_render
+    PUBLIC  lakecast_geometry glm::glm
+    PRIVATE OpenImageIO::OpenImageIO TBB::tbb hwy::hwy Freetype::Freetype lakecast_warnings)

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs lakecast's build and run-time dependencies from Debian 12 packages.
+# Idempotent: does nothing when every package is already installed. Run as root.
+set -euo pipefail
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libembree-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev libglm-dev
+  libopenimageio-dev openimageio-tools libopencv-core-dev
+  libtbb-dev libhwy-dev libnetcdf-dev netcdf-bin libgdal-dev gdal-bin
+  libcli11-dev libtoml11-dev libfreetype-dev fonts-dejavu-core
+  catch2 libbenchmark-dev ffmpeg
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

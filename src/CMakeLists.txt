@@ -1,0 +1,24 @@
+# lakecast_io: NetCDF reader, GIS readers, demo data generator, scene file, app glue.
+add_library(lakecast_io STATIC
+    app_paths.cpp
+)
+target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(lakecast_io PRIVATE LAKECAST_DATA_DIR="${LAKECAST_DATA_DIR}")
+target_link_libraries(lakecast_io
+    PUBLIC  lakecast_render lakecast_geometry
+    PRIVATE netCDF::netcdf GDAL::GDAL toml11::toml11 TBB::tbb lakecast_warnings)
+
+# The executable: one .cpp per subcommand.
+add_executable(lakecast
+    main.cpp
+    cmd_info.cpp
+    cmd_synth.cpp
+    cmd_shell.cpp
+    cmd_histogram.cpp
+    cmd_tf.cpp
+    cmd_render.cpp
+    cmd_demo.cpp
+    cmd_bench.cpp
+)
+target_link_libraries(lakecast PRIVATE lakecast_io lakecast_render lakecast_geometry
+    CLI11::CLI11 TBB::tbb lakecast_warnings)

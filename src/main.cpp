@@ -1,0 +1,42 @@
+// main.cpp -- the lakecast command line: subcommands, and the one place that catches.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "geometry/error.h"
+#include "src/commands.h"
+
+int main(int argc, char **argv) {
+    CLI::App app{"lakecast -- volume rendering of 3D lake water-quality model output"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "lakecast 0.1.0");
+    lakecast::addInfoCommand(app);
+    lakecast::addSynthCommand(app);
+    lakecast::addShellCommand(app);
+    lakecast::addHistogramCommand(app);
+    lakecast::addTfCommand(app);
+    lakecast::addRenderCommand(app);
+    lakecast::addDemoCommand(app);
+    lakecast::addBenchCommand(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp &e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp &e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion &e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError &e) {
+        // Usage errors: one message, exit status 2.
+        std::fprintf(stderr, "lakecast: error: %s\nRun 'lakecast --help' for usage.\n", e.what());
+        return 2;
+    } catch (const lakecast::Error &e) {
+        std::fprintf(stderr, "lakecast: error: %s\n", e.what());
+        return 2;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "lakecast: internal error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,21 @@
+# lakecast_tests: one Catch2 binary; one file per module, mirroring the folders.
+add_executable(lakecast_tests
+    # -- core
+    render/test_image_io.cpp
+    # -- io (dataset reader, synth, info)
+    # -- geometry (shoreline, shell, intervals, Embree)
+    # -- transfer functions
+    # -- renderer
+)
+target_link_libraries(lakecast_tests PRIVATE lakecast_io lakecast_render lakecast_geometry
+    Catch2::Catch2WithMain netCDF::netcdf lakecast_warnings)
+target_compile_definitions(lakecast_tests PRIVATE
+    LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LAKECAST_BINARY_PATH="$<TARGET_FILE:lakecast>")
+add_dependencies(lakecast_tests lakecast)
+catch_discover_tests(lakecast_tests)
+
+# Architecture check: public headers must not include third-party APIs (DESIGN 1).
+add_test(NAME architecture_public_headers
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_headers.cmake)
