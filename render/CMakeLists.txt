@@ -4,6 +4,7 @@ add_library(lakecast_render STATIC
     # -- core / output
     framebuffer.cpp
     image_io.cpp
+    volume_grid.cpp
     # -- transfer functions, palettes, charts, text (TF work)
     # -- volume, camera, marchers, renderFrame (renderer work)
 )

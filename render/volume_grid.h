@@ -1,6 +1,7 @@
 // volume_grid.h -- the model grid (geometry of the columns and layers) and one time step.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <ostream>
@@ -56,6 +57,14 @@ struct VolumeGrid {
     double timeSeconds = 0.0;  // seconds since 1970-01-01T00:00:00Z (proleptic Gregorian)
     std::string timeLabel;     // ISO 8601 as decoded from the file
 };
+
+/// DESIGN 2: the automatic vertical exaggeration draws the deepest point at 4 % of the
+/// lake's longest horizontal extent. Returns 1 for a grid without depth.
+inline float automaticExaggeration(const GridGeometry &g) {
+    const float extent = std::max(float(g.nx) * g.dx, float(g.ny) * g.dy);
+    const float h = g.maxDepth();
+    return h > 0.f ? 0.04f * extent / h : 1.f;
+}
 
 std::ostream &operator<<(std::ostream &os, const GridGeometry &g);
 
