@@ -1,6 +1,7 @@
 # lakecast_io: NetCDF reader, GIS readers, demo data generator, scene file, app glue.
 add_library(lakecast_io STATIC
     app_paths.cpp
+    scene.cpp
 )
 target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(lakecast_io PRIVATE LAKECAST_DATA_DIR="${LAKECAST_DATA_DIR}")

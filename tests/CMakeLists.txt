@@ -2,6 +2,7 @@
 add_executable(lakecast_tests
     # -- core
     render/test_image_io.cpp
+    test_scene.cpp
     # -- io (dataset reader, synth, info)
     # -- geometry (shoreline, shell, intervals, Embree)
     # -- transfer functions
