@@ -2,6 +2,7 @@
 add_library(lakecast_io STATIC
     app_paths.cpp
     scene.cpp
+    html_report.cpp
 )
 target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(lakecast_io PRIVATE LAKECAST_DATA_DIR="${LAKECAST_DATA_DIR}")
