@@ -3,12 +3,13 @@ add_library(lakecast_io STATIC
     app_paths.cpp
     scene.cpp
     html_report.cpp
+    scene_cli.cpp
 )
 target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(lakecast_io PRIVATE LAKECAST_DATA_DIR="${LAKECAST_DATA_DIR}")
 target_link_libraries(lakecast_io
     PUBLIC  lakecast_render lakecast_geometry
-    PRIVATE netCDF::netcdf GDAL::GDAL toml11::toml11 TBB::tbb lakecast_warnings)
+    PRIVATE netCDF::netcdf GDAL::GDAL toml11::toml11 TBB::tbb CLI11::CLI11 lakecast_warnings)
 
 # The executable: one .cpp per subcommand.
 add_executable(lakecast
