@@ -1,6 +1,8 @@
 # lakecast_io: NetCDF reader, GIS readers, demo data generator, scene file, app glue.
 add_library(lakecast_io STATIC
     app_paths.cpp
+    io/cf_time.cpp
+    io/dataset.cpp
     scene.cpp
     html_report.cpp
     scene_cli.cpp

@@ -21,6 +21,36 @@ struct VariableSummary {
     std::vector<std::string> dims;
     std::vector<std::size_t> shape;
     bool packed = false;  // scale_factor / add_offset present
+    // Filled by Dataset::variables(true): unpacked range over the valid values
+    // (fill, missing_value and valid_min/max/range applied; the mask is not).
+    bool hasRange = false;
+    double minValue = 0.0, maxValue = 0.0;
+    std::size_t validCount = 0, totalCount = 0;
+    std::string note;  // e.g. "_FillValue (float) ignored: cannot apply to a short variable"
+};
+
+struct DimensionSummary {
+    std::string name;
+    std::size_t length = 0;
+    bool unlimited = false;
+};
+
+struct AttributeSummary {
+    std::string name, value;  // value as text (numbers joined by ", ")
+};
+
+/// How the chosen field's dimensions and coordinates were understood.
+struct FieldLayout {
+    std::string timeDim, layerDim, yDim, xDim;  // file dimension names ("" = absent)
+    std::string maskVariable, depthVariable;    // "" = none found
+    std::string verticalDescription;            // e.g. "ocean_sigma_coordinate 'sigma'"
+    std::string horizontalDescription;          // e.g. "projected x/y (m)"
+    std::string timeUnits, calendar;
+    std::string crsName;                        // short CRS name (from the WKT), "" = unknown
+    bool curvilinear = false;  // 2D lon/lat approximated by a regular grid (see notes)
+    bool geographic = false;   // lon/lat degrees converted to metres (local equirectangular)
+    bool flippedY = false, flippedX = false, flippedK = false;
+    std::vector<std::string> notes;  // approximations and ignored attributes, for the user
 };
 
 /// An open CF NetCDF file and one chosen scalar field on a (time, layer, y, x) grid.
@@ -43,6 +73,15 @@ class Dataset {
     /// Time step t as grid().voxelCount() floats in voxelIndex() order, NaN blank.
     std::vector<float> readStep(int t) const;
     VolumeGrid readVolume(int t) const;
+
+    // -- what `lakecast info` reports --
+    const FieldLayout &layout() const;
+    const std::vector<DimensionSummary> &dimensions() const;
+    const std::vector<AttributeSummary> &globalAttributes() const;
+    /// All variables of the file; withRanges reads each (slab by slab) for its value range.
+    std::vector<VariableSummary> variables(bool withRanges) const;
+    /// Names of the data variables (not coordinates), as listed in error messages.
+    std::vector<std::string> dataVariableNames() const;
 
   private:
     Dataset();
