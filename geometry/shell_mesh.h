@@ -26,4 +26,16 @@ struct ShellMesh {
 
 std::ostream &operator<<(std::ostream &os, const ShellMesh &m);
 
+/// Writes PLY (binary little-endian unless `ascii`): vertices float x y z; faces with
+/// `vertex_indices`, `surface` (uchar: 1 bed, 2 wall, 3 water surface) and a red/green/blue
+/// colour per surface so mesh viewers show the parts. Temp file, then rename.
+/// Throws lakecast::Error when the file cannot be written.
+void writePly(const std::string &path, const ShellMesh &mesh, bool ascii = false);
+/// Writes Wavefront OBJ with one group per surface (g bed / g wall / g water_surface).
+void writeObj(const std::string &path, const ShellMesh &mesh);
+/// Picks PLY or OBJ from the extension (.ply / .obj, case-insensitive); else lakecast::Error.
+void writeShellMesh(const std::string &path, const ShellMesh &mesh);
+/// Surface tag name: "none", "bed", "wall", "water_surface".
+const char *surfaceName(Surface s);
+
 }  // namespace lakecast

@@ -20,11 +20,39 @@ struct Ray {
     float tMax = 1e30f;
 };
 
-/// Move-only owner of an Embree scene built over a ShellMesh (RTC_SCENE_FLAG_ROBUST).
+/// How ShellScene finds the crossings of a ray with the shell.
+enum class IntervalMethod {
+    /// Walk when the mesh allows the analytic water surface, else AllHits.
+    Auto,
+    /// One traversal per ray to +inf with a context filter that records every hit
+    /// (Embree's next_hit / OSPRay clipping style).
+    AllHits,
+    /// Closest-hit walking: repeated closest-hit queries, each starting just past the
+    /// previous hit; with `analyticSurface`, the water surface z = 0 is intersected
+    /// analytically and only bed + walls are in the Embree scene.
+    Walk,
+};
+
+struct ShellSceneOptions {
+    IntervalMethod method = IntervalMethod::Auto;
+    /// Use the plane z = 0 for the WaterSurface triangles (Walk only). Ignored (off) when
+    /// the mesh's WaterSurface triangles are not all exactly at z = 0.
+    bool analyticSurface = true;
+};
+
+/// Move-only owner of an Embree scene built over a ShellMesh (RTC_SCENE_FLAG_ROBUST,
+/// build quality HIGH). It keeps its own copy of the per-triangle Surface tags and
+/// retains the device, so it may outlive the EmbreeDevice object and the mesh.
+///
+/// Intervals: t is the ray's own parameter (p = o + t*d, d need not be unit length),
+/// in render space. Interval::enter / exit name the surface crossed at t0 / t1, or
+/// Surface::None where the interval was clipped by ray.tMin / ray.tMax (e.g. a camera
+/// inside the water). Crossings are classified outward-CCW: entering <=> dot(d, Ng) < 0.
 class ShellScene {
   public:
     /// Builds the scene; throws lakecast::Error / std::runtime_error on failure.
-    ShellScene(const EmbreeDevice &device, const ShellMesh &mesh);
+    ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
+               const ShellSceneOptions &options = {});
     ~ShellScene();
     ShellScene(ShellScene &&other) noexcept;
     ShellScene &operator=(ShellScene &&other) noexcept;
@@ -35,6 +63,15 @@ class ShellScene {
     void intervals(const Ray &ray, RayIntervals &out) const noexcept;
     /// Water intervals of n rays (a tile): uses packets/streams internally.
     void intervals(const Ray *rays, int n, RayIntervals *out) const noexcept;
+    /// Water intervals of n rays, one ray at a time (for measurements and tests).
+    void intervalsSingle(const Ray *rays, int n, RayIntervals *out) const noexcept;
+
+    /// The method actually used (Auto resolved) and whether z = 0 is analytic.
+    IntervalMethod method() const;
+    bool analyticSurface() const;
+    /// Bounds of the mesh in render space.
+    glm::vec3 boundsMin() const;
+    glm::vec3 boundsMax() const;
 
   private:
     RTCSceneTy *m_scene = nullptr;

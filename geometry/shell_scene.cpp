@@ -1,0 +1,538 @@
+// shell_scene.cpp -- Embree scene over the lake shell and the per-ray interval queries.
+//
+// Two ways to find the crossings (measured in bench/bench_intervals.cpp):
+//  - AllHits: one traversal to +inf, a context filter records and rejects every hit;
+//  - Walk: closest-hit queries, each starting just past the previous hit. With the
+//    analytic surface, the WaterSurface triangles are replaced by the plane z = 0: only
+//    bed + walls are in the traced scene, and a plane crossing going down is water iff
+//    the next bed/wall crossing is an exit. A walk whose crossings do not alternate
+//    (a grazing ray whose coincident pair was half skipped) is redone with AllHits.
+#include "geometry/shell_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include "geometry/embree_device.h"
+#include "geometry/error.h"
+#include "geometry/shell_mesh.h"
+
+namespace lakecast {
+
+namespace {
+
+constexpr int kMaxHits = 64;
+constexpr int kMaxSteps = kMaxHits;
+constexpr int kPacket = 16;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct HitBuffer {
+    int count = 0;
+    bool overflow = false;
+    BoundaryHit hits[kMaxHits];
+};
+
+/// RTCIntersectContext first, so Embree's context pointer is ours.
+struct CollectContext {
+    RTCIntersectContext ctx;
+    HitBuffer *buffers;    // indexed by ray id
+    const Surface *tags;   // indexed by primID
+};
+
+void collectAllHits(const RTCFilterFunctionNArguments *args) {
+    auto *cc = reinterpret_cast<CollectContext *>(args->context);
+    const unsigned n = args->N;
+    for (unsigned i = 0; i < n; ++i) {
+        if (args->valid[i] != -1) continue;
+        args->valid[i] = 0;  // reject: traversal goes on and reports every hit
+        const unsigned id = RTCRayN_id(args->ray, n, i);
+        HitBuffer &b = cc->buffers[id];
+        if (b.count == kMaxHits) {
+            b.overflow = true;
+            continue;
+        }
+        const float dn = RTCRayN_dir_x(args->ray, n, i) * RTCHitN_Ng_x(args->hit, n, i) +
+                         RTCRayN_dir_y(args->ray, n, i) * RTCHitN_Ng_y(args->hit, n, i) +
+                         RTCRayN_dir_z(args->ray, n, i) * RTCHitN_Ng_z(args->hit, n, i);
+        const unsigned prim = RTCHitN_primID(args->hit, n, i);
+        b.hits[b.count++] = BoundaryHit{RTCRayN_tfar(args->ray, n, i), dn < 0.f, prim,
+                                        cc->tags[prim]};
+    }
+}
+
+void sortHits(BoundaryHit *h, int n) {
+    for (int i = 1; i < n; ++i) {
+        const BoundaryHit x = h[i];
+        int j = i - 1;
+        while (j >= 0 && h[j].t > x.t) {
+            h[j + 1] = h[j];
+            --j;
+        }
+        h[j + 1] = x;
+    }
+}
+
+struct SceneData {
+    RTCScene scene = nullptr;
+    std::vector<Surface> tags;
+};
+
+SceneData buildScene(const EmbreeDevice &device, const ShellMesh &mesh, bool skipSurface) {
+    RTCDevice dev = device.handle();
+    SceneData sd;
+    std::vector<std::uint32_t> idx;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        if (skipSurface && mesh.surface[t] == Surface::WaterSurface) continue;
+        for (int c = 0; c < 3; ++c) idx.push_back(mesh.indices[3 * t + c]);
+        sd.tags.push_back(mesh.surface[t]);
+    }
+    sd.scene = rtcNewScene(dev);
+    rtcSetSceneFlags(sd.scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+    rtcSetSceneBuildQuality(sd.scene, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto *vb = static_cast<float *>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+        mesh.vertices.size()));
+    auto *ib = static_cast<unsigned *>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), idx.size() / 3));
+    if (vb && ib) {
+        for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+            vb[3 * v] = mesh.vertices[v].x;
+            vb[3 * v + 1] = mesh.vertices[v].y;
+            vb[3 * v + 2] = mesh.vertices[v].z;
+        }
+        std::copy(idx.begin(), idx.end(), ib);
+    }
+    rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_HIGH);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(sd.scene, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(sd.scene);
+    try {
+        device.throwIfError("building the lake shell scene");
+    } catch (...) {
+        rtcReleaseScene(sd.scene);
+        throw;
+    }
+    return sd;
+}
+
+/// Per-ray state of a closest-hit walk.
+struct Walk {
+    glm::vec3 o, d;
+    float tMin, tMax;
+    float tNext;         // next query starts here
+    float tFar;          // nothing can be hit beyond (box exit)
+    float tPlane;        // crossing of z = 0 (analytic surface)
+    float eps;           // absolute skip past a hit
+    bool planePending;
+    bool inside;         // current state (analytic surface: known from the start)
+    bool done;
+    bool broken;         // crossings did not alternate: redo with AllHits
+    int steps;
+    HitBuffer hb;
+
+    void push(float t, bool entering, std::uint32_t prim, Surface s) {
+        if (entering == inside) broken = true;  // same sign twice: a half-skipped pair
+        inside = entering;
+        if (hb.count == kMaxHits) {
+            hb.overflow = true;
+            return;
+        }
+        hb.hits[hb.count++] = BoundaryHit{t, entering, prim, s};
+    }
+};
+
+}  // namespace
+
+struct ShellScene::Impl {
+    RTCDevice device = nullptr;
+    SceneData full;   // every triangle (AllHits, fallback)
+    SceneData walls;  // bed + walls (Walk with the analytic surface)
+    IntervalMethod method = IntervalMethod::AllHits;
+    bool plane = false;
+    glm::vec3 lo{0.f}, hi{0.f};
+    float extent = 1.f;
+
+    ~Impl() {
+        if (full.scene) rtcReleaseScene(full.scene);
+        if (walls.scene) rtcReleaseScene(walls.scene);
+        if (device) rtcReleaseDevice(device);
+    }
+
+    /// Slab test against the mesh box widened by a margin; false if missed.
+    bool clipBox(const glm::vec3 &o, const glm::vec3 &d, float &t0, float &t1) const {
+        const float m = 1e-4f * extent;
+        t0 = -kInf;
+        t1 = kInf;
+        for (int a = 0; a < 3; ++a) {
+            const float lo_ = lo[a] - m, hi_ = hi[a] + m;
+            if (d[a] == 0.f) {
+                if (o[a] < lo_ || o[a] > hi_) return false;
+                continue;
+            }
+            const float inv = 1.f / d[a];
+            float ta = (lo_ - o[a]) * inv, tb = (hi_ - o[a]) * inv;
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+        }
+        return t0 <= t1;
+    }
+
+    /// AllHits for one ray (also the fallback of a broken walk).
+    void allHits1(const Ray &ray, RayIntervals &out) const noexcept {
+        HitBuffer hb;
+        CollectContext cc;
+        rtcInitIntersectContext(&cc.ctx);
+        cc.ctx.filter = collectAllHits;
+        cc.buffers = &hb;
+        cc.tags = full.tags.data();
+        RTCRayHit rh;
+        rh.ray.org_x = ray.o.x, rh.ray.org_y = ray.o.y, rh.ray.org_z = ray.o.z;
+        rh.ray.dir_x = ray.d.x, rh.ray.dir_y = ray.d.y, rh.ray.dir_z = ray.d.z;
+        rh.ray.tnear = ray.tMin;
+        rh.ray.tfar = kInf;
+        rh.ray.time = 0.f;
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(full.scene, &cc.ctx, &rh);
+        finishAllHits(hb, ray, out);
+    }
+
+    static void finishAllHits(HitBuffer &hb, const Ray &ray, RayIntervals &out) noexcept {
+        sortHits(hb.hits, hb.count);
+        // Traced to +inf: the ray starts inside iff its first crossing is an exit.
+        const int depth = hb.count > 0 && !hb.hits[0].entering ? 1 : 0;
+        out = buildIntervals(hb.hits, hb.count, depth, ray.tMin, ray.tMax);
+        out.overflow = out.overflow || hb.overflow;
+    }
+
+    void allHitsN(const Ray *rays, int n, RayIntervals *out) const noexcept {
+        alignas(64) RTCRayHit16 rh;
+        alignas(64) int valid[kPacket];
+        HitBuffer hb[kPacket];
+        for (int base = 0; base < n; base += kPacket) {
+            const int m = std::min(kPacket, n - base);
+            CollectContext cc;
+            rtcInitIntersectContext(&cc.ctx);
+            cc.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+            cc.ctx.filter = collectAllHits;
+            cc.buffers = hb;
+            cc.tags = full.tags.data();
+            for (int i = 0; i < kPacket; ++i) {
+                hb[i].count = 0;
+                hb[i].overflow = false;
+                const Ray &r = rays[base + std::min(i, m - 1)];
+                valid[i] = i < m ? -1 : 0;
+                rh.ray.org_x[i] = r.o.x, rh.ray.org_y[i] = r.o.y, rh.ray.org_z[i] = r.o.z;
+                rh.ray.dir_x[i] = r.d.x, rh.ray.dir_y[i] = r.d.y, rh.ray.dir_z[i] = r.d.z;
+                rh.ray.tnear[i] = r.tMin;
+                rh.ray.tfar[i] = kInf;
+                rh.ray.time[i] = 0.f;
+                rh.ray.mask[i] = 0xFFFFFFFFu;
+                rh.ray.id[i] = unsigned(i);
+                rh.ray.flags[i] = 0;
+                rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+            }
+            rtcIntersect16(valid, full.scene, &cc.ctx, &rh);
+            for (int i = 0; i < m; ++i) finishAllHits(hb[i], rays[base + i], out[base + i]);
+        }
+    }
+
+    /// Starts a walk; false when the ray cannot meet the shell (then `out` is empty).
+    bool startWalk(const Ray &ray, Walk &w) const noexcept {
+        w.o = ray.o;
+        w.d = ray.d;
+        w.tMin = ray.tMin;
+        w.tMax = ray.tMax;
+        w.hb.count = 0;
+        w.hb.overflow = false;
+        w.steps = 0;
+        w.broken = false;
+        w.done = false;
+        float t0, t1;
+        if (!clipBox(ray.o, ray.d, t0, t1) || t1 < ray.tMin) return false;
+        const float dLen = std::sqrt(glm::dot(ray.d, ray.d));
+        w.eps = 2e-5f * extent / std::max(dLen, 1e-30f);
+        w.tNext = std::max(ray.tMin, t0);
+        w.tFar = t1 + w.eps;
+        w.planePending = false;
+        w.tPlane = kInf;
+        if (plane) {
+            if (ray.d.z != 0.f) {
+                w.tPlane = -ray.o.z / ray.d.z;
+                w.planePending = w.tPlane >= ray.tMin;
+            }
+            // All geometry is at z <= 0: above the plane is outside.
+            w.inside = ray.o.z < 0.f ? pointInside(ray.o) : false;
+        } else {
+            w.inside = false;  // decided by the first crossing (traced to the box exit)
+        }
+        return true;
+    }
+
+    /// Inside test for a point below z = 0 (analytic-surface scene): the first bed/wall
+    /// crossing straight down is an exit.
+    bool pointInside(const glm::vec3 &p) const noexcept {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh;
+        rh.ray.org_x = p.x, rh.ray.org_y = p.y, rh.ray.org_z = p.z;
+        rh.ray.dir_x = 0.f, rh.ray.dir_y = 0.f, rh.ray.dir_z = -1.f;
+        rh.ray.tnear = 0.f;
+        rh.ray.tfar = kInf;
+        rh.ray.time = 0.f;
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(walls.scene, &ctx, &rh);
+        return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && rh.hit.Ng_z < 0.f;
+    }
+
+    /// Feeds the result of one closest-hit query into the walk.
+    void advance(Walk &w, bool hit, float tH, float dn, std::uint32_t prim) const noexcept {
+        const Surface *tags = plane ? walls.tags.data() : full.tags.data();
+        if (!plane && w.hb.count == 0 && hit) w.inside = dn >= 0.f;  // before the first hit
+        if (w.planePending && (!hit || w.tPlane <= tH)) {
+            w.planePending = false;
+            if (w.d.z < 0.f) {
+                // Going down: the plane point is water iff the next crossing is an exit.
+                if (hit && dn > 0.f) w.push(w.tPlane, true, ~0u, Surface::WaterSurface);
+            } else {
+                if (w.inside) w.push(w.tPlane, false, ~0u, Surface::WaterSurface);
+                w.done = true;  // above z = 0 nothing can be hit
+                return;
+            }
+        }
+        if (!hit) {
+            w.done = true;
+            return;
+        }
+        w.push(tH, dn < 0.f, prim, tags[prim]);
+        w.tNext = tH + std::max(w.eps, 1e-6f * std::fabs(tH));
+        if (++w.steps >= kMaxSteps || w.tNext > w.tFar) {
+            if (w.planePending) {
+                advance(w, false, kInf, 0.f, 0);
+                return;
+            }
+            w.done = true;
+        }
+    }
+
+    float searchLimit(const Walk &w) const noexcept {
+        if (plane && w.d.z > 0.f) return std::min(w.tFar, w.tPlane + w.eps);
+        return w.tFar;
+    }
+
+    void walk1(const Ray &ray, RayIntervals &out) const noexcept {
+        Walk w;
+        if (!startWalk(ray, w)) {
+            out = RayIntervals{};
+            return;
+        }
+        // With the analytic surface the origin state is known from the start.
+        const bool originInside = w.inside;
+        RTCScene scene = plane ? walls.scene : full.scene;
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        while (!w.done) {
+            RTCRayHit rh;
+            rh.ray.org_x = w.o.x, rh.ray.org_y = w.o.y, rh.ray.org_z = w.o.z;
+            rh.ray.dir_x = w.d.x, rh.ray.dir_y = w.d.y, rh.ray.dir_z = w.d.z;
+            rh.ray.tnear = w.tNext;
+            rh.ray.tfar = searchLimit(w);
+            rh.ray.time = 0.f;
+            rh.ray.mask = 0xFFFFFFFFu;
+            rh.ray.id = 0;
+            rh.ray.flags = 0;
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            if (rh.ray.tnear > rh.ray.tfar) {
+                advance(w, false, kInf, 0.f, 0);
+                continue;
+            }
+            rtcIntersect1(scene, &ctx, &rh);
+            const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+            const float dn = w.d.x * rh.hit.Ng_x + w.d.y * rh.hit.Ng_y + w.d.z * rh.hit.Ng_z;
+            advance(w, hit, rh.ray.tfar, dn, rh.hit.primID);
+        }
+        finishWalk(ray, w, out, originInside);
+    }
+
+    void finishWalk(const Ray &ray, Walk &w, RayIntervals &out,
+                    bool originInside) const noexcept {
+        if (w.broken || w.inside || w.hb.overflow) {
+            allHits1(ray, out);
+            return;
+        }
+        const int depth = plane ? int(originInside)
+                                : (w.hb.count > 0 && !w.hb.hits[0].entering ? 1 : 0);
+        out = buildIntervals(w.hb.hits, w.hb.count, depth, ray.tMin, ray.tMax);
+    }
+
+    void walkN(const Ray *rays, int n, RayIntervals *out) const noexcept {
+        RTCScene scene = plane ? walls.scene : full.scene;
+        alignas(64) RTCRayHit16 rh;
+        alignas(64) int valid[kPacket];
+        Walk w[kPacket];
+        bool origin[kPacket], started[kPacket];
+        for (int base = 0; base < n; base += kPacket) {
+            const int m = std::min(kPacket, n - base);
+            int active = 0;
+            for (int i = 0; i < kPacket; ++i) {
+                started[i] = i < m && startWalk(rays[base + i], w[i]);
+                if (started[i]) {
+                    origin[i] = w[i].inside;
+                    ++active;
+                } else {
+                    w[i].done = true;
+                    if (i < m) out[base + i] = RayIntervals{};
+                }
+            }
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+            while (active > 0) {
+                int queries = 0;
+                for (int i = 0; i < kPacket; ++i) {
+                    valid[i] = 0;
+                    if (w[i].done) continue;
+                    const float tfar = searchLimit(w[i]);
+                    if (w[i].tNext > tfar) {
+                        advance(w[i], false, kInf, 0.f, 0);
+                        if (w[i].done) continue;
+                    }
+                    valid[i] = -1;
+                    ++queries;
+                    rh.ray.org_x[i] = w[i].o.x, rh.ray.org_y[i] = w[i].o.y;
+                    rh.ray.org_z[i] = w[i].o.z;
+                    rh.ray.dir_x[i] = w[i].d.x, rh.ray.dir_y[i] = w[i].d.y;
+                    rh.ray.dir_z[i] = w[i].d.z;
+                    rh.ray.tnear[i] = w[i].tNext;
+                    rh.ray.tfar[i] = searchLimit(w[i]);
+                    rh.ray.time[i] = 0.f;
+                    rh.ray.mask[i] = 0xFFFFFFFFu;
+                    rh.ray.id[i] = unsigned(i);
+                    rh.ray.flags[i] = 0;
+                    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+                }
+                if (queries > 0) rtcIntersect16(valid, scene, &ctx, &rh);
+                active = 0;
+                for (int i = 0; i < kPacket; ++i) {
+                    if (valid[i] == -1) {
+                        const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+                        const float dn = w[i].d.x * rh.hit.Ng_x[i] +
+                                         w[i].d.y * rh.hit.Ng_y[i] + w[i].d.z * rh.hit.Ng_z[i];
+                        advance(w[i], hit, rh.ray.tfar[i], dn, rh.hit.primID[i]);
+                    }
+                    if (!w[i].done) ++active;
+                }
+            }
+            for (int i = 0; i < m; ++i)
+                if (started[i]) finishWalk(rays[base + i], w[i], out[base + i], origin[i]);
+        }
+    }
+};
+
+ShellScene::ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
+                       const ShellSceneOptions &options)
+    : m_impl(new Impl) {
+    try {
+        if (mesh.triangleCount() == 0 || mesh.surface.size() != mesh.triangleCount())
+            throw Error("lake shell scene: the mesh has no triangles or no surface tags");
+        for (std::uint32_t i : mesh.indices)
+            if (i >= mesh.vertices.size())
+                throw Error("lake shell scene: triangle index out of range");
+        m_impl->device = device.handle();
+        rtcRetainDevice(m_impl->device);
+        m_impl->lo = glm::vec3(kInf);
+        m_impl->hi = glm::vec3(-kInf);
+        for (const auto &v : mesh.vertices) {
+            m_impl->lo = glm::min(m_impl->lo, v);
+            m_impl->hi = glm::max(m_impl->hi, v);
+        }
+        const glm::vec3 ext = m_impl->hi - m_impl->lo;
+        m_impl->extent = std::max({ext.x, ext.y, ext.z, 1e-6f});
+
+        // The analytic surface needs every WaterSurface vertex exactly at z = 0 and
+        // nothing above it.
+        bool planeOk = options.analyticSurface && m_impl->hi.z <= 0.f;
+        bool anySurface = false;
+        for (std::size_t t = 0; t < mesh.triangleCount() && planeOk; ++t) {
+            if (mesh.surface[t] != Surface::WaterSurface) continue;
+            anySurface = true;
+            for (int c = 0; c < 3; ++c)
+                if (mesh.vertices[mesh.indices[3 * t + c]].z != 0.f) planeOk = false;
+        }
+        planeOk = planeOk && anySurface;
+        switch (options.method) {
+        case IntervalMethod::AllHits: m_impl->method = IntervalMethod::AllHits; break;
+        case IntervalMethod::Walk: m_impl->method = IntervalMethod::Walk; break;
+        case IntervalMethod::Auto:
+            m_impl->method = planeOk ? IntervalMethod::Walk : IntervalMethod::AllHits;
+            break;
+        }
+        m_impl->plane = planeOk && m_impl->method == IntervalMethod::Walk;
+        m_impl->full = buildScene(device, mesh, false);
+        if (m_impl->plane) m_impl->walls = buildScene(device, mesh, true);
+        m_scene = m_impl->full.scene;
+    } catch (...) {
+        delete m_impl;
+        m_impl = nullptr;
+        throw;
+    }
+}
+
+ShellScene::~ShellScene() { delete m_impl; }
+
+ShellScene::ShellScene(ShellScene &&other) noexcept
+    : m_scene(std::exchange(other.m_scene, nullptr)),
+      m_impl(std::exchange(other.m_impl, nullptr)) {}
+
+ShellScene &ShellScene::operator=(ShellScene &&other) noexcept {
+    if (this != &other) {
+        delete m_impl;
+        m_scene = std::exchange(other.m_scene, nullptr);
+        m_impl = std::exchange(other.m_impl, nullptr);
+    }
+    return *this;
+}
+
+IntervalMethod ShellScene::method() const { return m_impl->method; }
+bool ShellScene::analyticSurface() const { return m_impl->plane; }
+glm::vec3 ShellScene::boundsMin() const { return m_impl->lo; }
+glm::vec3 ShellScene::boundsMax() const { return m_impl->hi; }
+
+void ShellScene::intervals(const Ray &ray, RayIntervals &out) const noexcept {
+    if (m_impl->method == IntervalMethod::Walk)
+        m_impl->walk1(ray, out);
+    else
+        m_impl->allHits1(ray, out);
+}
+
+void ShellScene::intervals(const Ray *rays, int n, RayIntervals *out) const noexcept {
+    if (m_impl->method == IntervalMethod::Walk)
+        m_impl->walkN(rays, n, out);
+    else
+        m_impl->allHitsN(rays, n, out);
+}
+
+void ShellScene::intervalsSingle(const Ray *rays, int n, RayIntervals *out) const noexcept {
+    for (int i = 0; i < n; ++i) intervals(rays[i], out[i]);
+}
+
+}  // namespace lakecast
