@@ -6,6 +6,12 @@ add_library(lakecast_render STATIC
     image_io.cpp
     volume_grid.cpp
     # -- transfer functions, palettes, charts, text (TF work)
+    histogram.cpp
+    palette.cpp
+    palette_data.cpp
+    transfer_function.cpp
+    color_metrics.cpp
+    text.cpp
     # -- volume, camera, marchers, renderFrame (renderer work)
 )
 add_library(lakecast::render ALIAS lakecast_render)

@@ -6,6 +6,9 @@ add_executable(lakecast_tests
     # -- io (dataset reader, synth, info)
     # -- geometry (shoreline, shell, intervals, Embree)
     # -- transfer functions
+    render/test_histogram.cpp
+    render/test_palette.cpp
+    render/test_tf.cpp
     # -- renderer
 )
 target_link_libraries(lakecast_tests PRIVATE lakecast_io lakecast_render lakecast_geometry

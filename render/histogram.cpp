@@ -1,0 +1,247 @@
+// histogram.cpp -- streaming statistics, exact percentiles and the bin histogram.
+#include "render/histogram.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <unordered_map>
+
+#include "geometry/error.h"
+
+namespace lakecast {
+
+ValueSource memorySource(std::vector<float> values) {
+    auto shared = std::make_shared<std::vector<float>>(std::move(values));
+    return ValueSource{1, [shared](int) { return *shared; }};
+}
+
+ValueStats scanValues(const ValueSource &source) {
+    ValueStats s;
+    double mn = INFINITY, mx = -INFINITY;
+    for (int t = 0; t < source.steps; ++t) {
+        const std::vector<float> values = source.read(t);
+        for (float x : values) {
+            if (!std::isfinite(x)) {
+                ++s.blank;
+                continue;
+            }
+            ++s.valid;
+            mn = std::min(mn, double(x));
+            mx = std::max(mx, double(x));
+        }
+    }
+    if (s.valid > 0) {
+        s.min = mn;
+        s.max = mx;
+    }
+    return s;
+}
+
+std::uint64_t Histogram::total() const {
+    std::uint64_t n = 0;
+    for (auto c : counts) n += c;
+    return n;
+}
+
+double Histogram::binLo(int i) const {
+    return i <= 0 ? lo : lo + (hi - lo) * double(i) / double(bins());
+}
+
+double Histogram::binHi(int i) const {
+    return i >= bins() - 1 ? hi : lo + (hi - lo) * double(i + 1) / double(bins());
+}
+
+int Histogram::mostPopulatedBin() const {
+    int best = 0;
+    for (int i = 1; i < bins(); ++i)
+        if (counts[i] > counts[best]) best = i;
+    return best;
+}
+
+std::ostream &operator<<(std::ostream &os, const Histogram &h) {
+    os << "Histogram{[" << h.lo << ", " << h.hi << "], counts:";
+    for (auto c : h.counts) os << " " << c;
+    return os << ", blank " << h.blank << ", below " << h.below << ", above " << h.above << "}";
+}
+
+HistogramAccumulator::HistogramAccumulator(double lo, double hi, int bins) {
+    if (bins < 1) throw Error("--bins: expected at least 1 bin, found " + std::to_string(bins));
+    if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi)) {
+        std::ostringstream ss;
+        ss << "histogram range: expected finite lo <= hi, found [" << lo << ", " << hi << "]";
+        throw Error(ss.str());
+    }
+    m_hist.lo = lo;
+    m_hist.hi = hi;
+    m_hist.counts.assign(std::size_t(bins), 0);
+}
+
+void HistogramAccumulator::add(const float *values, std::size_t count) {
+    const int n = m_hist.bins();
+    const double lo = m_hist.lo, hi = m_hist.hi;
+    for (std::size_t k = 0; k < count; ++k) {
+        const float x = values[k];
+        if (!std::isfinite(x)) {
+            ++m_hist.blank;
+            continue;
+        }
+        if (x < lo) ++m_hist.below;
+        if (x > hi) ++m_hist.above;
+        ++m_hist.counts[std::size_t(binOf(normaliseValue(x, lo, hi), n))];
+    }
+}
+
+Histogram buildHistogram(const ValueSource &source, double lo, double hi, int bins) {
+    HistogramAccumulator acc(lo, hi, bins);
+    for (int t = 0; t < source.steps; ++t) {
+        const std::vector<float> values = source.read(t);
+        acc.add(values.data(), values.size());
+    }
+    return acc.histogram();
+}
+
+// ---------------------------------------------------------------------------------
+// Exact percentiles
+
+std::vector<double> percentiles(const ValueSource &source, const ValueStats &stats,
+                                const std::vector<double> &ps) {
+    if (stats.valid == 0) throw Error("percentiles: the data has no valid (finite) value");
+    for (double p : ps)
+        if (!(p >= 0.0 && p <= 100.0)) {
+            std::ostringstream ss;
+            ss << "percentile " << p << ": expected a value in [0, 100]";
+            throw Error(ss.str());
+        }
+    const std::uint64_t n = stats.valid;
+    std::vector<double> out(ps.size(), stats.min);
+    if (!(stats.max > stats.min)) return out;  // constant: every percentile is the value
+
+    // Order statistics needed: floor(h) and floor(h) + 1 for each p
+    std::vector<std::uint64_t> ranks;
+    for (double p : ps) {
+        const double h = double(n - 1) * p / 100.0;
+        const auto r = std::uint64_t(std::floor(h));
+        ranks.push_back(r);
+        ranks.push_back(std::min(r + 1, n - 1));
+    }
+
+    // Pass 1: fine histogram over [min, max]; the fine bin is monotone in x
+    constexpr int kFine = 1 << 20;
+    const double mn = stats.min, scale = double(kFine) / (stats.max - stats.min);
+    auto fineBin = [&](double x) { return std::min(int((x - mn) * scale), kFine - 1); };
+    std::vector<std::uint64_t> fine(kFine, 0);
+    for (int t = 0; t < source.steps; ++t) {
+        const std::vector<float> values = source.read(t);
+        for (float x : values)
+            if (std::isfinite(x)) ++fine[std::size_t(fineBin(x))];
+    }
+    std::vector<std::uint64_t> before(kFine + 1, 0);  // values in fine bins < b
+    for (int b = 0; b < kFine; ++b) before[b + 1] = before[b] + fine[b];
+    auto binOfRank = [&](std::uint64_t r) {
+        return int(std::upper_bound(before.begin(), before.end(), r) - before.begin()) - 1;
+    };
+
+    // Pass 2: distinct values (with multiplicity) of the needed fine bins only
+    std::unordered_map<int, std::map<float, std::uint64_t>> needed;
+    for (auto r : ranks) needed[binOfRank(r)];
+    for (int t = 0; t < source.steps; ++t) {
+        const std::vector<float> values = source.read(t);
+        for (float x : values) {
+            if (!std::isfinite(x)) continue;
+            auto it = needed.find(fineBin(x));
+            if (it != needed.end()) ++it->second[x];
+        }
+    }
+    auto orderStatistic = [&](std::uint64_t r) {
+        const int b = binOfRank(r);
+        std::uint64_t k = r - before[b];
+        for (const auto &[value, mult] : needed[b]) {
+            if (k < mult) return double(value);
+            k -= mult;
+        }
+        return stats.max;  // unreachable when the passes saw the same data
+    };
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        const double h = double(n - 1) * ps[i] / 100.0;
+        const double f = h - std::floor(h);
+        const double a = orderStatistic(ranks[2 * i]), b = orderStatistic(ranks[2 * i + 1]);
+        out[i] = a + f * (b - a);
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------------
+// Range specification
+
+namespace {
+
+RangeSpec::End parseEnd(const std::string &text, double &value, bool isLo,
+                        const std::string &optionName, const std::string &whole) {
+    auto bad = [&](const std::string &why) {
+        return Error(optionName + " '" + whole + "': " + why +
+                     "; expected LO:HI with each end a number, a percentile 'pN' (0..100), "
+                     "or '" + std::string(isLo ? "min" : "max") + "' (e.g. 0:40, p1:p99, min:p95)");
+    };
+    if (text.empty() || text == (isLo ? "min" : "max") || text == "auto") return RangeSpec::End::Auto;
+    const bool pct = text[0] == 'p' || text[0] == 'P';
+    const std::string num = pct ? text.substr(1) : text;
+    const char *b = num.c_str();
+    char *e = nullptr;
+    errno = 0;
+    const double x = std::strtod(b, &e);
+    if (num.empty() || e == b || *e != '\0' || errno != 0 || !std::isfinite(x))
+        throw bad("'" + text + "' is not a number");
+    if (pct && !(x >= 0.0 && x <= 100.0)) throw bad("percentile '" + text + "' is outside 0..100");
+    value = x;
+    return pct ? RangeSpec::End::Percentile : RangeSpec::End::Value;
+}
+
+}  // namespace
+
+RangeSpec RangeSpec::parse(const std::string &text, const std::string &optionName) {
+    RangeSpec s;
+    if (text.empty() || text == "auto" || text == "minmax") return s;
+    // A ':' separates the ends; a leading '-' belongs to the number
+    const auto colon = text.find(':');
+    if (colon == std::string::npos || text.find(':', colon + 1) != std::string::npos)
+        throw Error(optionName + " '" + text +
+                    "': expected LO:HI (e.g. 0:40, p1:p99, min:p95) or 'auto'");
+    s.loKind = parseEnd(text.substr(0, colon), s.loValue, true, optionName, text);
+    s.hiKind = parseEnd(text.substr(colon + 1), s.hiValue, false, optionName, text);
+    if (s.loKind == s.hiKind && s.loKind != End::Auto && s.loValue > s.hiValue)
+        throw Error(optionName + " '" + text + "': LO is greater than HI");
+    return s;
+}
+
+ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source, const ValueStats &stats) {
+    if (stats.valid == 0) throw Error("range: the data has no valid (finite) value");
+    std::vector<double> ps;
+    if (spec.loKind == RangeSpec::End::Percentile) ps.push_back(spec.loValue);
+    if (spec.hiKind == RangeSpec::End::Percentile) ps.push_back(spec.hiValue);
+    const std::vector<double> pv = ps.empty() ? std::vector<double>{} : percentiles(source, stats, ps);
+    std::size_t next = 0;
+    auto resolve = [&](RangeSpec::End kind, double value, double automatic) {
+        switch (kind) {
+        case RangeSpec::End::Auto: return automatic;
+        case RangeSpec::End::Value: return value;
+        case RangeSpec::End::Percentile: return pv[next++];
+        }
+        return automatic;
+    };
+    ResolvedRange r;
+    r.lo = resolve(spec.loKind, spec.loValue, stats.min);
+    r.hi = resolve(spec.hiKind, spec.hiValue, stats.max);
+    if (r.lo > r.hi) {
+        std::ostringstream ss;
+        ss << "--range: resolves to lo = " << r.lo << " > hi = " << r.hi
+           << " (data min " << stats.min << ", max " << stats.max << ")";
+        throw Error(ss.str());
+    }
+    return r;
+}
+
+}  // namespace lakecast
