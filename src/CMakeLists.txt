@@ -3,6 +3,7 @@ add_library(lakecast_io STATIC
     app_paths.cpp
     io/cf_time.cpp
     io/dataset.cpp
+    io/synth.cpp
     scene.cpp
     html_report.cpp
     scene_cli.cpp

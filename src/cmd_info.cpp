@@ -218,14 +218,17 @@ void printText(const Dataset &ds, const InfoOptions &o) {
         out << "  scalars: ";
         std::size_t col = 11;
         std::istringstream in(scalars);
+        bool firstItem = true;
         for (std::string item; std::getline(in, item, ',');) {
-            if (item.front() == ' ') item.erase(0, 1);
-            if (col + item.size() > 100) {
+            if (!item.empty() && item.front() == ' ') item.erase(0, 1);
+            if (!firstItem) out << ", ";
+            if (!firstItem && col + item.size() > 100) {
                 out << "\n           ";
                 col = 11;
             }
-            out << item << ", ";
+            out << item;
             col += item.size() + 2;
+            firstItem = false;
         }
         out << "\n";
     }

@@ -142,18 +142,20 @@ struct Packing {
     bool rangeIsRaw = true;  // valid_* in packed units (same type as the variable)
     std::string note;
 
-    float unpack(double raw) const {
-        if (std::isnan(raw)) return kNaN;
-        if (hasFill && raw == fill) return kNaN;
+    double unpackDouble(double raw) const {
+        constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+        if (std::isnan(raw)) return nan;
+        if (hasFill && raw == fill) return nan;
         for (double m : missing)
-            if (raw == m) return kNaN;
+            if (raw == m) return nan;
         const double v = raw * scale + offset;
         const double cmp = rangeIsRaw ? raw : v;
-        if (hasMin && cmp < vmin) return kNaN;
-        if (hasMax && cmp > vmax) return kNaN;
-        if (!std::isfinite(v)) return kNaN;
-        return float(v);
+        if (hasMin && cmp < vmin) return nan;
+        if (hasMax && cmp > vmax) return nan;
+        if (!std::isfinite(v)) return nan;
+        return v;
     }
+    float unpack(double raw) const { return float(unpackDouble(raw)); }
 };
 
 Packing readPacking(int nc, int var, nc_type varType) {
@@ -313,21 +315,30 @@ struct Dataset::Impl {
     }
 
     /// Reads a whole variable (or the hyperslab start/count) unpacked, NaN invalid.
-    std::vector<float> readUnpacked(const NcVar &v, const std::vector<std::size_t> &start,
-                                    const std::vector<std::size_t> &count) const {
+    std::vector<double> readUnpackedDouble(const NcVar &v, const std::vector<std::size_t> &start,
+                                           const std::vector<std::size_t> &count) const {
         std::size_t n = 1;
         for (auto c : count) n *= c;
         std::vector<double> raw(n);
         if (n) check(nc_get_vara_double(nc, v.id, start.data(), count.data(), raw.data()),
                      "reading variable '" + v.name + "'");
         const Packing p = readPacking(nc, v.id, v.type);
-        std::vector<float> out(n);
-        for (std::size_t i = 0; i < n; ++i) out[i] = p.unpack(raw[i]);
-        return out;
+        for (double &r : raw) r = p.unpackDouble(r);
+        return raw;
+    }
+    std::vector<float> readUnpacked(const NcVar &v, const std::vector<std::size_t> &start,
+                                    const std::vector<std::size_t> &count) const {
+        const auto d = readUnpackedDouble(v, start, count);
+        return std::vector<float>(d.begin(), d.end());
     }
     std::vector<float> readAll(const NcVar &v) const {
         std::vector<std::size_t> start(v.shape.size(), 0);
         return readUnpacked(v, start, v.shape);
+    }
+    /// Coordinates: doubles (UTM northings do not fit a float to the metre).
+    std::vector<double> readAllDouble(const NcVar &v) const {
+        std::vector<std::size_t> start(v.shape.size(), 0);
+        return readUnpackedDouble(v, start, v.shape);
     }
     double readScalar(const NcVar &v) const {
         std::vector<std::size_t> start(v.shape.size(), 0), count(v.shape.size(), 1);
@@ -538,11 +549,11 @@ struct Dataset::Impl {
         grid.ny = int(lenOf(Role::Y));
         const NcVar *cx = coordinateOf(layout.xDim);
         const NcVar *cy = coordinateOf(layout.yDim);
-        const auto spacing = [&](const std::vector<float> &c, double scale, const char *axis,
+        const auto spacing = [&](const std::vector<double> &c, double scale, const char *axis,
                                  bool &flip) {
             const std::size_t n = c.size();
             if (n < 2) return 1.0;
-            for (float v : c)
+            for (double v : c)
                 if (!std::isfinite(v))
                     throw Error(where(axis) + ": coordinate values contain fill/NaN");
             const double d = (double(c[n - 1]) - double(c[0])) / double(n - 1) * scale;
@@ -559,7 +570,7 @@ struct Dataset::Impl {
         };
         if (cx && cy) {
             const std::string ux = attText(nc, cx->id, "units"), uy = attText(nc, cy->id, "units");
-            const auto xs = readAll(*cx), ys = readAll(*cy);
+            const auto xs = readAllDouble(*cx), ys = readAllDouble(*cy);
             const double mx = metresPerUnit(ux), my = metresPerUnit(uy);
             if (mx > 0 && my > 0) {
                 const double dx = spacing(xs, mx, cx->name.c_str(), layout.flippedX);
