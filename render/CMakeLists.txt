@@ -13,6 +13,13 @@ add_library(lakecast_render STATIC
     color_metrics.cpp
     text.cpp
     # -- volume, camera, marchers, renderFrame (renderer work)
+    volume.cpp
+    camera.cpp
+    grid_intervals.cpp
+    marcher_scalar.cpp
+    marcher_simd.cpp
+    surface_shading.cpp
+    render_frame.cpp
 )
 add_library(lakecast::render ALIAS lakecast_render)
 target_include_directories(lakecast_render PUBLIC ${PROJECT_SOURCE_DIR})

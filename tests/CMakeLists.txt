@@ -10,9 +10,13 @@ add_executable(lakecast_tests
     render/test_palette.cpp
     render/test_tf.cpp
     # -- renderer
+    render/test_volume.cpp
+    render/test_camera.cpp
+    render/test_marcher.cpp
+    render/test_render_frame.cpp
 )
 target_link_libraries(lakecast_tests PRIVATE lakecast_io lakecast_render lakecast_geometry
-    Catch2::Catch2WithMain netCDF::netcdf lakecast_warnings)
+    Catch2::Catch2WithMain netCDF::netcdf OpenImageIO::OpenImageIO lakecast_warnings)
 target_compile_definitions(lakecast_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LAKECAST_BINARY_PATH="$<TARGET_FILE:lakecast>")

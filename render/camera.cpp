@@ -1,0 +1,149 @@
+#include "render/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "geometry/error.h"
+
+namespace lakecast {
+
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+float radians(float deg) { return deg * kPi / 180.f; }
+
+/// Orthonormal basis for a camera; a view straight along `up` picks +y as up instead.
+void basis(const Camera &c, glm::vec3 &f, glm::vec3 &r, glm::vec3 &u) {
+    f = glm::normalize(c.target - c.position);
+    glm::vec3 up = c.up;
+    if (glm::length(glm::cross(f, up)) < 1e-6f) up = std::abs(f.y) < 0.9f ? glm::vec3(0, 1, 0)
+                                                                          : glm::vec3(1, 0, 0);
+    r = glm::normalize(glm::cross(f, up));
+    u = glm::cross(r, f);
+}
+
+/// Largest |NDC| over the box corners (x scaled by 1/aspect) for a perspective camera at
+/// `eye` looking at `target`; inf if a corner is behind the camera.
+float perspectiveFit(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float fovDeg, float aspect,
+                     const Bounds3 &b, bool widthOnly) {
+    Camera c;
+    c.position = eye;
+    c.target = target;
+    c.up = up;
+    glm::vec3 f, r, u;
+    basis(c, f, r, u);
+    const float th = std::tan(0.5f * radians(fovDeg));
+    float worst = 0.f;
+    for (int n = 0; n < 8; ++n) {
+        const glm::vec3 p((n & 1) ? b.hi.x : b.lo.x, (n & 2) ? b.hi.y : b.lo.y,
+                          (n & 4) ? b.hi.z : b.lo.z);
+        const glm::vec3 q = p - eye;
+        const float z = glm::dot(q, f);
+        if (z <= 0.f) return INFINITY;
+        const float x = glm::dot(q, r) / (z * th * aspect);
+        const float y = glm::dot(q, u) / (z * th);
+        worst = std::max(worst, std::abs(x));
+        if (!widthOnly) worst = std::max(worst, std::abs(y));
+    }
+    return worst;
+}
+
+/// A perspective camera looking at the box centre from azimuth `azDeg` (0 = from the south,
+/// 90 = from the east; the direction the camera sits in) and elevation `elDeg`, at the
+/// distance where the box spans `fill` of the frame.
+Camera framedPerspective(const Bounds3 &b, float aspect, float azDeg, float elDeg, float fill,
+                         bool widthOnly, float fov = 35.f) {
+    const glm::vec3 target = b.centre();
+    const float az = radians(azDeg), el = radians(elDeg);
+    // azimuth 0: camera south of the target (at -y); positive turns it towards the east (+x)
+    const glm::vec3 dir(std::sin(az) * std::cos(el), -std::cos(az) * std::cos(el), std::sin(el));
+    const float size = std::max(glm::length(b.extent()), 1e-3f);
+    float lo = 1e-3f * size, hi = 1e3f * size;
+    for (int it = 0; it < 100; ++it) {  // the fit falls with the distance
+        const float mid = std::sqrt(lo * hi);
+        const float fit = perspectiveFit(target + mid * dir, target, {0, 0, 1}, fov, aspect, b,
+                                         widthOnly);
+        if (fit > fill) lo = mid; else hi = mid;
+    }
+    Camera c;
+    c.position = target + hi * dir;
+    c.target = target;
+    c.up = {0, 0, 1};
+    c.fovDegrees = fov;
+    return c;
+}
+
+}  // namespace
+
+std::ostream &operator<<(std::ostream &os, const Camera &c) {
+    os << "Camera{pos=(" << c.position.x << ", " << c.position.y << ", " << c.position.z
+       << "), target=(" << c.target.x << ", " << c.target.y << ", " << c.target.z << "), up=("
+       << c.up.x << ", " << c.up.y << ", " << c.up.z << "), ";
+    if (c.orthographic) os << "ortho height=" << c.orthoHeight;
+    else os << "fov=" << c.fovDegrees;
+    return os << "}";
+}
+
+const std::vector<std::string> &namedViewNames() {
+    static const std::vector<std::string> names = {"oblique", "top",  "north",    "south",
+                                                   "east",    "west", "reference"};
+    return names;
+}
+
+Camera namedView(const std::string &name, const Bounds3 &b, float aspect) {
+    if (!(aspect > 0.f)) throw Error("view: image aspect must be positive");
+    if (name == "top") {
+        Camera c;
+        const glm::vec3 e = b.extent();
+        c.orthographic = true;
+        c.target = b.centre();
+        c.position = c.target + glm::vec3(0, 0, std::max(e.z, 1e-3f) * 2.f + 1.f);
+        c.up = {0, 1, 0};
+        c.orthoHeight = std::max(e.y, e.x / aspect) / 0.95f;
+        return c;
+    }
+    if (name == "oblique") return framedPerspective(b, aspect, -35.f, 35.f, 0.92f, false);
+    if (name == "south") return framedPerspective(b, aspect, 0.f, 30.f, 0.92f, false);
+    if (name == "north") return framedPerspective(b, aspect, 180.f, 30.f, 0.92f, false);
+    if (name == "east") return framedPerspective(b, aspect, 90.f, 30.f, 0.92f, false);
+    if (name == "west") return framedPerspective(b, aspect, -90.f, 30.f, 0.92f, false);
+    if (name == "reference") return framedPerspective(b, aspect, 15.f, 40.f, 0.90f, true);
+    std::string list;
+    for (const auto &n : namedViewNames()) list += (list.empty() ? "" : ", ") + n;
+    throw Error("view '" + name + "': unknown view; available: " + list);
+}
+
+CameraRays::CameraRays(const Camera &camera, int width, int height) {
+    basis(camera, m_forward, m_right, m_up);
+    m_origin = camera.position;
+    m_ortho = camera.orthographic;
+    const float aspect = float(width) / float(std::max(height, 1));
+    if (m_ortho) {
+        m_halfH = 0.5f * camera.orthoHeight;
+        m_halfW = m_halfH * aspect;
+        m_pixelSize = camera.orthoHeight / float(std::max(height, 1));
+    } else {
+        m_halfH = std::tan(0.5f * radians(camera.fovDegrees));
+        m_halfW = m_halfH * aspect;
+        m_pixelAngle = 2.f * m_halfH / float(std::max(height, 1));
+    }
+    m_invW = 2.f / float(std::max(width, 1));
+    m_invH = 2.f / float(std::max(height, 1));
+}
+
+void CameraRays::ray(float px, float py, glm::vec3 &o, glm::vec3 &d) const {
+    const float sx = (px * m_invW - 1.f) * m_halfW;
+    const float sy = (1.f - py * m_invH) * m_halfH;
+    if (m_ortho) {
+        o = m_origin + sx * m_right + sy * m_up;
+        d = m_forward;
+    } else {
+        o = m_origin;
+        d = glm::normalize(m_forward + sx * m_right + sy * m_up);
+    }
+}
+
+}  // namespace lakecast

@@ -1,0 +1,59 @@
+// camera.h -- pinhole / orthographic camera, camera rays, and named views framed on a box.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "render/bounds.h"
+
+namespace lakecast {
+
+/// A camera in render space. Perspective: fovDegrees is the vertical field of view.
+/// Orthographic: orthoHeight is the height of the view (render units); rays start on the
+/// plane through `position` perpendicular to the view direction.
+struct Camera {
+    glm::vec3 position{0.f, -1.f, 1.f};
+    glm::vec3 target{0.f};
+    glm::vec3 up{0.f, 0.f, 1.f};
+    float fovDegrees = 35.f;
+    bool orthographic = false;
+    float orthoHeight = 0.f;
+};
+
+std::ostream &operator<<(std::ostream &os, const Camera &c);
+
+/// Names accepted by namedView.
+const std::vector<std::string> &namedViewNames();
+
+/// A camera that frames box `b` for an image of the given aspect (width / height):
+/// oblique (south-west, 35 deg up), top (orthographic, north up), north / south / east /
+/// west (from that side, 30 deg up), reference (DESIGN 5: from the south turned 15 deg to
+/// the east, 40 deg up, the box filling ~90 % of the width). Throws lakecast::Error listing
+/// the valid names for an unknown one.
+Camera namedView(const std::string &name, const Bounds3 &b, float aspect);
+
+/// The camera basis and per-pixel ray generation, precomputed once per frame.
+class CameraRays {
+  public:
+    CameraRays(const Camera &camera, int width, int height);
+    /// Ray through image point (px, py) in pixels (0,0 = top-left corner of the image):
+    /// origin and unit direction.
+    void ray(float px, float py, glm::vec3 &o, glm::vec3 &d) const;
+    /// The angle (radians) one pixel spans; for orthographic cameras 0 and
+    /// pixelSize() holds the footprint.
+    float pixelAngle() const { return m_pixelAngle; }
+    float pixelSize() const { return m_pixelSize; }
+    glm::vec3 forward() const { return m_forward; }
+
+  private:
+    glm::vec3 m_origin, m_forward, m_right, m_up;
+    float m_halfW = 1.f, m_halfH = 1.f;  // tan(fov/2)*aspect, tan(fov/2) or ortho half sizes
+    float m_invW = 1.f, m_invH = 1.f;
+    bool m_ortho = false;
+    float m_pixelAngle = 0.f, m_pixelSize = 0.f;
+};
+
+}  // namespace lakecast

@@ -1,0 +1,176 @@
+// marcher.h -- the ray marchers: the scalar reference (the specification) and the Highway
+// SIMD marcher with runtime dispatch. Both march the same spans on the same sample grid.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "geometry/ray_intervals.h"
+#include "render/detail/volume_view.h"
+
+namespace lakecast {
+
+struct TfTable;
+
+namespace detail {
+
+/// A TfTable flattened for the marchers (colours split into r, g, b arrays).
+struct TfView {
+    float lo = 0.f, hi = 1.f;
+    int bins = 1;
+    const float *colBase = nullptr, *colSlope = nullptr, *wBase = nullptr, *wSlope = nullptr;
+    const float *r = nullptr, *g = nullptr, *b = nullptr;
+    int colours = 1;
+    float alphaMin = 0.f, alphaMax = 1.f, gamma = 1.f, depthK = 0.f;
+    float invRefLength = 1.f;
+};
+
+/// Owns the arrays a TfView points into. Throws lakecast::Error on an inconsistent table.
+class PreparedTf {
+  public:
+    explicit PreparedTf(const TfTable &tf);
+    PreparedTf(const PreparedTf &) = delete;
+    PreparedTf &operator=(const PreparedTf &) = delete;
+    const TfView &view() const { return m_view; }
+
+  private:
+    std::vector<float> m_data;
+    TfView m_view;
+};
+
+/// Largest opacity a sample may have (keeps log(1 - alpha) finite in both marchers).
+constexpr float kMaxAlpha = 0.999999f;
+
+/// Post-classification of a raw value x at true depth d (DESIGN 3), TfTable's formulas.
+inline void classify(const TfView &tf, float x, float depthM, float &r, float &g, float &b,
+                     float &alpha) {
+    const float v = tf.hi > tf.lo ? std::min(std::max((x - tf.lo) / (tf.hi - tf.lo), 0.f), 1.f)
+                                  : 0.5f;
+    const float s = v * float(tf.bins);
+    const int i = std::min(int(s), tf.bins - 1);
+    const float t = s - float(i);
+    const int q = std::min(int(tf.colBase[i] + t * tf.colSlope[i]), tf.colours - 1);
+    r = tf.r[q];
+    g = tf.g[q];
+    b = tf.b[q];
+    const float w = std::min(std::max(tf.wBase[i] + t * tf.wSlope[i], 0.f), 1.f);
+    const float wg = tf.gamma == 1.f ? w : (w > 0.f ? std::exp(tf.gamma * std::log(w)) : 0.f);
+    const float av = tf.alphaMin + (tf.alphaMax - tf.alphaMin) * wg;
+    alpha = std::min(std::max(av * std::exp(-tf.depthK * depthM), 0.f), kMaxAlpha);
+}
+
+/// One stretch of a ray to march, [t0, t1) in render units.
+struct MarchSpan {
+    float t0 = 0.f, t1 = 0.f;
+};
+
+/// A ray prepared for marching: unit direction, the origin of its global sample grid, the
+/// spans (water intervals clipped to the grid box, cut at the first opaque surface), and the
+/// premultiplied colour / alpha composited in front of them (e.g. the water surface).
+struct MarchRay {
+    glm::vec3 o{0.f}, d{0.f, 0.f, -1.f};
+    float tGrid = 0.f;   // samples at t_n = tGrid + (n + jitter) * dt
+    float jitter = 0.f;  // [0, 1)
+    int spanCount = 0;
+    MarchSpan spans[RayIntervals::kMaxIntervals];
+    glm::vec3 c{0.f};
+    float a = 0.f;
+};
+
+struct MarchResult {
+    glm::vec3 c{0.f};
+    float a = 0.f;
+    std::uint32_t samples = 0;
+};
+
+struct MarchParams {
+    float dt = 1.f;            // step along the ray, render units
+    float earlyExit = 0.995f;  // stop once alpha reaches this
+    bool shading = false;      // Blinn-Phong with a headlight, normal = -gradient
+    float gradH[3] = {1.f, 1.f, 1.f};  // central-difference half steps (render units)
+};
+
+/// Walks the samples of one ray: the global grid t_n, restricted to the spans. Each sample
+/// stands for the stretch between the midpoints to its neighbours, cut at the span ends, so
+/// the lengths of a span's samples add up to its length exactly. A span too short to hold a
+/// grid point gets one sample at its middle. Shared by both marchers so they visit the same
+/// (t, ds) sequence.
+struct SampleCursor {
+    int span = 0;
+    int n = 0;
+    bool fresh = true;
+
+    bool next(const MarchRay &r, float dt, float &t, float &ds) {
+        while (span < r.spanCount) {
+            const float a = r.spans[span].t0, b = r.spans[span].t1;
+            if (fresh) {
+                fresh = false;
+                n = int(std::ceil((a - r.tGrid) / dt - r.jitter));
+                if (r.tGrid + (float(n) + r.jitter) * dt < a) ++n;
+                const float tFirst = r.tGrid + (float(n) + r.jitter) * dt;
+                if (!(tFirst < b)) {
+                    ++span;
+                    fresh = true;
+                    if (b > a) {
+                        t = 0.5f * (a + b);
+                        ds = b - a;
+                        return true;
+                    }
+                    continue;
+                }
+            }
+            t = r.tGrid + (float(n) + r.jitter) * dt;
+            if (!(t < b)) {
+                ++span;
+                fresh = true;
+                continue;
+            }
+            const float lower = t - dt < a ? a : t - 0.5f * dt;
+            const float upper = t + dt >= b ? b : t + 0.5f * dt;
+            ds = upper - lower;
+            ++n;
+            return true;
+        }
+        return false;
+    }
+};
+
+/// Scalar reference marcher: front-to-back, premultiplied, opacity-corrected compositing
+/// (DESIGN 4) of n rays.
+void marchScalar(const VolumeView &vol, const TfView &tf, const MarchParams &p,
+                 const MarchRay *rays, int n, MarchResult *out);
+
+/// Highway marcher: Lanes() rays at once as SoA, lanes refilled as rays finish. Agrees with
+/// marchScalar within kSimdTolerance per channel on every compiled target.
+void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p,
+               const MarchRay *rays, int n, MarchResult *out);
+
+/// The stated bound between marchSimd and marchScalar, per channel (colour and alpha).
+constexpr float kSimdTolerance = 1e-4f;
+
+/// Highway targets compiled into this binary and supported by this CPU (bits).
+std::vector<std::int64_t> supportedSimdTargets();
+std::string simdTargetName(std::int64_t target);
+
+/// For tests: restricts dispatch to `target` (0 restores the default) while it lives.
+class ScopedSimdTarget {
+  public:
+    explicit ScopedSimdTarget(std::int64_t target);
+    ~ScopedSimdTarget();
+    ScopedSimdTarget(const ScopedSimdTarget &) = delete;
+    ScopedSimdTarget &operator=(const ScopedSimdTarget &) = delete;
+};
+
+}  // namespace detail
+
+/// The Highway target chosen at run time for marchSimd (e.g. "AVX3").
+std::string simdTargetName();
+/// Every target compiled into this binary (whether or not this CPU supports it).
+std::vector<std::string> compiledSimdTargets();
+
+}  // namespace lakecast

@@ -1,0 +1,109 @@
+// marcher_scalar.cpp -- the scalar reference marcher (the specification of DESIGN 3-4).
+#include <cmath>
+
+#include "geometry/error.h"
+#include "render/detail/shading_constants.h"
+#include "render/marcher.h"
+#include "render/tf_table.h"
+
+namespace lakecast::detail {
+
+PreparedTf::PreparedTf(const TfTable &tf) {
+    const int bins = tf.bins;
+    const int colours = int(tf.coloursLinear.size());
+    if (bins < 1 || tf.colBase.size() != std::size_t(bins) ||
+        tf.colSlope.size() != std::size_t(bins) || tf.wBase.size() != std::size_t(bins) ||
+        tf.wSlope.size() != std::size_t(bins))
+        throw Error("transfer function table: expected " + std::to_string(bins) +
+                    " entries per bin array");
+    if (colours < 1) throw Error("transfer function table: no colours");
+    if (!(tf.refLength > 0.f)) throw Error("transfer function table: refLength must be > 0");
+    m_data.resize(std::size_t(4 * bins + 3 * colours));
+    float *p = m_data.data();
+    std::copy(tf.colBase.begin(), tf.colBase.end(), p);
+    std::copy(tf.colSlope.begin(), tf.colSlope.end(), p + bins);
+    std::copy(tf.wBase.begin(), tf.wBase.end(), p + 2 * bins);
+    std::copy(tf.wSlope.begin(), tf.wSlope.end(), p + 3 * bins);
+    float *c = p + 4 * bins;
+    for (int q = 0; q < colours; ++q) {
+        c[q] = tf.coloursLinear[q].r;
+        c[colours + q] = tf.coloursLinear[q].g;
+        c[2 * colours + q] = tf.coloursLinear[q].b;
+    }
+    m_view.lo = tf.lo;
+    m_view.hi = tf.hi;
+    m_view.bins = bins;
+    m_view.colBase = p;
+    m_view.colSlope = p + bins;
+    m_view.wBase = p + 2 * bins;
+    m_view.wSlope = p + 3 * bins;
+    m_view.r = c;
+    m_view.g = c + colours;
+    m_view.b = c + 2 * colours;
+    m_view.colours = colours;
+    m_view.alphaMin = tf.alphaMin;
+    m_view.alphaMax = tf.alphaMax;
+    m_view.gamma = tf.gamma;
+    m_view.depthK = tf.depthK;
+    m_view.invRefLength = 1.f / tf.refLength;
+}
+
+void marchScalar(const VolumeView &vol, const TfView &tf, const MarchParams &p,
+                 const MarchRay *rays, int n, MarchResult *out) {
+    for (int r = 0; r < n; ++r) {
+        const MarchRay &ray = rays[r];
+        float cr = ray.c.r, cg = ray.c.g, cb = ray.c.b, a = ray.a;
+        std::uint32_t samples = 0;
+        SampleCursor cursor;
+        float t, ds;
+        while (a < p.earlyExit && cursor.next(ray, p.dt, t, ds)) {
+            // Sample, then classify (post-classification)
+            const float x = ray.o.x + t * ray.d.x;
+            const float y = ray.o.y + t * ray.d.y;
+            const float z = ray.o.z + t * ray.d.z;
+            const float v = sampleVolume(vol, x, y, z);
+            ++samples;
+            if (v != v) continue;
+            float sr, sg, sb, alpha;
+            classify(tf, v, std::max(-z * vol.invExaggeration, 0.f), sr, sg, sb, alpha);
+            if (p.shading) {
+                // Gradient by central differences; headlight: L = H = -d
+                const float gx = centralDifference(sampleVolume(vol, x - p.gradH[0], y, z), v,
+                                                   sampleVolume(vol, x + p.gradH[0], y, z),
+                                                   p.gradH[0]);
+                const float gy = centralDifference(sampleVolume(vol, x, y - p.gradH[1], z), v,
+                                                   sampleVolume(vol, x, y + p.gradH[1], z),
+                                                   p.gradH[1]);
+                const float gz = centralDifference(sampleVolume(vol, x, y, z - p.gradH[2]), v,
+                                                   sampleVolume(vol, x, y, z + p.gradH[2]),
+                                                   p.gradH[2]);
+                const float len2 = gx * gx + gy * gy + gz * gz;
+                if (len2 > 0.f) {
+                    const float inv = 1.f / std::sqrt(len2);
+                    const float ndl =
+                        std::abs((gx * ray.d.x + gy * ray.d.y + gz * ray.d.z) * inv);
+                    float spec = ndl * ndl;
+                    spec *= spec;
+                    spec *= spec;
+                    spec *= spec;
+                    const float diffuse = kShadeAmbient + kShadeDiffuse * ndl;
+                    sr = sr * diffuse + kShadeSpecular * spec;
+                    sg = sg * diffuse + kShadeSpecular * spec;
+                    sb = sb * diffuse + kShadeSpecular * spec;
+                }
+            }
+            // Opacity correction for the sample's length, then composite front to back
+            const float as = 1.f - std::exp(ds * tf.invRefLength * std::log(1.f - alpha));
+            const float wgt = (1.f - a) * as;
+            cr += wgt * sr;
+            cg += wgt * sg;
+            cb += wgt * sb;
+            a += wgt;
+        }
+        out[r].c = glm::vec3(cr, cg, cb);
+        out[r].a = a;
+        out[r].samples = samples;
+    }
+}
+
+}  // namespace lakecast::detail

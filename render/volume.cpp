@@ -1,0 +1,200 @@
+#include "render/volume.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "geometry/error.h"
+
+namespace lakecast {
+
+namespace {
+
+constexpr int kMinLevelLut = 64;
+
+}  // namespace
+
+Volume::Volume(const GridGeometry &grid, float exaggeration)
+    : m_grid(grid), m_exaggeration(exaggeration) {
+    // Validate what the sampler relies on
+    if (grid.nx < 1 || grid.ny < 1 || grid.nk < 1) {
+        std::ostringstream msg;
+        msg << "volume grid: expected at least 1x1x1 cells, found " << grid.nx << "x" << grid.ny
+            << "x" << grid.nk;
+        throw Error(msg.str());
+    }
+    if (!(grid.dx > 0.f) || !(grid.dy > 0.f))
+        throw Error("volume grid: cell spacing dx, dy must be positive, found " +
+                    std::to_string(grid.dx) + ", " + std::to_string(grid.dy));
+    if (!(exaggeration > 0.f) || !std::isfinite(exaggeration))
+        throw Error("exaggeration: expected a positive number, found " +
+                    std::to_string(exaggeration));
+    if (grid.depth.size() != grid.columnCount())
+        throw Error("volume grid: expected " + std::to_string(grid.columnCount()) +
+                    " column depths, found " + std::to_string(grid.depth.size()));
+    if (grid.levels.size() != std::size_t(grid.nk))
+        throw Error("volume grid: expected " + std::to_string(grid.nk) + " layer levels, found " +
+                    std::to_string(grid.levels.size()));
+    for (int k = 1; k < grid.nk; ++k)
+        if (!(grid.levels[k] > grid.levels[k - 1]))
+            throw Error("volume grid: layer levels must increase with k; level " +
+                        std::to_string(k) + " is " + std::to_string(grid.levels[k]) +
+                        " after " + std::to_string(grid.levels[k - 1]));
+    for (float &h : m_grid.depth)
+        if (std::isfinite(h) && h < 0.f) h = 0.f;
+    m_maxDepth = m_grid.maxDepth();
+
+    // Bounds: whole cells horizontally, the deepest column vertically
+    m_bounds.lo = glm::vec3(grid.x0 - 0.5f * grid.dx, grid.y0 - 0.5f * grid.dy,
+                            -m_maxDepth * exaggeration);
+    m_bounds.hi = glm::vec3(grid.x0 + (float(grid.nx) - 0.5f) * grid.dx,
+                            grid.y0 + (float(grid.ny) - 0.5f) * grid.dy, 0.f);
+
+    // Reference spacing: min(dx, dy, vertical spacing at the deepest column, exaggerated)
+    float minDl = 1.f;  // smallest level step in level units
+    if (grid.nk > 1) {
+        minDl = grid.levels[1] - grid.levels[0];
+        for (int k = 2; k < grid.nk; ++k) minDl = std::min(minDl, grid.levels[k] - grid.levels[k - 1]);
+    } else {
+        minDl = grid.vertical == VerticalKind::Sigma ? 1.f : std::max(m_maxDepth, 1e-3f);
+    }
+    const float dzTrue = grid.vertical == VerticalKind::Sigma ? minDl * m_maxDepth : minDl;
+    m_verticalSpacing = dzTrue > 0.f ? dzTrue * exaggeration : std::min(grid.dx, grid.dy);
+    m_smallestSpacing = std::min({grid.dx, grid.dy, m_verticalSpacing});
+
+    // Level inversion table: for each uniform bin, the lowest segment that can hold it
+    const int nk = grid.nk;
+    if (nk > 1) {
+        const float first = grid.levels[0], last = grid.levels[nk - 1];
+        const int size = std::max(kMinLevelLut, 4 * nk);
+        const float scale = float(size) / (last - first);
+        m_levelLut.assign(size, 0);
+        int extra = 1;
+        for (int b = 0; b < size; ++b) {
+            // Bins are widened by half a bin each side to absorb rounding of the bin index.
+            const float binLo = first + (float(b) - 0.5f) / scale;
+            const float binHi = first + (float(b) + 1.5f) / scale;
+            int m = 0;
+            while (m < nk - 2 && grid.levels[m + 1] <= binLo) ++m;
+            m_levelLut[b] = m;
+            int steps = 0;
+            for (int q = m + 1; q <= nk - 2; ++q)
+                if (grid.levels[q] <= binHi) ++steps;
+            extra = std::max(extra, steps + 1);
+        }
+        m_view.levelLutScale = scale;
+        m_view.levelLutSize = size;
+        m_view.levelLutExtra = extra;
+    } else {
+        m_levelLut.assign(1, 0);
+        m_view.levelLutScale = 0.f;
+        m_view.levelLutSize = 1;
+        m_view.levelLutExtra = 0;
+    }
+    m_values.assign(grid.voxelCount(), detail::nanValue());
+    rebuildView();
+}
+
+void Volume::rebuildView() {
+    detail::VolumeView &v = m_view;
+    v.values = m_values.data();
+    v.depth = m_grid.depth.data();
+    v.nx = m_grid.nx;
+    v.ny = m_grid.ny;
+    v.nk = m_grid.nk;
+    v.x0 = m_grid.x0;
+    v.y0 = m_grid.y0;
+    v.invDx = 1.f / m_grid.dx;
+    v.invDy = 1.f / m_grid.dy;
+    v.invExaggeration = 1.f / m_exaggeration;
+    v.sigma = m_grid.vertical == VerticalKind::Sigma;
+    v.levels = m_grid.levels.data();
+    v.levelLut = m_levelLut.data();
+    // A sliver of tolerance so samples on a face survive rounding.
+    const glm::vec3 ext = m_bounds.extent();
+    const float tol = 1e-5f;
+    for (int a = 0; a < 3; ++a) {
+        const float pad = tol * std::max(ext[a], 1e-3f) + 1e-6f * std::abs(m_bounds.hi[a]);
+        v.boxLo[a] = m_bounds.lo[a] - pad;
+        v.boxHi[a] = m_bounds.hi[a] + pad;
+    }
+}
+
+Volume::Volume(const Volume &other)
+    : m_grid(other.m_grid),
+      m_exaggeration(other.m_exaggeration),
+      m_maxDepth(other.m_maxDepth),
+      m_smallestSpacing(other.m_smallestSpacing),
+      m_verticalSpacing(other.m_verticalSpacing),
+      m_bounds(other.m_bounds),
+      m_values(other.m_values),
+      m_levelLut(other.m_levelLut),
+      m_hasValues(other.m_hasValues),
+      m_view(other.m_view) {
+    rebuildView();
+}
+
+Volume &Volume::operator=(const Volume &other) {
+    if (this != &other) {
+        Volume copy(other);
+        *this = std::move(copy);
+    }
+    return *this;
+}
+
+Volume::Volume(Volume &&other) noexcept
+    : m_grid(std::move(other.m_grid)),
+      m_exaggeration(other.m_exaggeration),
+      m_maxDepth(other.m_maxDepth),
+      m_smallestSpacing(other.m_smallestSpacing),
+      m_verticalSpacing(other.m_verticalSpacing),
+      m_bounds(other.m_bounds),
+      m_values(std::move(other.m_values)),
+      m_levelLut(std::move(other.m_levelLut)),
+      m_hasValues(other.m_hasValues),
+      m_view(other.m_view) {
+    rebuildView();
+}
+
+Volume &Volume::operator=(Volume &&other) noexcept {
+    m_grid = std::move(other.m_grid);
+    m_exaggeration = other.m_exaggeration;
+    m_maxDepth = other.m_maxDepth;
+    m_smallestSpacing = other.m_smallestSpacing;
+    m_verticalSpacing = other.m_verticalSpacing;
+    m_bounds = other.m_bounds;
+    m_values = std::move(other.m_values);
+    m_levelLut = std::move(other.m_levelLut);
+    m_hasValues = other.m_hasValues;
+    m_view = other.m_view;
+    rebuildView();
+    return *this;
+}
+
+void Volume::setValues(const float *values) {
+    std::copy(values, values + m_values.size(), m_values.begin());
+    m_hasValues = true;
+    rebuildView();
+}
+
+void Volume::setValues(const std::vector<float> &values) {
+    if (values.size() != m_values.size())
+        throw Error("volume values: expected " + std::to_string(m_values.size()) +
+                    " voxels, found " + std::to_string(values.size()));
+    setValues(values.data());
+}
+
+float Volume::sample(glm::vec3 p) const { return detail::sampleVolume(m_view, p.x, p.y, p.z); }
+
+float Volume::depthAt(float x, float y) const {
+    float fi, fj;
+    if (!detail::columnCoords(m_view, x, y, fi, fj)) return detail::nanValue();
+    return detail::bilinearDepth(m_view, fi, fj);
+}
+
+std::ostream &operator<<(std::ostream &os, const Volume &v) {
+    return os << "Volume{" << v.grid() << ", E=" << v.exaggeration() << ", " << v.renderBounds()
+              << ", dref=" << v.smallestSpacing() << "}";
+}
+
+}  // namespace lakecast

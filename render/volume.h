@@ -1,0 +1,80 @@
+// volume.h -- one time step of a lake grid prepared for sampling in render space (DESIGN 2).
+#pragma once
+
+#include <ostream>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "render/bounds.h"
+#include "render/detail/volume_view.h"
+#include "render/volume_grid.h"
+
+namespace lakecast {
+
+/// A GridGeometry plus one time step of values, ready for the marchers.
+///
+/// Render space: lake-local metres x east, y north, z up with the water surface at z = 0;
+/// render z = world z * exaggeration (true depth d = -z / E). Samples sit at cell centres
+/// (x0 + i*dx, y0 + j*dy, layer centre of k); the box spans whole cells horizontally and
+/// [-Hmax*E, 0] vertically. Sigma layers: d = levels[k] * H(x, y), H bilinear between
+/// column centres; z-level layers: d = levels[k]. Outside the centres the coordinates clamp
+/// to the first / last centre. Trilinear in (i, j, k) with the weights renormalised over
+/// the non-blank corners; all eight blank, a land column (NaN depth) under the point, or a
+/// point outside the box is transparent (NaN).
+class Volume {
+  public:
+    /// Prepares the static part (depths, layer table, bounds). Throws lakecast::Error on a
+    /// grid that cannot be sampled (empty, non-increasing levels, bad spacing).
+    Volume(const GridGeometry &grid, float exaggeration);
+
+    /// Installs one time step: voxelCount() floats in GridGeometry::voxelIndex order, NaN
+    /// blank. The values are copied.
+    void setValues(const float *values);
+    void setValues(const std::vector<float> &values);
+
+    /// Value at a render-space point; NaN if transparent.
+    float sample(glm::vec3 pRender) const;
+
+    const GridGeometry &grid() const { return m_grid; }
+    Bounds3 renderBounds() const { return m_bounds; }
+    float exaggeration() const { return m_exaggeration; }
+    /// The smallest exaggerated voxel spacing Delta_ref (render units): min(dx, dy, vertical
+    /// layer spacing at the deepest column * E). The TF's refLength should be this.
+    float smallestSpacing() const { return m_smallestSpacing; }
+    /// Exaggerated vertical layer spacing used for gradients (render units).
+    float verticalSpacing() const { return m_verticalSpacing; }
+    float maxDepth() const { return m_maxDepth; }
+    /// Bilinear column depth H in true metres at lake-local (x, y); NaN over a land column
+    /// (the cell holding the point has no depth) and outside the box.
+    float depthAt(float x, float y) const;
+    bool hasValues() const { return m_hasValues; }
+
+    /// The flat view the marchers use; valid while this Volume lives and is not modified.
+    const detail::VolumeView &view() const { return m_view; }
+
+  private:
+    void rebuildView();
+
+    GridGeometry m_grid;
+    float m_exaggeration = 1.f;
+    float m_maxDepth = 0.f;
+    float m_smallestSpacing = 1.f;
+    float m_verticalSpacing = 1.f;
+    Bounds3 m_bounds;
+    std::vector<float> m_values;
+    std::vector<int> m_levelLut;
+    bool m_hasValues = false;
+    detail::VolumeView m_view;
+
+  public:
+    Volume(const Volume &other);
+    Volume &operator=(const Volume &other);
+    Volume(Volume &&other) noexcept;
+    Volume &operator=(Volume &&other) noexcept;
+    ~Volume() = default;
+};
+
+std::ostream &operator<<(std::ostream &os, const Volume &v);
+
+}  // namespace lakecast

@@ -1,0 +1,145 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include "geometry/error.h"
+#include "render/image_io.h"
+#include "render/render_frame.h"
+#include "render/volume.h"
+#include "tests/support/render_fixtures.h"
+
+using namespace lakecast;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The golden-image lake: a bowl with an island and a plume-like field.
+struct GoldenScene {
+    GridGeometry grid = test::islandLake(40, 28, 5, 40.f, 5.f);
+    Volume volume{grid, 40.f};
+    TfTable tf;
+    GoldenScene() {
+        volume.setValues(test::fillValues(grid, [](int i, int j, int k) {
+            const float u = float(i) / 40.f, v = float(j) / 28.f;
+            return std::exp(-8.f * ((u - 0.3f) * (u - 0.3f) + (v - 0.5f) * (v - 0.5f))) *
+                       (1.f - 0.15f * k) +
+                   0.1f * std::sin(9.f * u);
+        }));
+        tf = test::rampTf(-0.1f, 1.1f, volume.smallestSpacing(), std::log(4.f) / 5.f);
+    }
+};
+
+/// Renders, writes the PNG, compares it with data/test/golden/<name>.png: at most 1 % of the
+/// pixels may differ by more than 3/255 in any channel. LAKECAST_UPDATE_GOLDEN=1 rewrites the
+/// reference instead; a failure writes <name>.diff.png (|difference| x 8) next to the render.
+void checkGolden(const std::string &name, const Framebuffer &fb) {
+    const fs::path golden = fs::path(LAKECAST_SOURCE_DIR) / "data/test/golden" / (name + ".png");
+    const fs::path outDir = fs::temp_directory_path() / "lakecast_golden";
+    fs::create_directories(outDir);
+    const fs::path rendered = outDir / (name + ".png");
+    writeImage(rendered.string(), fb);
+    const char *update = std::getenv("LAKECAST_UPDATE_GOLDEN");
+    if (update && std::string(update) == "1") {
+        fs::create_directories(golden.parent_path());
+        fs::copy_file(rendered, golden, fs::copy_options::overwrite_existing);
+        WARN("updated golden image " << golden);
+        return;
+    }
+    REQUIRE(fs::exists(golden));
+    OIIO::ImageBuf a(rendered.string()), b(golden.string());
+    REQUIRE(a.read(0, 0, true, OIIO::TypeDesc::FLOAT));
+    REQUIRE(b.read(0, 0, true, OIIO::TypeDesc::FLOAT));
+    REQUIRE(a.spec().width == b.spec().width);
+    REQUIRE(a.spec().height == b.spec().height);
+    const float failThreshold = 3.f / 255.f;
+    const auto cmp = OIIO::ImageBufAlgo::compare(a, b, failThreshold, failThreshold);
+    const double badFraction =
+        double(cmp.nfail) / double(std::size_t(a.spec().width) * a.spec().height);
+    INFO(name << ": " << cmp.nfail << " pixels over " << failThreshold << ", max error "
+              << cmp.maxerror << " at (" << cmp.maxx << ", " << cmp.maxy << ")");
+    if (badFraction > 0.01) {
+        OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(a, b);
+        diff = OIIO::ImageBufAlgo::mul(diff, 8.f);
+        const fs::path diffPath = outDir / (name + ".diff.png");
+        diff.write(diffPath.string());
+        INFO("diff image: " << diffPath);
+        CHECK(badFraction <= 0.01);
+    } else {
+        SUCCEED();
+    }
+}
+
+}  // namespace
+
+TEST_CASE("golden: oblique island lake with bed, contours and depth tint", "[render][golden]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 64;
+    s.height = 48;
+    s.spp = 4;
+    s.contourInterval = 1.f;
+    s.bedTintLinear = {{0.6f, 0.55f, 0.4f}, {0.35f, 0.4f, 0.35f}, {0.15f, 0.2f, 0.3f}};
+    const Camera cam = namedView("oblique", scene.volume.renderBounds(), 64.f / 48.f);
+    checkGolden("island_oblique", renderFrame(scene.volume, scene.tf, nullptr, cam, s));
+}
+
+TEST_CASE("golden: top view with shading and the water surface", "[render][golden]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 64;
+    s.height = 48;
+    s.shading = true;
+    s.drawWaterSurface = true;
+    s.waterSurfaceAlpha = 0.15f;
+    s.transparentBackground = true;
+    const Camera cam = namedView("top", scene.volume.renderBounds(), 64.f / 48.f);
+    checkGolden("island_top", renderFrame(scene.volume, scene.tf, nullptr, cam, s));
+}
+
+TEST_CASE("renderFrame is deterministic for a seed and the marchers agree", "[render]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 48;
+    s.height = 32;
+    s.spp = 3;
+    s.seed = 42;
+    const Camera cam = namedView("south", scene.volume.renderBounds(), 1.5f);
+    RenderStats st;
+    const Framebuffer a = renderFrame(scene.volume, scene.tf, nullptr, cam, s, &st);
+    const Framebuffer b = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+    CHECK(a.rgba == b.rgba);
+    CHECK(st.rays == std::uint64_t(48 * 32 * 3));
+    CHECK(st.raysInWater > 0u);
+    CHECK(st.samples > st.raysInWater);
+    s.seed = 43;
+    const Framebuffer c = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+    CHECK(a.rgba != c.rgba);
+    s.seed = 42;
+    s.marcher = RenderSettings::Marcher::Scalar;
+    const Framebuffer d = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+    float maxDiff = 0.f;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        for (int ch = 0; ch < 4; ++ch) maxDiff = std::max(maxDiff, std::abs(a.rgba[i][ch] - d.rgba[i][ch]));
+    CHECK(maxDiff <= detail::kSimdTolerance);
+}
+
+TEST_CASE("renderFrame refuses bad settings", "[render]") {
+    GoldenScene scene;
+    const Camera cam = namedView("top", scene.volume.renderBounds(), 1.f);
+    RenderSettings s;
+    s.width = 0;
+    CHECK_THROWS_AS(renderFrame(scene.volume, scene.tf, nullptr, cam, s), Error);
+    s = RenderSettings{};
+    s.spp = 0;
+    CHECK_THROWS_AS(renderFrame(scene.volume, scene.tf, nullptr, cam, s), Error);
+    s = RenderSettings{};
+    s.stepFactor = -1.f;
+    CHECK_THROWS_AS(renderFrame(scene.volume, scene.tf, nullptr, cam, s), Error);
+    Volume empty(scene.grid, 10.f);
+    CHECK_THROWS_AS(renderFrame(empty, scene.tf, nullptr, cam, RenderSettings{}), Error);
+}
