@@ -135,6 +135,7 @@ struct Walk {
     bool inside;         // current state (analytic surface: known from the start)
     bool done;
     bool broken;         // crossings did not alternate: redo with AllHits
+    bool originKnown;
     int steps;
     HitBuffer hb;
 
@@ -156,7 +157,8 @@ struct ShellScene::Impl {
     SceneData full;   // every triangle (AllHits, fallback)
     SceneData walls;  // bed + walls (Walk with the analytic surface)
     IntervalMethod method = IntervalMethod::AllHits;
-    bool plane = false;
+    bool plane = false;  // Walk with the analytic surface
+    bool lake = false;   // surface at z = 0, nothing above: the origin state is decidable
     glm::vec3 lo{0.f}, hi{0.f};
     float extent = 1.f;
 
@@ -186,18 +188,46 @@ struct ShellScene::Impl {
         return t0 <= t1;
     }
 
-    /// AllHits for one ray (also the fallback of a broken walk).
-    void allHits1(const Ray &ray, RayIntervals &out) const noexcept {
-        HitBuffer hb;
+    /// Whether the ray origin is inside the water: 1 / 0, or -1 when undecidable (a mesh
+    /// that is not a lake; then the first crossing decides).
+    int originState(const Ray &ray) const noexcept {
+        if (!lake) return -1;
+        const glm::vec3 p = ray.o + ray.tMin * ray.d;  // the state at tMin, not at o
+        if (p.z >= 0.f) return 0;                     // all geometry is at z <= 0
+        return pointInside(p) ? 1 : 0;
+    }
+
+    /// Crossings (sorted) are consistent: the coincident groups alternate in sign starting
+    /// from the origin state, and the ray (traced to +inf) ends outside.
+    static bool consistent(const BoundaryHit *h, int n, int origin) noexcept {
+        int state = origin;
+        for (int i = 0; i < n;) {
+            const float tg = h[i].t, tol = 4e-6f * std::fabs(tg);
+            int net = 0, g = i;
+            for (; g < n && h[g].t - tg <= tol; ++g) net += h[g].entering ? 1 : -1;
+            i = g;
+            if (net == 0) continue;
+            const int next = net > 0 ? 1 : 0;
+            if (state == -1) state = 1 - next;
+            if (next == state) return false;
+            state = next;
+        }
+        return state != 1;
+    }
+
+    void traceAll1(const glm::vec3 &o, const glm::vec3 &d, float tMin, HitBuffer &hb) const
+        noexcept {
+        hb.count = 0;
+        hb.overflow = false;
         CollectContext cc;
         rtcInitIntersectContext(&cc.ctx);
         cc.ctx.filter = collectAllHits;
         cc.buffers = &hb;
         cc.tags = full.tags.data();
         RTCRayHit rh;
-        rh.ray.org_x = ray.o.x, rh.ray.org_y = ray.o.y, rh.ray.org_z = ray.o.z;
-        rh.ray.dir_x = ray.d.x, rh.ray.dir_y = ray.d.y, rh.ray.dir_z = ray.d.z;
-        rh.ray.tnear = ray.tMin;
+        rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+        rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+        rh.ray.tnear = tMin;
         rh.ray.tfar = kInf;
         rh.ray.time = 0.f;
         rh.ray.mask = 0xFFFFFFFFu;
@@ -206,13 +236,42 @@ struct ShellScene::Impl {
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(full.scene, &cc.ctx, &rh);
-        finishAllHits(hb, ray, out);
+        sortHits(hb.hits, hb.count);
     }
 
-    static void finishAllHits(HitBuffer &hb, const Ray &ray, RayIntervals &out) noexcept {
-        sortHits(hb.hits, hb.count);
-        // Traced to +inf: the ray starts inside iff its first crossing is an exit.
-        const int depth = hb.count > 0 && !hb.hits[0].entering ? 1 : 0;
+    /// AllHits for one ray (also the fallback of a broken walk). Embree's robust mode is
+    /// watertight along edges but a ray through a vertex exactly can slip between the
+    /// triangles; such a ray's crossings are inconsistent and it is re-traced with its
+    /// direction tilted by a few micro-radians (a few mm at the lake's scale).
+    void allHits1(const Ray &ray, RayIntervals &out, int origin = -2) const noexcept {
+        if (origin == -2) origin = originState(ray);
+        HitBuffer hb;
+        traceAll1(ray.o, ray.d, ray.tMin, hb);
+        if (!consistent(hb.hits, hb.count, origin)) retryShifted(ray, hb, origin);
+        finishAllHits(hb, ray, out, origin);
+    }
+
+    /// Re-traces from origins shifted sideways: horizontally and perpendicular to d, so a
+    /// crossing of the flat water surface keeps its t exactly, by a few mm at the lake's
+    /// scale (more than the rounding that let the ray slip through a vertex).
+    void retryShifted(const Ray &ray, HitBuffer &hb, int origin) const noexcept {
+        glm::vec3 p = glm::cross(ray.d, glm::vec3(0.f, 0.f, 1.f));
+        if (glm::dot(p, p) < 1e-12f * glm::dot(ray.d, ray.d))
+            p = glm::vec3(1.f, 0.f, 0.f);
+        p = glm::normalize(p);
+        for (int attempt = 1; attempt <= 6; ++attempt) {
+            const float shift = 3e-7f * extent * float((attempt + 1) / 2) *
+                                (attempt % 2 ? 1.f : -1.f);
+            traceAll1(ray.o + shift * p, ray.d, ray.tMin, hb);
+            if (consistent(hb.hits, hb.count, origin)) return;
+        }
+    }
+
+    static void finishAllHits(HitBuffer &hb, const Ray &ray, RayIntervals &out,
+                              int origin) noexcept {
+        // Traced to +inf: unless known, the ray starts inside iff its first crossing is
+        // an exit.
+        const int depth = origin >= 0 ? origin : (hb.count > 0 && !hb.hits[0].entering ? 1 : 0);
         out = buildIntervals(hb.hits, hb.count, depth, ray.tMin, ray.tMax);
         out.overflow = out.overflow || hb.overflow;
     }
@@ -246,7 +305,13 @@ struct ShellScene::Impl {
                 rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
             }
             rtcIntersect16(valid, full.scene, &cc.ctx, &rh);
-            for (int i = 0; i < m; ++i) finishAllHits(hb[i], rays[base + i], out[base + i]);
+            for (int i = 0; i < m; ++i) {
+                const Ray &r = rays[base + i];
+                const int origin = originState(r);
+                sortHits(hb[i].hits, hb[i].count);
+                if (!consistent(hb[i].hits, hb[i].count, origin)) retryShifted(r, hb[i], origin);
+                finishAllHits(hb[i], r, out[base + i], origin);
+            }
         }
     }
 
@@ -274,10 +339,12 @@ struct ShellScene::Impl {
                 w.tPlane = -ray.o.z / ray.d.z;
                 w.planePending = w.tPlane >= ray.tMin;
             }
-            // All geometry is at z <= 0: above the plane is outside.
-            w.inside = ray.o.z < 0.f ? pointInside(ray.o) : false;
+            w.inside = originState(ray) == 1;
+            w.originKnown = true;
         } else {
-            w.inside = false;  // decided by the first crossing (traced to the box exit)
+            const int origin = originState(ray);
+            w.originKnown = origin >= 0;
+            w.inside = origin == 1;  // else decided by the first crossing
         }
         return true;
     }
@@ -298,14 +365,14 @@ struct ShellScene::Impl {
         rh.ray.flags = 0;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(walls.scene, &ctx, &rh);
+        rtcIntersect1(walls.scene ? walls.scene : full.scene, &ctx, &rh);
         return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && rh.hit.Ng_z < 0.f;
     }
 
     /// Feeds the result of one closest-hit query into the walk.
     void advance(Walk &w, bool hit, float tH, float dn, std::uint32_t prim) const noexcept {
         const Surface *tags = plane ? walls.tags.data() : full.tags.data();
-        if (!plane && w.hb.count == 0 && hit) w.inside = dn >= 0.f;  // before the first hit
+        if (!w.originKnown && w.hb.count == 0 && hit) w.inside = dn >= 0.f;  // first hit
         if (w.planePending && (!hit || w.tPlane <= tH)) {
             w.planePending = false;
             if (w.d.z < 0.f) {
@@ -375,11 +442,11 @@ struct ShellScene::Impl {
     void finishWalk(const Ray &ray, Walk &w, RayIntervals &out,
                     bool originInside) const noexcept {
         if (w.broken || w.inside || w.hb.overflow) {
-            allHits1(ray, out);
+            allHits1(ray, out, w.originKnown ? int(originInside) : -1);
             return;
         }
-        const int depth = plane ? int(originInside)
-                                : (w.hb.count > 0 && !w.hb.hits[0].entering ? 1 : 0);
+        const int depth = w.originKnown ? int(originInside)
+                                        : (w.hb.count > 0 && !w.hb.hits[0].entering ? 1 : 0);
         out = buildIntervals(w.hb.hits, w.hb.count, depth, ray.tMin, ray.tMax);
     }
 
@@ -470,15 +537,16 @@ ShellScene::ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
 
         // The analytic surface needs every WaterSurface vertex exactly at z = 0 and
         // nothing above it.
-        bool planeOk = options.analyticSurface && m_impl->hi.z <= 0.f;
+        bool lakeShape = m_impl->hi.z <= 0.f;
         bool anySurface = false;
-        for (std::size_t t = 0; t < mesh.triangleCount() && planeOk; ++t) {
+        for (std::size_t t = 0; t < mesh.triangleCount() && lakeShape; ++t) {
             if (mesh.surface[t] != Surface::WaterSurface) continue;
             anySurface = true;
             for (int c = 0; c < 3; ++c)
-                if (mesh.vertices[mesh.indices[3 * t + c]].z != 0.f) planeOk = false;
+                if (mesh.vertices[mesh.indices[3 * t + c]].z != 0.f) lakeShape = false;
         }
-        planeOk = planeOk && anySurface;
+        lakeShape = lakeShape && anySurface;
+        const bool planeOk = lakeShape && options.analyticSurface;
         switch (options.method) {
         case IntervalMethod::AllHits: m_impl->method = IntervalMethod::AllHits; break;
         case IntervalMethod::Walk: m_impl->method = IntervalMethod::Walk; break;
@@ -486,6 +554,7 @@ ShellScene::ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
             m_impl->method = planeOk ? IntervalMethod::Walk : IntervalMethod::AllHits;
             break;
         }
+        m_impl->lake = lakeShape;
         m_impl->plane = planeOk && m_impl->method == IntervalMethod::Walk;
         m_impl->full = buildScene(device, mesh, false);
         if (m_impl->plane) m_impl->walls = buildScene(device, mesh, true);

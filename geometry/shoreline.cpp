@@ -161,9 +161,6 @@ void validateShoreline(Shoreline &s, const char *what) {
                         std::to_string(r.points.empty() ? 0 : r.points.size() - 1) +
                         "); a ring needs at least 3");
         r.points = std::move(out);
-        if (signedArea(r) == 0.0)
-            throw Error(name + ": is degenerate (zero area; all vertices from vertex 0 are "
-                               "collinear)");
     };
     for (std::size_t pi = 0; pi < s.polygons.size(); ++pi) {
         auto &poly = s.polygons[pi];
@@ -234,6 +231,13 @@ void validateShoreline(Shoreline &s, const char *what) {
             }
         }
     }
+
+    // A simple ring of zero area has all its vertices on one line.
+    for (std::size_t pi = 0; pi < s.polygons.size(); ++pi)
+        for (int h = -1; h < int(s.polygons[pi].holes.size()); ++h)
+            if (signedArea(h < 0 ? s.polygons[pi].outer : s.polygons[pi].holes[h]) == 0.0)
+                throw Error(std::string(what) + ": " + ringName(pi, h) +
+                            ": is degenerate (zero area: its vertices are collinear)");
 
     // Nesting: holes inside their outer ring; polygons do not overlap.
     for (std::size_t pi = 0; pi < s.polygons.size(); ++pi) {

@@ -4,7 +4,15 @@ add_executable(lakecast_tests
     render/test_image_io.cpp
     test_scene.cpp
     # -- io (dataset reader, synth, info)
+    io/test_cf_time.cpp
+    io/test_dataset.cpp
+    io/test_synth.cpp
+    io/test_cli_io.cpp
     # -- geometry (shoreline, shell, intervals, Embree)
+    geometry/test_shoreline.cpp
+    geometry/test_shell_builder.cpp
+    geometry/test_ray_intervals.cpp
+    geometry/test_shell_scene.cpp
     # -- transfer functions
     render/test_histogram.cpp
     render/test_palette.cpp
