@@ -1,17 +1,322 @@
-// marcher_simd.cpp -- TEMPORARY: forwards to the scalar marcher until the Highway kernel lands.
+// marcher_simd.cpp -- the Highway marcher: Lanes() rays marched together as SoA, with runtime
+// dispatch over every target Highway compiles (foreach_target). Each step, the per-lane
+// bookkeeping (SampleCursor, shared with the scalar marcher) picks the next (t, ds) of each
+// lane's ray; a lane whose ray is done (spans exhausted or alpha >= earlyExit) writes its
+// result and takes the next ray of the batch. The vector part samples, classifies and
+// composites exactly as marchScalar does; only the rounding of exp/log and of fused
+// multiply-adds differs (bounded by kSimdTolerance, tested per target).
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/detail/shading_constants.h"
 #include "render/marcher.h"
 
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "render/marcher_simd.cpp"
+#include <hwy/foreach_target.h>  // must precede highway.h
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
 namespace lakecast {
 namespace detail {
+namespace HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<DF>;
+
+constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(float);
+
+/// invertLevels, vectorised: same table walk, fixed number of forward steps.
+HWY_INLINE VF InvertLevels(const VolumeView &v, VF s) {
+    const DF df;
+    const DI di;
+    if (v.nk <= 1) return hn::Zero(df);
+    const VF first = hn::Set(df, v.levels[0]), last = hn::Set(df, v.levels[v.nk - 1]);
+    s = hn::Min(hn::Max(s, first), last);
+    VI b = hn::ConvertTo(di, hn::Mul(hn::Sub(s, first), hn::Set(df, v.levelLutScale)));
+    b = hn::Min(hn::Max(b, hn::Zero(di)), hn::Set(di, v.levelLutSize - 1));
+    VI m = hn::GatherIndex(di, v.levelLut, b);
+    const VI one = hn::Set(di, 1), mMax = hn::Set(di, v.nk - 2);
+    for (int step = 0; step < v.levelLutExtra; ++step) {
+        const VF next = hn::GatherIndex(df, v.levels, hn::Add(m, one));
+        const auto inc = hn::And(hn::RebindMask(di, s >= next), m < mMax);
+        m = hn::IfThenElse(inc, hn::Add(m, one), m);
+    }
+    const VF l0 = hn::GatherIndex(df, v.levels, m);
+    const VF l1 = hn::GatherIndex(df, v.levels, hn::Add(m, one));
+    return hn::Add(hn::ConvertTo(df, m), hn::Div(hn::Sub(s, l0), hn::Sub(l1, l0)));
+}
+
+/// sampleVolume, vectorised: NaN where transparent.
+HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
+    const DF df;
+    const DI di;
+    const VF zero = hn::Zero(df);
+    const VF nan = hn::Set(df, nanValue());
+    // Box, then the land column under the point
+    MF ok = hn::And(hn::And(x >= hn::Set(df, v.boxLo[0]), x <= hn::Set(df, v.boxHi[0])),
+                    hn::And(y >= hn::Set(df, v.boxLo[1]), y <= hn::Set(df, v.boxHi[1])));
+    ok = hn::And(ok, hn::And(z >= hn::Set(df, v.boxLo[2]), z <= hn::Set(df, v.boxHi[2])));
+    const VF fi = hn::Min(hn::Max(hn::Mul(hn::Sub(x, hn::Set(df, v.x0)), hn::Set(df, v.invDx)), zero),
+                          hn::Set(df, float(v.nx - 1)));
+    const VF fj = hn::Min(hn::Max(hn::Mul(hn::Sub(y, hn::Set(df, v.y0)), hn::Set(df, v.invDy)), zero),
+                          hn::Set(df, float(v.ny - 1)));
+    const VI nx = hn::Set(di, v.nx);
+    const VF half = hn::Set(df, 0.5f);
+    const VI ci = hn::ConvertTo(di, hn::Add(fi, half)), cj = hn::ConvertTo(di, hn::Add(fj, half));
+    const VF hNear = hn::GatherIndex(df, v.depth, hn::Add(hn::Mul(cj, nx), ci));
+    ok = hn::And(ok, hn::Not(hn::IsNaN(hNear)));
+    if (hn::AllFalse(df, ok)) return nan;
+
+    // Corner indices and weights in i, j
+    const VI one = hn::Set(di, 1);
+    const VI i0 = hn::Min(hn::ConvertTo(di, fi), hn::Set(di, std::max(v.nx - 2, 0)));
+    const VI i1 = hn::Min(hn::Add(i0, one), hn::Set(di, v.nx - 1));
+    const VI j0 = hn::Min(hn::ConvertTo(di, fj), hn::Set(di, std::max(v.ny - 2, 0)));
+    const VI j1 = hn::Min(hn::Add(j0, one), hn::Set(di, v.ny - 1));
+    const VF ti = hn::Sub(fi, hn::ConvertTo(df, i0)), tj = hn::Sub(fj, hn::ConvertTo(df, j0));
+    const VF oneF = hn::Set(df, 1.f);
+    const VF wi[2] = {hn::Sub(oneF, ti), ti}, wj[2] = {hn::Sub(oneF, tj), tj};
+    const VI r0 = hn::Mul(j0, nx), r1 = hn::Mul(j1, nx);
+    const VI col[4] = {hn::Add(r0, i0), hn::Add(r0, i1), hn::Add(r1, i0), hn::Add(r1, i1)};
+
+    // Layer coordinate: sigma = d / H(x, y) (bilinear over the water corners) or depth
+    const VF d = hn::Max(hn::Mul(hn::Neg(z), hn::Set(df, v.invExaggeration)), zero);
+    VF fk;
+    if (v.sigma) {
+        VF sum = zero, wsum = zero;
+        for (int c = 0; c < 4; ++c) {
+            const VF h = hn::GatherIndex(df, v.depth, col[c]);
+            const MF valid = hn::Not(hn::IsNaN(h));
+            const VF w = hn::IfThenElseZero(valid, hn::Mul(wi[c & 1], wj[c >> 1]));
+            sum = hn::Add(sum, hn::Mul(w, hn::IfThenElseZero(valid, h)));
+            wsum = hn::Add(wsum, w);
+        }
+        const VF h = hn::IfThenElse(wsum > zero, hn::Div(sum, wsum), nan);
+        fk = InvertLevels(v, hn::IfThenElse(h > zero, hn::Div(d, h), zero));
+    } else {
+        fk = InvertLevels(v, d);
+    }
+    const VI k0 = hn::Min(hn::ConvertTo(di, fk), hn::Set(di, std::max(v.nk - 2, 0)));
+    const VI k1 = hn::Min(hn::Add(k0, one), hn::Set(di, v.nk - 1));
+    const VF tk = hn::Sub(fk, hn::ConvertTo(df, k0));
+    const VF wk[2] = {hn::Sub(oneF, tk), tk};
+    const VI plane = hn::Set(di, v.nx * v.ny);
+    const VI base[2] = {hn::Mul(k0, plane), hn::Mul(k1, plane)};
+
+    // Trilinear over the non-blank corners (same order as the scalar sampler)
+    VF sum = zero, wsum = zero;
+    for (int n = 0; n < 8; ++n) {
+        const VI idx = hn::Add(base[n >> 2], col[n & 3]);
+        const VF c = hn::GatherIndex(df, v.values, idx);
+        const MF valid = hn::Not(hn::IsNaN(c));
+        const VF w = hn::IfThenElseZero(valid, hn::Mul(hn::Mul(wi[n & 1], wj[(n >> 1) & 1]), wk[n >> 2]));
+        sum = hn::Add(sum, hn::Mul(w, hn::IfThenElseZero(valid, c)));
+        wsum = hn::Add(wsum, w);
+    }
+    return hn::IfThenElse(hn::And(ok, wsum > zero), hn::Div(sum, wsum), nan);
+}
+
+/// centralDifference, vectorised.
+HWY_INLINE VF CentralDifference(VF vm, VF v, VF vp, float h) {
+    const DF df;
+    const MF okP = hn::Not(hn::IsNaN(vp)), okM = hn::Not(hn::IsNaN(vm));
+    const VF both = hn::Div(hn::Sub(vp, vm), hn::Set(df, 2.f * h));
+    const VF onlyP = hn::Div(hn::Sub(vp, v), hn::Set(df, h));
+    const VF onlyM = hn::Div(hn::Sub(v, vm), hn::Set(df, h));
+    return hn::IfThenElse(hn::And(okP, okM), both,
+                          hn::IfThenElse(okP, onlyP, hn::IfThenElseZero(okM, onlyM)));
+}
+
+void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p,
+                   const MarchRay *rays, int n, MarchResult *out) {
+    const DF df;
+    const DI di;
+    const std::size_t lanes = hn::Lanes(df);
+    HWY_ALIGN float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes];
+    HWY_ALIGN float dxs[kMaxLanes], dys[kMaxLanes], dzs[kMaxLanes];
+    HWY_ALIGN float ts[kMaxLanes], dss[kMaxLanes];
+    HWY_ALIGN float cr[kMaxLanes], cg[kMaxLanes], cb[kMaxLanes], ca[kMaxLanes];
+    int rayOf[kMaxLanes];
+    std::uint32_t samples[kMaxLanes];
+    SampleCursor cursor[kMaxLanes];
+    int nextRay = 0;
+
+    auto assign = [&](std::size_t l) {
+        if (nextRay >= n) {
+            rayOf[l] = -1;
+            ox[l] = oy[l] = oz[l] = dxs[l] = dys[l] = dzs[l] = 0.f;
+            ts[l] = dss[l] = 0.f;
+            cr[l] = cg[l] = cb[l] = ca[l] = 0.f;
+            return;
+        }
+        const MarchRay &r = rays[nextRay];
+        rayOf[l] = nextRay++;
+        ox[l] = r.o.x;
+        oy[l] = r.o.y;
+        oz[l] = r.o.z;
+        dxs[l] = r.d.x;
+        dys[l] = r.d.y;
+        dzs[l] = r.d.z;
+        cr[l] = r.c.r;
+        cg[l] = r.c.g;
+        cb[l] = r.c.b;
+        ca[l] = r.a;
+        samples[l] = 0;
+        cursor[l] = SampleCursor{};
+    };
+    for (std::size_t l = 0; l < lanes; ++l) assign(l);
+
+    // Constants of the classification and the shading
+    const bool rangeOk = tf.hi > tf.lo;
+    const VF lo = hn::Set(df, tf.lo), range = hn::Set(df, tf.hi - tf.lo);
+    const VF zero = hn::Zero(df), oneF = hn::Set(df, 1.f);
+    const VF binsF = hn::Set(df, float(tf.bins));
+    const VI binMax = hn::Set(di, tf.bins - 1), colMax = hn::Set(di, tf.colours - 1);
+    const VF aMin = hn::Set(df, tf.alphaMin), aSpan = hn::Set(df, tf.alphaMax - tf.alphaMin);
+    const VF gamma = hn::Set(df, tf.gamma);
+    const VF negDepthK = hn::Set(df, -tf.depthK);
+    const VF invRef = hn::Set(df, tf.invRefLength);
+    const VF maxAlpha = hn::Set(df, kMaxAlpha);
+    const VF invE = hn::Set(df, vol.invExaggeration);
+    const VF hx = hn::Set(df, p.gradH[0]), hy = hn::Set(df, p.gradH[1]), hz = hn::Set(df, p.gradH[2]);
+
+    for (;;) {
+        // Bookkeeping per lane: next sample, or retire the ray and refill the lane
+        bool any = false;
+        for (std::size_t l = 0; l < lanes; ++l) {
+            while (rayOf[l] >= 0) {
+                float t, ds;
+                if (ca[l] < p.earlyExit && cursor[l].next(rays[rayOf[l]], p.dt, t, ds)) {
+                    ts[l] = t;
+                    dss[l] = ds;
+                    ++samples[l];
+                    any = true;
+                    break;
+                }
+                MarchResult &res = out[rayOf[l]];
+                res.c = glm::vec3(cr[l], cg[l], cb[l]);
+                res.a = ca[l];
+                res.samples = samples[l];
+                assign(l);
+            }
+            if (rayOf[l] < 0) dss[l] = 0.f;
+        }
+        if (!any) break;
+
+        // Sample at o + t d, then classify (post-classification)
+        const VF t = hn::Load(df, ts), ds = hn::Load(df, dss);
+        const VF dX = hn::Load(df, dxs), dY = hn::Load(df, dys), dZ = hn::Load(df, dzs);
+        const VF x = hn::Add(hn::Load(df, ox), hn::Mul(t, dX));
+        const VF y = hn::Add(hn::Load(df, oy), hn::Mul(t, dY));
+        const VF z = hn::Add(hn::Load(df, oz), hn::Mul(t, dZ));
+        const VF v = SampleVolume(vol, x, y, z);
+        const MF active = hn::And(ds > zero, hn::Not(hn::IsNaN(v)));
+        if (hn::AllFalse(df, active)) continue;
+
+        const VF vn = rangeOk ? hn::Min(hn::Max(hn::Div(hn::Sub(v, lo), range), zero), oneF)
+                              : hn::Set(df, 0.5f);
+        const VF s = hn::Mul(vn, binsF);
+        const VI bin = hn::Min(hn::ConvertTo(di, hn::IfThenElseZero(active, s)), binMax);
+        const VF frac = hn::Sub(s, hn::ConvertTo(df, bin));
+        const VF cBase = hn::GatherIndex(df, tf.colBase, bin);
+        const VF cSlope = hn::GatherIndex(df, tf.colSlope, bin);
+        VI q = hn::ConvertTo(di, hn::IfThenElseZero(active, hn::Add(cBase, hn::Mul(frac, cSlope))));
+        q = hn::Min(q, colMax);
+        VF sr = hn::GatherIndex(df, tf.r, q);
+        VF sg = hn::GatherIndex(df, tf.g, q);
+        VF sb = hn::GatherIndex(df, tf.b, q);
+        const VF wB = hn::GatherIndex(df, tf.wBase, bin), wS = hn::GatherIndex(df, tf.wSlope, bin);
+        const VF w = hn::Min(hn::Max(hn::Add(wB, hn::Mul(frac, wS)), zero), oneF);
+        VF wg = w;
+        if (tf.gamma != 1.f) {
+            const VF safeW = hn::IfThenElse(w > zero, w, oneF);
+            wg = hn::IfThenElseZero(w > zero, hn::Exp(df, hn::Mul(gamma, hn::Log(df, safeW))));
+        }
+        const VF av = hn::Add(aMin, hn::Mul(aSpan, wg));
+        const VF depthM = hn::Max(hn::Mul(hn::Neg(z), invE), zero);
+        const VF alpha = hn::Min(hn::Max(hn::Mul(av, hn::Exp(df, hn::Mul(negDepthK, depthM))), zero),
+                                 maxAlpha);
+
+        if (p.shading) {
+            // Gradient by central differences; headlight: L = H = -d
+            const VF gx = CentralDifference(SampleVolume(vol, hn::Sub(x, hx), y, z), v,
+                                            SampleVolume(vol, hn::Add(x, hx), y, z), p.gradH[0]);
+            const VF gy = CentralDifference(SampleVolume(vol, x, hn::Sub(y, hy), z), v,
+                                            SampleVolume(vol, x, hn::Add(y, hy), z), p.gradH[1]);
+            const VF gz = CentralDifference(SampleVolume(vol, x, y, hn::Sub(z, hz)), v,
+                                            SampleVolume(vol, x, y, hn::Add(z, hz)), p.gradH[2]);
+            const VF len2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
+            const MF lit = len2 > zero;
+            const VF inv = hn::Div(oneF, hn::Sqrt(hn::IfThenElse(lit, len2, oneF)));
+            const VF dot = hn::Add(hn::Add(hn::Mul(gx, dX), hn::Mul(gy, dY)), hn::Mul(gz, dZ));
+            const VF ndl = hn::Abs(hn::Mul(dot, inv));
+            VF spec = hn::Mul(ndl, ndl);
+            spec = hn::Mul(spec, spec);
+            spec = hn::Mul(spec, spec);
+            spec = hn::Mul(spec, spec);
+            const VF diffuse = hn::Add(hn::Set(df, kShadeAmbient), hn::Mul(hn::Set(df, kShadeDiffuse), ndl));
+            const VF hl = hn::Mul(hn::Set(df, kShadeSpecular), spec);
+            sr = hn::IfThenElse(lit, hn::Add(hn::Mul(sr, diffuse), hl), sr);
+            sg = hn::IfThenElse(lit, hn::Add(hn::Mul(sg, diffuse), hl), sg);
+            sb = hn::IfThenElse(lit, hn::Add(hn::Mul(sb, diffuse), hl), sb);
+        }
+
+        // Opacity correction for the sample's length, then composite front to back
+        const VF as = hn::Sub(oneF, hn::Exp(df, hn::Mul(hn::Mul(ds, invRef), hn::Log(df, hn::Sub(oneF, alpha)))));
+        const VF a = hn::Load(df, ca);
+        const VF wgt = hn::IfThenElseZero(active, hn::Mul(hn::Sub(oneF, a), as));
+        hn::Store(hn::Add(hn::Load(df, cr), hn::Mul(wgt, sr)), df, cr);
+        hn::Store(hn::Add(hn::Load(df, cg), hn::Mul(wgt, sg)), df, cg);
+        hn::Store(hn::Add(hn::Load(df, cb), hn::Mul(wgt, sb)), df, cb);
+        hn::Store(hn::Add(a, wgt), df, ca);
+    }
+}
+
+std::int64_t TargetBits() { return HWY_TARGET; }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace detail
+}  // namespace lakecast
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace lakecast {
+namespace detail {
+
+HWY_EXPORT(MarchSimdImpl);
+HWY_EXPORT(TargetBits);
+
 void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p,
                const MarchRay *rays, int n, MarchResult *out) {
-    marchScalar(vol, tf, p, rays, n, out);
+    HWY_DYNAMIC_DISPATCH(MarchSimdImpl)(vol, tf, p, rays, n, out);
 }
-std::vector<std::int64_t> supportedSimdTargets() { return {}; }
-std::string simdTargetName(std::int64_t) { return "scalar"; }
-ScopedSimdTarget::ScopedSimdTarget(std::int64_t) {}
-ScopedSimdTarget::~ScopedSimdTarget() {}
+
+std::vector<std::int64_t> supportedSimdTargets() { return hwy::SupportedAndGeneratedTargets(); }
+
+std::string simdTargetName(std::int64_t target) { return hwy::TargetName(target); }
+
+ScopedSimdTarget::ScopedSimdTarget(std::int64_t target) { hwy::SetSupportedTargetsForTest(target); }
+ScopedSimdTarget::~ScopedSimdTarget() { hwy::SetSupportedTargetsForTest(0); }
+
 }  // namespace detail
-std::string simdTargetName() { return "scalar (Highway kernel pending)"; }
-std::vector<std::string> compiledSimdTargets() { return {}; }
+
+std::string simdTargetName() { return hwy::TargetName(HWY_DYNAMIC_DISPATCH(detail::TargetBits)()); }
+
+std::vector<std::string> compiledSimdTargets() {
+    std::vector<std::string> names;
+    for (std::int64_t targets = HWY_TARGETS; targets != 0; targets &= targets - 1)
+        names.push_back(hwy::TargetName(targets & ~(targets - 1)));
+    return names;
+}
+
 }  // namespace lakecast
+#endif  // HWY_ONCE

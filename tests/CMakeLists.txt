@@ -18,6 +18,7 @@ add_executable(lakecast_tests
     render/test_palette.cpp
     render/test_tf.cpp
     # -- renderer
+    render/test_simd.cpp
     render/test_volume.cpp
     render/test_camera.cpp
     render/test_marcher.cpp

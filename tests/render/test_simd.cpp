@@ -1,0 +1,171 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "render/camera.h"
+#include "render/grid_intervals.h"
+#include "render/marcher.h"
+#include "render/volume.h"
+#include "tests/support/render_fixtures.h"
+
+using namespace lakecast;
+
+namespace {
+
+/// Random rays into the lake, each with its spans from the grid's water intervals.
+std::vector<detail::MarchRay> randomRays(const Volume &vol, int count, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    const Bounds3 b = vol.renderBounds();
+    std::vector<detail::MarchRay> rays;
+    while (int(rays.size()) < count) {
+        // From above the lake towards a random point inside the box
+        const glm::vec3 target = b.lo + glm::vec3(u(rng), u(rng), u(rng)) * b.extent();
+        const glm::vec3 from = b.centre() + glm::vec3((u(rng) - 0.5f) * 3.f * b.extent().x,
+                                                       (u(rng) - 0.5f) * 3.f * b.extent().y,
+                                                       (0.2f + u(rng)) * b.extent().x);
+        Ray ray;
+        ray.o = from;
+        ray.d = glm::normalize(target - from);
+        RayIntervals ri;
+        gridIntervals(vol, ray, ri);
+        float tb0, tb1;
+        if (!b.intersect(ray.o, ray.d, 0.f, 1e30f, tb0, tb1)) continue;
+        detail::MarchRay mr;
+        mr.o = ray.o;
+        mr.d = ray.d;
+        mr.tGrid = tb0;
+        mr.jitter = u(rng);
+        for (int k = 0; k < ri.count; ++k)
+            mr.spans[mr.spanCount++] = {ri.iv[k].t0, ri.iv[k].t1};
+        if (rays.size() % 5 == 0) {  // some start partly composited (a water surface)
+            mr.a = 0.1f;
+            mr.c = glm::vec3(0.05f, 0.07f, 0.08f);
+        }
+        rays.push_back(mr);
+    }
+    return rays;
+}
+
+struct SimdCase {
+    std::string name;
+    GridGeometry grid;
+    std::vector<float> values;
+    TfTable tf;
+    bool shading = false;
+    float earlyExit = 0.995f;
+};
+
+std::vector<SimdCase> simdCases() {
+    std::vector<SimdCase> cases;
+    {
+        SimdCase c;
+        c.name = "sigma island lake, blank patches, depth term";
+        c.grid = test::islandLake(30, 20, 6, 30.f, 6.f);
+        c.values = test::fillValues(c.grid, [](int i, int j, int k) {
+            if ((i / 4 + j / 3) % 5 == 0) return test::nan();  // blank patches
+            return std::sin(0.3f * i) + std::cos(0.45f * j) + 0.2f * k;
+        });
+        c.tf = test::rampTf(-2.f, 3.f, 1.f, std::log(4.f) / 6.f);
+        cases.push_back(c);
+    }
+    {
+        SimdCase c;
+        c.name = "z-level grid, non-uniform levels, gamma 2.2, shading";
+        c.grid = test::makeGrid(18, 14, 7, 25.f, 35.f,
+                                [](int i, int j) { return (i + j) % 11 == 0 ? test::nan() : 2.f + 0.4f * i; },
+                                VerticalKind::ZLevel, {0.5f, 1.f, 2.f, 3.5f, 5.f, 7.f, 9.5f});
+        c.values = test::fillValues(c.grid, [&](int i, int j, int k) {
+            return c.grid.levels[k] > 2.f + 0.4f * i ? test::nan() : 0.1f * i * j - 0.3f * k;
+        });
+        c.tf = test::rampTf(-3.f, 20.f, 1.f, 0.05f, 7, 33, 0.f, 0.9f);
+        c.tf.gamma = 2.2f;
+        c.shading = true;
+        cases.push_back(c);
+    }
+    {
+        SimdCase c;
+        c.name = "opaque medium with early exit, shading";
+        c.grid = test::boxLake(10, 10, 3, 20.f, 8.f);
+        c.values = test::fillValues(c.grid, [](int i, int j, int k) { return float(i + j + k); });
+        c.tf = test::rampTf(0.f, 20.f, 1.f, 0.f, 10, 256, 0.5f, 0.95f);
+        c.shading = true;
+        c.earlyExit = 0.9f;
+        cases.push_back(c);
+    }
+    return cases;
+}
+
+float maxDifference(const std::vector<detail::MarchResult> &a, const std::vector<detail::MarchResult> &b) {
+    float m = 0.f;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        m = std::max({m, std::abs(a[i].c.r - b[i].c.r), std::abs(a[i].c.g - b[i].c.g),
+                      std::abs(a[i].c.b - b[i].c.b), std::abs(a[i].a - b[i].a)});
+    }
+    return m;
+}
+
+}  // namespace
+
+TEST_CASE("the SIMD marcher matches the scalar marcher on every target", "[render][simd]") {
+    const std::vector<std::int64_t> targets = detail::supportedSimdTargets();
+    REQUIRE(!targets.empty());
+    INFO("compiled targets: " << compiledSimdTargets().size());
+    for (SimdCase &sc : simdCases()) {
+        Volume vol(sc.grid, 12.f);
+        vol.setValues(sc.values);
+        sc.tf.refLength = vol.smallestSpacing();
+        const detail::PreparedTf prepared(sc.tf);
+        detail::MarchParams p;
+        p.dt = 0.37f * vol.smallestSpacing();
+        p.earlyExit = sc.earlyExit;
+        p.shading = sc.shading;
+        p.gradH[0] = 0.5f * sc.grid.dx;
+        p.gradH[1] = 0.5f * sc.grid.dy;
+        p.gradH[2] = 0.5f * vol.verticalSpacing();
+        const std::vector<detail::MarchRay> rays = randomRays(vol, 301, 5);
+        std::vector<detail::MarchResult> ref(rays.size());
+        detail::marchScalar(vol.view(), prepared.view(), p, rays.data(), int(rays.size()), ref.data());
+        std::uint64_t refSamples = 0;
+        float maxA = 0.f;
+        for (const auto &r : ref) {
+            refSamples += r.samples;
+            maxA = std::max(maxA, r.a);
+        }
+        REQUIRE(refSamples > 1000u);  // the rays do cross water
+        REQUIRE(maxA > 0.3f);
+        for (const std::int64_t target : targets) {
+            const detail::ScopedSimdTarget scoped(target);
+            CAPTURE(sc.name, detail::simdTargetName(target));
+            REQUIRE(simdTargetName() == detail::simdTargetName(target));
+            // Whole batch, then partly filled packets of every size up to 2 * 16 + 3
+            std::vector<detail::MarchResult> got(rays.size());
+            detail::marchSimd(vol.view(), prepared.view(), p, rays.data(), int(rays.size()), got.data());
+            CHECK(maxDifference(ref, got) <= detail::kSimdTolerance);
+            std::uint64_t samples = 0;
+            for (std::size_t i = 0; i < got.size(); ++i) {
+                samples += got[i].samples;
+                CHECK(std::isfinite(got[i].a));
+            }
+            CHECK(samples == refSamples);
+            for (int n = 1; n <= 35; ++n) {
+                std::vector<detail::MarchResult> part(n), partRef(n);
+                const int offset = (n * 7) % 200;
+                detail::marchSimd(vol.view(), prepared.view(), p, rays.data() + offset, n, part.data());
+                partRef.assign(ref.begin() + offset, ref.begin() + offset + n);
+                CAPTURE(n);
+                CHECK(maxDifference(partRef, part) <= detail::kSimdTolerance);
+            }
+        }
+    }
+}
+
+TEST_CASE("the SIMD targets are reported", "[render][simd]") {
+    const auto compiled = compiledSimdTargets();
+    CHECK(!compiled.empty());
+    const std::string chosen = simdTargetName();
+    CHECK(std::find(compiled.begin(), compiled.end(), chosen) != compiled.end());
+}
