@@ -12,6 +12,8 @@ add_library(lakecast_render STATIC
     transfer_function.cpp
     color_metrics.cpp
     text.cpp
+    chart.cpp
+    colour_bar.cpp
     # -- volume, camera, marchers, renderFrame (renderer work)
     volume.cpp
     camera.cpp

@@ -20,7 +20,7 @@ double labF(double t) {
     return t > kDelta * kDelta * kDelta ? std::cbrt(t) : t / (3.0 * kDelta * kDelta) + 4.0 / 29.0;
 }
 
-glm::dvec3 quantised(const glm::vec3 &c) {
+glm::dvec3 quantised(const glm::dvec3 &c) {
     return glm::dvec3(toByte(c.r), toByte(c.g), toByte(c.b)) / 255.0;
 }
 
@@ -72,7 +72,7 @@ std::vector<ColourMetrics> computeColourMetrics(const std::vector<const Transfer
                 const double v = tf.normalise(x);
                 if (tf.bin(v) != out[k].topBin) continue;
                 ++out[k].topBinCount;
-                const glm::vec3 c = tf.colour(v);
+                const glm::dvec3 c = tf.colour(v);
                 seen[k].insert(std::uint32_t(toByte(c.r)) << 16 | std::uint32_t(toByte(c.g)) << 8 |
                                std::uint32_t(toByte(c.b)));
             }

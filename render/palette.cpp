@@ -28,15 +28,14 @@
 
 namespace lakecast {
 
-glm::vec3 Palette::ramp(double u) const {
+glm::dvec3 Palette::ramp(double u) const {
     const int m = int(stops.size()) - 1;
-    if (m <= 0) return stops.empty() ? glm::vec3(0.f) : stops[0];
+    if (m <= 0) return stops.empty() ? glm::dvec3(0.0) : stops[0];
     u = std::clamp(u, 0.0, 1.0);
     const double s = u * double(m);
     const int k = std::min(int(std::floor(s)), m - 1);
     const double f = s - double(k);
-    const glm::dvec3 a(stops[k]), b(stops[k + 1]);
-    return glm::vec3((1.0 - f) * a + f * b);
+    return (1.0 - f) * stops[k] + f * stops[k + 1];
 }
 
 std::ostream &operator<<(std::ostream &os, const Palette &p) {
@@ -73,12 +72,12 @@ std::string trim(const std::string &s) {
 
 }  // namespace
 
-glm::vec3 parseHexColour(const std::string &hex, const std::string &what) {
+glm::dvec3 parseHexColour(const std::string &hex, const std::string &what) {
     if (hex.size() != 7 || hex[0] != '#' || !isSixHex(hex, 0))
         throw Error(what + ": expected a colour '#rrggbb', found '" + hex + "'");
-    glm::vec3 c;
+    glm::dvec3 c;
     for (int k = 0; k < 3; ++k)
-        c[k] = float(hexDigit(hex[1 + 2 * k]) * 16 + hexDigit(hex[2 + 2 * k])) / 255.f;
+        c[k] = double(hexDigit(hex[1 + 2 * k]) * 16 + hexDigit(hex[2 + 2 * k])) / 255.0;
     return c;
 }
 
@@ -129,7 +128,7 @@ Palette parsePalette(const std::string &text, const std::string &sourceName) {
         // Strip the comment, if any, refusing ambiguous '#' uses
         std::string line;
         bool colourFromHex = false;
-        glm::vec3 hexColour(0.f);
+        glm::dvec3 hexColour(0.0);
         for (std::size_t pos = 0; pos < raw.size(); ++pos) {
             if (raw[pos] != '#') continue;
             const bool commentMark = pos + 1 == raw.size() || raw[pos + 1] == ' ' ||
@@ -167,7 +166,7 @@ Palette parsePalette(const std::string &text, const std::string &sourceName) {
         if (tok.size() != 3)
             throw Error(where + ": expected 'r g b' (three numbers in [0, 1]) or '#rrggbb', found '" +
                         line + "'");
-        glm::vec3 c;
+        glm::dvec3 c;
         for (int k = 0; k < 3; ++k) {
             const char *b = tok[k].c_str();
             char *e = nullptr;
@@ -178,7 +177,7 @@ Palette parsePalette(const std::string &text, const std::string &sourceName) {
             if (x < 0.0 || x > 1.0)
                 throw Error(where + ": value " + tok[k] + " is outside [0, 1]" +
                             (x > 1.0 && x <= 255.0 ? " (8-bit values? divide by 255 or use #rrggbb)" : ""));
-            c[k] = float(x);
+            c[k] = x;
         }
         p.stops.push_back(c);
     }

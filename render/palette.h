@@ -21,10 +21,10 @@ namespace lakecast {
 /// itself, instead of a coarse N+1-stop approximation of it.
 struct Palette {
     std::string name;                // "paper", "algae", ... or the file path
-    std::vector<glm::vec3> stops;    // sRGB in [0, 1]
+    std::vector<glm::dvec3> stops;   // sRGB in [0, 1] (double: 8-bit / 255 exactly)
 
     /// Ramp(u) of DESIGN 3 (u clamped to [0, 1]), sRGB in [0, 1].
-    glm::vec3 ramp(double u) const;
+    glm::dvec3 ramp(double u) const;
 };
 
 std::ostream &operator<<(std::ostream &os, const Palette &p);
@@ -52,6 +52,6 @@ Palette loadPaletteFile(const std::string &path);
 Palette resolvePalette(const std::string &nameOrPath);
 
 /// "#rrggbb" -> sRGB in [0, 1]; throws lakecast::Error (naming `what`) if malformed.
-glm::vec3 parseHexColour(const std::string &hex, const std::string &what);
+glm::dvec3 parseHexColour(const std::string &hex, const std::string &what);
 
 }  // namespace lakecast

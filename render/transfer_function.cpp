@@ -122,7 +122,7 @@ int TransferFunction::colourIndex(double v) const {
     return 0;
 }
 
-glm::vec3 TransferFunction::colour(double v) const {
+glm::dvec3 TransferFunction::colour(double v) const {
     if (m_kind == TfKind::Segment) return m_palette.ramp((bin(v) + 0.5) / double(bins()));
     return m_band[std::size_t(colourIndex(v))];
 }
@@ -150,7 +150,7 @@ std::vector<TransferFunction::LutEntry> TransferFunction::lut() const {
     std::vector<LutEntry> out(static_cast<std::size_t>(levels()));
     for (int q = 0; q < levels(); ++q) {
         const double v = (q + 0.5) / double(levels());
-        const glm::vec3 c = colour(v);
+        const glm::dvec3 c = colour(v);
         out[q] = {toByte(c.r), toByte(c.g), toByte(c.b), valueAlpha(v)};
     }
     return out;
@@ -174,7 +174,7 @@ TfTable bakeTfTable(const TransferFunction &tf, double depthK, double refLength)
     t.colSlope.resize(n);
     t.wBase.resize(n);
     t.wSlope.resize(n);
-    auto toLinear = [](const glm::vec3 &c) {
+    auto toLinear = [](const glm::dvec3 &c) {
         return glm::vec3(srgbToLinear(toByte(c.r) / 255.f), srgbToLinear(toByte(c.g) / 255.f),
                          srgbToLinear(toByte(c.b) / 255.f));
     };
@@ -268,6 +268,7 @@ std::string tfToJson(const TransferFunction &tf, const JsonMembers &extra) {
            << jsonNumber(lut[q].a) << "]" << (q + 1 < lut.size() ? ",\n" : "\n");
     os << "  ],\n";
     os << "  \"levels\": " << tf.levels() << ",\n";
+    os << "  \"rgb_rounding\": \"lround(255 x colour), ties away from zero\",\n";
     os << "  \"palette\": {\"name\": " << jsonString(tf.palette().name) << ", \"stops\": [";
     for (std::size_t k = 0; k < tf.palette().stops.size(); ++k) {
         const auto &c = tf.palette().stops[k];

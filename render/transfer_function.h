@@ -65,12 +65,12 @@ class TransferFunction {
     /// Band pixel (linear, frequency) or bin (segment) that colours v.
     int colourIndex(double v) const;
     /// colour(v), sRGB in [0, 1].
-    glm::vec3 colour(double v) const;
+    glm::dvec3 colour(double v) const;
     /// The opacity weight w (u(v) for frequency, v otherwise) and alpha_v.
     double weight(double v) const;
     double valueAlpha(double v) const;
 
-    const std::vector<glm::vec3> &band() const { return m_band; }
+    const std::vector<glm::dvec3> &band() const { return m_band; }
     /// m_i for the frequency TF; for the others the number of LUT entries q whose
     /// v_q = (q + 0.5)/P falls in bin i (the JSON "pixels").
     const std::vector<int> &pixels() const { return m_pixels; }
@@ -95,7 +95,7 @@ class TransferFunction {
     Histogram m_hist;
     Palette m_palette;
     ValueOpacity m_opacity;
-    std::vector<glm::vec3> m_band;
+    std::vector<glm::dvec3> m_band;
     std::vector<int> m_pixels, m_starts;
 };
 
@@ -106,7 +106,11 @@ std::ostream &operator<<(std::ostream &os, const TransferFunction &tf);
 /// ties to the lower i; sum = P. Exact integer arithmetic. All counts 0 -> all 0.
 std::vector<int> allocatePixels(const std::vector<std::uint64_t> &counts, int levels);
 
-/// Round 255 x c to an 8-bit value (c clamped to [0, 1]).
+/// round(255 x c) as an 8-bit value (c clamped to [0, 1]): std::lround of the double,
+/// i.e. exact .5 ties away from zero. The Ramp is evaluated in double exactly as DESIGN 3
+/// writes it, (1 - f) C_k + f C_{k+1} with C = byte / 255, so a recomputation in IEEE
+/// double with the same formula gets the same bytes (Python's round() differs on exact
+/// ties only: it rounds them to even).
 int toByte(double c);
 
 /// DESIGN 3 default depth coefficient: ln 4 / H_max (a voxel at the deepest point keeps

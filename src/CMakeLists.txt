@@ -1,6 +1,7 @@
 # lakecast_io: NetCDF reader, GIS readers, demo data generator, scene file, app glue.
 add_library(lakecast_io STATIC
     app_paths.cpp
+    tf_setup.cpp
     io/cf_time.cpp
     io/dataset.cpp
     io/synth.cpp

@@ -1,14 +1,95 @@
-// cmd_histogram.cpp -- 'lakecast histogram' (placeholder until implemented).
+// cmd_histogram.cpp -- 'lakecast histogram': the frequency distribution F_i (the paper's
+// Fig. 2) as a chart, a CSV and a table on stdout.
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
 #include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
+#include "render/chart.h"
+#include "render/image_io.h"
+#include "src/app_paths.h"
 #include "src/commands.h"
+#include "src/tf_setup.h"
 
 namespace lakecast {
 
+namespace {
+
+struct HistogramArgs {
+    std::string data, output, csv;
+    int frame = -1;
+    TfSettings tf;
+};
+
+/// --frame T selects the one-frame scope (unless --scope says otherwise, which is an error).
+void applyFrame(TfSettings &tf, int frame, bool scopeGiven) {
+    if (frame < 0) return;
+    if (scopeGiven && tf.scope == "series")
+        throw Error("--frame " + std::to_string(frame) + " with --scope series: choose one scope");
+    tf.scope = "frame";
+    tf.frame = frame;
+}
+
+void runHistogram(const HistogramArgs &a, bool scopeGiven) {
+    TfSettings tf = a.tf;
+    applyFrame(tf, a.frame, scopeGiven);
+    const std::string path = a.data.empty() ? demoDatasetPath() : a.data;
+    const Dataset data = Dataset::open(path, DatasetOptions{tf.variable, {}, {}});
+    const TfSetup setup = buildTfSetup(data, tf);
+    for (const auto &w : setup.warnings) std::fprintf(stderr, "lakecast: warning: %s\n", w.c_str());
+    const Histogram &h = setup.histogram;
+    const VariableSummary &v = setup.variable;
+
+    // Chart
+    const Font font(fontPath());
+    HistogramChartOptions o;
+    const std::string what = v.longName.empty() ? v.name : v.longName;
+    o.title = "Frequency distribution of " + what + (v.units.empty() ? "" : " (" + v.units + ")");
+    std::ostringstream sub;
+    sub << formatCount(h.total()) << " valid voxels, " << setup.scopeLabel << ", " << h.bins() << " bins over ["
+        << formatTickValue(h.lo, (h.hi - h.lo) / h.bins()) << ", " << formatTickValue(h.hi, (h.hi - h.lo) / h.bins())
+        << "]" << (v.units.empty() ? "" : " " + v.units);
+    o.subtitle = sub.str();
+    o.xLabel = variableTitle(v);
+    o.yLabel = "Voxels (frequency F_i)";
+    const Palette pal = setup.palette;
+    o.barPalette = &pal;
+    writeImage(a.output, drawHistogramChart(h, font, o),
+               {{"lakecast:command", "histogram"}, {"lakecast:data", path}, {"lakecast:variable", v.name}});
+
+    // CSV and table
+    std::ostringstream csv;
+    csv << "bin,lo,hi,count,fraction\n";
+    std::printf("%s: %s, %s\n", path.c_str(), variableTitle(v).c_str(), setup.scopeLabel.c_str());
+    std::printf("range [%s, %s], %d bins, %llu valid voxels, %llu blank\n", jsonNumber(h.lo).c_str(),
+                jsonNumber(h.hi).c_str(), h.bins(), (unsigned long long)h.total(),
+                (unsigned long long)setup.stats.blank);
+    std::printf("%4s %14s %14s %12s %8s\n", "bin", "lo", "hi", "count", "%");
+    for (int i = 0; i < h.bins(); ++i) {
+        const double frac = double(h.counts[i]) / double(h.total());
+        csv << i << "," << jsonNumber(h.binLo(i)) << "," << jsonNumber(h.binHi(i)) << "," << h.counts[i] << ","
+            << jsonNumber(frac) << "\n";
+        std::printf("%4d %14.6g %14.6g %12llu %7.2f%%\n", i, h.binLo(i), h.binHi(i),
+                    (unsigned long long)h.counts[i], 100.0 * frac);
+    }
+    if (!a.csv.empty()) writeTextFileAtomic(a.csv, csv.str());
+    std::printf("wrote %s%s%s\n", a.output.c_str(), a.csv.empty() ? "" : " and ", a.csv.c_str());
+}
+
+}  // namespace
+
 void addHistogramCommand(CLI::App &app) {
-    auto *cmd = app.add_subcommand("histogram", "(not implemented yet)");
-    cmd->callback([] { throw std::runtime_error("'lakecast histogram' is not implemented yet"); });
+    auto args = std::make_shared<HistogramArgs>();
+    auto *cmd = app.add_subcommand("histogram",
+                                   "frequency distribution of a variable (chart, CSV): the paper's Fig. 2");
+    cmd->add_option("data", args->data, "CF NetCDF model output (default: the demo lake)");
+    cmd->add_option("-o,--output", args->output, "chart image (.png, .tif, .exr)")->required();
+    cmd->add_option("--csv", args->csv, "also write the bins as CSV");
+    cmd->add_option("--frame", args->frame, "histogram of this time step only (scope frame)");
+    addTfOptions(*cmd, args->tf, false);
+    cmd->callback([args, cmd] { runHistogram(*args, cmd->count("--scope") > 0); });
 }
 
 }  // namespace lakecast

@@ -225,7 +225,7 @@ TEST_CASE("bakeTfTable reproduces TransferFunction::colour and u", "[tf]") {
         REQUIRE(t.coloursLinear.size() == (kind == TfKind::Segment ? 10u : 256u));
         // The linear colours are the 8-bit sRGB LUT colours: they round-trip to the bytes
         for (std::size_t q = 0; q < t.coloursLinear.size(); ++q) {
-            const glm::vec3 srgb = kind == TfKind::Segment ? tf.palette().ramp((q + 0.5) / 10.0)
+            const glm::dvec3 srgb = kind == TfKind::Segment ? tf.palette().ramp((q + 0.5) / 10.0)
                                                            : tf.band()[q];
             for (int ch = 0; ch < 3; ++ch)
                 CHECK(int(std::lround(255.f * linearToSrgb(t.coloursLinear[q][ch]))) == toByte(srgb[ch]));

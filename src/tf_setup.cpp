@@ -1,0 +1,207 @@
+// tf_setup.cpp -- settings -> histogram -> transfer function, for the app's commands.
+#include "src/tf_setup.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include "geometry/error.h"
+#include "src/scene.h"
+
+namespace lakecast {
+
+TfSettings tfSettingsFromScene(const SceneConfig &scene) {
+    TfSettings s;
+    s.variable = scene.variable;
+    s.range = scene.range;
+    s.scope = scene.scope;
+    s.frame = scene.timeStep;
+    s.bins = scene.bins;
+    s.levels = scene.levels;
+    s.palette = scene.palette;
+    s.kind = scene.tf;
+    s.alphaMin = scene.alphaMin;
+    s.alphaMax = scene.alphaMax;
+    s.gamma = scene.gamma;
+    s.depthK = scene.depthK;
+    return s;
+}
+
+void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind) {
+    cmd.add_option("--var", s.variable, "variable name or standard_name (default: the main field)");
+    cmd.add_option("--range", s.range,
+                   "value range: minmax | LO:HI | pA:pB percentiles (e.g. p1:p99) | mixed (min:p95)")
+        ->capture_default_str();
+    cmd.add_option("--scope", s.scope, "range/histogram scope: series (all time steps) | frame")
+        ->capture_default_str();
+    cmd.add_option("--bins", s.bins, "histogram bins N")->capture_default_str();
+    cmd.add_option("--levels", s.levels, "colour levels P (pixels of the colour band)")->capture_default_str();
+    cmd.add_option("--palette", s.palette,
+                   "palette: paper, algae, deep, thermal, haline, turbid, oxy, matter, dense, viridis, "
+                   "cividis, magma, or a palette file")
+        ->capture_default_str();
+    if (withKind)
+        cmd.add_option("--tf", s.kind, "transfer function: segment | linear | frequency")->capture_default_str();
+    cmd.add_option("--alpha-min", s.alphaMin, "opacity at the lowest value")->capture_default_str();
+    cmd.add_option("--alpha-max", s.alphaMax, "opacity at the highest value")->capture_default_str();
+    cmd.add_option("--gamma", s.gamma, "opacity exponent")->capture_default_str();
+    cmd.add_option("--kd", s.depthK, "depth attenuation per metre (negative: ln 4 / H_max)")
+        ->capture_default_str();
+}
+
+ValueSource datasetSource(const Dataset &data, const std::string &scope, int frame) {
+    if (scope == "frame") {
+        if (frame < 0 || frame >= data.timeCount())
+            throw Error(data.path() + ": time step " + std::to_string(frame) + " out of range; the file has " +
+                        std::to_string(data.timeCount()) + " (0.." + std::to_string(data.timeCount() - 1) + ")");
+        const Dataset *d = &data;
+        return ValueSource{1, [d, frame](int) { return d->readStep(frame); }};
+    }
+    if (scope != "series") throw Error("--scope '" + scope + "': expected series or frame");
+    const Dataset *d = &data;
+    return ValueSource{data.timeCount(), [d](int t) { return d->readStep(t); }};
+}
+
+std::string variableTitle(const VariableSummary &v, bool preferLongName) {
+    std::string name = preferLongName && !v.longName.empty() ? v.longName : v.name;
+    if (!v.units.empty() && v.units != "1") name += " (" + v.units + ")";
+    return name;
+}
+
+TransferFunction TfSetup::makeTf(TfKind k) const {
+    return TransferFunction(k, histogram, palette, levels, opacity);
+}
+
+TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
+    // Validate the settings first: cheap, and before any data is read
+    const TfKind kind = parseTfKind(s.kind);
+    if (s.bins < 1 || s.bins > 1000) throw Error("--bins: expected 1..1000, found " + std::to_string(s.bins));
+    if (s.levels < 1 || s.levels > kMaxLevels)
+        throw Error("--levels: expected 1.." + std::to_string(kMaxLevels) + ", found " + std::to_string(s.levels));
+    const RangeSpec spec = RangeSpec::parse(s.range);
+    ValueOpacity op{s.alphaMin, s.alphaMax, s.gamma};
+    if (!(op.alphaMin >= 0 && op.alphaMin <= 1)) throw Error("--alpha-min: expected a value in [0, 1]");
+    if (!(op.alphaMax >= 0 && op.alphaMax <= 1)) throw Error("--alpha-max: expected a value in [0, 1]");
+    if (!(op.gamma > 0) || !std::isfinite(op.gamma)) throw Error("--gamma: expected a positive number");
+    if (!std::isfinite(s.depthK)) throw Error("--kd: expected a number");
+
+    TfSetup out;
+    out.palette = resolvePalette(s.palette);
+    out.dataPath = data.path();
+    out.variable = data.variable();
+    out.kind = kind;
+    out.levels = s.levels;
+    out.opacity = op;
+    out.source = datasetSource(data, s.scope, s.frame);
+    if (s.scope == "frame") {
+        out.scopeLabel = "time step " + std::to_string(s.frame);
+        const std::string label = data.timeLabel(s.frame);
+        if (!label.empty()) out.scopeLabel += " (" + label + ")";
+    } else {
+        out.scopeLabel = data.timeCount() == 1 ? "the single time step"
+                                               : "all " + std::to_string(data.timeCount()) + " time steps";
+    }
+
+    out.stats = scanValues(out.source);
+    if (out.stats.valid == 0)
+        throw Error(data.path() + ": variable '" + data.variable().name + "' has no valid voxel in " +
+                    out.scopeLabel + " (all " + std::to_string(out.stats.blank) +
+                    " are blank: fill value, missing value, mask or NaN)");
+    const ResolvedRange r = resolveRange(spec, out.source, out.stats);
+    out.histogram = buildHistogram(out.source, r.lo, r.hi, s.bins);
+    if (out.histogram.constant()) {
+        std::ostringstream w;
+        w << "variable '" << data.variable().name << "' is constant (" << r.lo << ") over the range "
+          << "used; every voxel gets v = 0.5";
+        out.warnings.push_back(w.str());
+    }
+    const double hMax = data.grid().maxDepth();
+    out.depthK = s.depthK >= 0.0 ? s.depthK : defaultDepthK(hMax);
+    return out;
+}
+
+std::vector<ColourMetrics> computeAllTfMetrics(const TfSetup &setup) {
+    const TransferFunction seg = setup.makeTf(TfKind::Segment);
+    const TransferFunction lin = setup.makeTf(TfKind::Linear);
+    const TransferFunction freq = setup.makeTf(TfKind::Frequency);
+    return computeColourMetrics({&seg, &lin, &freq}, setup.source, setup.stats);
+}
+
+namespace {
+
+std::string contextMembers(const TfSetup &setup) {
+    std::ostringstream os;
+    os << "\"data\": " << jsonString(setup.dataPath) << ", \"variable\": " << jsonString(setup.variable.name)
+       << ", \"long_name\": " << jsonString(setup.variable.longName)
+       << ", \"units\": " << jsonString(setup.variable.units) << ", \"scope\": " << jsonString(setup.scopeLabel);
+    return os.str();
+}
+
+}  // namespace
+
+std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup, const ColourMetrics *metrics) {
+    JsonMembers extra{{"data", jsonString(setup.dataPath)},
+                      {"variable", jsonString(setup.variable.name)},
+                      {"long_name", jsonString(setup.variable.longName)},
+                      {"units", jsonString(setup.variable.units)},
+                      {"scope", jsonString(setup.scopeLabel)},
+                      {"valid_voxels", std::to_string(setup.stats.valid)},
+                      {"depth_k_per_metre", jsonNumber(setup.depthK)}};
+    if (metrics) extra.push_back({"metrics", colourMetricsJson(*metrics)});
+    return tfToJson(tf, extra);
+}
+
+void writeMetricsJson(const std::string &path, const TfSetup &setup, const std::vector<ColourMetrics> &metrics) {
+    std::ostringstream os;
+    os << "{\n  " << contextMembers(setup) << ",\n";
+    os << "  \"range\": [" << jsonNumber(setup.histogram.lo) << ", " << jsonNumber(setup.histogram.hi)
+       << "], \"bins\": " << setup.histogram.bins() << ", \"levels\": " << setup.levels
+       << ", \"palette\": " << jsonString(setup.palette.name) << ",\n";
+    os << "  \"definitions\": {\"distinct_colours_top_bin\": \"number of distinct 8-bit sRGB colours "
+          "given to the voxels of the most populated bin\", \"mean_delta_e76_percentiles\": \"mean CIE76 "
+          "dE (CIELAB, D65) between the colours of adjacent voxel percentiles 1..99\"},\n";
+    const ColourMetrics *freq = nullptr;
+    for (const auto &m : metrics) {
+        os << "  " << jsonString(m.tf) << ": " << colourMetricsJson(m) << ",\n";
+        if (m.tf == "frequency") freq = &m;
+    }
+    bool beats = freq != nullptr;
+    for (const auto &m : metrics)
+        if (freq && &m != freq)
+            beats = beats && freq->distinctColoursTopBin > m.distinctColoursTopBin && freq->meanDeltaE > m.meanDeltaE;
+    os << "  \"frequency_beats_others\": " << (beats ? "true" : "false") << "\n}\n";
+    writeTextFileAtomic(path, os.str());
+}
+
+void writeTextFileAtomic(const std::string &path, const std::string &text) {
+    namespace fs = std::filesystem;
+    const fs::path target(path);
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir)) throw Error(path + ": cannot write: folder '" + dir.string() + "' does not exist");
+    const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+    {
+        std::ofstream f(tmp, std::ios::binary);
+        if (!f) throw Error(path + ": cannot write (permission?)");
+        f << text;
+        f.close();
+        if (!f) {
+            std::error_code ec;
+            fs::remove(tmp, ec);
+            throw Error(path + ": write failed (disk full?)");
+        }
+    }
+    std::error_code ec;
+    fs::rename(tmp, target, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        throw Error(path + ": cannot rename the temporary file into place");
+    }
+}
+
+}  // namespace lakecast

@@ -1,0 +1,90 @@
+// tf_setup.h -- app glue for the transfer functions: flags -> histogram over the chosen
+// scope of a Dataset -> TransferFunction, shared by histogram, tf, render and demo.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "render/color_metrics.h"
+#include "render/histogram.h"
+#include "render/transfer_function.h"
+#include "src/io/dataset.h"
+
+namespace CLI {
+class App;
+}
+
+namespace lakecast {
+
+struct SceneConfig;
+
+/// Everything that chooses a TF. Flag names (addTfOptions) and scene keys ([tf]) agree.
+struct TfSettings {
+    std::string variable;            // --var; empty = the file's main field
+    std::string range = "minmax";    // --range: minmax | LO:HI | pA:pB | mixed (min:p95)
+    std::string scope = "series";    // --scope: series (all time steps) | frame
+    int frame = 0;                   // the time step for scope = frame
+    int bins = 10;                   // --bins N
+    int levels = 256;                // --levels P
+    std::string palette = "paper";   // --palette NAME|FILE
+    std::string kind = "frequency";  // --tf segment | linear | frequency
+    double alphaMin = 0.02, alphaMax = 0.6, gamma = 1.0;  // --alpha-min --alpha-max --gamma
+    double depthK = -1.0;            // --kd per metre; < 0 = ln 4 / H_max
+};
+
+/// The TF settings of a scene ([tf] keys, data.variable; frame = data.time_step).
+TfSettings tfSettingsFromScene(const SceneConfig &scene);
+
+/// Registers --var --range --scope --bins --levels --palette --alpha-min --alpha-max
+/// --gamma --kd (and --tf when withKind) on a subcommand, storing into `s`.
+void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind = true);
+
+/// The values of a Dataset over a scope: every step ("series") or one step ("frame").
+ValueSource datasetSource(const Dataset &data, const std::string &scope, int frame);
+
+/// The histogram and TF for a dataset, with what the commands print.
+struct TfSetup {
+    std::string dataPath;
+    VariableSummary variable;
+    std::string scopeLabel;        // "all 8 time steps" / "time step 3 (2024-...)"
+    ValueSource source;            // the scope
+    ValueStats stats;              // over the scope
+    Histogram histogram;
+    Palette palette;
+    ValueOpacity opacity;
+    TfKind kind = TfKind::Frequency;
+    int levels = 256;
+    double depthK = 0.0;           // resolved (default ln 4 / H_max)
+    std::vector<std::string> warnings;  // e.g. the constant-field warning
+
+    /// The TF of `kind` on this histogram (the other kinds share the histogram).
+    TransferFunction makeTf(TfKind kind) const;
+    TransferFunction makeTf() const { return makeTf(kind); }
+};
+
+/// Validates the settings, reads the scope (memory: one step at a time), resolves the
+/// range, builds the histogram. Throws lakecast::Error for bad settings and for a scope
+/// without any valid voxel (naming the file and the variable). Warnings (constant
+/// field) go to setup.warnings; the caller prints them.
+TfSetup buildTfSetup(const Dataset &data, const TfSettings &settings);
+
+/// Colour-discrimination metrics of the segment, linear and frequency TFs on the setup's
+/// histogram and scope (render/color_metrics.h), in that order.
+std::vector<ColourMetrics> computeAllTfMetrics(const TfSetup &setup);
+
+/// Writes {"variable", "units", "range", "scope", "segment": {...}, "linear": {...},
+/// "frequency": {...}, "frequency_beats_others": bool} to path (atomically).
+void writeMetricsJson(const std::string &path, const TfSetup &setup,
+                      const std::vector<ColourMetrics> &metrics);
+
+/// The JSON of DESIGN 3 for one TF plus "variable", "units", "scope" and "metrics".
+std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
+                              const ColourMetrics *metrics);
+
+/// "chla (ug/L)" from the variable's long name / name and units.
+std::string variableTitle(const VariableSummary &v, bool preferLongName = false);
+
+/// Writes text to path via a temporary file and a rename; lakecast::Error on failure.
+void writeTextFileAtomic(const std::string &path, const std::string &text);
+
+}  // namespace lakecast
