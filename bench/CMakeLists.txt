@@ -1,6 +1,7 @@
 # lakecast_bench: Google Benchmark micro-benchmarks (sampler, marcher, intervals).
 # Sources are added as the kernels land.
 set(LAKECAST_BENCH_SOURCES
+    bench_marcher.cpp
 )
 if(LAKECAST_BENCH_SOURCES)
   add_executable(lakecast_bench ${LAKECAST_BENCH_SOURCES})
