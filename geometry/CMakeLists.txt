@@ -12,6 +12,7 @@ set_target_properties(lakecast_geometry_cgal PROPERTIES POSITION_INDEPENDENT_COD
 
 add_library(lakecast_geometry STATIC
     shoreline.cpp
+    mask_outline.cpp
     bathymetry.cpp
     shell_mesh.cpp
     ray_intervals.cpp

@@ -5,9 +5,12 @@ add_library(lakecast_io STATIC
     io/cf_time.cpp
     io/dataset.cpp
     io/synth.cpp
+    io/gis.cpp
+    io/lake_shell.cpp
     scene.cpp
     html_report.cpp
     scene_cli.cpp
+    pipeline.cpp
 )
 target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(lakecast_io PRIVATE LAKECAST_DATA_DIR="${LAKECAST_DATA_DIR}")

@@ -1,0 +1,113 @@
+// lake_shell.cpp -- shoreline + bathymetry for a grid, then buildLakeShell.
+#include "src/io/lake_shell.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "geometry/error.h"
+#include "geometry/mask_outline.h"
+#include "src/io/gis.h"
+
+namespace lakecast {
+
+Bathymetry bathymetryFromGrid(const GridGeometry &g) {
+    Bathymetry b;
+    b.nx = g.nx;
+    b.ny = g.ny;
+    b.x0 = g.x0;
+    b.y0 = g.y0;
+    b.dx = g.dx;
+    b.dy = g.dy;
+    b.depth = g.depth;
+    if (b.depth.size() != g.columnCount()) b.depth.assign(g.columnCount(), std::nanf(""));
+    return b;
+}
+
+Shoreline shorelineFromGrid(const GridGeometry &g, int smoothing) {
+    CellMask m;
+    m.nx = g.nx;
+    m.ny = g.ny;
+    m.x0 = g.x0;
+    m.y0 = g.y0;
+    m.dx = g.dx;
+    m.dy = g.dy;
+    m.water.assign(g.columnCount(), 0);
+    for (std::size_t c = 0; c < g.columnCount() && c < g.depth.size(); ++c)
+        m.water[c] = std::isfinite(g.depth[c]) ? 1 : 0;
+    return outlineMask(m, smoothing);
+}
+
+namespace {
+
+/// Every shoreline vertex must lie on the grid (with one cell of slack): a shoreline from
+/// another lake, or in the wrong CRS, is rejected naming the first vertex outside.
+void checkInsideGrid(const Shoreline &s, const GridGeometry &g, const std::string &what) {
+    const double slack = std::max(g.dx, g.dy);
+    const double x0 = g.x0 - 0.5 * g.dx - slack, x1 = g.x0 + (g.nx - 0.5) * g.dx + slack;
+    const double y0 = g.y0 - 0.5 * g.dy - slack, y1 = g.y0 + (g.ny - 0.5) * g.dy + slack;
+    for (std::size_t p = 0; p < s.polygons.size(); ++p)
+        for (int h = -1; h < int(s.polygons[p].holes.size()); ++h) {
+            const Ring &r = h < 0 ? s.polygons[p].outer : s.polygons[p].holes[h];
+            for (std::size_t i = 0; i < r.points.size(); ++i) {
+                const auto q = r.points[i];
+                if (q.x < x0 || q.x > x1 || q.y < y0 || q.y > y1) {
+                    std::ostringstream m;
+                    m.precision(10);
+                    m << what << ": " << ringName(p, h) << ": vertex " << i << " at lake-local ("
+                      << q.x << ", " << q.y << ") m lies outside the grid (x " << x0 << " .. "
+                      << x1 << ", y " << y0 << " .. " << y1
+                      << " m); is it the right lake / CRS?";
+                    throw Error(m.str());
+                }
+            }
+        }
+}
+
+}  // namespace
+
+LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions &options) {
+    if (grid.nx < 2 || grid.ny < 2)
+        throw Error("lake shell: the grid needs at least 2 x 2 columns, found " +
+                    std::to_string(grid.nx) + " x " + std::to_string(grid.ny));
+    LakeShell out;
+    const LakeFrame frame{grid.crsWkt, grid.originX, grid.originY};
+
+    // Bathymetry: a raster, or the grid's own depth.
+    if (!options.bathymetryPath.empty()) {
+        out.bathymetry = readBathymetry(options.bathymetryPath, frame);
+        out.bathymetrySource = options.bathymetryPath;
+    } else {
+        out.bathymetry = bathymetryFromGrid(grid);
+        out.bathymetrySource = "depth of the grid";
+        bool any = false;
+        for (float h : out.bathymetry.depth) any = any || std::isfinite(h);
+        if (!any)
+            throw Error("lake shell: the grid has no finite depth (bathymetry) column; give "
+                        "--bathymetry FILE");
+    }
+
+    // Shoreline: a file, or the outline of the water columns.
+    if (!options.shorelinePath.empty()) {
+        out.shoreline = readShoreline(options.shorelinePath, options.feature, frame);
+        out.shorelineSource = options.shorelinePath;
+        checkInsideGrid(out.shoreline, grid, options.shorelinePath);
+    } else {
+        if (!options.feature.empty())
+            throw Error("--feature needs --shoreline FILE");
+        out.shoreline = shorelineFromGrid(grid, options.smoothing);
+        out.shorelineSource = "water mask of the grid";
+    }
+
+    ShellOptions so;
+    so.exaggeration = options.exaggeration > 0.f ? options.exaggeration : automaticExaggeration(grid);
+    if (!std::isfinite(options.exaggeration) || options.exaggeration < 0.f)
+        throw Error("--exaggeration: expected a positive number (0 = automatic), found " +
+                    std::to_string(options.exaggeration));
+    // One cell's size (geometric mean of dx, dy): the bed is sampled about once per cell.
+    so.maxEdge = options.maxEdge > 0.0 ? options.maxEdge
+                                       : std::sqrt(double(grid.dx) * double(grid.dy));
+    out.mesh = buildLakeShell(out.shoreline, out.bathymetry, so, &out.report);
+    return out;
+}
+
+}  // namespace lakecast
