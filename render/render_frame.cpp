@@ -49,18 +49,78 @@ struct SurfaceHit {
     float t = 0.f;
 };
 
+/// The rays of one tile that reach the water (or a surface), ready to march.
+struct WetRays {
+    std::vector<detail::MarchRay> march;
+    std::vector<SurfaceHit> hits;
+    std::vector<int> pixel;  // sample's pixel index within the tile
+    std::uint64_t inWater = 0;
+    void clear() {
+        march.clear();
+        hits.clear();
+        pixel.clear();
+        inWater = 0;
+    }
+};
+
 struct TileScratch {
     std::vector<Ray> rays;
     std::vector<RayIntervals> intervals;
-    std::vector<detail::MarchRay> march;
-    std::vector<detail::MarchResult> results;
-    std::vector<SurfaceHit> surfaces;
+    std::vector<float> jitter;
     std::vector<int> pixelOf;  // pixel index within the tile per ray
+    std::vector<detail::MarchResult> results;
+    WetRays wet;               // used when there is no cache
     double intervalMs = 0, marchMs = 0;
     std::uint64_t rays_ = 0, raysInWater = 0, samples = 0;
 };
 
+/// Everything the cached rays depend on.
+struct CacheKey {
+    Camera camera;
+    int width = 0, height = 0, spp = 0, tileSize = 0;
+    std::uint32_t seed = 0;
+    bool jitter = false, drawWaterSurface = false;
+    float waterSurfaceAlpha = 0.f;
+    Bounds3 bounds;
+    float exaggeration = 0.f;
+    const ShellScene *shell = nullptr;
+};
+
+bool sameKey(const CacheKey &a, const CacheKey &b) {
+    const Camera &c = a.camera, &d = b.camera;
+    return c.position == d.position && c.target == d.target && c.up == d.up &&
+           c.fovDegrees == d.fovDegrees && c.orthographic == d.orthographic &&
+           c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
+           a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed &&
+           a.jitter == b.jitter && a.drawWaterSurface == b.drawWaterSurface &&
+           a.waterSurfaceAlpha == b.waterSurfaceAlpha && a.bounds.lo == b.bounds.lo &&
+           a.bounds.hi == b.bounds.hi && a.exaggeration == b.exaggeration && a.shell == b.shell;
+}
+
 }  // namespace
+
+struct FrameCache::Impl {
+    bool valid = false;
+    CacheKey key;
+    std::vector<WetRays> tiles;
+};
+
+FrameCache::FrameCache() : m_impl(std::make_unique<Impl>()) {}
+FrameCache::~FrameCache() = default;
+FrameCache::FrameCache(FrameCache &&) noexcept = default;
+FrameCache &FrameCache::operator=(FrameCache &&) noexcept = default;
+bool FrameCache::valid() const { return m_impl->valid; }
+void FrameCache::clear() {
+    m_impl->valid = false;
+    m_impl->tiles.clear();
+}
+std::size_t FrameCache::memoryBytes() const {
+    std::size_t bytes = 0;
+    for (const WetRays &w : m_impl->tiles)
+        bytes += w.march.capacity() * sizeof(detail::MarchRay) +
+                 w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int);
+    return bytes;
+}
 
 std::ostream &operator<<(std::ostream &os, const RenderSettings &s) {
     return os << "RenderSettings{" << s.width << "x" << s.height << ", spp=" << s.spp
@@ -77,7 +137,8 @@ std::ostream &operator<<(std::ostream &os, const RenderStats &s) {
 }
 
 Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScene *shell,
-                        const Camera &camera, const RenderSettings &s, RenderStats *stats) {
+                        const Camera &camera, const RenderSettings &s, RenderStats *stats,
+                        FrameCache *cache) {
     const auto tStart = Clock::now();
     // Validate the settings
     if (s.width < 1 || s.height < 1 || s.width > 32768 || s.height > 32768)
@@ -111,6 +172,28 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
     const int sy = (s.spp + sx - 1) / sx;
     const glm::vec3 waterColour = waterSurfaceColour();
 
+    // The camera-fixed part: reuse the cache when nothing it depends on changed
+    CacheKey key;
+    key.camera = camera;
+    key.width = s.width;
+    key.height = s.height;
+    key.spp = s.spp;
+    key.tileSize = s.tileSize;
+    key.seed = s.seed;
+    key.jitter = s.jitter;
+    key.drawWaterSurface = s.drawWaterSurface;
+    key.waterSurfaceAlpha = s.waterSurfaceAlpha;
+    key.bounds = box;
+    key.exaggeration = volume.exaggeration();
+    key.shell = shell;
+    FrameCache::Impl *cached = cache ? &cache->impl() : nullptr;
+    const bool reuse = cached && cached->valid && sameKey(cached->key, key);
+    if (cached && !reuse) {
+        cached->valid = false;
+        cached->key = key;
+        cached->tiles.assign(std::size_t(tilesX) * tilesY, WetRays{});
+    }
+
     Framebuffer fb(s.width, s.height);
     tbb::enumerable_thread_specific<TileScratch> scratch;
 
@@ -120,119 +203,131 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         const int tx1 = std::min(tx0 + tile, s.width), ty1 = std::min(ty0 + tile, s.height);
         const int tw = tx1 - tx0;
         const int count = tw * (ty1 - ty0) * s.spp;
-        if (int(ts.rays.size()) < count) {
-            const std::size_t cap = std::size_t(tile) * tile * s.spp;
-            ts.rays.resize(cap);
-            ts.intervals.resize(cap);
-            ts.march.resize(cap);
-            ts.results.resize(cap);
-            ts.surfaces.resize(cap);
-            ts.pixelOf.resize(cap);
-        }
+        WetRays &wet = cached ? cached->tiles[tileIndex] : ts.wet;
+        if (!reuse) {
+            wet.clear();
+            if (int(ts.rays.size()) < count) {
+                ts.rays.resize(count);
+                ts.intervals.resize(count);
+                ts.jitter.resize(count);
+                ts.pixelOf.resize(count);
+            }
 
-        // Generate the tile's camera rays (stratified sub-pixel positions)
-        int r = 0;
-        for (int y = ty0; y < ty1; ++y)
-            for (int x = tx0; x < tx1; ++x) {
-                const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(s.width) + x;
-                for (int k = 0; k < s.spp; ++k, ++r) {
-                    float px = float(x) + 0.5f, py = float(y) + 0.5f;
-                    if (s.spp > 1) {
-                        px = float(x) + (float(k % sx) + random01(s.seed, pixel, k, 0)) / sx;
-                        py = float(y) + (float(k / sx) + random01(s.seed, pixel, k, 1)) / sy;
+            // Generate the tile's camera rays (stratified sub-pixel positions)
+            int r = 0;
+            for (int y = ty0; y < ty1; ++y)
+                for (int x = tx0; x < tx1; ++x) {
+                    const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(s.width) + x;
+                    for (int k = 0; k < s.spp; ++k, ++r) {
+                        float px = float(x) + 0.5f, py = float(y) + 0.5f;
+                        if (s.spp > 1) {
+                            px = float(x) + (float(k % sx) + random01(s.seed, pixel, k, 0)) / sx;
+                            py = float(y) + (float(k / sx) + random01(s.seed, pixel, k, 1)) / sy;
+                        }
+                        Ray &ray = ts.rays[r];
+                        cam.ray(px, py, ray.o, ray.d);
+                        ray.tMin = 0.f;
+                        ray.tMax = 1e30f;
+                        ts.pixelOf[r] = (y - ty0) * tw + (x - tx0);
+                        ts.jitter[r] = s.jitter ? random01(s.seed, pixel, k, 2) : 0.5f;
                     }
-                    Ray &ray = ts.rays[r];
-                    cam.ray(px, py, ray.o, ray.d);
-                    ray.tMin = 0.f;
-                    ray.tMax = 1e30f;
-                    ts.pixelOf[r] = (y - ty0) * tw + (x - tx0);
-                    ts.march[r].jitter = s.jitter ? random01(s.seed, pixel, k, 2) : 0.5f;
                 }
-            }
 
-        // Water intervals: the shell (one packet query per tile) or the grid's columns
-        auto t0 = Clock::now();
-        if (shell) {
-            shell->intervals(ts.rays.data(), count, ts.intervals.data());
-        } else {
-            for (int i = 0; i < count; ++i) gridIntervals(volume, ts.rays[i], ts.intervals[i]);
-        }
-        ts.intervalMs += msSince(t0);
-
-        // Clip to the grid box, stop at the first opaque surface, add the water surface
-        int inWater = 0;
-        for (int i = 0; i < count; ++i) {
-            const Ray &ray = ts.rays[i];
-            const RayIntervals &ri = ts.intervals[i];
-            detail::MarchRay &mr = ts.march[i];
-            SurfaceHit &hit = ts.surfaces[i];
-            mr.o = ray.o;
-            mr.d = ray.d;
-            mr.spanCount = 0;
-            mr.c = glm::vec3(0.f);
-            mr.a = 0.f;
-            hit = SurfaceHit{};
-            float tb0, tb1;
-            const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
-            mr.tGrid = inBox ? tb0 : 0.f;
-            for (int k = 0; k < ri.count; ++k) {
-                const Interval &iv = ri.iv[k];
-                if (k == 0 && s.drawWaterSurface && iv.enter == Surface::WaterSurface) {
-                    mr.c = s.waterSurfaceAlpha * waterColour;
-                    mr.a = s.waterSurfaceAlpha;
-                }
-                if (inBox) {
-                    const float a = std::max(iv.t0, tb0), b = std::min(iv.t1, tb1);
-                    if (b > a) mr.spans[mr.spanCount++] = detail::MarchSpan{a, b};
-                }
-                if (iv.exit == Surface::Bed || iv.exit == Surface::Wall) {
-                    hit.kind = iv.exit;
-                    hit.t = iv.t1;
-                    break;
-                }
+            // Water intervals: the shell (one packet query per tile) or the grid's columns
+            const auto t0 = Clock::now();
+            if (shell) {
+                shell->intervals(ts.rays.data(), count, ts.intervals.data());
+            } else {
+                for (int i = 0; i < count; ++i) gridIntervals(volume, ts.rays[i], ts.intervals[i]);
             }
-            if (ri.count > 0) ++inWater;
+            ts.intervalMs += msSince(t0);
+
+            // Clip to the grid box, stop at the first opaque surface, add the water surface;
+            // keep only the rays that meet something
+            for (int i = 0; i < count; ++i) {
+                const Ray &ray = ts.rays[i];
+                const RayIntervals &ri = ts.intervals[i];
+                if (ri.count == 0) continue;
+                detail::MarchRay mr;
+                SurfaceHit hit;
+                mr.o = ray.o;
+                mr.d = ray.d;
+                mr.jitter = ts.jitter[i];
+                float tb0, tb1;
+                const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
+                mr.tGrid = inBox ? tb0 : 0.f;
+                for (int k = 0; k < ri.count; ++k) {
+                    const Interval &iv = ri.iv[k];
+                    if (k == 0 && s.drawWaterSurface && iv.enter == Surface::WaterSurface) {
+                        mr.c = s.waterSurfaceAlpha * waterColour;
+                        mr.a = s.waterSurfaceAlpha;
+                    }
+                    if (inBox) {
+                        const float a = std::max(iv.t0, tb0), b = std::min(iv.t1, tb1);
+                        if (b > a) mr.spans[mr.spanCount++] = detail::MarchSpan{a, b};
+                    }
+                    if (iv.exit == Surface::Bed || iv.exit == Surface::Wall) {
+                        hit.kind = iv.exit;
+                        hit.t = iv.t1;
+                        break;
+                    }
+                }
+                wet.march.push_back(mr);
+                wet.hits.push_back(hit);
+                wet.pixel.push_back(ts.pixelOf[i]);
+                ++wet.inWater;
+            }
         }
         ts.rays_ += std::uint64_t(count);
-        ts.raysInWater += std::uint64_t(inWater);
+        ts.raysInWater += wet.inWater;
 
-        // March
-        t0 = Clock::now();
-        if (simd) detail::marchSimd(vol, tfv, mp, ts.march.data(), count, ts.results.data());
-        else detail::marchScalar(vol, tfv, mp, ts.march.data(), count, ts.results.data());
-        ts.marchMs += msSince(t0);
+        // March the wet rays
+        const int nWet = int(wet.march.size());
+        if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
+        const auto t1 = Clock::now();
+        if (simd) detail::marchSimd(vol, tfv, mp, wet.march.data(), nWet, ts.results.data());
+        else detail::marchScalar(vol, tfv, mp, wet.march.data(), nWet, ts.results.data());
+        ts.marchMs += msSince(t1);
 
-        // Surfaces behind the volume, the background, and the pixel filter
+        // Background everywhere, then each wet sample replaces one background sample
+        auto background = [&](int py) {
+            if (s.transparentBackground) return glm::vec4(0.f);
+            const float u = s.height > 1 ? float(py) / float(s.height - 1) : 0.f;
+            return glm::vec4((1.f - u) * s.backgroundTop + u * s.backgroundBottom, 1.f);
+        };
+        for (int y = ty0; y < ty1; ++y) {
+            const glm::vec4 bg = background(y);
+            for (int x = tx0; x < tx1; ++x) fb.at(x, y) = bg;
+        }
         const float invSpp = 1.f / float(s.spp);
-        for (int i = 0; i < count; ++i) {
+        for (int i = 0; i < nWet; ++i) {
             const detail::MarchResult &res = ts.results[i];
-            const SurfaceHit &hit = ts.surfaces[i];
-            const Ray &ray = ts.rays[i];
+            const SurfaceHit &hit = wet.hits[i];
+            const detail::MarchRay &ray = wet.march[i];
             ts.samples += res.samples;
+            const int p = wet.pixel[i];
+            const int px = tx0 + p % tw, py = ty0 + p / tw;
+            const glm::vec4 bg = background(py);
             glm::vec3 c = res.c;
             float a = res.a;
-            bool opaque = false;
+            // The opaque surface behind the volume, else the background
             if (hit.kind == Surface::Bed && s.drawBed) {
-                const glm::vec3 p = ray.o + hit.t * ray.d;
-                const float footprint = camera.orthographic ? cam.pixelSize() : hit.t * cam.pixelAngle();
-                c += (1.f - a) * shadeBed(volume, s, p, footprint);
-                opaque = true;
+                const glm::vec3 pBed = ray.o + hit.t * ray.d;
+                const float footprint =
+                    camera.orthographic ? cam.pixelSize() : hit.t * cam.pixelAngle();
+                c += (1.f - a) * shadeBed(volume, s, pBed, footprint);
+                a = 1.f;
             } else if (hit.kind == Surface::Wall && s.drawWalls) {
                 c += (1.f - a) * shadeWall(s, ray.d);
-                opaque = true;
-            }
-            if (opaque) {
                 a = 1.f;
-            } else if (!s.transparentBackground) {
-                const int py = ty0 + ts.pixelOf[i] / tw;
-                const float u = s.height > 1 ? float(py) / float(s.height - 1) : 0.f;
-                c += (1.f - a) * ((1.f - u) * s.backgroundTop + u * s.backgroundBottom);
-                a = 1.f;
+            } else {
+                c += (1.f - a) * glm::vec3(bg);
+                a += (1.f - a) * bg.a;
             }
-            const int p = ts.pixelOf[i];
-            fb.at(tx0 + p % tw, ty0 + p / tw) += invSpp * glm::vec4(c, a);
+            fb.at(px, py) += invSpp * (glm::vec4(c, a) - bg);
         }
     });
+    if (cached) cached->valid = true;
 
     if (stats) {
         RenderStats st;
@@ -245,6 +340,7 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         }
         st.threads = tbb::this_task_arena::max_concurrency();
         st.simdTarget = simd ? simdTargetName() : std::string("scalar");
+        st.cachedRays = reuse;
         st.totalMs = msSince(tStart);
         *stats = st;
     }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -47,6 +48,7 @@ std::ostream &operator<<(std::ostream &os, const RenderSettings &s);
 /// worker threads (CPU time spent in each stage), totalMs is wall time.
 struct RenderStats {
     double totalMs = 0, intervalMs = 0, marchMs = 0;
+    bool cachedRays = false;  // the rays and intervals came from a FrameCache
     std::uint64_t rays = 0, raysInWater = 0, samples = 0;
     int threads = 0;
     std::string simdTarget;
@@ -54,12 +56,40 @@ struct RenderStats {
 
 std::ostream &operator<<(std::ostream &os, const RenderStats &s);
 
+/// Camera-fixed work of a frame kept across frames (DESIGN 5): the camera rays, their water
+/// intervals and spans, and the surfaces behind them. Pass the same FrameCache to successive
+/// renderFrame calls of a movie whose camera, size, spp, seed and shell do not change; only
+/// the march and the compositing are redone. Any change of those (or of the volume's
+/// bounds or exaggeration) rebuilds it automatically. Holds only the rays that reach the
+/// water. Not thread-safe: one cache per concurrent renderFrame.
+class FrameCache {
+  public:
+    FrameCache();
+    ~FrameCache();
+    FrameCache(FrameCache &&) noexcept;
+    FrameCache &operator=(FrameCache &&) noexcept;
+    FrameCache(const FrameCache &) = delete;
+    FrameCache &operator=(const FrameCache &) = delete;
+    /// True once a frame has filled it.
+    bool valid() const;
+    /// Forgets the cached rays.
+    void clear();
+    /// Bytes held.
+    std::size_t memoryBytes() const;
+
+    struct Impl;
+    Impl &impl() { return *m_impl; }
+
+  private:
+    std::unique_ptr<Impl> m_impl;
+};
+
 /// Renders the volume with the TF as seen by the camera. `shell` gives the water intervals;
 /// nullptr clips to the grid box and its water columns (gridIntervals). The TF's refLength
 /// should be volume.smallestSpacing(). Returns linear premultiplied RGBA. Throws
 /// lakecast::Error for bad settings (size, spp, step) or a volume without values.
 Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScene *shell,
                         const Camera &camera, const RenderSettings &settings,
-                        RenderStats *stats = nullptr);
+                        RenderStats *stats = nullptr, FrameCache *cache = nullptr);
 
 }  // namespace lakecast

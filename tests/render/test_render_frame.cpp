@@ -143,3 +143,37 @@ TEST_CASE("renderFrame refuses bad settings", "[render]") {
     Volume empty(scene.grid, 10.f);
     CHECK_THROWS_AS(renderFrame(empty, scene.tf, nullptr, cam, RenderSettings{}), Error);
 }
+
+TEST_CASE("a FrameCache reuses the rays across time steps and notices a new camera", "[render]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 40;
+    s.height = 30;
+    s.spp = 2;
+    const Camera cam = namedView("oblique", scene.volume.renderBounds(), 4.f / 3.f);
+    FrameCache cache;
+    CHECK(!cache.valid());
+    RenderStats st;
+    const Framebuffer first = renderFrame(scene.volume, scene.tf, nullptr, cam, s, &st, &cache);
+    CHECK(cache.valid());
+    CHECK(!st.cachedRays);
+    CHECK(cache.memoryBytes() > 0u);
+    // Another time step through the cache equals a render without it
+    Volume next = scene.volume;
+    std::vector<float> values = test::fillValues(scene.grid, [](int i, int j, int k) {
+        return 0.5f + 0.4f * std::sin(0.3f * float(i + j + k));
+    });
+    next.setValues(values);
+    const Framebuffer viaCache = renderFrame(next, scene.tf, nullptr, cam, s, &st, &cache);
+    CHECK(st.cachedRays);
+    CHECK(st.intervalMs == 0.0);
+    const Framebuffer direct = renderFrame(next, scene.tf, nullptr, cam, s);
+    CHECK(viaCache.rgba == direct.rgba);
+    CHECK(viaCache.rgba != first.rgba);
+    // A moved camera rebuilds the cache
+    Camera moved = cam;
+    moved.position.z *= 1.1f;
+    const Framebuffer m1 = renderFrame(next, scene.tf, nullptr, moved, s, &st, &cache);
+    CHECK(!st.cachedRays);
+    CHECK(m1.rgba == renderFrame(next, scene.tf, nullptr, moved, s).rgba);
+}
