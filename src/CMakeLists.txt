@@ -10,6 +10,7 @@ add_library(lakecast_io STATIC
     scene.cpp
     html_report.cpp
     scene_cli.cpp
+    pipeline.cpp
 )
 target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(lakecast_io PRIVATE LAKECAST_DATA_DIR="${LAKECAST_DATA_DIR}")

@@ -1,14 +1,45 @@
-// cmd_render.cpp -- 'lakecast render' (placeholder until implemented).
+// cmd_render.cpp -- 'lakecast render [SCENE.toml] [flags] -o out.png|.exr|.tif'.
+#include <chrono>
+#include <iostream>
+
 #include <CLI/CLI.hpp>
 
-#include "geometry/error.h"
+#include "render/image_io.h"
 #include "src/commands.h"
+#include "src/pipeline.h"
+#include "src/scene.h"
+#include "src/scene_cli.h"
 
 namespace lakecast {
 
 void addRenderCommand(CLI::App &app) {
-    auto *cmd = app.add_subcommand("render", "(not implemented yet)");
-    cmd->callback([] { throw std::runtime_error("'lakecast render' is not implemented yet"); });
+    auto *cmd = app.add_subcommand(
+        "render", "Render one still image (a bare 'lakecast render' renders the demo lake)");
+    auto flags = std::make_shared<SceneFlags>();
+    flags->addTo(*cmd);
+    auto dump = std::make_shared<bool>(false);
+    auto quiet = std::make_shared<bool>(false);
+    cmd->add_flag("--dump-scene", *dump, "print the resolved scene as TOML and exit");
+    cmd->add_flag("-q,--quiet", *quiet, "print nothing but errors");
+    cmd->footer("\n" + sceneFileHelp());
+    cmd->callback([flags, dump, quiet] {
+        const SceneConfig scene = flags->resolve();
+        if (*dump) {
+            std::cout << sceneToToml(scene);
+            return;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        ScenePipeline pipeline(scene, *quiet ? nullptr : &std::cerr);
+        RenderStats stats;
+        const Framebuffer fb = pipeline.render(scene, &stats);
+        writeImage(scene.output, fb, pipeline.metadata(scene, &stats));
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        if (!*quiet)
+            std::cerr << "render    " << scene.width << " x " << scene.height << ", " << scene.tf << " TF, "
+                      << stats.totalMs << " ms (" << stats.samples << " samples, " << stats.simdTarget
+                      << ")\nwrote     " << scene.output << " (" << ms << " ms in all)\n";
+    });
 }
 
 }  // namespace lakecast

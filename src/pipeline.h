@@ -1,0 +1,73 @@
+// pipeline.h -- from a SceneConfig to a finished image: dataset, lake shell, transfer
+// function, volume, camera, renderFrame, overlays. Shared by render, demo and bench.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/framebuffer.h"
+#include "render/image_io.h"
+#include "render/render_frame.h"
+#include "render/transfer_function.h"
+#include "src/scene.h"
+
+namespace lakecast {
+
+struct TfSetup;
+class Dataset;
+class Volume;
+
+/// What a scene holds that does not change between images of the same data: the open
+/// dataset, the histogram over the TF scope, the certified shell and its Embree scene,
+/// and the Volume of the current time step. Build once, render many (different TFs,
+/// cameras, time steps).
+class ScenePipeline {
+  public:
+    /// Opens scene.dataPath (or the demo lake), builds the histogram over the TF scope,
+    /// the lake shell (shoreline, bathymetry, exaggeration) and loads scene.timeStep.
+    /// Throws lakecast::Error for bad input. `log` gets progress lines (may be null).
+    explicit ScenePipeline(const SceneConfig &scene, std::ostream *log = nullptr);
+    ~ScenePipeline();
+    ScenePipeline(const ScenePipeline &) = delete;
+    ScenePipeline &operator=(const ScenePipeline &) = delete;
+
+    /// Loads another time step (memory: one step). Throws lakecast::Error if out of range.
+    void setTimeStep(int t);
+    int timeStep() const;
+    int timeCount() const;
+    std::string timeLabel(int t) const;
+
+    const Dataset &dataset() const;
+    const TfSetup &tfSetup() const;
+    const Volume &volume() const;
+    float exaggeration() const;
+    /// Shell report (JSON) for the metadata and logs.
+    std::string shellSummary() const;
+
+    /// The TF the scene asks for (kind, palette, opacity) on the pipeline's histogram.
+    TransferFunction transferFunction(const SceneConfig &scene) const;
+    /// The camera of a scene: explicit position/target, or the named view framed on the lake.
+    Camera camera(const SceneConfig &scene) const;
+    /// Renders the volume (no overlays) with the scene's camera, render and surface
+    /// settings; depthK < 0 takes the scene's (or the default ln 4 / H_max).
+    Framebuffer renderVolume(const SceneConfig &scene, const TransferFunction &tf,
+                             RenderStats *stats = nullptr) const;
+    /// renderVolume + overlays (colour bar, title, time stamp, scale bar).
+    Framebuffer render(const SceneConfig &scene, RenderStats *stats = nullptr) const;
+    /// Metadata that says how an image was made (scene TOML, data, TF, version).
+    ImageMetadata metadata(const SceneConfig &scene, const RenderStats *stats = nullptr) const;
+
+    /// Draws the scene's overlays onto an image rendered from it.
+    void drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf) const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// The render settings of a scene (size, spp, step, surfaces, background, marcher).
+RenderSettings renderSettingsFromScene(const SceneConfig &scene);
+
+}  // namespace lakecast
