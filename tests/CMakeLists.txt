@@ -17,6 +17,9 @@ add_executable(lakecast_tests
     render/test_histogram.cpp
     render/test_palette.cpp
     render/test_tf.cpp
+    render/test_tf_json.cpp
+    render/test_text.cpp
+    render/test_tf_cli.cpp
     # -- renderer
     render/test_simd.cpp
     render/test_volume.cpp
