@@ -10,12 +10,29 @@
 #include <string>
 #include <sys/wait.h>
 
-#include "tests/io/nc_fixture.h"
-
-using lakecast::test::NcOut;
-using lakecast::test::TempDir;
+#include <netcdf.h>
 
 namespace {
+
+void ncCheck(int status) {
+    INFO("netCDF: " << nc_strerror(status));
+    REQUIRE(status == NC_NOERR);
+}
+
+/// A per-test temporary directory, removed at the end.
+struct TempDir {
+    std::filesystem::path path;
+    explicit TempDir(const std::string &name) {
+        path = std::filesystem::temp_directory_path() / ("lakecast_test_" + name);
+        std::filesystem::remove_all(path);
+        std::filesystem::create_directories(path);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+    std::string file(const std::string &name) const { return (path / name).string(); }
+};
 
 struct Run {
     int status = -1;
@@ -45,16 +62,21 @@ void checkError(const Run &r, const std::string &needle) {
 template <class F>
 std::string writeField(const TempDir &dir, const std::string &name, F value) {
     const std::string p = dir.file(name + ".nc");
-    NcOut f(p);
-    const int dt = f.dim("time", 2), dk = f.dim("layer", 2), dy = f.dim("y", 3), dx = f.dim("x", 4);
-    const int v = f.var("chl", NC_FLOAT, {dt, dk, dy, dx});
-    f.att(v, "_FillValue", NC_FLOAT, {-999.0});
-    f.text(v, "units", "mg/m3");
-    f.endDef();
-    std::vector<double> raw(48);
-    for (int n = 0; n < 48; ++n) raw[n] = value(n);
-    f.put(v, raw);
-    f.close();
+    int id = -1, dims[4], v = -1;
+    ncCheck(nc_create(p.c_str(), NC_NETCDF4 | NC_CLOBBER, &id));
+    ncCheck(nc_def_dim(id, "time", 2, &dims[0]));
+    ncCheck(nc_def_dim(id, "layer", 2, &dims[1]));
+    ncCheck(nc_def_dim(id, "y", 3, &dims[2]));
+    ncCheck(nc_def_dim(id, "x", 4, &dims[3]));
+    ncCheck(nc_def_var(id, "chl", NC_FLOAT, 4, dims, &v));
+    const float fill = -999.f;
+    ncCheck(nc_put_att_float(id, v, "_FillValue", NC_FLOAT, 1, &fill));
+    ncCheck(nc_put_att_text(id, v, "units", 5, "mg/m3"));
+    ncCheck(nc_enddef(id));
+    std::vector<float> raw(48);
+    for (int n = 0; n < 48; ++n) raw[n] = float(value(n));
+    ncCheck(nc_put_var_float(id, v, raw.data()));
+    ncCheck(nc_close(id));
     return p;
 }
 
