@@ -117,8 +117,11 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
     out.histogram = buildHistogram(out.source, r.lo, r.hi, s.bins);
     if (out.histogram.constant()) {
         std::ostringstream w;
-        w << "variable '" << data.variable().name << "' is constant (" << r.lo << ") over the range "
-          << "used; every voxel gets v = 0.5";
+        if (out.stats.min == out.stats.max)
+            w << "variable '" << data.variable().name << "' is constant (" << r.lo << ") over "
+              << out.scopeLabel << "; every voxel gets v = 0.5";
+        else
+            w << "--range '" << s.range << "' has lo == hi = " << r.lo << "; every voxel gets v = 0.5";
         out.warnings.push_back(w.str());
     }
     const double hMax = data.grid().maxDepth();
