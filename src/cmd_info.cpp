@@ -122,7 +122,9 @@ void printText(const Dataset &ds, const InfoOptions &o) {
     for (const auto &d : ds.dimensions())
         out << "  " << d.name << " = " << d.length << (d.unlimited ? " (unlimited)" : "") << "\n";
 
-    out << "\nfield (default" << (o.dataset.variable.empty() ? "" : ": --var") << ")\n";
+    out << "\nfield " << (o.dataset.variable.empty() ? "(default: the first 3D/4D field; choose with --var)"
+                                                     : "(chosen with --var)")
+        << "\n";
     out << "  " << f.name << dimsText(f.dims) << "  " << f.type << (f.packed ? " packed" : "")
         << "  units: " << (f.units.empty() ? "(none)" : f.units) << "\n";
     if (!f.longName.empty()) out << "  long_name: " << f.longName << "\n";
@@ -152,7 +154,7 @@ void printText(const Dataset &ds, const InfoOptions &o) {
     out << "  local origin: (" << num(g.originX, 10) << ", " << num(g.originY, 10)
         << ") in the CRS; cell (0,0) at local (" << num(g.x0) << ", " << num(g.y0) << ") m\n";
     out << "  CRS: " << (l.crsName.empty() ? (g.crsWkt.empty() ? "unknown" : g.crsWkt) : l.crsName)
-        << "\n";
+        << (l.curvilinear || l.geographic ? " (derived from lon/lat, WGS 84 assumed)" : "") << "\n";
     out << "  vertical: " << verticalKind(g) << " -- " << l.verticalDescription
         << (l.flippedK ? "  [layers flipped: file runs bed to surface]" : "") << "\n";
     out << "    " << (g.vertical == VerticalKind::Sigma ? "depth fractions" : "depths (m)")

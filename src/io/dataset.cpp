@@ -307,11 +307,17 @@ struct Dataset::Impl {
         }
         return r;
     }
+    /// "fields: a(...), b(...); other data variables: ..." (3D/4D fields first).
     std::string availableList() const {
-        const auto d = dataVariables();
-        std::string s;
-        for (std::size_t i = 0; i < d.size(); ++i) s += (i ? ", " : "") + d[i];
-        return s.empty() ? std::string("(none)") : s;
+        std::string fields, others;
+        for (const auto &v : vars) {
+            if (v.dims.size() < 2 || !isNumeric(v.type) || coordinateOf(v.name)) continue;
+            std::string &s = v.dims.size() >= 3 ? fields : others;
+            s += (s.empty() ? "" : ", ") + v.name + joinDims(v.dims);
+        }
+        std::string r = fields.empty() ? std::string("(no 3D/4D fields)") : fields;
+        if (!others.empty()) r += "; other data variables: " + others;
+        return r;
     }
 
     /// Reads a whole variable (or the hyperslab start/count) unpacked, NaN invalid.
@@ -448,7 +454,7 @@ struct Dataset::Impl {
                     }
             if (!v)
                 throw Error(where() + ": no variable named (or with standard_name) '" + o.variable +
-                            "'; available data variables: " + availableList());
+                            "'; available: " + availableList());
             std::string why;
             if (!isNumeric(v->type))
                 throw Error(where(v->name) + ": expected a numeric field, found type " +
@@ -522,7 +528,7 @@ struct Dataset::Impl {
             const NcVar *v = find(explicitName);
             if (!v)
                 throw Error(where() + ": " + what + " variable '" + explicitName +
-                            "' not found; available data variables: " + availableList());
+                            "' not found; available: " + availableList());
             return v;
         }
         const auto onGrid = [&](const NcVar &v) {
@@ -1045,7 +1051,10 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     const int st = nc_open(path.c_str(), NC_NOWRITE, &m.nc);
     if (st != NC_NOERR) {
         m.nc = -1;
-        if (st == NC_ENOTNC || st == NC_EHDFERR || st == NC_ENOTBUILT)
+        if (st == NC_EHDFERR)
+            throw Error("'" + path + "': not a readable NetCDF file (the HDF5 layer failed: a "
+                        "damaged or truncated netCDF-4 file?)");
+        if (st == NC_ENOTNC || st == NC_ENOTBUILT)
             throw Error("'" + path + "': not a NetCDF file (expected netCDF-3 or netCDF-4/HDF5; "
                         "netCDF-C says: " + nc_strerror(st) + ")");
         throw Error("'" + path + "': cannot open as NetCDF: " + nc_strerror(st));
