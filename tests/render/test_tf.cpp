@@ -5,6 +5,7 @@
 #include <set>
 
 #include "geometry/error.h"
+#include "render/color_metrics.h"
 #include "render/framebuffer.h"
 #include "render/transfer_function.h"
 
@@ -254,4 +255,48 @@ TEST_CASE("bakeTfTable reproduces TransferFunction::colour and u", "[tf]") {
         }
         CHECK(ties <= 100);
     }
+}
+
+TEST_CASE("CIELAB and the colour metrics", "[tf]") {
+    // Published D65 values: white (100, 0, 0), sRGB red (53.24, 80.09, 67.20),
+    // sRGB blue (32.30, 79.19, -107.86)
+    const glm::dvec3 white = srgbToLab({1, 1, 1}), red = srgbToLab({1, 0, 0}), blue = srgbToLab({0, 0, 1});
+    CHECK(white.x == Approx(100.0).margin(0.01));
+    CHECK(white.y == Approx(0.0).margin(0.01));
+    CHECK(white.z == Approx(0.0).margin(0.01));
+    CHECK(red.x == Approx(53.24).margin(0.02));
+    CHECK(red.y == Approx(80.09).margin(0.02));
+    CHECK(red.z == Approx(67.20).margin(0.02));
+    CHECK(blue.z == Approx(-107.86).margin(0.03));
+    CHECK(srgbToLab({0, 0, 0}).x == Approx(0.0).margin(1e-9));
+    CHECK(deltaE76({1, 1, 1}, {0, 0, 0}) == Approx(100.0).margin(0.01));
+    CHECK(deltaE76({0.3, 0.6, 0.2}, {0.3, 0.6, 0.2}) == 0.0);
+
+    // Concentrated data: 80 % of the values in [0, 1), the rest spread to 10
+    std::vector<float> x;
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> dense(0.f, 1.f), wide(1.f, 10.f);
+    for (int k = 0; k < 20000; ++k) x.push_back(k % 5 == 0 ? wide(rng) : dense(rng));
+    x.push_back(0.f);
+    x.push_back(10.f);
+    x.push_back(std::nanf(""));
+    const ValueSource src = memorySource(x);
+    const ValueStats st = scanValues(src);
+    const Histogram h = buildHistogram(src, st.min, st.max, 10);
+    CHECK(h.blank == 1);
+    const TransferFunction seg(TfKind::Segment, h, paperPalette(), 256);
+    const TransferFunction lin(TfKind::Linear, h, paperPalette(), 256);
+    const TransferFunction freq(TfKind::Frequency, h, paperPalette(), 256);
+    const auto m = computeColourMetrics({&seg, &lin, &freq}, src, st);
+    REQUIRE(m.size() == 3);
+    CHECK(m[0].topBin == 0);
+    CHECK(m[0].topBinCount == h.counts[0]);
+    CHECK(m[0].distinctColoursTopBin == 1);
+    CHECK(m[1].distinctColoursTopBin <= 26);
+    CHECK(m[2].distinctColoursTopBin > 150);  // ~ 0.81 * 256 pixels for bin 0
+    CHECK(m[2].distinctColoursTopBin <= freq.pixels()[0]);
+    CHECK(m[2].meanDeltaE > m[1].meanDeltaE);
+    CHECK(m[1].meanDeltaE > 0.0);
+    REQUIRE(m[2].percentileValues.size() == 99);
+    CHECK(m[2].percentileValues[49] < 1.0);  // the median sits in the dense range
 }
