@@ -47,7 +47,7 @@ struct TfSetup {
     std::string dataPath;
     VariableSummary variable;
     std::string scopeLabel;        // "all 8 time steps" / "time step 3 (2024-...)"
-    ValueSource source;            // the scope
+    ValueSource source;            // the scope; reads through the Dataset, which must outlive it
     ValueStats stats;              // over the scope
     Histogram histogram;
     Palette palette;
