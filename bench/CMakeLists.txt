@@ -2,6 +2,7 @@
 # Sources are added as the kernels land.
 set(LAKECAST_BENCH_SOURCES
     bench_marcher.cpp
+    bench_intervals.cpp
 )
 if(LAKECAST_BENCH_SOURCES)
   add_executable(lakecast_bench ${LAKECAST_BENCH_SOURCES})

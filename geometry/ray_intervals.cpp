@@ -39,6 +39,14 @@ inline void emit(RayIntervals &out, float t0, float t1, Surface enter, Surface e
 RayIntervals buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin,
                             float tMin, float tMax) {
     RayIntervals out;
+    buildIntervals(hits, hitCount, depthAtOrigin, tMin, tMax, out);
+    return out;
+}
+
+void buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin, float tMin,
+                    float tMax, RayIntervals &out) {
+    out.count = 0;
+    out.overflow = false;
     bool inside = depthAtOrigin > 0;
     float start = tMin;
     Surface enter = Surface::None;
@@ -75,7 +83,6 @@ RayIntervals buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOr
     }
     if (inside) emit(out, start < tMin ? tMin : start, tMax, start < tMin ? Surface::None : enter,
                      Surface::None);
-    return out;
 }
 
 std::ostream &operator<<(std::ostream &os, const Interval &iv) {

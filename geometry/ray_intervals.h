@@ -39,6 +39,9 @@ struct BoundaryHit {
 /// [tMin, tMax]. `depthAtOrigin` counts shells that contain the ray origin.
 RayIntervals buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin,
                             float tMin, float tMax);
+/// Same, written into `out` (only count, overflow and the used entries are touched).
+void buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin, float tMin,
+                    float tMax, RayIntervals &out);
 
 std::ostream &operator<<(std::ostream &os, const Interval &iv);
 std::ostream &operator<<(std::ostream &os, const RayIntervals &ri);

@@ -32,10 +32,15 @@ constexpr int kMaxSteps = kMaxHits;
 constexpr int kPacket = 16;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+/// Per-ray crossing storage. The array is deliberately left uninitialised (a union):
+/// zero-filling 64 hits per ray cost more than the queries on the reference scene.
 struct HitBuffer {
+    HitBuffer() {}
     int count = 0;
     bool overflow = false;
-    BoundaryHit hits[kMaxHits];
+    union {
+        BoundaryHit hits[kMaxHits];
+    };
 };
 
 /// RTCIntersectContext first, so Embree's context pointer is ours.
@@ -158,6 +163,7 @@ struct ShellScene::Impl {
     SceneData walls;  // bed + walls (Walk with the analytic surface)
     IntervalMethod method = IntervalMethod::AllHits;
     bool plane = false;  // Walk with the analytic surface
+    bool stopAtOpaque = false;
     bool lake = false;   // surface at z = 0, nothing above: the origin state is decidable
     glm::vec3 lo{0.f}, hi{0.f};
     float extent = 1.f;
@@ -249,6 +255,7 @@ struct ShellScene::Impl {
         traceAll1(ray.o, ray.d, ray.tMin, hb);
         if (!consistent(hb.hits, hb.count, origin)) retryShifted(ray, hb, origin);
         finishAllHits(hb, ray, out, origin);
+        truncateAtOpaque(out);
     }
 
     /// Re-traces from origins shifted sideways: horizontally and perpendicular to d, so a
@@ -272,8 +279,17 @@ struct ShellScene::Impl {
         // Traced to +inf: unless known, the ray starts inside iff its first crossing is
         // an exit.
         const int depth = origin >= 0 ? origin : (hb.count > 0 && !hb.hits[0].entering ? 1 : 0);
-        out = buildIntervals(hb.hits, hb.count, depth, ray.tMin, ray.tMax);
+        buildIntervals(hb.hits, hb.count, depth, ray.tMin, ray.tMax, out);
         out.overflow = out.overflow || hb.overflow;
+    }
+
+    void truncateAtOpaque(RayIntervals &out) const noexcept {
+        if (!stopAtOpaque) return;
+        for (int k = 0; k < out.count; ++k)
+            if (out.iv[k].exit == Surface::Bed || out.iv[k].exit == Surface::Wall) {
+                out.count = k + 1;
+                return;
+            }
     }
 
     void allHitsN(const Ray *rays, int n, RayIntervals *out) const noexcept {
@@ -311,6 +327,7 @@ struct ShellScene::Impl {
                 sortHits(hb[i].hits, hb[i].count);
                 if (!consistent(hb[i].hits, hb[i].count, origin)) retryShifted(r, hb[i], origin);
                 finishAllHits(hb[i], r, out[base + i], origin);
+                truncateAtOpaque(out[base + i]);
             }
         }
     }
@@ -388,7 +405,12 @@ struct ShellScene::Impl {
             w.done = true;
             return;
         }
-        w.push(tH, dn < 0.f, prim, tags[prim]);
+        const Surface tag = tags[prim];
+        w.push(tH, dn < 0.f, prim, tag);
+        if (stopAtOpaque && dn >= 0.f && !w.broken && (tag == Surface::Bed || tag == Surface::Wall)) {
+            w.done = true;  // the first opaque exit: nothing behind it is needed
+            return;
+        }
         w.tNext = tH + std::max(w.eps, 1e-6f * std::fabs(tH));
         if (++w.steps >= kMaxSteps || w.tNext > w.tFar) {
             if (w.planePending) {
@@ -407,7 +429,8 @@ struct ShellScene::Impl {
     void walk1(const Ray &ray, RayIntervals &out) const noexcept {
         Walk w;
         if (!startWalk(ray, w)) {
-            out = RayIntervals{};
+            out.count = 0;
+            out.overflow = false;
             return;
         }
         // With the analytic surface the origin state is known from the start.
@@ -447,7 +470,7 @@ struct ShellScene::Impl {
         }
         const int depth = w.originKnown ? int(originInside)
                                         : (w.hb.count > 0 && !w.hb.hits[0].entering ? 1 : 0);
-        out = buildIntervals(w.hb.hits, w.hb.count, depth, ray.tMin, ray.tMax);
+        buildIntervals(w.hb.hits, w.hb.count, depth, ray.tMin, ray.tMax, out);
     }
 
     void walkN(const Ray *rays, int n, RayIntervals *out) const noexcept {
@@ -466,7 +489,7 @@ struct ShellScene::Impl {
                     ++active;
                 } else {
                     w[i].done = true;
-                    if (i < m) out[base + i] = RayIntervals{};
+                    if (i < m) out[base + i].count = 0, out[base + i].overflow = false;
                 }
             }
             RTCIntersectContext ctx;
@@ -555,6 +578,7 @@ ShellScene::ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
             break;
         }
         m_impl->lake = lakeShape;
+        m_impl->stopAtOpaque = options.stopAtOpaque;
         m_impl->plane = planeOk && m_impl->method == IntervalMethod::Walk;
         m_impl->full = buildScene(device, mesh, false);
         if (m_impl->plane) m_impl->walls = buildScene(device, mesh, true);

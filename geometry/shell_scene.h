@@ -38,6 +38,10 @@ struct ShellSceneOptions {
     /// Use the plane z = 0 for the WaterSurface triangles (Walk only). Ignored (off) when
     /// the mesh's WaterSurface triangles are not all exactly at z = 0.
     bool analyticSurface = true;
+    /// Stop each ray at the first interval that leaves through the Bed or a Wall (the
+    /// renderer treats those as opaque): later intervals are not reported, which saves the
+    /// queries past the bed. Off: every interval of the ray.
+    bool stopAtOpaque = false;
 };
 
 /// Move-only owner of an Embree scene built over a ShellMesh (RTC_SCENE_FLAG_ROBUST,
