@@ -7,10 +7,13 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include "geometry/embree_device.h"
 #include "geometry/error.h"
+#include "geometry/shell_scene.h"
 #include "render/image_io.h"
 #include "render/render_frame.h"
 #include "render/volume.h"
+#include "tests/geometry/shell_fixtures.h"
 #include "tests/support/render_fixtures.h"
 
 using namespace lakecast;
@@ -176,4 +179,56 @@ TEST_CASE("a FrameCache reuses the rays across time steps and notices a new came
     const Framebuffer m1 = renderFrame(next, scene.tf, nullptr, moved, s, &st, &cache);
     CHECK(!st.cachedRays);
     CHECK(m1.rgba == renderFrame(next, scene.tf, nullptr, moved, s).rgba);
+}
+
+TEST_CASE("with a shell, nothing outside it contributes and the medium is exact inside",
+          "[render][embree]") {
+    // Grid box [0, 400]^2 x [-60, 0]; the shell is a smaller box inside it.
+    const GridGeometry g = test::boxLake(8, 8, 4, 50.f, 6.f);
+    Volume vol(g, 10.f);
+    vol.setValues(test::fillValues(g, [](int, int, int) { return 0.5f; }));
+    const float alpha = 0.25f;
+    const TfTable tf = test::constantTf(alpha, glm::vec3(0.3f, 0.5f, 0.7f), vol.smallestSpacing());
+    ShellMesh mesh = test::unitCube();
+    const glm::vec3 lo(110.f, 90.f, -60.f), hi(290.f, 330.f, 0.f);
+    for (glm::vec3 &v : mesh.vertices) v = lo + v * (hi - lo);
+    mesh.surface[0] = mesh.surface[1] = Surface::Bed;           // z = 0 face of the cube
+    mesh.surface[2] = mesh.surface[3] = Surface::WaterSurface;  // z = 1 face
+    mesh.exaggeration = 10.f;
+    const EmbreeDevice device;
+    const ShellScene shell(device, mesh);
+    const Camera top = namedView("top", vol.renderBounds(), 1.f);
+    RenderSettings s;
+    s.width = s.height = 48;
+    s.transparentBackground = true;
+    s.drawBed = s.drawWalls = false;
+    s.earlyExit = 1.f;
+    const float expected = 1.f - std::pow(1.f - alpha, 60.f / vol.smallestSpacing());
+    for (auto marcher : {RenderSettings::Marcher::Scalar, RenderSettings::Marcher::Simd}) {
+        s.marcher = marcher;
+        RenderStats st;
+        const Framebuffer fb = renderFrame(vol, tf, &shell, top, s, &st);
+        CHECK(st.raysInWater > 0u);
+        const CameraRays rays(top, s.width, s.height);
+        int inside = 0, outside = 0;
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                glm::vec3 o, d;
+                rays.ray(x + 0.5f, y + 0.5f, o, d);
+                const glm::vec4 c = fb.at(x, y);
+                const bool in = o.x > lo.x + 1.f && o.x < hi.x - 1.f && o.y > lo.y + 1.f && o.y < hi.y - 1.f;
+                const bool out = o.x < lo.x - 1.f || o.x > hi.x + 1.f || o.y < lo.y - 1.f || o.y > hi.y + 1.f;
+                CAPTURE(x, y, o.x, o.y);
+                if (out) {
+                    ++outside;
+                    CHECK(c == glm::vec4(0.f));
+                } else if (in) {
+                    ++inside;
+                    CHECK(c.a == Approx(expected).margin(1e-4));
+                    CHECK(c.b == Approx(expected * 0.7f).margin(1e-4));
+                }
+            }
+        CHECK(inside > 300);
+        CHECK(outside > 300);
+    }
 }
