@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -50,6 +51,7 @@ FieldStats fieldStats(const Dataset &ds) {
 
 std::string num(double v, int prec = 6) {
     if (!std::isfinite(v)) return "nan";
+    if (std::abs(v) >= 1e5 && std::abs(v) < 1e12) prec = std::max(prec, 10);  // coordinates
     char b[64];
     std::snprintf(b, sizeof b, "%.*g", prec, v);
     return b;
@@ -105,6 +107,52 @@ std::string stepText(const Dataset &ds) {
 
 std::string verticalKind(const GridGeometry &g) {
     return g.vertical == VerticalKind::Sigma ? "sigma" : "z-level";
+}
+
+void printVariables(std::ostream &out, const std::vector<VariableSummary> &vars,
+                    const std::string &fieldName, bool noRanges) {
+    out << "\nvariables" << (noRanges ? "" : " (unpacked ranges over valid values; mask not applied)")
+        << "\n";
+    std::string scalars;
+    for (const auto &v : vars) {
+        if (v.dims.empty()) {  // model parameters: one compact line
+            scalars += (scalars.empty() ? "" : ", ") + v.name;
+            if (v.hasRange) scalars += " = " + num(v.minValue);
+            continue;
+        }
+        out << "  " << v.name << dimsText(v.dims) << "  " << v.type << (v.packed ? " packed" : "");
+        if (!v.units.empty()) out << "  [" << v.units << "]";
+        if (v.hasRange) {
+            out << "  " << num(v.minValue) << " .. " << num(v.maxValue);
+            if (v.validCount < v.totalCount)
+                out << "  fill " << num(100.0 * double(v.totalCount - v.validCount) / double(v.totalCount), 3)
+                    << " %";
+        } else if (!noRanges && v.totalCount) {
+            out << "  (no valid values)";
+        }
+        if (v.name == fieldName) out << "  <- field";
+        out << "\n";
+    }
+    if (!scalars.empty()) {
+        // Wrap the scalar list at ~100 columns.
+        out << "  scalars: ";
+        std::size_t col = 11;
+        std::istringstream in(scalars);
+        bool firstItem = true;
+        for (std::string item; std::getline(in, item, ',');) {
+            if (!item.empty() && item.front() == ' ') item.erase(0, 1);
+            if (!firstItem) out << ", ";
+            if (!firstItem && col + item.size() > 100) {
+                out << "\n           ";
+                col = 11;
+            }
+            out << item;
+            col += item.size() + 2;
+            firstItem = false;
+        }
+        out << "\n";
+    }
+
 }
 
 void printText(const Dataset &ds, const InfoOptions &o) {
@@ -193,52 +241,43 @@ void printText(const Dataset &ds, const InfoOptions &o) {
             out << "  units: \"" << l.timeUnits << "\", calendar " << l.calendar << "\n";
     }
 
-    out << "\nvariables" << (o.noRanges ? "" : " (unpacked ranges over valid values; mask not applied)")
-        << "\n";
-    std::string scalars;
-    for (const auto &v : ds.variables(!o.noRanges)) {
-        if (v.dims.empty()) {  // model parameters: one compact line
-            scalars += (scalars.empty() ? "" : ", ") + v.name;
-            if (v.hasRange) scalars += " = " + num(v.minValue);
-            continue;
-        }
-        out << "  " << v.name << dimsText(v.dims) << "  " << v.type << (v.packed ? " packed" : "");
-        if (!v.units.empty()) out << "  [" << v.units << "]";
-        if (v.hasRange) {
-            out << "  " << num(v.minValue) << " .. " << num(v.maxValue);
-            if (v.validCount < v.totalCount)
-                out << "  fill " << num(100.0 * double(v.totalCount - v.validCount) / double(v.totalCount), 3)
-                    << " %";
-        } else if (!o.noRanges && v.totalCount) {
-            out << "  (no valid values)";
-        }
-        if (v.name == f.name) out << "  <- field";
-        out << "\n";
-    }
-    if (!scalars.empty()) {
-        // Wrap the scalar list at ~100 columns.
-        out << "  scalars: ";
-        std::size_t col = 11;
-        std::istringstream in(scalars);
-        bool firstItem = true;
-        for (std::string item; std::getline(in, item, ',');) {
-            if (!item.empty() && item.front() == ' ') item.erase(0, 1);
-            if (!firstItem) out << ", ";
-            if (!firstItem && col + item.size() > 100) {
-                out << "\n           ";
-                col = 11;
-            }
-            out << item;
-            col += item.size() + 2;
-            firstItem = false;
-        }
-        out << "\n";
-    }
+    printVariables(out, ds.variables(!o.noRanges), f.name, o.noRanges);
 
     if (!l.notes.empty()) {
         out << "\nnotes\n";
         for (const auto &n : l.notes) out << "  - " << n << "\n";
     }
+}
+
+/// A NetCDF file without a (time?, layer, y, x) field: what is in it, and why it cannot be rendered.
+void printFileOnly(const FileSummary &f, const std::string &why, const InfoOptions &o) {
+    std::ostream &out = std::cout;
+    if (o.json) {
+        out << "{\n  \"path\": " << jsonString(f.path) << ",\n  \"field\": null,\n  \"error\": "
+            << jsonString(why) << ",\n  \"dimensions\": [";
+        for (std::size_t d = 0; d < f.dimensions.size(); ++d)
+            out << (d ? ", " : "") << "{\"name\": " << jsonString(f.dimensions[d].name)
+                << ", \"length\": " << f.dimensions[d].length << "}";
+        out << "],\n  \"variables\": [";
+        for (std::size_t v = 0; v < f.variables.size(); ++v) {
+            const auto &x = f.variables[v];
+            out << (v ? "," : "") << "\n    {\"name\": " << jsonString(x.name) << ", \"type\": "
+                << jsonString(x.type) << ", \"units\": " << jsonString(x.units);
+            if (x.hasRange) out << ", \"min\": " << jsonNum(x.minValue) << ", \"max\": " << jsonNum(x.maxValue);
+            out << "}";
+        }
+        out << "\n  ]\n}\n";
+        return;
+    }
+    out << "dataset   " << f.path << "\n";
+    for (const auto &a : f.globalAttributes)
+        if (a.name == "title" || a.name == "Conventions" || a.name == "source")
+            out << "  " << a.name << ": " << a.value << "\n";
+    out << "\ndimensions\n";
+    for (const auto &d : f.dimensions)
+        out << "  " << d.name << " = " << d.length << (d.unlimited ? " (unlimited)" : "") << "\n";
+    out << "\nfield\n  none: lakecast renders 3D/4D fields (time?, layer, y, x); this file has none\n";
+    printVariables(out, f.variables, "", o.noRanges);
 }
 
 void printJson(const Dataset &ds, const InfoOptions &o) {
@@ -343,7 +382,19 @@ void addInfoCommand(CLI::App &app) {
     cmd->add_flag("--no-ranges", opts->noRanges, "skip reading the data for value ranges (fast)");
     cmd->callback([opts] {
         const std::string path = opts->path.empty() ? demoDatasetPath() : opts->path;
-        const Dataset ds = Dataset::open(path, opts->dataset);
+        std::optional<Dataset> opened;
+        try {
+            opened.emplace(Dataset::open(path, opts->dataset));
+        } catch (const Error &e) {
+            // No renderable field and none asked for: still describe the file.
+            if (!opts->dataset.variable.empty() ||
+                std::string(e.what()).find("no 3D or 4D field") == std::string::npos)
+                throw;
+            printFileOnly(Dataset::summarizeFile(path, !opts->noRanges), e.what(), *opts);
+            std::cout.flush();
+            return;
+        }
+        const Dataset &ds = *opened;
         if (opts->json)
             printJson(ds, *opts);
         else

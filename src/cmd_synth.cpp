@@ -23,8 +23,6 @@ void addSynthCommand(CLI::App &app) {
     cmd->add_option("--outline", opts->outlineSource,
                     "vector file with the lake outline (default: ../shared/realdata/natural-earth-"
                     "lakes/ne_10m_lakes.json if present, else data/demo/chaohu_shoreline.geojson)");
-    cmd->add_option("--feature", opts->featureName, "feature name in the outline file")
-        ->capture_default_str();
     cmd->callback([opts] {
         const auto t0 = std::chrono::steady_clock::now();
         const SynthReport r = writeDemoData(*opts);

@@ -282,6 +282,8 @@ struct Dataset::Impl {
     ~Impl() {
         if (nc >= 0) nc_close(nc);
     }
+    /// Opens the file and reads dimensions, global attributes and the variable list.
+    void openHeader(const std::string &path);
 
     std::string where(const std::string &var = {}) const {
         return var.empty() ? "'" + path + "'" : "'" + path + "': variable '" + var + "'";
@@ -476,9 +478,13 @@ struct Dataset::Impl {
                 roles = r;
             }
         }
-        if (!field)
+        if (!field) {
+            const auto d = dataVariables();
+            std::string list;
+            for (std::size_t i = 0; i < d.size(); ++i) list += (i ? ", " : "") + d[i];
             throw Error(where() + ": no 3D or 4D field (time?, layer, y, x) found; data variables: " +
-                        availableList());
+                        (list.empty() ? std::string("(none)") : list));
+        }
     }
 
     std::string dimOf(Role role) const {
@@ -1011,7 +1017,7 @@ struct Dataset::Impl {
             check(nc_get_vara_double(nc, v.id, start.data(), count.data(), raw.data()),
                   "reading variable '" + v.name + "'");
             for (double r : raw) {
-                const float x = p.unpack(r);
+                const double x = p.unpackDouble(r);
                 if (std::isnan(x)) continue;
                 ++valid;
                 lo = std::min(lo, double(x));
@@ -1034,30 +1040,29 @@ Dataset::~Dataset() = default;
 Dataset::Dataset(Dataset &&) noexcept = default;
 Dataset &Dataset::operator=(Dataset &&) noexcept = default;
 
-Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
+void Dataset::Impl::openHeader(const std::string &filePath) {
+    Impl &m = *this;
     namespace fs = std::filesystem;
     std::error_code ec;
-    if (!fs::exists(path, ec))
-        throw Error("'" + path + "': file not found (expected a NetCDF dataset)");
-    if (fs::is_directory(path, ec))
-        throw Error("'" + path + "': is a directory (expected a NetCDF file)");
+    if (!fs::exists(filePath, ec))
+        throw Error("'" + filePath + "': file not found (expected a NetCDF dataset)");
+    if (fs::is_directory(filePath, ec))
+        throw Error("'" + filePath + "': is a directory (expected a NetCDF file)");
     {
-        std::ifstream probe(path, std::ios::binary);
-        if (!probe) throw Error("'" + path + "': cannot be read (permission denied?)");
+        std::ifstream probe(filePath, std::ios::binary);
+        if (!probe) throw Error("'" + filePath + "': cannot be read (permission denied?)");
     }
-    Dataset ds;
-    Impl &m = *ds.m_impl;
-    m.path = path;
-    const int st = nc_open(path.c_str(), NC_NOWRITE, &m.nc);
+    m.path = filePath;
+    const int st = nc_open(filePath.c_str(), NC_NOWRITE, &m.nc);
     if (st != NC_NOERR) {
         m.nc = -1;
         if (st == NC_EHDFERR)
-            throw Error("'" + path + "': not a readable NetCDF file (the HDF5 layer failed: a "
+            throw Error("'" + filePath + "': not a readable NetCDF file (the HDF5 layer failed: a "
                         "damaged or truncated netCDF-4 file?)");
         if (st == NC_ENOTNC || st == NC_ENOTBUILT)
-            throw Error("'" + path + "': not a NetCDF file (expected netCDF-3 or netCDF-4/HDF5; "
+            throw Error("'" + filePath + "': not a NetCDF file (expected netCDF-3 or netCDF-4/HDF5; "
                         "netCDF-C says: " + nc_strerror(st) + ")");
-        throw Error("'" + path + "': cannot open as NetCDF: " + nc_strerror(st));
+        throw Error("'" + filePath + "': cannot open as NetCDF: " + nc_strerror(st));
     }
     // Dimensions, global attributes, variables.
     int ndims = 0, nvars = 0, ngatts = 0, unlim = -1;
@@ -1097,7 +1102,12 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
         }
         m.vars.push_back(std::move(var));
     }
+}
 
+Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
+    Dataset ds;
+    Impl &m = *ds.m_impl;
+    m.openHeader(path);
     m.chooseField(options);
     m.summary = m.summarize(*m.field);
     m.pack = readPacking(m.nc, m.field->id, m.field->type);
@@ -1195,5 +1205,20 @@ std::vector<VariableSummary> Dataset::variables(bool withRanges) const {
 }
 
 std::vector<std::string> Dataset::dataVariableNames() const { return m_impl->dataVariables(); }
+
+FileSummary Dataset::summarizeFile(const std::string &path, bool withRanges) {
+    Impl m;
+    m.openHeader(path);
+    FileSummary f;
+    f.path = path;
+    f.dimensions = m.dims;
+    f.globalAttributes = m.globals;
+    for (const auto &v : m.vars) {
+        VariableSummary s = m.summarize(v);
+        if (withRanges) m.computeRange(v, s);
+        f.variables.push_back(std::move(s));
+    }
+    return f;
+}
 
 }  // namespace lakecast

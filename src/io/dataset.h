@@ -53,6 +53,14 @@ struct FieldLayout {
     std::vector<std::string> notes;  // approximations and ignored attributes, for the user
 };
 
+/// The file-level contents, for files without a renderable field (see Dataset::summarizeFile).
+struct FileSummary {
+    std::string path;
+    std::vector<DimensionSummary> dimensions;
+    std::vector<AttributeSummary> globalAttributes;
+    std::vector<VariableSummary> variables;
+};
+
 /// An open CF NetCDF file and one chosen scalar field on a (time, layer, y, x) grid.
 /// Memory is bounded by one time step: readStep() reads only that step.
 class Dataset {
@@ -82,6 +90,9 @@ class Dataset {
     std::vector<VariableSummary> variables(bool withRanges) const;
     /// Names of the data variables (not coordinates), as listed in error messages.
     std::vector<std::string> dataVariableNames() const;
+    /// Dimensions, global attributes and variables of any NetCDF file (no field needed).
+    /// Throws lakecast::Error for a missing or non-NetCDF file.
+    static FileSummary summarizeFile(const std::string &path, bool withRanges);
 
   private:
     Dataset();

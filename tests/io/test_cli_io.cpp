@@ -75,6 +75,27 @@ TEST_CASE("info: bad inputs give one message and exit status 2", "[io][cli]") {
     }
 }
 
+TEST_CASE("info describes a file without a 3D field instead of failing", "[io][cli]") {
+    TempDir dir("cli2d");
+    const std::string p = dir.file("bathy.nc");
+    {
+        lakecast::test::NcOut f(p);
+        const int dy = f.dim("y", 2), dx = f.dim("x", 3);
+        const int v = f.var("h", NC_FLOAT, {dy, dx});
+        f.text(v, "units", "m");
+        f.endDef();
+        f.put(v, {1, 2, 3, 4, 5, 6});
+        f.close();
+    }
+    const Run r = run("info " + p);
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK(r.out.find("none: lakecast renders 3D/4D fields") != std::string::npos);
+    CHECK(r.out.find("h(y, x)  float  [m]  1 .. 6") != std::string::npos);
+    // Asking for that 2D variable as the field is still a wrong-rank error.
+    checkOneError(run("info " + p + " --var h"), "found 2 dimensions (y, x)");
+}
+
 TEST_CASE("info describes the demo dataset (text and JSON)", "[io][cli]") {
     const Run t = run("info " + kDemo);
     INFO(t.out);
