@@ -145,14 +145,19 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
     HWY_ALIGN float dxs[kMaxLanes], dys[kMaxLanes], dzs[kMaxLanes];
     HWY_ALIGN float ts[kMaxLanes], dss[kMaxLanes];
     HWY_ALIGN float cr[kMaxLanes], cg[kMaxLanes], cb[kMaxLanes], ca[kMaxLanes];
+    // The sample grid of each lane's current span, for the vector fast path: while a lane is
+    // `regular` (regF = 1) its next sample is t = tg + (n + jit) dt inside [a, b).
+    HWY_ALIGN float tgA[kMaxLanes], jitA[kMaxLanes], nA[kMaxLanes], aA[kMaxLanes], bA[kMaxLanes];
+    HWY_ALIGN float regF[kMaxLanes];
+    HWY_ALIGN std::int32_t samples[kMaxLanes];
     int rayOf[kMaxLanes];
-    std::uint32_t samples[kMaxLanes];
     SampleCursor cursor[kMaxLanes];
     int nextRay = 0;
 
     auto assign = [&](std::size_t l) {
         if (nextRay >= n) {
             rayOf[l] = -1;
+            regF[l] = 0.f;
             ox[l] = oy[l] = oz[l] = dxs[l] = dys[l] = dzs[l] = 0.f;
             ts[l] = dss[l] = 0.f;
             cr[l] = cg[l] = cb[l] = ca[l] = 0.f;
@@ -160,6 +165,7 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         }
         const MarchRay &r = rays[nextRay];
         rayOf[l] = nextRay++;
+        regF[l] = 0.f;
         ox[l] = r.o.x;
         oy[l] = r.o.y;
         oz[l] = r.o.z;
@@ -173,7 +179,10 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         samples[l] = 0;
         cursor[l] = SampleCursor{};
     };
-    for (std::size_t l = 0; l < lanes; ++l) assign(l);
+    for (std::size_t l = 0; l < lanes; ++l) {
+        tgA[l] = jitA[l] = nA[l] = aA[l] = bA[l] = 0.f;
+        assign(l);
+    }
 
     // Constants of the classification and the shading
     const bool rangeOk = tf.hi > tf.lo;
@@ -187,28 +196,61 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
     const VF invRef = hn::Set(df, tf.invRefLength);
     const VF maxAlpha = hn::Set(df, kMaxAlpha);
     const VF invE = hn::Set(df, vol.invExaggeration);
+    const VF dtV = hn::Set(df, p.dt), halfDtV = hn::Set(df, 0.5f * p.dt);
+    const VF earlyExitV = hn::Set(df, p.earlyExit);
     const VF hx = hn::Set(df, p.gradH[0]), hy = hn::Set(df, p.gradH[1]), hz = hn::Set(df, p.gradH[2]);
 
     for (;;) {
-        // Bookkeeping per lane: next sample, or retire the ray and refill the lane
-        bool any = false;
-        for (std::size_t l = 0; l < lanes; ++l) {
-            while (rayOf[l] >= 0) {
-                float t, ds;
-                if (ca[l] < p.earlyExit && cursor[l].next(rays[rayOf[l]], p.dt, t, ds)) {
-                    ts[l] = t;
-                    dss[l] = ds;
-                    ++samples[l];
-                    any = true;
-                    break;
+        // Next sample of every lane. Fast path (vector): the next grid point of a regular lane
+        // inside its current span, the same arithmetic as SampleCursor::next.
+        const VF nv = hn::Load(df, nA), bv = hn::Load(df, bA), spanA = hn::Load(df, aA);
+        const VF tFast = hn::Add(hn::Load(df, tgA), hn::Mul(hn::Add(nv, hn::Load(df, jitA)), dtV));
+        const MF fast = hn::And(hn::And(hn::Load(df, regF) > zero, tFast < bv),
+                                hn::Load(df, ca) < earlyExitV);
+        const VF lower = hn::IfThenElse(hn::Sub(tFast, dtV) < spanA, spanA, hn::Sub(tFast, halfDtV));
+        const VF upper = hn::IfThenElse(hn::Add(tFast, dtV) >= bv, bv, hn::Add(tFast, halfDtV));
+        hn::Store(hn::IfThenElse(fast, tFast, hn::Load(df, ts)), df, ts);
+        hn::Store(hn::IfThenElse(fast, hn::Sub(upper, lower), hn::Load(df, dss)), df, dss);
+        hn::Store(hn::Add(nv, hn::IfThenElseZero(fast, oneF)), df, nA);
+        const auto fastI = hn::RebindMask(di, fast);
+        hn::Store(hn::Add(hn::Load(di, samples), hn::IfThenElseZero(fastI, hn::Set(di, 1))), di, samples);
+        bool any = !hn::AllFalse(df, fast);
+        if (!hn::AllTrue(df, fast)) {
+            HWY_ALIGN float fastF[kMaxLanes];
+            hn::Store(hn::IfThenElseZero(fast, oneF), df, fastF);
+            // Slow path (scalar): span changes, spans too short for a grid point, early exit;
+            // a finished ray writes its result and the lane takes the next ray
+            for (std::size_t l = 0; l < lanes; ++l) {
+                if (fastF[l] != 0.f) continue;
+                if (regF[l] != 0.f) cursor[l].n = int(nA[l]);
+                while (rayOf[l] >= 0) {
+                    const MarchRay &ray = rays[rayOf[l]];
+                    float t, ds;
+                    if (ca[l] < p.earlyExit && cursor[l].next(ray, p.dt, t, ds)) {
+                        ts[l] = t;
+                        dss[l] = ds;
+                        ++samples[l];
+                        any = true;
+                        if (!cursor[l].fresh) {  // a grid point: the fast path continues
+                            regF[l] = 1.f;
+                            nA[l] = float(cursor[l].n);
+                            aA[l] = ray.spans[cursor[l].span].t0;
+                            bA[l] = ray.spans[cursor[l].span].t1;
+                            tgA[l] = ray.tGrid;
+                            jitA[l] = ray.jitter;
+                        } else {
+                            regF[l] = 0.f;
+                        }
+                        break;
+                    }
+                    MarchResult &res = out[rayOf[l]];
+                    res.c = glm::vec3(cr[l], cg[l], cb[l]);
+                    res.a = ca[l];
+                    res.samples = std::uint32_t(samples[l]);
+                    assign(l);
                 }
-                MarchResult &res = out[rayOf[l]];
-                res.c = glm::vec3(cr[l], cg[l], cb[l]);
-                res.a = ca[l];
-                res.samples = samples[l];
-                assign(l);
+                if (rayOf[l] < 0) dss[l] = 0.f;
             }
-            if (rayOf[l] < 0) dss[l] = 0.f;
         }
         if (!any) break;
 
