@@ -13,6 +13,7 @@ add_executable(lakecast_tests
     geometry/test_shell_builder.cpp
     geometry/test_ray_intervals.cpp
     geometry/test_shell_scene.cpp
+    geometry/test_lake_shell.cpp
     # -- transfer functions
     render/test_histogram.cpp
     render/test_palette.cpp
@@ -21,11 +22,11 @@ add_executable(lakecast_tests
     render/test_text.cpp
     render/test_tf_cli.cpp
     # -- renderer
-    render/test_simd.cpp
     render/test_volume.cpp
     render/test_camera.cpp
     render/test_marcher.cpp
     render/test_render_frame.cpp
+    render/test_simd.cpp
 )
 target_link_libraries(lakecast_tests PRIVATE lakecast_io lakecast_render lakecast_geometry
     Catch2::Catch2WithMain netCDF::netcdf OpenImageIO::OpenImageIO lakecast_warnings)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <cpl_error.h>
+#include <cpl_vsi.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
@@ -34,7 +35,10 @@ class QuietGdal {
     ~QuietGdal() { CPLPopErrorHandler(); }
     static std::string lastError() {
         const char *m = CPLGetLastErrorMsg();
-        return m && *m ? std::string(" (GDAL: ") + m + ")" : std::string();
+        if (!m || !*m) return std::string();
+        std::string msg = m;
+        if (msg.size() > 240) msg = msg.substr(0, 240) + "...";
+        return " (GDAL: " + msg + ")";
     }
 };
 
@@ -116,6 +120,8 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
                         const LakeFrame &frame) {
     registerGdal();
     QuietGdal quiet;
+    VSIStatBufL st;
+    if (VSIStatL(path.c_str(), &st) != 0) throw Error(path + ": shoreline file not found");
     DatasetPtr ds(static_cast<GDALDataset *>(
         GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
     if (!ds)
@@ -189,6 +195,8 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
     }
     Shoreline s;
     appendPolygons(chosen->GetGeometryRef(), s);
+    if (s.polygons.empty())
+        throw Error(path + ": the chosen feature has an empty geometry (no polygon)");
 
     // Reproject into the grid's CRS, then move to the lake-local origin (double).
     auto dst = frameCrs(frame, path);
@@ -204,9 +212,14 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
     std::unique_ptr<OGRCoordinateTransformation, TransformDeleter> ct;
     if (src && dst && !src->IsSame(dst.get())) {
         ct.reset(OGRCreateCoordinateTransformation(src.get(), dst.get()));
-        if (!ct)
+        if (!ct) {
+            const glm::dvec2 q = s.polygons[0].outer.points.empty() ? glm::dvec2(0.0)
+                                                                     : s.polygons[0].outer.points[0];
             throw Error(path + ": cannot transform the shoreline from " + crsName(*src) +
-                        " to the grid's CRS " + crsName(*dst) + QuietGdal::lastError());
+                        " to the grid's CRS " + crsName(*dst) + " (" + ringName(0, -1) +
+                        ", vertex 0 at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
+                        "))" + QuietGdal::lastError());
+        }
     }
     for (std::size_t p = 0; p < s.polygons.size(); ++p) {
         for (int h = -1; h < int(s.polygons[p].holes.size()); ++h) {
@@ -236,6 +249,8 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
 Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame) {
     registerGdal();
     QuietGdal quiet;
+    VSIStatBufL st;
+    if (VSIStatL(path.c_str(), &st) != 0) throw Error(path + ": bathymetry file not found");
     DatasetPtr ds(static_cast<GDALDataset *>(
         GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
     if (!ds)
