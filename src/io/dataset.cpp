@@ -528,6 +528,46 @@ struct Dataset::Impl {
         return out;
     }
 
+    /// A variable on the field's (y, x) dimensions (plus singleton dims).
+    bool onFieldGrid(const NcVar &v) const {
+        int n = 0;
+        for (std::size_t d = 0; d < v.dims.size(); ++d) {
+            if (v.dims[d] == layout.yDim || v.dims[d] == layout.xDim) ++n;
+            else if (v.shape[d] != 1) return false;
+        }
+        return n == 2;
+    }
+
+    /// A 2D variable on a neighbouring (staggered, e.g. ROMS rho vs u/v) grid: used as is
+    /// when it has the same shape, averaged over neighbours when it has one more row or
+    /// column. Returns false (and leaves out empty) when it does not fit.
+    bool readStaggered(const NcVar &v, std::vector<float> &out, std::string &how) const {
+        std::vector<std::size_t> big;
+        for (std::size_t d = 0; d < v.dims.size(); ++d)
+            if (v.shape[d] != 1) big.push_back(d);
+        if (big.size() != 2) return false;
+        const Role r0 = roleOfDim(v.dims[big[0]]), r1 = roleOfDim(v.dims[big[1]]);
+        const bool yFirst = !(r0 == Role::X && r1 == Role::Y);
+        const std::size_t vy = v.shape[yFirst ? big[0] : big[1]], vx = v.shape[yFirst ? big[1] : big[0]];
+        const std::size_t ny = std::size_t(grid.ny), nx = std::size_t(grid.nx);
+        const int ax = vx == nx + 1 && vy == ny ? 1 : 0, ay = vy == ny + 1 && vx == nx ? 1 : 0;
+        if (!((vx == nx && vy == ny) || ax || ay)) return false;
+        const auto raw = readAll(v);
+        const auto at = [&](std::size_t j, std::size_t i) {
+            return yFirst ? raw[j * vx + i] : raw[i * vy + j];
+        };
+        out.assign(grid.columnCount(), kNaN);
+        for (int j = 0; j < grid.ny; ++j)
+            for (int i = 0; i < grid.nx; ++i) {
+                const std::size_t jf = std::size_t(layout.flippedY ? grid.ny - 1 - j : j);
+                const std::size_t iff = std::size_t(layout.flippedX ? grid.nx - 1 - i : i);
+                out[grid.columnIndex(i, j)] = 0.5f * (at(jf, iff) + at(jf + ay, iff + ax));
+            }
+        how = ax || ay ? "averaged from the neighbouring " + joinDims(v.dims) + " points"
+                       : "taken from " + joinDims(v.dims) + " at the same indices (approximation)";
+        return true;
+    }
+
     const NcVar *find2D(const std::string &explicitName, const char *what,
                         std::initializer_list<const char *> names, const char *snPart) const {
         if (!explicitName.empty()) {
@@ -537,14 +577,7 @@ struct Dataset::Impl {
                             "' not found; available: " + availableList());
             return v;
         }
-        const auto onGrid = [&](const NcVar &v) {
-            int n = 0;
-            for (std::size_t d = 0; d < v.dims.size(); ++d) {
-                if (v.dims[d] == layout.yDim || v.dims[d] == layout.xDim) ++n;
-                else if (v.shape[d] != 1) return false;
-            }
-            return n == 2;
-        };
+        const auto onGrid = [&](const NcVar &v) { return onFieldGrid(v); };
         for (const char *n : names)
             for (const auto &v : vars)
                 if (lower(v.name) == n && onGrid(v) && isNumeric(v.type)) return &v;
@@ -638,9 +671,35 @@ struct Dataset::Impl {
             if (!lon && (sn == "longitude" || isDegreesEast(u) || startsWith(ln, "lon"))) lon = v;
             else if (!lat && (sn == "latitude" || isDegreesNorth(u) || startsWith(ln, "lat"))) lat = v;
         }
+        const auto degenerate = [](const std::vector<float> &v) {
+            float lo = INFINITY, hi = -INFINITY;
+            for (float x : v)
+                if (std::isfinite(x)) {
+                    lo = std::min(lo, x);
+                    hi = std::max(hi, x);
+                }
+            return !(hi > lo);
+        };
         if (lon && lat) {
-            setupCurvilinear(*lon, *lat);
-            return;
+            auto lo = readColumns(*lon), la = readColumns(*lat);
+            if (!degenerate(lo) && !degenerate(la)) {
+                setupCurvilinear(lo, la, lon->name, lat->name);
+                return;
+            }
+            layout.notes.push_back("'" + lon->name + "'/'" + lat->name +
+                                   "' are constant (cut from a larger grid?): not usable");
+        }
+        // Staggered fields (ROMS u/v): fall back to the rho-point lon/lat.
+        const NcVar *lr = find("lon_rho"), *ar = find("lat_rho");
+        if (lr && ar && lr != lon) {
+            std::vector<float> lo, la;
+            std::string how;
+            if (readStaggered(*lr, lo, how) && readStaggered(*ar, la, how) && !degenerate(lo) &&
+                !degenerate(la)) {
+                layout.notes.push_back("horizontal positions from 'lon_rho'/'lat_rho', " + how);
+                setupCurvilinear(lo, la, lr->name, ar->name);
+                return;
+            }
         }
         grid.dx = grid.dy = 1.f;
         grid.x0 = float(-0.5 * (grid.nx - 1));
@@ -668,8 +727,9 @@ struct Dataset::Impl {
         grid.originX = grid.originY = 0.0;
     }
 
-    void setupCurvilinear(const NcVar &lonV, const NcVar &latV) {
-        auto lon = readColumns(lonV), lat = readColumns(latV);  // grid order, no flips yet
+    void setupCurvilinear(const std::vector<float> &lon, const std::vector<float> &lat,
+                          const std::string &lonName, const std::string &latName) {
+        // lon, lat: grid order, no flips yet
         const int nx = grid.nx, ny = grid.ny;
         double lon0 = 0, lat0 = 0;
         std::size_t n = 0;
@@ -679,7 +739,7 @@ struct Dataset::Impl {
                 lat0 += lat[c];
                 ++n;
             }
-        if (n == 0) throw Error(where(lonV.name) + ": no valid longitude values");
+        if (n == 0) throw Error(where(lonName) + ": no valid longitude values");
         lon0 /= double(n);
         lat0 /= double(n);
         const double k = kPi / 180.0 * kEarthRadius, cl = std::cos(lat0 * kPi / 180.0);
@@ -703,7 +763,13 @@ struct Dataset::Impl {
                 by += ey;
                 ++cyn;
             }
-        const double dx = cxn ? sxi / cxn : 1.0, dy = cyn ? sxj / cyn : 1.0;
+        double dx = cxn ? sxi / cxn : 1.0, dy = cyn ? sxj / cyn : 1.0;
+        if (!(dx > 0) || !std::isfinite(dx) || !(dy > 0) || !std::isfinite(dy)) {
+            layout.notes.push_back("lon/lat '" + lonName + "'/'" + latName +
+                                   "' give no usable spacing: unit spacing (1 m) assumed");
+            dx = dx > 0 && std::isfinite(dx) ? dx : 1.0;
+            dy = dy > 0 && std::isfinite(dy) ? dy : 1.0;
+        }
         const double angle = std::atan2(ay, ax) * 180.0 / kPi;
         // Is the j direction to the left of the i direction (counter-clockwise)?
         const double cross = ax * by - ay * bx;
@@ -714,8 +780,7 @@ struct Dataset::Impl {
         grid.y0 = float(-0.5 * (ny - 1) * dy);
         setLocalEquirectangular(lon0, lat0);
         layout.curvilinear = true;
-        layout.horizontalDescription = "curvilinear 2D lon/lat ('" + lonV.name + "', '" + latV.name +
-                                       "')";
+        layout.horizontalDescription = "curvilinear 2D lon/lat ('" + lonName + "', '" + latName + "')";
         layout.notes.push_back(
             "curvilinear lon/lat grid approximated by a regular grid of mean spacing dx = " +
             fmtNum(dx) + " m, dy = " + fmtNum(dy) + " m (local equirectangular projection about lon " +
@@ -780,7 +845,7 @@ struct Dataset::Impl {
         water.assign(nc2, 1);
         const NcVar *mask = find2D(o.maskVariable, "mask",
                                    {"mask_rho", "mask", "land_mask", "landmask", "lsm", "wetdry_mask",
-                                    "mask_water", "watermask", "tmask"},
+                                    "mask_water", "watermask", "tmask", "mask_u", "mask_v"},
                                    nullptr);
         if (mask) {
             const auto m = readColumns(*mask);
@@ -808,8 +873,21 @@ struct Dataset::Impl {
                         "sea_floor_depth");
         }
         grid.depth.assign(nc2, kNaN);
+        std::vector<float> h;
+        if (dv && !onFieldGrid(*dv) && o.depthVariable.empty()) {
+            // e.g. ROMS u/v fields: 'h' lives on the rho grid.
+            std::string how;
+            if (readStaggered(*dv, h, how)) {
+                layout.notes.push_back("depth '" + dv->name + "' is on another grid: " + how);
+            } else {
+                layout.notes.push_back("depth '" + dv->name + "' " + joinDims(dv->dims) +
+                                       " does not fit the field's grid: not used");
+                dv = nullptr;
+            }
+        } else if (dv) {
+            h = readColumns(*dv);
+        }
         if (dv) {
-            auto h = readColumns(*dv);
             const std::string positive = lower(attText(nc, dv->id, "positive"));
             std::vector<float> finite;
             for (std::size_t c = 0; c < nc2; ++c)

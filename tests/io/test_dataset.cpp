@@ -642,6 +642,12 @@ TEST_CASE("reader: the ROMS Nordic-4km file (needs realdata)", "[io][realdata]")
             }
         }
     CHECK(valid == wet * 35);
+    // u on its own (staggered) grid: mask_u, and lon_rho/lat_rho because lon_u/lat_u are
+    // all zero in this cut.
+    const Dataset u = Dataset::open(path, field("u"));
+    CHECK(u.layout().maskVariable == "mask_u");
+    CHECK(u.grid().dx == Approx(g.dx));
+    CHECK(u.layout().depthVariable == "h");
     const Dataset s = Dataset::open(path, field("salt"));
     const auto sv = s.readStep(1);
     for (float x : sv)
