@@ -63,6 +63,9 @@ struct FileSummary {
 
 /// An open CF NetCDF file and one chosen scalar field on a (time, layer, y, x) grid.
 /// Memory is bounded by one time step: readStep() reads only that step.
+/// Not thread-safe: netCDF-C is not, so call readStep() from one thread at a time.
+/// Blank (NaN) voxels: fill, missing_value, outside valid_min/max/range, mask = 0, land
+/// (no valid depth) and, for z-levels, layer centres below the bed.
 class Dataset {
   public:
     /// Opens and validates; throws lakecast::Error (missing file, not NetCDF, missing
