@@ -111,6 +111,7 @@ ShellReport certifyShell(const ShellMesh &mesh) {
         return r;
     }
     r.closed = CGAL::is_closed(sm);
+    // Sequential: the TBB-parallel variant measured slower on this 2-core machine.
     r.selfIntersects = PMP::does_self_intersect(sm);
     if (r.closed && !r.selfIntersects) {
         r.boundsVolume = PMP::does_bound_a_volume(sm);
