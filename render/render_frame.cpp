@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include <glm/geometric.hpp>
 #include <tbb/enumerable_thread_specific.h>
@@ -345,6 +346,91 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         *stats = st;
     }
     return fb;
+}
+
+std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene *shell,
+                       const Camera &camera, const RenderSettings &s, int x, int y) {
+    if (x < 0 || y < 0 || x >= s.width || y >= s.height)
+        throw Error("pixel " + std::to_string(x) + "," + std::to_string(y) + ": outside the " +
+                    std::to_string(s.width) + "x" + std::to_string(s.height) + " image");
+    std::ostringstream os;
+    const CameraRays cam(camera, s.width, s.height);
+    const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(s.width) + x;
+    const int sx = int(std::ceil(std::sqrt(float(s.spp))));
+    const int sy = (s.spp + sx - 1) / sx;
+    float px = float(x) + 0.5f, py = float(y) + 0.5f;
+    if (s.spp > 1) {
+        px = float(x) + random01(s.seed, pixel, 0, 0) / sx;
+        py = float(y) + random01(s.seed, pixel, 0, 1) / sy;
+    }
+    Ray ray;
+    cam.ray(px, py, ray.o, ray.d);
+    os << "pixel " << x << "," << y << " (sample 0 at " << px << ", " << py << ")\n";
+    os << "ray o=(" << ray.o.x << ", " << ray.o.y << ", " << ray.o.z << ") d=(" << ray.d.x << ", "
+       << ray.d.y << ", " << ray.d.z << ")\n";
+    RayIntervals ri;
+    if (shell) shell->intervals(ray, ri);
+    else gridIntervals(volume, ray, ri);
+    os << "intervals (" << (shell ? "shell" : "grid") << "): " << ri << "\n";
+    const Bounds3 box = volume.renderBounds();
+    float tb0 = 0.f, tb1 = 0.f;
+    const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
+    os << "grid box: " << (inBox ? "[" + std::to_string(tb0) + ", " + std::to_string(tb1) + ")" : std::string("missed")) << "\n";
+    detail::MarchRay mr;
+    mr.o = ray.o;
+    mr.d = ray.d;
+    mr.tGrid = inBox ? tb0 : 0.f;
+    mr.jitter = s.jitter ? random01(s.seed, pixel, 0, 2) : 0.5f;
+    SurfaceHit hit;
+    for (int k = 0; k < ri.count; ++k) {
+        const Interval &iv = ri.iv[k];
+        if (k == 0 && s.drawWaterSurface && iv.enter == Surface::WaterSurface) {
+            mr.c = s.waterSurfaceAlpha * waterSurfaceColour();
+            mr.a = s.waterSurfaceAlpha;
+        }
+        if (inBox) {
+            const float a = std::max(iv.t0, tb0), b = std::min(iv.t1, tb1);
+            if (b > a) mr.spans[mr.spanCount++] = detail::MarchSpan{a, b};
+        }
+        if (iv.exit == Surface::Bed || iv.exit == Surface::Wall) {
+            hit.kind = iv.exit;
+            hit.t = iv.t1;
+            break;
+        }
+    }
+    os << "spans:";
+    for (int k = 0; k < mr.spanCount; ++k) os << " [" << mr.spans[k].t0 << ", " << mr.spans[k].t1 << ")";
+    const float dt = s.stepFactor * volume.smallestSpacing();
+    os << "\nstep dt=" << dt << " (refLength " << tf.refLength << "), jitter " << mr.jitter << "\n";
+    const detail::PreparedTf prepared(tf);
+    detail::SampleCursor cursor;
+    float t, ds, a = mr.a;
+    glm::vec3 c = mr.c;
+    int n = 0;
+    while (a < s.earlyExit && cursor.next(mr, dt, t, ds)) {
+        const glm::vec3 p = ray.o + t * ray.d;
+        const float v = volume.sample(p);
+        os << "  #" << n++ << " t=" << t << " ds=" << ds << " p=(" << p.x << ", " << p.y << ", " << p.z
+           << ")";
+        if (v != v) {
+            os << " blank\n";
+            continue;
+        }
+        float r, g, b, alpha;
+        const float depth = std::max(-p.z / volume.exaggeration(), 0.f);
+        detail::classify(prepared.view(), v, depth, r, g, b, alpha);
+        const float as = 1.f - std::exp(ds / tf.refLength * std::log(1.f - alpha));
+        c += (1.f - a) * as * glm::vec3(r, g, b);
+        a += (1.f - a) * as;
+        os << " value=" << v << " depth=" << depth << "m alpha=" << alpha << " alpha_s=" << as
+           << " A=" << a << "\n";
+    }
+    os << "surface behind: "
+       << (hit.kind == Surface::Bed ? "bed" : hit.kind == Surface::Wall ? "wall" : "none");
+    if (hit.kind != Surface::None) os << " at t=" << hit.t;
+    os << "\nvolume colour (premultiplied, linear) = (" << c.r << ", " << c.g << ", " << c.b
+       << "), alpha = " << a << " (shading not traced)\n";
+    return os.str();
 }
 
 }  // namespace lakecast

@@ -92,4 +92,11 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
                         const Camera &camera, const RenderSettings &settings,
                         RenderStats *stats = nullptr, FrameCache *cache = nullptr);
 
+/// Re-renders one pixel (its first sample ray) with the scalar marcher and returns a readable
+/// trace: the ray, its water intervals, the spans marched, every sample (t, ds, value, depth,
+/// alpha_s, accumulated alpha), the surface behind and the final colour (STYLE 2.5,
+/// `--pixel X,Y --trace`). Throws lakecast::Error for a pixel outside the image.
+std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene *shell,
+                       const Camera &camera, const RenderSettings &settings, int x, int y);
+
 }  // namespace lakecast

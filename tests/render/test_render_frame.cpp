@@ -232,3 +232,23 @@ TEST_CASE("with a shell, nothing outside it contributes and the medium is exact 
         CHECK(outside > 300);
     }
 }
+
+TEST_CASE("tracePixel reports the intervals, samples and the same alpha as the render", "[render]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 32;
+    s.height = 24;
+    s.transparentBackground = true;
+    s.drawBed = false;
+    s.drawWalls = false;
+    s.marcher = RenderSettings::Marcher::Scalar;
+    const Camera cam = namedView("top", scene.volume.renderBounds(), 32.f / 24.f);
+    const Framebuffer fb = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+    const std::string trace = tracePixel(scene.volume, scene.tf, nullptr, cam, s, 10, 12);
+    CHECK(trace.find("intervals (grid)") != std::string::npos);
+    CHECK(trace.find("value=") != std::string::npos);
+    const auto pos = trace.rfind("alpha = ");
+    REQUIRE(pos != std::string::npos);
+    CHECK(std::stof(trace.substr(pos + 8)) == Approx(fb.at(10, 12).a).margin(1e-4));
+    CHECK_THROWS_AS(tracePixel(scene.volume, scene.tf, nullptr, cam, s, 32, 0), Error);
+}
