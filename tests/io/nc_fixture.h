@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,9 @@ inline void ncCheck(int status) {
 struct TempDir {
     std::filesystem::path path;
     explicit TempDir(const std::string &name) {
-        path = std::filesystem::temp_directory_path() / ("lakecast_test_io_" + name);
+        // The pid keeps concurrent test runs (other build dirs, ctest -j) apart.
+        path = std::filesystem::temp_directory_path() /
+               ("lakecast_test_io_" + name + "_" + std::to_string(::getpid()));
         std::filesystem::remove_all(path);
         std::filesystem::create_directories(path);
     }
