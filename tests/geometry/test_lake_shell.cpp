@@ -321,3 +321,32 @@ TEST_CASE("lakecast shell: writes a certified mesh; bad shorelines exit 2", "[io
     }
     std::remove(out.c_str());
 }
+
+TEST_CASE("real island lake: Lake Erie from Natural Earth (needs realdata)", "[io][geometry][realdata]") {
+    const std::string path = "/work/shared/realdata/natural-earth-lakes/ne_10m_lakes.json";
+    if (!std::ifstream(path)) {
+        if (std::getenv("LAKECAST_REALDATA")) FAIL("LAKECAST_REALDATA is set but " << path << " is absent");
+        WARN("skipped: " << path << " not present");
+        return;
+    }
+    // A UTM 17N model box around the lake: 500 x 300 km of 500 m cells, 10 m deep.
+    GridGeometry g;
+    g.nx = 1000, g.ny = 600, g.nk = 2;
+    g.dx = g.dy = 500.f;
+    g.x0 = g.y0 = 250.f;
+    g.originX = 200000.0, g.originY = 4500000.0;
+    g.crsWkt = "EPSG:32617";
+    g.levels = {0.25f, 0.75f};
+    g.depth.assign(g.columnCount(), 10.f);
+    LakeShellOptions o;
+    o.shorelinePath = path;
+    o.feature = "name=Lake Erie";
+    o.exaggeration = 100.f;
+    o.maxEdge = 2000.0;
+    const LakeShell ls = buildLakeShellForGrid(g, o);
+    REQUIRE(ls.shoreline.polygons.size() == 1);
+    CHECK(ls.shoreline.polygons[0].holes.size() >= 1);  // Pelee and the Bass islands
+    CHECK(ls.report.certified);
+    CHECK(ls.report.surfaceArea == Approx(25744e6).epsilon(0.02));  // Lake Erie: 25 744 km2
+    CHECK(ls.report.volume == Approx(ls.report.surfaceArea * 10.0).epsilon(1e-4));
+}
