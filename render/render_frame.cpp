@@ -50,6 +50,45 @@ struct SurfaceHit {
     float t = 0.f;
 };
 
+/// Turns a ray's water intervals into march spans (clipped to the grid box and, when
+/// set, the clip box) and the opaque surface that ends them. Returns false if the ray
+/// meets nothing. The spans keep the ray's one global sample grid (tGrid = box entry).
+bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
+                     const RenderSettings &s, const glm::vec3 &waterColour, float jitter,
+                     detail::MarchRay &mr, SurfaceHit &hit) {
+    if (ri.count == 0) return false;
+    float c0 = ray.tMin, c1 = ray.tMax;
+    if (s.clip && !s.clipBox.intersect(ray.o, ray.d, ray.tMin, ray.tMax, c0, c1)) return false;
+    mr = detail::MarchRay{};
+    hit = SurfaceHit{};
+    mr.o = ray.o;
+    mr.d = ray.d;
+    mr.jitter = jitter;
+    float tb0 = 0.f, tb1 = 0.f;
+    const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
+    mr.tGrid = inBox ? tb0 : 0.f;
+    for (int k = 0; k < ri.count; ++k) {
+        const Interval &iv = ri.iv[k];
+        if (iv.t1 < c0) continue;  // removed by the cut
+        if (iv.t0 > c1) break;
+        if (k == 0 && s.drawWaterSurface && iv.enter == Surface::WaterSurface && iv.t0 >= c0) {
+            mr.c = s.waterSurfaceAlpha * waterColour;
+            mr.a = s.waterSurfaceAlpha;
+        }
+        if (inBox) {
+            const float a = std::max({iv.t0, tb0, c0}), b = std::min({iv.t1, tb1, c1});
+            if (b > a) mr.spans[mr.spanCount++] = detail::MarchSpan{a, b};
+        }
+        if (iv.t1 > c1) break;  // leaves the section inside the water
+        if (iv.exit == Surface::Bed || iv.exit == Surface::Wall) {
+            hit.kind = iv.exit;
+            hit.t = iv.t1;
+            break;
+        }
+    }
+    return true;
+}
+
 /// The rays of one tile that reach the water (or a surface), ready to march.
 struct WetRays {
     std::vector<detail::MarchRay> march;
@@ -85,6 +124,8 @@ struct CacheKey {
     Bounds3 bounds;
     float exaggeration = 0.f;
     const ShellScene *shell = nullptr;
+    bool clip = false;
+    Bounds3 clipBox;
 };
 
 bool sameKey(const CacheKey &a, const CacheKey &b) {
@@ -95,7 +136,8 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
            a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed &&
            a.jitter == b.jitter && a.drawWaterSurface == b.drawWaterSurface &&
            a.waterSurfaceAlpha == b.waterSurfaceAlpha && a.bounds.lo == b.bounds.lo &&
-           a.bounds.hi == b.bounds.hi && a.exaggeration == b.exaggeration && a.shell == b.shell;
+           a.bounds.hi == b.bounds.hi && a.exaggeration == b.exaggeration && a.shell == b.shell &&
+           a.clip == b.clip && (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi));
 }
 
 }  // namespace
@@ -185,6 +227,8 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
     key.drawWaterSurface = s.drawWaterSurface;
     key.waterSurfaceAlpha = s.waterSurfaceAlpha;
     key.bounds = box;
+    key.clip = s.clip;
+    key.clipBox = s.clipBox;
     key.exaggeration = volume.exaggeration();
     key.shell = shell;
     FrameCache::Impl *cached = cache ? &cache->impl() : nullptr;
@@ -246,33 +290,11 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
             // Clip to the grid box, stop at the first opaque surface, add the water surface;
             // keep only the rays that meet something
             for (int i = 0; i < count; ++i) {
-                const Ray &ray = ts.rays[i];
-                const RayIntervals &ri = ts.intervals[i];
-                if (ri.count == 0) continue;
                 detail::MarchRay mr;
                 SurfaceHit hit;
-                mr.o = ray.o;
-                mr.d = ray.d;
-                mr.jitter = ts.jitter[i];
-                float tb0, tb1;
-                const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
-                mr.tGrid = inBox ? tb0 : 0.f;
-                for (int k = 0; k < ri.count; ++k) {
-                    const Interval &iv = ri.iv[k];
-                    if (k == 0 && s.drawWaterSurface && iv.enter == Surface::WaterSurface) {
-                        mr.c = s.waterSurfaceAlpha * waterColour;
-                        mr.a = s.waterSurfaceAlpha;
-                    }
-                    if (inBox) {
-                        const float a = std::max(iv.t0, tb0), b = std::min(iv.t1, tb1);
-                        if (b > a) mr.spans[mr.spanCount++] = detail::MarchSpan{a, b};
-                    }
-                    if (iv.exit == Surface::Bed || iv.exit == Surface::Wall) {
-                        hit.kind = iv.exit;
-                        hit.t = iv.t1;
-                        break;
-                    }
-                }
+                if (!prepareMarchRay(ts.rays[i], ts.intervals[i], box, s, waterColour, ts.jitter[i], mr,
+                                     hit))
+                    continue;
                 wet.march.push_back(mr);
                 wet.hits.push_back(hit);
                 wet.pixel.push_back(ts.pixelOf[i]);
@@ -377,27 +399,9 @@ std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene
     const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
     os << "grid box: " << (inBox ? "[" + std::to_string(tb0) + ", " + std::to_string(tb1) + ")" : std::string("missed")) << "\n";
     detail::MarchRay mr;
-    mr.o = ray.o;
-    mr.d = ray.d;
-    mr.tGrid = inBox ? tb0 : 0.f;
-    mr.jitter = s.jitter ? random01(s.seed, pixel, 0, 2) : 0.5f;
     SurfaceHit hit;
-    for (int k = 0; k < ri.count; ++k) {
-        const Interval &iv = ri.iv[k];
-        if (k == 0 && s.drawWaterSurface && iv.enter == Surface::WaterSurface) {
-            mr.c = s.waterSurfaceAlpha * waterSurfaceColour();
-            mr.a = s.waterSurfaceAlpha;
-        }
-        if (inBox) {
-            const float a = std::max(iv.t0, tb0), b = std::min(iv.t1, tb1);
-            if (b > a) mr.spans[mr.spanCount++] = detail::MarchSpan{a, b};
-        }
-        if (iv.exit == Surface::Bed || iv.exit == Surface::Wall) {
-            hit.kind = iv.exit;
-            hit.t = iv.t1;
-            break;
-        }
-    }
+    prepareMarchRay(ray, ri, box, s, waterSurfaceColour(), s.jitter ? random01(s.seed, pixel, 0, 2) : 0.5f,
+                    mr, hit);
     os << "spans:";
     for (int k = 0; k < mr.spanCount; ++k) os << " [" << mr.spans[k].t0 << ", " << mr.spans[k].t1 << ")";
     const float dt = s.stepFactor * volume.smallestSpacing();

@@ -40,6 +40,11 @@ struct RenderSettings {
     enum class Marcher { Scalar, Simd } marcher = Marcher::Simd;
     glm::vec3 sunDirection{-0.4f, 0.45f, 0.8f};  // towards the sun (bed and wall lighting)
     int tileSize = 16;
+    /// Section / cut-away: when `clip` is set, only the part of the lake inside clipBox
+    /// (render space) is drawn -- volume, bed, walls and water surface alike -- so the
+    /// cut faces show the vertical structure. Rays see through the removed part.
+    bool clip = false;
+    Bounds3 clipBox;
 };
 
 std::ostream &operator<<(std::ostream &os, const RenderSettings &s);

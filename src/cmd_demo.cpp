@@ -5,12 +5,14 @@
 //   fig2_histogram.png        frequency distribution of the chlorophyll-a voxels (Fig. 2)
 //   band_{tf}.png, tf_{tf}.json  the colour band and exported LUT of each TF
 //   fig3_{tf}.png             colour expression: plan view, value opacity only (Fig. 3)
-//   fig4_{tf}.png             perspective view; segment / linear map the value linearly to
+//   fig4_{tf}.png             perspective view of the lake cut open at mid-lake (the cut face
+//                             shows the layers); segment / linear map the value linearly to
 //                             opacity, the frequency TF adds the depth term exp(-k_d d) (Fig. 4)
 //   fig5_{tf}.png             the 8 time steps, plume spreading west to east (Fig. 5)
 //   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency side by side
 //   metrics.json              colour-discrimination metrics of the three TFs
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -38,7 +40,7 @@ struct DemoOptions {
     std::string outDir = "demo_out";
     std::string size = "1280x720";
     int spp = 2;
-    int timeStep = 5;
+    int timeStep = 3;
     bool quiet = false;
 };
 
@@ -68,6 +70,26 @@ Framebuffer montage(const std::vector<const Framebuffer *> &images, const std::v
                  glm::vec4(0.1f, 0.1f, 0.1f, 1.f), {0.5f, 0.5f});
     }
     return m;
+}
+
+/// A perspective camera for a section at mid-lake (y > 0.5 of the box kept): from the
+/// south, turned 20 degrees west, 22 degrees above the horizon, the box width filling
+/// ~90 % of the image.
+void sectionCamera(const Bounds3 &b, SceneConfig &s) {
+    const double pi = 3.14159265358979323846;
+    const double width = b.hi.x - b.lo.x, depthMid = 0.5 * (b.lo.z + b.hi.z);
+    const double cutY = 0.5 * (b.lo.y + b.hi.y);
+    const double elevation = 22.0 * pi / 180.0, azimuth = -20.0 * pi / 180.0;
+    s.fovDegrees = 30.0;
+    const double aspect = double(s.width) / double(s.height);
+    const double halfH = std::atan(std::tan(s.fovDegrees * pi / 360.0) * aspect);
+    const double dist = 0.5 * width / 0.9 / std::tan(halfH);
+    const double tx = 0.5 * (b.lo.x + b.hi.x), ty = cutY + 0.12 * (b.hi.y - b.lo.y), tz = depthMid;
+    s.target = std::vector<double>{tx, ty, tz};
+    s.position = std::vector<double>{tx + dist * std::cos(elevation) * std::sin(azimuth),
+                                     ty - dist * std::cos(elevation) * std::cos(azimuth),
+                                     tz + dist * std::sin(elevation)};
+    s.clip = "y>0.5";
 }
 
 const char *kTfNames[] = {"segment", "linear", "frequency"};
@@ -145,9 +167,11 @@ void runDemo(const DemoOptions &o) {
         writeImage(path(f3), fig3[k], pipeline.metadata(s, &stats));
         wrote(f3);
 
-        s.view = "oblique";
-        // The paper's Fig. 4 (a), (b) map the value linearly to opacity; (c) adds the
-        // depth attenuation exp(-k_d d) with k_d = ln 4 / H_max.
+        // Fig. 4: a perspective view of the lake cut open along an east-west section at
+        // mid-lake (the southern half removed), from the south-south-west, so the cut face
+        // shows the layers at depth. The paper's Fig. 4 (a), (b) map the value linearly to
+        // opacity; (c) adds the depth attenuation exp(-k_d d) with k_d = ln 4 / H_max.
+        sectionCamera(pipeline.volume().renderBounds(), s);
         s.depthK = k == 2 ? -1.0 : 0.0;
         fig4[k] = pipeline.render(s, &stats);
         const std::string f4 = std::string("fig4_") + kTfNames[k] + ".png";
@@ -222,9 +246,10 @@ void runDemo(const DemoOptions &o) {
                          {"fig3_frequency.png", "Frequency TF", false}},
                         {}});
     sections.push_back({"Fig. 4 - perspective expression",
-                        "Oblique perspective view. (a) and (b) map the value linearly to opacity; (c) uses the "
-                        "frequency TF's u(v) and the depth attenuation exp(-k_d d), k_d = ln 4 / H_max, so the "
-                        "layers below the surface show through.",
+                        "Perspective view of the lake cut open along an east-west section at mid-lake (southern "
+                        "half removed, --clip y>0.5), so the cut face shows the five sigma layers. (a) and (b) map "
+                        "the value linearly to opacity; (c) uses the frequency TF's u(v) and the depth attenuation "
+                        "exp(-k_d d), k_d = ln 4 / H_max, so the layers below the surface show through.",
                         {{"montage_fig4.png", "(a) segment, (b) linear, (c) frequency with depth-based opacity", true},
                          {"fig4_segment.png", "Segment TF", false},
                          {"fig4_linear.png", "Linear TF", false},

@@ -181,6 +181,23 @@ Camera ScenePipeline::camera(const SceneConfig &scene) const {
             cam.orthographic = true;
             cam.orthoHeight = std::max((b.hi.y - b.lo.y), (b.hi.x - b.lo.x) / aspect) * 1.1f;
         }
+        // Leave the right edge to the colour bar: frame the lake in the left (1 - f) of the image.
+        if (scene.colourBar) {
+            const float f = 0.12f;
+            const glm::vec3 fwd = glm::normalize(cam.target - cam.position);
+            const glm::vec3 right = glm::normalize(glm::cross(fwd, cam.up));
+            float shift = 0.f;
+            if (cam.orthographic) {
+                cam.orthoHeight /= (1.f - f);
+                shift = 0.5f * f * cam.orthoHeight * aspect;
+            } else {
+                const float dist = glm::length(cam.target - cam.position) / (1.f - f);
+                cam.position = cam.target - fwd * dist;
+                shift = 0.5f * f * 2.f * dist * std::tan(glm::radians(0.5f * cam.fovDegrees)) * aspect;
+            }
+            cam.position += right * shift;
+            cam.target += right * shift;
+        }
     }
     return cam;
 }
@@ -192,6 +209,22 @@ Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const Transfer
     const TfTable table = bakeTfTable(tf, depthK, m.volume->smallestSpacing());
     RenderSettings settings = renderSettingsFromScene(scene);
     if (scene.bedTint) settings.bedTintLinear = m.bedTint;
+    if (const auto clip = parseClip(scene.clip)) {
+        const Bounds3 b = m.volume->renderBounds();
+        const float cut = b.lo[clip->axis] + float(clip->fraction) * (b.hi[clip->axis] - b.lo[clip->axis]);
+        settings.clip = true;
+        settings.clipBox = b;
+        settings.clipBox.lo.z = b.lo.z - 1.f;  // keep the bed and the surface inside
+        settings.clipBox.hi.z = b.hi.z + 1.f;
+        if (clip->keepBelow) settings.clipBox.hi[clip->axis] = cut;
+        else settings.clipBox.lo[clip->axis] = cut;
+        // The walls and bed outside the grid box (shell slightly larger) are cut too.
+        if (clip->keepBelow) settings.clipBox.lo[clip->axis] -= 1e6f;
+        else settings.clipBox.hi[clip->axis] += 1e6f;
+        const int other = 1 - clip->axis;
+        settings.clipBox.lo[other] -= 1e6f;
+        settings.clipBox.hi[other] += 1e6f;
+    }
     return renderFrame(*m.volume, table, m.shellScene.get(), camera(scene), settings, stats);
 }
 

@@ -36,6 +36,7 @@
 // | render.shading        | bool      | false         | gradient Blinn-Phong shading of the volume |
 // | render.early_exit     | float     | 0.995         | stop a ray at this opacity |
 // | render.marcher        | string    | simd          | simd or scalar |
+// | render.clip           | string    | ""            | section: keep x<F, x>F, y<F or y>F (F a fraction of the grid box) |
 // | surfaces.bed          | bool      | true          | draw the lakebed as a shaded surface |
 // | surfaces.bed_tint     | bool      | true          | tint the bed by depth (cmocean deep) |
 // | surfaces.contours     | float     | 0             | bed contour interval in m, 0 = none |
@@ -201,6 +202,7 @@ const std::vector<Field> &fields() {
         makeField("render", "shading", &SceneConfig::shading, "gradient shading of the volume"),
         makeField("render", "early_exit", &SceneConfig::earlyExit, "stop a ray at this opacity"),
         makeField("render", "marcher", &SceneConfig::marcher, "simd or scalar"),
+        makeField("render", "clip", &SceneConfig::clip, "section: x<F, x>F, y<F or y>F"),
         makeField("surfaces", "bed", &SceneConfig::bed, "draw the lakebed"),
         makeField("surfaces", "bed_tint", &SceneConfig::bedTint, "tint the bed by depth"),
         makeField("surfaces", "contours", &SceneConfig::contours, "bed contour interval m (0 = none)"),
@@ -242,6 +244,19 @@ bool isHexColour(const std::string &s) {
 }
 
 }  // namespace
+
+std::optional<ClipSpec> parseClip(const std::string &text) {
+    if (text.size() < 3 || (text[0] != 'x' && text[0] != 'y') || (text[1] != '<' && text[1] != '>'))
+        return std::nullopt;
+    try {
+        std::size_t used = 0;
+        const double f = std::stod(text.substr(2), &used);
+        if (used != text.size() - 2 || !(f >= 0.0 && f <= 1.0)) return std::nullopt;
+        return ClipSpec{text[0] == 'x' ? 0 : 1, text[1] == '<', f};
+    } catch (const std::exception &) {
+        return std::nullopt;
+    }
+}
 
 SceneConfig loadSceneFile(const std::string &path, SceneConfig base) {
     toml::value root;
@@ -298,6 +313,8 @@ void validateScene(const SceneConfig &s) {
     need(s.exaggeration >= 0, "render.exaggeration", "0 (auto) or a positive factor", fmt(s.exaggeration));
     need(s.earlyExit > 0 && s.earlyExit <= 1, "render.early_exit", "a value in (0, 1]", fmt(s.earlyExit));
     need(s.marcher == "simd" || s.marcher == "scalar", "render.marcher", "simd or scalar", "'" + s.marcher + "'");
+    need(s.clip.empty() || parseClip(s.clip).has_value(), "render.clip",
+         "x<F, x>F, y<F or y>F with F in [0, 1] (e.g. y>0.5 keeps the northern half)", "'" + s.clip + "'");
     need(s.contours >= 0, "surfaces.contours", "a non-negative interval in m", fmt(s.contours));
     need(s.background == "gradient" || s.background == "transparent" || isHexColour(s.background),
          "surfaces.background", "gradient, transparent or #rrggbb", "'" + s.background + "'");

@@ -42,6 +42,7 @@ struct SceneConfig {
     bool shading = false;
     double earlyExit = 0.995;
     std::string marcher = "simd";  // simd | scalar
+    std::string clip;              // section: "" | x<F | x>F | y<F | y>F (F: fraction of the grid box)
     // [surfaces]
     bool bed = true;
     bool bedTint = true;
@@ -57,6 +58,16 @@ struct SceneConfig {
     // [output]
     std::string output = "lakecast.png";
 };
+
+/// A section through the grid box: keep the part where coordinate `axis` (0 = x east,
+/// 1 = y north) is below (keepBelow) or above `fraction` of the box's extent.
+struct ClipSpec {
+    int axis = 0;
+    bool keepBelow = true;
+    double fraction = 0.5;
+};
+/// "x<0.4" -> {0, true, 0.4}; nullopt if malformed.
+std::optional<ClipSpec> parseClip(const std::string &text);
 
 /// Parses a TOML scene file into `base` (keys absent from the file keep base's values).
 /// Unknown sections/keys, wrong types and bad values throw lakecast::Error naming the

@@ -102,6 +102,7 @@ void SceneFlags::addTo(CLI::App &cmd, bool withSceneFile) {
     LAKECAST_SWITCH("--shading", shading, "gradient (Blinn-Phong) shading of the volume");
     LAKECAST_FLAG("--early-exit", earlyExit, "stop a ray at this opacity");
     LAKECAST_FLAG("--marcher", marcher, "simd | scalar");
+    LAKECAST_FLAG("--clip", clip, "section: keep x<F, x>F, y<F or y>F of the grid box (e.g. y>0.5)");
     bind(cmd.add_flag("--no-bed", s.noBed, "do not draw the lakebed"),
          [](SceneConfig &c, const Impl &) { c.bed = false; });
     bind(cmd.add_flag("--no-bed-tint", s.noBedTint, "plain (untinted) lakebed"),

@@ -73,3 +73,22 @@ TEST_CASE("bad scene files name the key and what was expected", "[io]") {
     CHECK_THAT(message("[surfaces]\nbackground = \"#12\"\n"), Catch::Contains("surfaces.background"));
     CHECK_THROWS_AS(loadSceneFile("/nonexistent/scene.toml"), Error);
 }
+
+TEST_CASE("section specs parse and bad ones are rejected", "[io]") {
+    const auto a = parseClip("y>0.5");
+    REQUIRE(a);
+    CHECK(a->axis == 1);
+    CHECK_FALSE(a->keepBelow);
+    CHECK(a->fraction == 0.5);
+    const auto b = parseClip("x<0.25");
+    REQUIRE(b);
+    CHECK(b->axis == 0);
+    CHECK(b->keepBelow);
+    for (const char *bad : {"z<0.5", "y=0.5", "y>1.5", "y>", "y>0.5m", ""}) {
+        INFO(bad);
+        CHECK_FALSE(parseClip(bad));
+    }
+    SceneConfig s;
+    s.clip = "y>2";
+    CHECK_THROWS_WITH(validateScene(s), Catch::Contains("render.clip"));
+}

@@ -344,9 +344,13 @@ SynthReport writeDemoData(const SynthOptions &o) {
         for (int i = 0; i < nx; ++i) {
             bool in = false;
             for (const auto &p : utm) in = in || insidePolygon(p, xs[i], ys[j]);
-            if (!in) continue;
             const double d = distanceToBoundary(utm, xs[i], ys[j]);
-            const double shape = 1.0 - std::exp(-d / shoreScale);
+            // A cell counts as water when its centre is inside the outline or the outline
+            // passes through the cell (centre within half a cell diagonal of it): the grid
+            // then covers the whole lake, and the shell -- not the cells -- clips the
+            // volume at the real shoreline.
+            if (!in && d > 0.5 * std::hypot(dx, dy)) continue;
+            const double shape = in ? 1.0 - std::exp(-d / shoreScale) : 0.0;
             double depth = hMax * shape * (1.0 + 0.04 * depthNoise(xs[i], ys[j]));
             depth = std::clamp(depth, 0.1, 5.0);
             water[std::size_t(j) * nx + i] = 1;
@@ -354,7 +358,7 @@ SynthReport writeDemoData(const SynthOptions &o) {
             rep.maxDepth = std::max(rep.maxDepth, depth);
             ++rep.waterColumns;
         }
-    if (rep.waterColumns == 0) throw Error("synth: no grid cell centre lies inside the outline");
+    if (rep.waterColumns == 0) throw Error("synth: no grid cell lies inside the outline");
 
     // --- the plume: enters at the west shore, spreads east ---
     // Source: the westmost water column; centreline: mean y of the water in each grid column.
@@ -517,7 +521,7 @@ SynthReport writeDemoData(const SynthOptions &o) {
                "bathymetry and chlorophyll-a (not observations or model output)");
         w.text(G, "history", "lakecast synth --seed " + std::to_string(o.seed));
         w.text(G, "comment",
-               "Water columns: cell centres inside the outline reprojected to UTM 50N. Bathymetry "
+               "Water columns: cells whose centre lies inside the outline reprojected to UTM 50N, or that the outline crosses. Bathymetry "
                "from the distance to the shore. Chlorophyll-a: a background of about 14 ug/L with "
                "smooth noise and a plume entering at the west shore, spreading east, richer at the "
                "surface. See data/README.md.");

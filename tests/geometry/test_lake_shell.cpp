@@ -269,10 +269,13 @@ TEST_CASE("the demo lake shell is certified", "[io][geometry]") {
     CHECK_FALSE(ls.report.selfIntersects);
     CHECK(ls.report.surfaceArea == Approx(waterArea(ls.shoreline)).epsilon(1e-6));
     CHECK(ls.report.maxDepth <= ds.grid().maxDepth() + 1e-3);
-    // From the water mask too.
+    // From the water mask too. The demo grid counts the cells the outline crosses as
+    // water (so the real outline clips the volume), so the mask outline lies up to about
+    // half a cell outside the real one: 66 km of lake, ~200 x 517 m cells -> within 10 %.
     const LakeShell lm = buildLakeShellForGrid(ds.grid(), LakeShellOptions{});
     CHECK(lm.report.certified);
-    CHECK(lm.report.surfaceArea == Approx(ls.report.surfaceArea).epsilon(0.05));
+    CHECK(lm.report.surfaceArea > ls.report.surfaceArea);
+    CHECK(lm.report.surfaceArea == Approx(ls.report.surfaceArea).epsilon(0.10));
 }
 
 TEST_CASE("lakecast shell: writes a certified mesh; bad shorelines exit 2", "[io][geometry]") {

@@ -252,3 +252,49 @@ TEST_CASE("tracePixel reports the intervals, samples and the same alpha as the r
     CHECK(std::stof(trace.substr(pos + 8)) == Approx(fb.at(10, 12).a).margin(1e-4));
     CHECK_THROWS_AS(tracePixel(scene.volume, scene.tf, nullptr, cam, s, 32, 0), Error);
 }
+
+TEST_CASE("a section (clip box) removes everything outside it and keeps the rest", "[render]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 64;
+    s.height = 48;
+    s.jitter = false;
+    const Bounds3 b = scene.volume.renderBounds();
+    const Camera cam = namedView("top", b, 64.f / 48.f);
+    const Framebuffer full = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+    // Keep the western half of the box (x < centre), bed and surface included.
+    const float cut = b.centre().x;
+    s.clip = true;
+    s.clipBox = b;
+    s.clipBox.lo -= glm::vec3(1e6f);
+    s.clipBox.hi = glm::vec3(cut, 1e6f, 1e6f);
+    const Framebuffer half = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+    const CameraRays rays(cam, s.width, s.height);
+    int east = 0, west = 0, westChanged = 0;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            glm::vec3 o, d;
+            rays.ray(x + 0.5f, y + 0.5f, o, d);  // vertical rays: o.x is the pixel's x
+            const float u = s.height > 1 ? float(y) / float(s.height - 1) : 0.f;
+            const glm::vec4 background((1.f - u) * s.backgroundTop + u * s.backgroundBottom, 1.f);
+            if (o.x > cut + 1e-3f * (b.hi.x - b.lo.x)) {
+                ++east;
+                for (int c = 0; c < 4; ++c) CHECK(half.at(x, y)[c] == Approx(background[c]).margin(1e-6));
+            } else if (o.x < cut - 1e-3f * (b.hi.x - b.lo.x)) {
+                ++west;
+                bool same = true;
+                for (int c = 0; c < 4; ++c) same = same && std::abs(half.at(x, y)[c] - full.at(x, y)[c]) <= 1e-6f;
+                if (!same) ++westChanged;
+            }
+        }
+    CHECK(east > 100);
+    CHECK(west > 100);
+    CHECK(westChanged == 0);  // vertical rays west of the cut never cross it
+    // A cached frame notices the section.
+    FrameCache cache;
+    const Framebuffer c1 = renderFrame(scene.volume, scene.tf, nullptr, cam, s, nullptr, &cache);
+    s.clip = false;
+    const Framebuffer c2 = renderFrame(scene.volume, scene.tf, nullptr, cam, s, nullptr, &cache);
+    CHECK(c1.rgba == half.rgba);
+    CHECK(c2.rgba == full.rgba);
+}
