@@ -30,7 +30,8 @@ struct ScenePipeline::Impl {
     float exaggeration = 1.f;
     LakeShell shell;
     std::unique_ptr<EmbreeDevice> device;
-    std::unique_ptr<ShellScene> shellScene;
+    std::unique_ptr<ShellScene> shellScene;     // stops each ray at the first bed / wall
+    mutable std::unique_ptr<ShellScene> shellSceneAll;  // every interval (sections), on demand
     std::unique_ptr<Volume> volume;
     int timeStep = 0;
     std::unique_ptr<Font> font;
@@ -115,7 +116,11 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
     shellOptions.exaggeration = m.exaggeration;
     m.shell = buildLakeShellForGrid(grid, shellOptions);
     m.device = std::make_unique<EmbreeDevice>();
-    m.shellScene = std::make_unique<ShellScene>(*m.device, m.shell.mesh);
+    // The renderer treats the bed and walls as opaque, so the scene may stop each ray
+    // there (measured ~30 % faster interval queries); sections use a second scene.
+    ShellSceneOptions sceneOptions;
+    sceneOptions.stopAtOpaque = true;
+    m.shellScene = std::make_unique<ShellScene>(*m.device, m.shell.mesh, sceneOptions);
     if (log)
         *log << "shell     " << m.shell.mesh.triangleCount() << " triangles, exaggeration " << m.exaggeration
              << (m.shell.report.certified ? ", certified closed / outward / no self-intersections" : ", NOT certified")
@@ -225,7 +230,13 @@ Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const Transfer
         settings.clipBox.lo[other] -= 1e6f;
         settings.clipBox.hi[other] += 1e6f;
     }
-    return renderFrame(*m.volume, table, m.shellScene.get(), camera(scene), settings, stats);
+    // A section can remove the bed a ray meets first: it needs every interval of the ray.
+    const ShellScene *shell = m.shellScene.get();
+    if (settings.clip) {
+        if (!m.shellSceneAll) m.shellSceneAll = std::make_unique<ShellScene>(*m.device, m.shell.mesh);
+        shell = m.shellSceneAll.get();
+    }
+    return renderFrame(*m.volume, table, shell, camera(scene), settings, stats);
 }
 
 void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf) const {
