@@ -15,6 +15,7 @@
 #include "src/io/dataset.h"
 #include "src/io/gis.h"
 #include "src/io/lake_shell.h"
+#include "tests/support/cli.h"
 
 using namespace lakecast;
 
@@ -60,22 +61,15 @@ GridGeometry utmGrid() {
     return g;
 }
 
+/// `err` is what the binary printed on stderr.
 struct RunResult {
     int status = -1;
     std::string err;
 };
 
 RunResult runLakecast(const std::string &args) {
-    const std::string errPath = tempPath("stderr.txt");
-    const std::string cmd = std::string(LAKECAST_BINARY_PATH) + " " + args + " >/dev/null 2>" + errPath;
-    const int raw = std::system(cmd.c_str());
-    RunResult r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    std::ifstream in(errPath);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.err = ss.str();
-    return r;
+    const lakecast::test::CliRun r = lakecast::test::runLakecast(args, true);
+    return {r.status, r.out};
 }
 
 bool fileExists(const std::string &p) { return bool(std::ifstream(p)); }

@@ -7,27 +7,14 @@
 #include <sys/wait.h>
 
 #include "tests/io/nc_fixture.h"
+#include "tests/support/cli.h"
 
 using lakecast::test::TempDir;
 
 namespace {
 
-struct Run {
-    int status = -1;
-    std::string out;
-};
-
-Run run(const std::string &args) {
-    Run r;
-    const std::string cmd = std::string("\"") + LAKECAST_BINARY_PATH + "\" " + args + " 2>&1";
-    FILE *p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+using Run = lakecast::test::CliRun;
+Run run(const std::string &args) { return lakecast::test::runLakecast(args); }
 
 int lines(const std::string &s) {
     int n = 0;

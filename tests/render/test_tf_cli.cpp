@@ -12,44 +12,15 @@
 
 #include <netcdf.h>
 
+#include "tests/io/nc_fixture.h"
+#include "tests/support/cli.h"
+
 namespace {
 
-void ncCheck(int status) {
-    INFO("netCDF: " << nc_strerror(status));
-    REQUIRE(status == NC_NOERR);
-}
-
-/// A per-test temporary directory, removed at the end.
-struct TempDir {
-    std::filesystem::path path;
-    explicit TempDir(const std::string &name) {
-        path = std::filesystem::temp_directory_path() / ("lakecast_test_" + name);
-        std::filesystem::remove_all(path);
-        std::filesystem::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path, ec);
-    }
-    std::string file(const std::string &name) const { return (path / name).string(); }
-};
-
-struct Run {
-    int status = -1;
-    std::string out;
-};
-
-Run run(const std::string &args) {
-    Run r;
-    const std::string cmd = std::string("\"") + LAKECAST_BINARY_PATH + "\" " + args + " 2>&1";
-    FILE *p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+using lakecast::test::ncCheck;
+using lakecast::test::TempDir;
+using Run = lakecast::test::CliRun;
+Run run(const std::string &args) { return lakecast::test::runLakecast(args); }
 
 void checkError(const Run &r, const std::string &needle) {
     INFO(r.out);
