@@ -28,7 +28,7 @@ void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetad
     if (fb.width <= 0 || fb.height <= 0) throw Error(path + ": empty image");
 
     const std::size_t n = std::size_t(fb.width) * fb.height;
-    OIIO::ImageSpec spec(fb.width, fb.height, 4, exr ? OIIO::TypeDesc::HALF : (png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16));
+    OIIO::ImageSpec spec(fb.width, fb.height, 4, exr ? OIIO::TypeDesc::FLOAT : (png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16));
     spec.alpha_channel = 3;
     for (const auto &kv : metadata) spec.attribute(kv.first, kv.second);
     std::vector<float> pixels(n * 4);

@@ -12,7 +12,7 @@ namespace lakecast {
 /// Key/value text stored in the image (PNG tEXt, EXR/TIFF attributes).
 using ImageMetadata = std::vector<std::pair<std::string, std::string>>;
 
-/// Writes by extension: .png 8-bit sRGB (straight alpha), .exr half/float linear
+/// Writes by extension: .png 8-bit sRGB (straight alpha), .exr 32-bit float linear
 /// premultiplied, .tif/.tiff 16-bit sRGB. Writes to a temporary name in the same
 /// folder, then renames, so a failure never leaves a half-written file.
 /// Throws lakecast::Error for an unsupported extension or an unwritable path.

@@ -1,9 +1,11 @@
 // cmd_render.cpp -- 'lakecast render [SCENE.toml] [flags] -o out.png|.exr|.tif'.
 #include <chrono>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 
+#include "geometry/error.h"
 #include "render/image_io.h"
 #include "src/commands.h"
 #include "src/pipeline.h"
@@ -19,10 +21,14 @@ void addRenderCommand(CLI::App &app) {
     flags->addTo(*cmd);
     auto dump = std::make_shared<bool>(false);
     auto quiet = std::make_shared<bool>(false);
+    auto trace = std::make_shared<std::string>();
+    cmd->add_option("--trace-pixel", *trace,
+                    "re-render pixel X,Y alone and print its ray, intervals, samples and colour "
+                    "(no image is written)");
     cmd->add_flag("--dump-scene", *dump, "print the resolved scene as TOML and exit");
     cmd->add_flag("-q,--quiet", *quiet, "print nothing but errors");
     cmd->footer("\n" + sceneFileHelp());
-    cmd->callback([flags, dump, quiet] {
+    cmd->callback([flags, dump, quiet, trace] {
         const SceneConfig scene = flags->resolve();
         if (*dump) {
             std::cout << sceneToToml(scene);
@@ -30,6 +36,15 @@ void addRenderCommand(CLI::App &app) {
         }
         const auto t0 = std::chrono::steady_clock::now();
         ScenePipeline pipeline(scene, *quiet ? nullptr : &std::cerr);
+        if (!trace->empty()) {
+            int x = -1, y = -1;
+            char comma = 0, extra = 0;
+            std::istringstream is(*trace);
+            if (!(is >> x >> comma >> y) || comma != ',' || (is >> extra))
+                throw Error("--trace-pixel: expected X,Y (pixel column and row), found '" + *trace + "'");
+            std::cout << pipeline.tracePixel(scene, x, y);
+            return;
+        }
         RenderStats stats;
         const Framebuffer fb = pipeline.render(scene, &stats);
         writeImage(scene.output, fb, pipeline.metadata(scene, &stats));

@@ -207,36 +207,52 @@ Camera ScenePipeline::camera(const SceneConfig &scene) const {
     return cam;
 }
 
-Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const TransferFunction &tf,
-                                        RenderStats *stats) const {
+/// What renderVolume and tracePixel share: the baked TF, the settings, the scene to query.
+struct ScenePipeline::Prepared {
+    TfTable table;
+    RenderSettings settings;
+    const ShellScene *shell = nullptr;
+    Camera camera;
+};
+
+ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene, const TransferFunction &tf) const {
     const Impl &m = *m_impl;
+    Prepared p;
     const double depthK = scene.depthK >= 0 ? scene.depthK : defaultDepthK(m.volume->maxDepth());
-    const TfTable table = bakeTfTable(tf, depthK, m.volume->smallestSpacing());
-    RenderSettings settings = renderSettingsFromScene(scene);
-    if (scene.bedTint) settings.bedTintLinear = m.bedTint;
+    p.table = bakeTfTable(tf, depthK, m.volume->smallestSpacing());
+    p.settings = renderSettingsFromScene(scene);
+    if (scene.bedTint) p.settings.bedTintLinear = m.bedTint;
     if (const auto clip = parseClip(scene.clip)) {
+        // Keep one side of the cut through the grid box; everything else (bed, walls and
+        // the shell's margin beyond the box included) is removed.
         const Bounds3 b = m.volume->renderBounds();
         const float cut = b.lo[clip->axis] + float(clip->fraction) * (b.hi[clip->axis] - b.lo[clip->axis]);
-        settings.clip = true;
-        settings.clipBox = b;
-        settings.clipBox.lo.z = b.lo.z - 1.f;  // keep the bed and the surface inside
-        settings.clipBox.hi.z = b.hi.z + 1.f;
-        if (clip->keepBelow) settings.clipBox.hi[clip->axis] = cut;
-        else settings.clipBox.lo[clip->axis] = cut;
-        // The walls and bed outside the grid box (shell slightly larger) are cut too.
-        if (clip->keepBelow) settings.clipBox.lo[clip->axis] -= 1e6f;
-        else settings.clipBox.hi[clip->axis] += 1e6f;
-        const int other = 1 - clip->axis;
-        settings.clipBox.lo[other] -= 1e6f;
-        settings.clipBox.hi[other] += 1e6f;
+        p.settings.clip = true;
+        p.settings.clipBox.lo = glm::vec3(-1e30f);
+        p.settings.clipBox.hi = glm::vec3(1e30f);
+        if (clip->keepBelow) p.settings.clipBox.hi[clip->axis] = cut;
+        else p.settings.clipBox.lo[clip->axis] = cut;
     }
-    // A section can remove the bed a ray meets first: it needs every interval of the ray.
-    const ShellScene *shell = m.shellScene.get();
-    if (settings.clip) {
+    // The default scene stops each ray at the first bed / wall; a section can remove that
+    // bed, so it needs every interval of the ray.
+    p.shell = m.shellScene.get();
+    if (p.settings.clip) {
         if (!m.shellSceneAll) m.shellSceneAll = std::make_unique<ShellScene>(*m.device, m.shell.mesh);
-        shell = m.shellSceneAll.get();
+        p.shell = m.shellSceneAll.get();
     }
-    return renderFrame(*m.volume, table, shell, camera(scene), settings, stats);
+    p.camera = camera(scene);
+    return p;
+}
+
+Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const TransferFunction &tf,
+                                        RenderStats *stats) const {
+    const Prepared p = prepare(scene, tf);
+    return renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats);
+}
+
+std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) const {
+    const Prepared p = prepare(scene, transferFunction(scene));
+    return lakecast::tracePixel(*m_impl->volume, p.table, p.shell, p.camera, p.settings, x, y);
 }
 
 void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf) const {

@@ -54,6 +54,9 @@ class ScenePipeline {
     /// settings; depthK < 0 takes the scene's (or the default ln 4 / H_max).
     Framebuffer renderVolume(const SceneConfig &scene, const TransferFunction &tf,
                              RenderStats *stats = nullptr) const;
+    /// The ray, intervals, samples and colour of pixel (x, y) of renderVolume's image,
+    /// as text (`lakecast render --trace-pixel X,Y`).
+    std::string tracePixel(const SceneConfig &scene, int x, int y) const;
     /// renderVolume + overlays (colour bar, title, time stamp, scale bar).
     Framebuffer render(const SceneConfig &scene, RenderStats *stats = nullptr) const;
     /// Metadata that says how an image was made (scene TOML, data, TF, version).
@@ -63,6 +66,8 @@ class ScenePipeline {
     void drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf) const;
 
   private:
+    struct Prepared;
+    Prepared prepare(const SceneConfig &scene, const TransferFunction &tf) const;
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };
