@@ -32,6 +32,22 @@ constexpr int kMaxSteps = kMaxHits;
 constexpr int kPacket = 16;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+/// A single Embree ray/hit record from o along d over [tnear, tfar], with no hit yet.
+RTCRayHit makeRayHit(glm::vec3 o, glm::vec3 d, float tnear, float tfar) {
+    RTCRayHit rh;
+    rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+    rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+    rh.ray.tnear = tnear;
+    rh.ray.tfar = tfar;
+    rh.ray.time = 0.f;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
 /// Per-ray crossing storage. The array is deliberately left uninitialised (a union):
 /// zero-filling 64 hits per ray cost more than the queries on the reference scene.
 struct HitBuffer {
@@ -230,17 +246,7 @@ struct ShellScene::Impl {
         cc.ctx.filter = collectAllHits;
         cc.buffers = &hb;
         cc.tags = full.tags.data();
-        RTCRayHit rh;
-        rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
-        rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-        rh.ray.tnear = tMin;
-        rh.ray.tfar = kInf;
-        rh.ray.time = 0.f;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        RTCRayHit rh = makeRayHit(o, d, tMin, kInf);
         rtcIntersect1(full.scene, &cc.ctx, &rh);
         sortHits(hb.hits, hb.count);
     }
@@ -371,17 +377,7 @@ struct ShellScene::Impl {
     bool pointInside(const glm::vec3 &p) const noexcept {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
-        RTCRayHit rh;
-        rh.ray.org_x = p.x, rh.ray.org_y = p.y, rh.ray.org_z = p.z;
-        rh.ray.dir_x = 0.f, rh.ray.dir_y = 0.f, rh.ray.dir_z = -1.f;
-        rh.ray.tnear = 0.f;
-        rh.ray.tfar = kInf;
-        rh.ray.time = 0.f;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        RTCRayHit rh = makeRayHit(p, glm::vec3(0.f, 0.f, -1.f), 0.f, kInf);
         rtcIntersect1(walls.scene ? walls.scene : full.scene, &ctx, &rh);
         return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && rh.hit.Ng_z < 0.f;
     }
@@ -439,17 +435,7 @@ struct ShellScene::Impl {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         while (!w.done) {
-            RTCRayHit rh;
-            rh.ray.org_x = w.o.x, rh.ray.org_y = w.o.y, rh.ray.org_z = w.o.z;
-            rh.ray.dir_x = w.d.x, rh.ray.dir_y = w.d.y, rh.ray.dir_z = w.d.z;
-            rh.ray.tnear = w.tNext;
-            rh.ray.tfar = searchLimit(w);
-            rh.ray.time = 0.f;
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.ray.id = 0;
-            rh.ray.flags = 0;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            RTCRayHit rh = makeRayHit(w.o, w.d, w.tNext, searchLimit(w));
             if (rh.ray.tnear > rh.ray.tfar) {
                 advance(w, false, kInf, 0.f, 0);
                 continue;
