@@ -5,6 +5,7 @@
 #include <ostream>
 #include <sstream>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
@@ -33,6 +34,7 @@ struct ScenePipeline::Impl {
     std::unique_ptr<ShellScene> shellScene;     // stops each ray at the first bed / wall
     mutable std::unique_ptr<ShellScene> shellSceneAll;  // every interval (sections), on demand
     std::unique_ptr<Volume> volume;
+    Bounds3 lakeBounds;  // the shell's horizontal extent x the grid box's depth (render space)
     int timeStep = 0;
     std::unique_ptr<Font> font;
     std::vector<glm::vec3> bedTint;
@@ -127,6 +129,20 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
              << "\n";
 
     m.volume = std::make_unique<Volume>(grid, m.exaggeration);
+    // Named views frame the water, not the grid's margins (the reference view keeps the
+    // grid box, as DESIGN 5 defines it).
+    m.lakeBounds = m.volume->renderBounds();
+    if (!m.shell.mesh.vertices.empty()) {
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (const glm::vec3 &v : m.shell.mesh.vertices) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+        m.lakeBounds.lo.x = std::max(lo.x, m.lakeBounds.lo.x);
+        m.lakeBounds.lo.y = std::max(lo.y, m.lakeBounds.lo.y);
+        m.lakeBounds.hi.x = std::min(hi.x, m.lakeBounds.hi.x);
+        m.lakeBounds.hi.y = std::min(hi.y, m.lakeBounds.hi.y);
+    }
     setTimeStep(scene.timeStep);
 
     const Palette deep = builtinPalette("deep");
@@ -180,7 +196,8 @@ Camera ScenePipeline::camera(const SceneConfig &scene) const {
             cam.orthoHeight = (b.hi.y - b.lo.y) * 1.1f;
         }
     } else {
-        cam = namedView(scene.view, m_impl->volume->renderBounds(), aspect);
+        cam = namedView(scene.view, scene.view == "reference" ? m_impl->volume->renderBounds() : m_impl->lakeBounds,
+                        aspect);
         if (scene.projection == "orthographic" && !cam.orthographic) {
             const Bounds3 b = m_impl->volume->renderBounds();
             cam.orthographic = true;
