@@ -146,4 +146,18 @@ void CameraRays::ray(float px, float py, glm::vec3 &o, glm::vec3 &d) const {
     }
 }
 
+bool CameraRays::project(glm::vec3 p, float &px, float &py) const {
+    const glm::vec3 v = p - m_origin;
+    float sx = glm::dot(v, m_right), sy = glm::dot(v, m_up);
+    if (!m_ortho) {
+        const float z = glm::dot(v, m_forward);
+        if (!(z > 0.f)) return false;
+        sx /= z;
+        sy /= z;
+    }
+    px = (sx / m_halfW + 1.f) / m_invW;
+    py = (1.f - sy / m_halfH) / m_invH;
+    return std::isfinite(px) && std::isfinite(py);
+}
+
 }  // namespace lakecast

@@ -42,6 +42,9 @@ class CameraRays {
     /// Ray through image point (px, py) in pixels (0,0 = top-left corner of the image):
     /// origin and unit direction.
     void ray(float px, float py, glm::vec3 &o, glm::vec3 &d) const;
+    /// Image position (pixels, as ray() takes them) where render-space point p appears;
+    /// false if p is not in front of a perspective camera.
+    bool project(glm::vec3 p, float &px, float &py) const;
     /// The angle (radians) one pixel spans; for orthographic cameras 0 and
     /// pixelSize() holds the footprint.
     float pixelAngle() const { return m_pixelAngle; }

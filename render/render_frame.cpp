@@ -239,6 +239,33 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         cached->tiles.assign(std::size_t(tilesX) * tilesY, WetRays{});
     }
 
+    // The screen rectangle that can see anything: the projected corners of the grid box
+    // and the shell's bounds. Tiles outside it are background only (cullTiles).
+    bool cull = s.cullTiles;
+    float sx0 = 1e30f, sy0 = 1e30f, sx1 = -1e30f, sy1 = -1e30f;
+    if (cull) {
+        Bounds3 seen = box;
+        if (shell) {
+            seen.lo = glm::min(seen.lo, shell->boundsMin());
+            seen.hi = glm::max(seen.hi, shell->boundsMax());
+        }
+        for (int c = 0; c < 8 && cull; ++c) {
+            const glm::vec3 p((c & 1) ? seen.hi.x : seen.lo.x, (c & 2) ? seen.hi.y : seen.lo.y,
+                              (c & 4) ? seen.hi.z : seen.lo.z);
+            float px, py;
+            if (!cam.project(p, px, py)) cull = false;  // a corner behind the camera
+            sx0 = std::min(sx0, px);
+            sy0 = std::min(sy0, py);
+            sx1 = std::max(sx1, px);
+            sy1 = std::max(sy1, py);
+        }
+        const float margin = 2.f;
+        sx0 -= margin;
+        sy0 -= margin;
+        sx1 += margin;
+        sy1 += margin;
+    }
+
     Framebuffer fb(s.width, s.height);
     tbb::enumerable_thread_specific<TileScratch> scratch;
 
@@ -249,7 +276,10 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         const int tw = tx1 - tx0;
         const int count = tw * (ty1 - ty0) * s.spp;
         WetRays &wet = cached ? cached->tiles[tileIndex] : ts.wet;
-        if (!reuse) {
+        const bool culled =
+            cull && (float(tx1) < sx0 || float(tx0) > sx1 || float(ty1) < sy0 || float(ty0) > sy1);
+        if (culled) wet.clear();
+        if (!reuse && !culled) {
             wet.clear();
             if (int(ts.rays.size()) < count) {
                 ts.rays.resize(count);

@@ -45,6 +45,10 @@ struct RenderSettings {
     /// cut faces show the vertical structure. Rays see through the removed part.
     bool clip = false;
     Bounds3 clipBox;
+    /// Skip the tiles whose pixels cannot see the grid box or the shell (their screen
+    /// rectangle, from the projected corners, plus a margin): they get the background
+    /// without rays. Changes no pixel; off only to test that.
+    bool cullTiles = true;
 };
 
 std::ostream &operator<<(std::ostream &os, const RenderSettings &s);

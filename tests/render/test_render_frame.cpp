@@ -298,3 +298,31 @@ TEST_CASE("a section (clip box) removes everything outside it and keeps the rest
     CHECK(c1.rgba == half.rgba);
     CHECK(c2.rgba == full.rgba);
 }
+
+TEST_CASE("tile culling changes no pixel", "[render]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 96;
+    s.height = 64;
+    s.spp = 2;
+    s.tileSize = 8;  // many tiles, most of them outside the lake
+    const Bounds3 b = scene.volume.renderBounds();
+    std::vector<Camera> cameras;
+    for (const char *view : {"oblique", "top", "reference", "north", "west"})
+        cameras.push_back(namedView(view, b, 1.5f));
+    Camera inside;  // inside the box: corners behind the camera, culling must switch off
+    inside.position = b.centre();
+    inside.target = b.centre() + glm::vec3(1.f, 0.3f, -0.05f);
+    cameras.push_back(inside);
+    Camera far = cameras[0];  // far away: the lake is a few tiles
+    far.position = far.target + 6.f * (far.position - far.target);
+    cameras.push_back(far);
+    for (const Camera &cam : cameras) {
+        INFO(cam);
+        s.cullTiles = true;
+        const Framebuffer a = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+        s.cullTiles = false;
+        const Framebuffer c = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+        CHECK(a.rgba == c.rgba);
+    }
+}
