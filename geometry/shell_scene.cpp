@@ -32,6 +32,20 @@ constexpr int kMaxSteps = kMaxHits;
 constexpr int kPacket = 16;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+/// Lane i of a 16-ray packet from o along d over [tnear, tfar], with no hit yet.
+void setPacketLane(RTCRayHit16 &rh, int i, glm::vec3 o, glm::vec3 d, float tnear, float tfar) {
+    rh.ray.org_x[i] = o.x, rh.ray.org_y[i] = o.y, rh.ray.org_z[i] = o.z;
+    rh.ray.dir_x[i] = d.x, rh.ray.dir_y[i] = d.y, rh.ray.dir_z[i] = d.z;
+    rh.ray.tnear[i] = tnear;
+    rh.ray.tfar[i] = tfar;
+    rh.ray.time[i] = 0.f;
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = unsigned(i);
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+}
+
 /// A single Embree ray/hit record from o along d over [tnear, tfar], with no hit yet.
 RTCRayHit makeRayHit(glm::vec3 o, glm::vec3 d, float tnear, float tfar) {
     RTCRayHit rh;
@@ -315,16 +329,7 @@ struct ShellScene::Impl {
                 hb[i].overflow = false;
                 const Ray &r = rays[base + std::min(i, m - 1)];
                 valid[i] = i < m ? -1 : 0;
-                rh.ray.org_x[i] = r.o.x, rh.ray.org_y[i] = r.o.y, rh.ray.org_z[i] = r.o.z;
-                rh.ray.dir_x[i] = r.d.x, rh.ray.dir_y[i] = r.d.y, rh.ray.dir_z[i] = r.d.z;
-                rh.ray.tnear[i] = r.tMin;
-                rh.ray.tfar[i] = kInf;
-                rh.ray.time[i] = 0.f;
-                rh.ray.mask[i] = 0xFFFFFFFFu;
-                rh.ray.id[i] = unsigned(i);
-                rh.ray.flags[i] = 0;
-                rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-                rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+                setPacketLane(rh, i, r.o, r.d, r.tMin, kInf);
             }
             rtcIntersect16(valid, full.scene, &cc.ctx, &rh);
             for (int i = 0; i < m; ++i) {
@@ -493,18 +498,7 @@ struct ShellScene::Impl {
                     }
                     valid[i] = -1;
                     ++queries;
-                    rh.ray.org_x[i] = w[i].o.x, rh.ray.org_y[i] = w[i].o.y;
-                    rh.ray.org_z[i] = w[i].o.z;
-                    rh.ray.dir_x[i] = w[i].d.x, rh.ray.dir_y[i] = w[i].d.y;
-                    rh.ray.dir_z[i] = w[i].d.z;
-                    rh.ray.tnear[i] = w[i].tNext;
-                    rh.ray.tfar[i] = searchLimit(w[i]);
-                    rh.ray.time[i] = 0.f;
-                    rh.ray.mask[i] = 0xFFFFFFFFu;
-                    rh.ray.id[i] = unsigned(i);
-                    rh.ray.flags[i] = 0;
-                    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-                    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+                    setPacketLane(rh, i, w[i].o, w[i].d, w[i].tNext, searchLimit(w[i]));
                 }
                 if (queries > 0) rtcIntersect16(valid, scene, &ctx, &rh);
                 active = 0;
