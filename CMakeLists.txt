@@ -9,6 +9,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Developer convenience: reuse objects across build folders when ccache is installed.
+find_program(LAKECAST_CCACHE ccache)
+if(LAKECAST_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${LAKECAST_CCACHE}")
+endif()
+
 option(LAKECAST_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(LAKECAST_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 
