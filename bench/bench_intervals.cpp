@@ -101,8 +101,8 @@ void run(benchmark::State &state, const ShellScene &scene, bool packets) {
     }
     std::size_t water = 0;
     for (const auto &o : out) water += o.count > 0;
-    state.counters["rays/s"] = benchmark::Counter(double(f.rays.size()) * state.iterations(),
-                                                  benchmark::Counter::kIsRate);
+    state.counters["rays/s"] =
+        benchmark::Counter(double(f.rays.size()) * state.iterations(), benchmark::Counter::kIsRate);
     state.counters["water_rays"] = double(water);
 }
 

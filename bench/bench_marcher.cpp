@@ -4,9 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <random>
-
 #include <glm/geometric.hpp>
+#include <random>
 
 #include "render/grid_intervals.h"
 #include "render/marcher.h"
@@ -47,7 +46,8 @@ struct BenchLake {
                 mr.d = ray.d;
                 mr.tGrid = t0;
                 mr.jitter = u(rng);
-                for (int k = 0; k < ri.count; ++k) mr.spans[mr.spanCount++] = {ri.iv[k].t0, ri.iv[k].t1};
+                for (int k = 0; k < ri.count; ++k)
+                    mr.spans[mr.spanCount++] = {ri.iv[k].t0, ri.iv[k].t1};
                 rays.push_back(mr);
             }
     }
@@ -71,9 +71,11 @@ void runMarcher(benchmark::State &state, bool simd, bool shading) {
     std::uint64_t samples = 0;
     for (auto _ : state) {
         if (simd)
-            detail::marchSimd(l.volume.view(), prepared.view(), p, l.rays.data(), int(l.rays.size()), out.data());
+            detail::marchSimd(l.volume.view(), prepared.view(), p, l.rays.data(),
+                              int(l.rays.size()), out.data());
         else
-            detail::marchScalar(l.volume.view(), prepared.view(), p, l.rays.data(), int(l.rays.size()), out.data());
+            detail::marchScalar(l.volume.view(), prepared.view(), p, l.rays.data(),
+                                int(l.rays.size()), out.data());
         benchmark::DoNotOptimize(out.data());
         for (const auto &r : out) samples += r.samples;
     }

@@ -82,8 +82,7 @@ Bathymetry fillNoData(const Bathymetry &b, int maxRings) {
 
 std::ostream &operator<<(std::ostream &os, const Bathymetry &b) {
     return os << "Bathymetry{" << b.nx << "x" << b.ny << " at (" << b.x0 << ", " << b.y0
-              << ") spacing " << b.dx << " x " << b.dy << " m, max depth " << b.maxDepth()
-              << " m}";
+              << ") spacing " << b.dx << " x " << b.dy << " m, max depth " << b.maxDepth() << " m}";
 }
 
 }  // namespace lakecast

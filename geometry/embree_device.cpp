@@ -1,10 +1,10 @@
 // embree_device.cpp -- Embree device lifetime and error recording.
 #include "geometry/embree_device.h"
 
+#include <embree3/rtcore.h>
+
 #include <stdexcept>
 #include <utility>
-
-#include <embree3/rtcore.h>
 
 namespace lakecast {
 
@@ -17,13 +17,20 @@ namespace {
 
 const char *errorName(RTCError e) {
     switch (e) {
-    case RTC_ERROR_NONE: return "RTC_ERROR_NONE";
-    case RTC_ERROR_UNKNOWN: return "RTC_ERROR_UNKNOWN";
-    case RTC_ERROR_INVALID_ARGUMENT: return "RTC_ERROR_INVALID_ARGUMENT";
-    case RTC_ERROR_INVALID_OPERATION: return "RTC_ERROR_INVALID_OPERATION";
-    case RTC_ERROR_OUT_OF_MEMORY: return "RTC_ERROR_OUT_OF_MEMORY";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "RTC_ERROR_UNSUPPORTED_CPU";
-    case RTC_ERROR_CANCELLED: return "RTC_ERROR_CANCELLED";
+        case RTC_ERROR_NONE:
+            return "RTC_ERROR_NONE";
+        case RTC_ERROR_UNKNOWN:
+            return "RTC_ERROR_UNKNOWN";
+        case RTC_ERROR_INVALID_ARGUMENT:
+            return "RTC_ERROR_INVALID_ARGUMENT";
+        case RTC_ERROR_INVALID_OPERATION:
+            return "RTC_ERROR_INVALID_OPERATION";
+        case RTC_ERROR_OUT_OF_MEMORY:
+            return "RTC_ERROR_OUT_OF_MEMORY";
+        case RTC_ERROR_UNSUPPORTED_CPU:
+            return "RTC_ERROR_UNSUPPORTED_CPU";
+        case RTC_ERROR_CANCELLED:
+            return "RTC_ERROR_CANCELLED";
     }
     return "RTC_ERROR_?";
 }
@@ -44,8 +51,7 @@ EmbreeDevice::EmbreeDevice(const std::string &config) : m_error(new ErrorState) 
         const RTCError e = rtcGetDeviceError(nullptr);
         delete m_error;
         m_error = nullptr;
-        throw std::runtime_error(std::string("creating the Embree device failed: ") +
-                                 errorName(e));
+        throw std::runtime_error(std::string("creating the Embree device failed: ") + errorName(e));
     }
     rtcSetDeviceErrorFunction(m_device, onError, m_error);
     throwIfError("creating the Embree device");
@@ -71,8 +77,8 @@ EmbreeDevice &EmbreeDevice::operator=(EmbreeDevice &&other) noexcept {
 }
 
 void EmbreeDevice::throwIfError(const char *operation) const {
-    if (!m_device || !m_error) throw std::runtime_error(std::string(operation) +
-                                                        ": the Embree device was moved from");
+    if (!m_device || !m_error)
+        throw std::runtime_error(std::string(operation) + ": the Embree device was moved from");
     RTCError code = m_error->code;
     std::string msg = m_error->message;
     if (code == RTC_ERROR_NONE) code = rtcGetDeviceError(m_device);

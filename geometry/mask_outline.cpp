@@ -36,21 +36,53 @@ std::vector<Ring> traceRings(const CellMask &m) {
             // The table lists each segment water-on-the-right; store it reversed (water left).
             auto s = [&](const int *p, const int *q) { seg(q[0], q[1], p[0], p[1]); };
             switch (code) {
-            case 0: case 15: break;
-            case 1: s(W, S); break;            // a
-            case 2: s(S, E); break;            // b
-            case 3: s(W, E); break;            // a b
-            case 4: s(E, N); break;            // c
-            case 5: s(W, S); s(E, N); break;   // a c (kept apart)
-            case 6: s(S, N); break;            // b c
-            case 7: s(W, N); break;            // a b c
-            case 8: s(N, W); break;            // d
-            case 9: s(N, S); break;            // a d
-            case 10: s(S, E); s(N, W); break;  // b d (kept apart)
-            case 11: s(N, E); break;           // a b d
-            case 12: s(E, W); break;           // c d
-            case 13: s(E, S); break;           // a c d
-            case 14: s(S, W); break;           // b c d
+                case 0:
+                case 15:
+                    break;
+                case 1:
+                    s(W, S);
+                    break;  // a
+                case 2:
+                    s(S, E);
+                    break;  // b
+                case 3:
+                    s(W, E);
+                    break;  // a b
+                case 4:
+                    s(E, N);
+                    break;  // c
+                case 5:
+                    s(W, S);
+                    s(E, N);
+                    break;  // a c (kept apart)
+                case 6:
+                    s(S, N);
+                    break;  // b c
+                case 7:
+                    s(W, N);
+                    break;  // a b c
+                case 8:
+                    s(N, W);
+                    break;  // d
+                case 9:
+                    s(N, S);
+                    break;  // a d
+                case 10:
+                    s(S, E);
+                    s(N, W);
+                    break;  // b d (kept apart)
+                case 11:
+                    s(N, E);
+                    break;  // a b d
+                case 12:
+                    s(E, W);
+                    break;  // c d
+                case 13:
+                    s(E, S);
+                    break;  // a c d
+                case 14:
+                    s(S, W);
+                    break;  // b c d
             }
         }
     std::vector<Ring> rings;
@@ -71,7 +103,8 @@ std::vector<Ring> traceRings(const CellMask &m) {
         std::vector<glm::dvec2> p;
         const std::size_t n = r.points.size();
         for (std::size_t q = 0; q < n; ++q) {
-            const glm::dvec2 a = r.points[(q + n - 1) % n], b = r.points[q], c = r.points[(q + 1) % n];
+            const glm::dvec2 a = r.points[(q + n - 1) % n], b = r.points[q],
+                             c = r.points[(q + 1) % n];
             const double cr = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
             if (std::abs(cr) > 1e-9 * m.dx * m.dy) p.push_back(b);
         }
@@ -125,8 +158,9 @@ Shoreline outlineMask(const CellMask &m, int smoothing, double minCells) {
         }
     }
     if (outers.empty())
-        throw Error("water mask: no water columns to outline (every column is land / has no "
-                    "finite depth)");
+        throw Error(
+            "water mask: no water columns to outline (every column is land / has no "
+            "finite depth)");
     for (int rounds = std::max(smoothing, 0); rounds >= 0; --rounds) {
         Shoreline s;
         for (const Ring &o : outers) s.polygons.push_back(LakePolygon{chaikin(o, rounds), {}});

@@ -36,8 +36,8 @@ inline void emit(RayIntervals &out, float t0, float t1, Surface enter, Surface e
 // entering, the reverse = one exit, a tie = the ray only touches the boundary (no change).
 // An "entering" while already inside (or an "exit" while outside) is ignored, so
 // duplicates cannot break the parity.
-RayIntervals buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin,
-                            float tMin, float tMax) {
+RayIntervals buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin, float tMin,
+                            float tMax) {
     RayIntervals out;
     buildIntervals(hits, hitCount, depthAtOrigin, tMin, tMax, out);
     return out;
@@ -81,8 +81,9 @@ void buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin, fl
         }
         if (tg >= tMax && !inside) break;
     }
-    if (inside) emit(out, start < tMin ? tMin : start, tMax, start < tMin ? Surface::None : enter,
-                     Surface::None);
+    if (inside)
+        emit(out, start < tMin ? tMin : start, tMax, start < tMin ? Surface::None : enter,
+             Surface::None);
 }
 
 std::ostream &operator<<(std::ostream &os, const Interval &iv) {

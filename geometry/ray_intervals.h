@@ -37,8 +37,8 @@ struct BoundaryHit {
 
 /// Turns boundary crossings sorted by t into disjoint water intervals clipped to
 /// [tMin, tMax]. `depthAtOrigin` counts shells that contain the ray origin.
-RayIntervals buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin,
-                            float tMin, float tMax);
+RayIntervals buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin, float tMin,
+                            float tMax);
 /// Same, written into `out` (only count, overflow and the used entries are touched).
 void buildIntervals(const BoundaryHit *hits, int hitCount, int depthAtOrigin, float tMin,
                     float tMax, RayIntervals &out);

@@ -2,12 +2,6 @@
 // shoreline, extrusion into the closed lake shell, and PMP certification.
 #include "geometry/shell_builder.h"
 
-#include <chrono>
-#include <cmath>
-#include <deque>
-#include <sstream>
-#include <vector>
-
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
@@ -20,6 +14,12 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <sstream>
+#include <vector>
 
 #include "geometry/error.h"
 
@@ -122,18 +122,23 @@ ShellReport certifyShell(const ShellMesh &mesh) {
     r.certified = r.closed && r.boundsVolume && r.outward && !r.selfIntersects;
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
         switch (mesh.surface[t]) {
-        case Surface::Bed: ++r.bedTriangles; break;
-        case Surface::Wall: ++r.wallTriangles; break;
-        case Surface::WaterSurface: {
-            ++r.surfaceTriangles;
-            const glm::vec3 a = mesh.vertices[mesh.indices[3 * t]],
-                            b = mesh.vertices[mesh.indices[3 * t + 1]],
-                            c = mesh.vertices[mesh.indices[3 * t + 2]];
-            r.surfaceArea += 0.5 * std::abs(double(b.x - a.x) * double(c.y - a.y) -
-                                            double(b.y - a.y) * double(c.x - a.x));
-            break;
-        }
-        default: break;
+            case Surface::Bed:
+                ++r.bedTriangles;
+                break;
+            case Surface::Wall:
+                ++r.wallTriangles;
+                break;
+            case Surface::WaterSurface: {
+                ++r.surfaceTriangles;
+                const glm::vec3 a = mesh.vertices[mesh.indices[3 * t]],
+                                b = mesh.vertices[mesh.indices[3 * t + 1]],
+                                c = mesh.vertices[mesh.indices[3 * t + 2]];
+                r.surfaceArea += 0.5 * std::abs(double(b.x - a.x) * double(c.y - a.y) -
+                                                double(b.y - a.y) * double(c.x - a.x));
+                break;
+            }
+            default:
+                break;
         }
     }
     for (const auto &v : mesh.vertices)
@@ -259,11 +264,11 @@ ShellMesh buildLakeShell(const Shoreline &shorelineIn, const DepthFunction &dept
             std::string broke;
             if (!r.closed) broke += " not closed (or not a 2-manifold);";
             if (r.selfIntersects) broke += " self-intersecting;";
-            if (r.closed && !r.selfIntersects && !r.boundsVolume) broke += " does not bound a volume;";
+            if (r.closed && !r.selfIntersects && !r.boundsVolume)
+                broke += " does not bound a volume;";
             if (r.closed && !r.selfIntersects && !r.outward) broke += " not outward oriented;";
-            throw std::runtime_error("shell: the built lake shell failed certification:" +
-                                     broke + " (" + std::to_string(mesh.triangleCount()) +
-                                     " triangles)");
+            throw std::runtime_error("shell: the built lake shell failed certification:" + broke +
+                                     " (" + std::to_string(mesh.triangleCount()) + " triangles)");
         }
     } else {
         r.triangles = mesh.triangleCount();
@@ -281,8 +286,7 @@ ShellMesh buildLakeShell(const Shoreline &shoreline, const Bathymetry &bathymetr
     if (bathymetry.empty()) throw Error("shell: the bathymetry raster is empty");
     const Bathymetry filled = fillNoData(bathymetry);
     return buildLakeShell(
-        shoreline, [&filled](double x, double y) { return filled.sample(x, y); }, options,
-        report);
+        shoreline, [&filled](double x, double y) { return filled.sample(x, y); }, options, report);
 }
 
 std::ostream &operator<<(std::ostream &os, const ShellReport &r) {
@@ -295,14 +299,12 @@ std::ostream &operator<<(std::ostream &os, const ShellReport &r) {
        << r.wallTriangles << ", water surface " << r.surfaceTriangles << ")\n"
        << "  vertices:           " << r.vertices << "\n"
        << "  max edge:           " << r.maxEdge << " m\n"
-       << "  water surface area: " << r.surfaceArea / 1e6 << " km2 (" << r.surfaceArea
-       << " m2)\n"
+       << "  water surface area: " << r.surfaceArea / 1e6 << " km2 (" << r.surfaceArea << " m2)\n"
        << "  enclosed volume:    " << r.volume / 1e6 << " million m3 (true metres)\n"
        << "  mean depth:         " << (r.surfaceArea > 0 ? r.volume / r.surfaceArea : 0.0)
        << " m, max depth " << r.maxDepth << " m\n"
        << "  exaggeration:       " << r.exaggeration << "\n"
-       << "  build:              " << r.buildMs << " ms, certification " << r.certifyMs
-       << " ms\n";
+       << "  build:              " << r.buildMs << " ms, certification " << r.certifyMs << " ms\n";
     return os;
 }
 
@@ -312,9 +314,8 @@ std::string toJson(const ShellReport &r) {
     auto b = [](bool v) { return v ? "true" : "false"; };
     s << "{\"certified\": " << b(r.certified) << ", \"closed\": " << b(r.closed)
       << ", \"bounds_volume\": " << b(r.boundsVolume) << ", \"outward\": " << b(r.outward)
-      << ", \"self_intersections\": " << b(r.selfIntersects) << ", \"triangles\": "
-      << r.triangles << ", \"bed_triangles\": " << r.bedTriangles
-      << ", \"wall_triangles\": " << r.wallTriangles
+      << ", \"self_intersections\": " << b(r.selfIntersects) << ", \"triangles\": " << r.triangles
+      << ", \"bed_triangles\": " << r.bedTriangles << ", \"wall_triangles\": " << r.wallTriangles
       << ", \"surface_triangles\": " << r.surfaceTriangles << ", \"vertices\": " << r.vertices
       << ", \"surface_area_m2\": " << r.surfaceArea << ", \"volume_m3\": " << r.volume
       << ", \"max_depth_m\": " << r.maxDepth << ", \"exaggeration\": " << r.exaggeration

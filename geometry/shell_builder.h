@@ -36,13 +36,13 @@ struct ShellReport {
     bool boundsVolume = false;
     bool outward = false;
     bool selfIntersects = true;
-    bool certified = false;        // all four checks ran and passed
+    bool certified = false;  // all four checks ran and passed
     std::size_t triangles = 0, vertices = 0;
     std::size_t bedTriangles = 0, wallTriangles = 0, surfaceTriangles = 0;
-    double surfaceArea = 0.0;      // m^2 of the water surface (z = 0 face), true metres
-    double shellArea = 0.0;        // m^2 of the whole shell in render units
-    double volume = 0.0;           // m^3 enclosed, true metres (render volume / E)
-    double maxDepth = 0.0;         // m, deepest bed vertex (true metres)
+    double surfaceArea = 0.0;  // m^2 of the water surface (z = 0 face), true metres
+    double shellArea = 0.0;    // m^2 of the whole shell in render units
+    double volume = 0.0;       // m^3 enclosed, true metres (render volume / E)
+    double maxDepth = 0.0;     // m, deepest bed vertex (true metres)
     double buildMs = 0.0, certifyMs = 0.0;
     float exaggeration = 1.f;
     double maxEdge = 0.0;

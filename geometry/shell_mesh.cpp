@@ -18,7 +18,8 @@ namespace {
 class TempFile {
   public:
     explicit TempFile(const std::string &path, bool binary)
-        : m_path(path), m_tmp(path + ".tmp"),
+        : m_path(path),
+          m_tmp(path + ".tmp"),
           m_out(m_tmp, binary ? std::ios::binary | std::ios::out : std::ios::out) {
         if (!m_out) throw Error(path + ": cannot open for writing");
     }
@@ -49,10 +50,18 @@ class TempFile {
 
 void surfaceColour(Surface s, unsigned char rgb[3]) {
     switch (s) {
-    case Surface::Bed: rgb[0] = 150, rgb[1] = 110, rgb[2] = 70; break;
-    case Surface::Wall: rgb[0] = 170, rgb[1] = 170, rgb[2] = 170; break;
-    case Surface::WaterSurface: rgb[0] = 60, rgb[1] = 130, rgb[2] = 220; break;
-    default: rgb[0] = rgb[1] = rgb[2] = 255; break;
+        case Surface::Bed:
+            rgb[0] = 150, rgb[1] = 110, rgb[2] = 70;
+            break;
+        case Surface::Wall:
+            rgb[0] = 170, rgb[1] = 170, rgb[2] = 170;
+            break;
+        case Surface::WaterSurface:
+            rgb[0] = 60, rgb[1] = 130, rgb[2] = 220;
+            break;
+        default:
+            rgb[0] = rgb[1] = rgb[2] = 255;
+            break;
     }
 }
 
@@ -60,10 +69,14 @@ void surfaceColour(Surface s, unsigned char rgb[3]) {
 
 const char *surfaceName(Surface s) {
     switch (s) {
-    case Surface::Bed: return "bed";
-    case Surface::Wall: return "wall";
-    case Surface::WaterSurface: return "water_surface";
-    default: return "none";
+        case Surface::Bed:
+            return "bed";
+        case Surface::Wall:
+            return "wall";
+        case Surface::WaterSurface:
+            return "water_surface";
+        default:
+            return "none";
     }
 }
 
@@ -93,8 +106,8 @@ void writePly(const std::string &path, const ShellMesh &mesh, bool ascii) {
             unsigned char c[3];
             surfaceColour(mesh.surface[t], c);
             o << "3 " << mesh.indices[3 * t] << " " << mesh.indices[3 * t + 1] << " "
-              << mesh.indices[3 * t + 2] << " " << int(mesh.surface[t]) << " " << int(c[0])
-              << " " << int(c[1]) << " " << int(c[2]) << "\n";
+              << mesh.indices[3 * t + 2] << " " << int(mesh.surface[t]) << " " << int(c[0]) << " "
+              << int(c[1]) << " " << int(c[2]) << "\n";
         }
     } else {
         // Little-endian hosts only (x86-64 / aarch64), like the rest of lakecast.
@@ -126,8 +139,8 @@ void writeObj(const std::string &path, const ShellMesh &mesh) {
         o << "g " << surfaceName(s) << "\n";
         for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
             if (mesh.surface[t] == s)
-                o << "f " << mesh.indices[3 * t] + 1 << " " << mesh.indices[3 * t + 1] + 1
-                  << " " << mesh.indices[3 * t + 2] + 1 << "\n";
+                o << "f " << mesh.indices[3 * t] + 1 << " " << mesh.indices[3 * t + 1] + 1 << " "
+                  << mesh.indices[3 * t + 2] + 1 << "\n";
     }
     f.commit();
 }

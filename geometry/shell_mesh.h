@@ -2,11 +2,10 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "geometry/ray_intervals.h"
 

@@ -9,15 +9,15 @@
 //    (a grazing ray whose coincident pair was half skipped) is redone with AllHits.
 #include "geometry/shell_scene.h"
 
+#include <embree3/rtcore.h>
+
 #include <algorithm>
 #include <cmath>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <limits>
 #include <utility>
 #include <vector>
-
-#include <embree3/rtcore.h>
-#include <glm/common.hpp>
-#include <glm/geometric.hpp>
 
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
@@ -76,8 +76,8 @@ struct HitBuffer {
 /// RTCIntersectContext first, so Embree's context pointer is ours.
 struct CollectContext {
     RTCIntersectContext ctx;
-    HitBuffer *buffers;    // indexed by ray id
-    const Surface *tags;   // indexed by primID
+    HitBuffer *buffers;   // indexed by ray id
+    const Surface *tags;  // indexed by primID
 };
 
 void collectAllHits(const RTCFilterFunctionNArguments *args) {
@@ -96,8 +96,8 @@ void collectAllHits(const RTCFilterFunctionNArguments *args) {
                          RTCRayN_dir_y(args->ray, n, i) * RTCHitN_Ng_y(args->hit, n, i) +
                          RTCRayN_dir_z(args->ray, n, i) * RTCHitN_Ng_z(args->hit, n, i);
         const unsigned prim = RTCHitN_primID(args->hit, n, i);
-        b.hits[b.count++] = BoundaryHit{RTCRayN_tfar(args->ray, n, i), dn < 0.f, prim,
-                                        cc->tags[prim]};
+        b.hits[b.count++] =
+            BoundaryHit{RTCRayN_tfar(args->ray, n, i), dn < 0.f, prim, cc->tags[prim]};
     }
 }
 
@@ -132,8 +132,7 @@ SceneData buildScene(const EmbreeDevice &device, const ShellMesh &mesh, bool ski
     rtcSetSceneBuildQuality(sd.scene, RTC_BUILD_QUALITY_HIGH);
     RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto *vb = static_cast<float *>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.vertices.size()));
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
     auto *ib = static_cast<unsigned *>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), idx.size() / 3));
     if (vb && ib) {
@@ -162,14 +161,14 @@ SceneData buildScene(const EmbreeDevice &device, const ShellMesh &mesh, bool ski
 struct Walk {
     glm::vec3 o, d;
     float tMin, tMax;
-    float tNext;         // next query starts here
-    float tFar;          // nothing can be hit beyond (box exit)
-    float tPlane;        // crossing of z = 0 (analytic surface)
-    float eps;           // absolute skip past a hit
+    float tNext;   // next query starts here
+    float tFar;    // nothing can be hit beyond (box exit)
+    float tPlane;  // crossing of z = 0 (analytic surface)
+    float eps;     // absolute skip past a hit
     bool planePending;
-    bool inside;         // current state (analytic surface: known from the start)
+    bool inside;  // current state (analytic surface: known from the start)
     bool done;
-    bool broken;         // crossings did not alternate: redo with AllHits
+    bool broken;  // crossings did not alternate: redo with AllHits
     bool originKnown;
     int steps;
     HitBuffer hb;
@@ -194,7 +193,7 @@ struct ShellScene::Impl {
     IntervalMethod method = IntervalMethod::AllHits;
     bool plane = false;  // Walk with the analytic surface
     bool stopAtOpaque = false;
-    bool lake = false;   // surface at z = 0, nothing above: the origin state is decidable
+    bool lake = false;  // surface at z = 0, nothing above: the origin state is decidable
     glm::vec3 lo{0.f}, hi{0.f};
     float extent = 1.f;
 
@@ -229,7 +228,7 @@ struct ShellScene::Impl {
     int originState(const Ray &ray) const noexcept {
         if (!lake) return -1;
         const glm::vec3 p = ray.o + ray.tMin * ray.d;  // the state at tMin, not at o
-        if (p.z >= 0.f) return 0;                     // all geometry is at z <= 0
+        if (p.z >= 0.f) return 0;                      // all geometry is at z <= 0
         return pointInside(p) ? 1 : 0;
     }
 
@@ -251,8 +250,8 @@ struct ShellScene::Impl {
         return state != 1;
     }
 
-    void traceAll1(const glm::vec3 &o, const glm::vec3 &d, float tMin, HitBuffer &hb) const
-        noexcept {
+    void traceAll1(const glm::vec3 &o, const glm::vec3 &d, float tMin,
+                   HitBuffer &hb) const noexcept {
         hb.count = 0;
         hb.overflow = false;
         CollectContext cc;
@@ -283,12 +282,11 @@ struct ShellScene::Impl {
     /// scale (more than the rounding that let the ray slip through a vertex).
     void retryShifted(const Ray &ray, HitBuffer &hb, int origin) const noexcept {
         glm::vec3 p = glm::cross(ray.d, glm::vec3(0.f, 0.f, 1.f));
-        if (glm::dot(p, p) < 1e-12f * glm::dot(ray.d, ray.d))
-            p = glm::vec3(1.f, 0.f, 0.f);
+        if (glm::dot(p, p) < 1e-12f * glm::dot(ray.d, ray.d)) p = glm::vec3(1.f, 0.f, 0.f);
         p = glm::normalize(p);
         for (int attempt = 1; attempt <= 6; ++attempt) {
-            const float shift = 3e-7f * extent * float((attempt + 1) / 2) *
-                                (attempt % 2 ? 1.f : -1.f);
+            const float shift =
+                3e-7f * extent * float((attempt + 1) / 2) * (attempt % 2 ? 1.f : -1.f);
             traceAll1(ray.o + shift * p, ray.d, ray.tMin, hb);
             if (consistent(hb.hits, hb.count, origin)) return;
         }
@@ -408,7 +406,8 @@ struct ShellScene::Impl {
         }
         const Surface tag = tags[prim];
         w.push(tH, dn < 0.f, prim, tag);
-        if (stopAtOpaque && dn >= 0.f && !w.broken && (tag == Surface::Bed || tag == Surface::Wall)) {
+        if (stopAtOpaque && dn >= 0.f && !w.broken &&
+            (tag == Surface::Bed || tag == Surface::Wall)) {
             w.done = true;  // the first opaque exit: nothing behind it is needed
             return;
         }
@@ -453,14 +452,13 @@ struct ShellScene::Impl {
         finishWalk(ray, w, out, originInside);
     }
 
-    void finishWalk(const Ray &ray, Walk &w, RayIntervals &out,
-                    bool originInside) const noexcept {
+    void finishWalk(const Ray &ray, Walk &w, RayIntervals &out, bool originInside) const noexcept {
         if (w.broken || w.inside || w.hb.overflow) {
             allHits1(ray, out, w.originKnown ? int(originInside) : -1);
             return;
         }
-        const int depth = w.originKnown ? int(originInside)
-                                        : (w.hb.count > 0 && !w.hb.hits[0].entering ? 1 : 0);
+        const int depth =
+            w.originKnown ? int(originInside) : (w.hb.count > 0 && !w.hb.hits[0].entering ? 1 : 0);
         buildIntervals(w.hb.hits, w.hb.count, depth, ray.tMin, ray.tMax, out);
     }
 
@@ -505,8 +503,8 @@ struct ShellScene::Impl {
                 for (int i = 0; i < kPacket; ++i) {
                     if (valid[i] == -1) {
                         const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-                        const float dn = w[i].d.x * rh.hit.Ng_x[i] +
-                                         w[i].d.y * rh.hit.Ng_y[i] + w[i].d.z * rh.hit.Ng_z[i];
+                        const float dn = w[i].d.x * rh.hit.Ng_x[i] + w[i].d.y * rh.hit.Ng_y[i] +
+                                         w[i].d.z * rh.hit.Ng_z[i];
                         advance(w[i], hit, rh.ray.tfar[i], dn, rh.hit.primID[i]);
                     }
                     if (!w[i].done) ++active;
@@ -551,11 +549,15 @@ ShellScene::ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
         lakeShape = lakeShape && anySurface;
         const bool planeOk = lakeShape && options.analyticSurface;
         switch (options.method) {
-        case IntervalMethod::AllHits: m_impl->method = IntervalMethod::AllHits; break;
-        case IntervalMethod::Walk: m_impl->method = IntervalMethod::Walk; break;
-        case IntervalMethod::Auto:
-            m_impl->method = planeOk ? IntervalMethod::Walk : IntervalMethod::AllHits;
-            break;
+            case IntervalMethod::AllHits:
+                m_impl->method = IntervalMethod::AllHits;
+                break;
+            case IntervalMethod::Walk:
+                m_impl->method = IntervalMethod::Walk;
+                break;
+            case IntervalMethod::Auto:
+                m_impl->method = planeOk ? IntervalMethod::Walk : IntervalMethod::AllHits;
+                break;
         }
         m_impl->lake = lakeShape;
         m_impl->stopAtOpaque = options.stopAtOpaque;

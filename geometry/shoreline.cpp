@@ -3,11 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <limits>
 #include <sstream>
-
-#include <glm/geometric.hpp>
-#include <glm/common.hpp>
 
 #include "geometry/error.h"
 
@@ -19,9 +18,9 @@ struct Segment {
     glm::dvec2 a, b;
     double xmin, xmax;
     std::size_t polygon;
-    int hole;          // -1 = outer ring
-    int ia, ib;        // vertex indices (original numbering) of a and b
-    int ka, kb;        // vertex indices in the normalised ring
+    int hole;    // -1 = outer ring
+    int ia, ib;  // vertex indices (original numbering) of a and b
+    int ka, kb;  // vertex indices in the normalised ring
     int ringSize;
 };
 
@@ -32,8 +31,8 @@ double orient(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
 int sign(double v) { return (v > 0.0) - (v < 0.0); }
 
 bool onSegment(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) {
-    return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) &&
-           std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
+    return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+           p.y <= std::max(a.y, b.y);
 }
 
 /// Closed-segment intersection (touching counts).
@@ -133,8 +132,9 @@ bool containsPoint(const Shoreline &s, glm::dvec2 p) {
 
 void validateShoreline(Shoreline &s, const char *what) {
     if (s.polygons.empty())
-        throw Error(std::string(what) + ": no water polygon found (expected at least one "
-                                        "polygon with an outer ring of >= 3 points)");
+        throw Error(std::string(what) +
+                    ": no water polygon found (expected at least one "
+                    "polygon with an outer ring of >= 3 points)");
 
     // Normalise each ring: drop the closing repeat and consecutive duplicates, keeping the
     // original vertex numbers for messages.
@@ -205,12 +205,11 @@ void validateShoreline(Shoreline &s, const char *what) {
                 const bool pFirst = p.kb == q.ka;
                 const glm::dvec2 a = pFirst ? p.a : q.a, b = pFirst ? p.b : q.b,
                                  c = pFirst ? q.b : p.b;
-                if (orient(a, b, c) == 0.0 &&
-                    glm::dot(b - a, c - b) < 0.0) {
+                if (orient(a, b, c) == 0.0 && glm::dot(b - a, c - b) < 0.0) {
                     const Segment &first = pFirst ? p : q;
                     throw Error(std::string(what) + ": " + ringName(p.polygon, p.hole) +
-                                ": self-intersection at vertex " + std::to_string(first.ib) +
-                                " " + fmtPoint(b) + " (the ring folds back on itself)");
+                                ": self-intersection at vertex " + std::to_string(first.ib) + " " +
+                                fmtPoint(b) + " (the ring folds back on itself)");
                 }
                 continue;
             }

@@ -2,11 +2,10 @@
 #pragma once
 
 #include <cstddef>
+#include <glm/vec2.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <glm/vec2.hpp>
 
 namespace lakecast {
 

@@ -2,9 +2,8 @@
 #pragma once
 
 #include <algorithm>
-#include <ostream>
-
 #include <glm/vec3.hpp>
+#include <ostream>
 
 namespace lakecast {
 
@@ -22,7 +21,7 @@ struct Bounds3 {
     /// [t0, t1] and returns true. The far distance is widened by 1 + 2*gamma(3) (pbrt's robust
     /// test) so rays grazing a face or an edge are not lost to rounding.
     bool intersect(glm::vec3 o, glm::vec3 d, float tMin, float tMax, float &t0, float &t1) const {
-        constexpr float kEps = 0.5f * 1.1920929e-7f;           // machine epsilon / 2
+        constexpr float kEps = 0.5f * 1.1920929e-7f;            // machine epsilon / 2
         constexpr float kGamma3 = (3 * kEps) / (1 - 3 * kEps);  // pbrt gamma(3)
         float a = tMin, b = tMax;
         for (int axis = 0; axis < 3; ++axis) {

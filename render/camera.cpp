@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "geometry/error.h"
@@ -19,8 +18,8 @@ float radians(float deg) { return deg * kPi / 180.f; }
 void basis(const Camera &c, glm::vec3 &f, glm::vec3 &r, glm::vec3 &u) {
     f = glm::normalize(c.target - c.position);
     glm::vec3 up = c.up;
-    if (glm::length(glm::cross(f, up)) < 1e-6f) up = std::abs(f.y) < 0.9f ? glm::vec3(0, 1, 0)
-                                                                          : glm::vec3(1, 0, 0);
+    if (glm::length(glm::cross(f, up)) < 1e-6f)
+        up = std::abs(f.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
     r = glm::normalize(glm::cross(f, up));
     u = glm::cross(r, f);
 }
@@ -64,9 +63,12 @@ Camera framedPerspective(const Bounds3 &b, float aspect, float azDeg, float elDe
     float lo = 1e-3f * size, hi = 1e3f * size;
     for (int it = 0; it < 100; ++it) {  // the fit falls with the distance
         const float mid = std::sqrt(lo * hi);
-        const float fit = perspectiveFit(target + mid * dir, target, {0, 0, 1}, fov, aspect, b,
-                                         widthOnly);
-        if (fit > fill) lo = mid; else hi = mid;
+        const float fit =
+            perspectiveFit(target + mid * dir, target, {0, 0, 1}, fov, aspect, b, widthOnly);
+        if (fit > fill)
+            lo = mid;
+        else
+            hi = mid;
     }
     Camera c;
     c.position = target + hi * dir;
@@ -82,8 +84,10 @@ std::ostream &operator<<(std::ostream &os, const Camera &c) {
     os << "Camera{pos=(" << c.position.x << ", " << c.position.y << ", " << c.position.z
        << "), target=(" << c.target.x << ", " << c.target.y << ", " << c.target.z << "), up=("
        << c.up.x << ", " << c.up.y << ", " << c.up.z << "), ";
-    if (c.orthographic) os << "ortho height=" << c.orthoHeight;
-    else os << "fov=" << c.fovDegrees;
+    if (c.orthographic)
+        os << "ortho height=" << c.orthoHeight;
+    else
+        os << "fov=" << c.fovDegrees;
     return os << "}";
 }
 

@@ -1,11 +1,10 @@
 // camera.h -- pinhole / orthographic camera, camera rays, and named views framed on a box.
 #pragma once
 
+#include <glm/vec3.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "render/bounds.h"
 

@@ -25,9 +25,12 @@ double niceStep(double span, int target) {
     return 10.0 * mag;
 }
 
-
-void hLine(Framebuffer &fb, int x0, int x1, int y, const glm::vec4 &c) { fillRect(fb, x0, y, x1 - x0, 1, c); }
-void vLine(Framebuffer &fb, int x, int y0, int y1, const glm::vec4 &c) { fillRect(fb, x, y0, 1, y1 - y0, c); }
+void hLine(Framebuffer &fb, int x0, int x1, int y, const glm::vec4 &c) {
+    fillRect(fb, x0, y, x1 - x0, 1, c);
+}
+void vLine(Framebuffer &fb, int x, int y0, int y1, const glm::vec4 &c) {
+    fillRect(fb, x, y0, 1, y1 - y0, c);
+}
 
 }  // namespace
 
@@ -42,7 +45,8 @@ std::string formatCount(std::uint64_t n) {
 
 std::string formatTickValue(double x, double step) {
     int decimals = 0;
-    if (step > 0.0 && std::isfinite(step)) decimals = std::clamp(int(std::ceil(-std::log10(step))) + 1, 0, 8);
+    if (step > 0.0 && std::isfinite(step))
+        decimals = std::clamp(int(std::ceil(-std::log10(step))) + 1, 0, 8);
     if (std::abs(x) >= 1e6 || (std::abs(x) > 0 && std::abs(x) < 1e-4 && decimals >= 8)) {
         char b[32];
         std::snprintf(b, sizeof b, "%.3g", x);
@@ -69,7 +73,8 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
 
     // Title and subtitle
     drawText(fb, font, o.width / 2, 16, o.title, titlePx, kInk, {0.5f, 0.f});
-    if (!o.subtitle.empty()) drawText(fb, font, o.width / 2, 48, o.subtitle, labelPx, kGrey, {0.5f, 0.f});
+    if (!o.subtitle.empty())
+        drawText(fb, font, o.width / 2, 48, o.subtitle, labelPx, kGrey, {0.5f, 0.f});
 
     // Y axis: nice ticks, grid lines, labels
     std::uint64_t maxCount = 1;
@@ -81,7 +86,8 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
         const int y = yOf(c);
         hLine(fb, x0, x0 + plotW, y, kGrid);
         hLine(fb, x0 - 6, x0, y, kInk);
-        drawText(fb, font, x0 - 10, y, formatCount(std::uint64_t(std::llround(c))), labelPx, kInk, {1.f, 0.5f});
+        drawText(fb, font, x0 - 10, y, formatCount(std::uint64_t(std::llround(c))), labelPx, kInk,
+                 {1.f, 0.5f});
     }
     drawTextVertical(fb, font, 22, top + plotH / 2, o.yLabel, labelPx + 1, kInk, {0.5f, 0.5f});
 
@@ -90,10 +96,12 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
     const double binW = double(plotW) / n;
     const int gap = std::max(1, int(binW * 0.08));
     for (int i = 0; i < n; ++i) {
-        const int bx0 = x0 + int(std::lround(i * binW)) + gap, bx1 = x0 + int(std::lround((i + 1) * binW)) - gap;
+        const int bx0 = x0 + int(std::lround(i * binW)) + gap,
+                  bx1 = x0 + int(std::lround((i + 1) * binW)) - gap;
         const int by = yOf(double(hist.counts[i]));
-        const glm::vec4 fill = o.barPalette ? glm::vec4(glm::vec3(o.barPalette->ramp((i + 0.5) / n)), 1.f)
-                                            : glm::vec4(0.36f, 0.52f, 0.72f, 1.f);
+        const glm::vec4 fill = o.barPalette
+                                   ? glm::vec4(glm::vec3(o.barPalette->ramp((i + 0.5) / n)), 1.f)
+                                   : glm::vec4(0.36f, 0.52f, 0.72f, 1.f);
         fillRect(fb, bx0, by, bx1 - bx0, y0 - by, fill);
         if (hist.counts[i] > 0) {  // outline
             hLine(fb, bx0, bx1, by, kInk);
@@ -111,7 +119,8 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
         float px = labelPx;
         while (px > 8.f && measureText(font, cnt, px).width > bx1 - bx0 + gap) px -= 1.f;
         drawText(fb, font, cx, by - 4, pct, std::min(px, smallPx), kGrey, {0.5f, 1.f});
-        drawText(fb, font, cx, by - 4 - measureText(font, pct, smallPx).height(), cnt, px, kInk, {0.5f, 1.f});
+        drawText(fb, font, cx, by - 4 - measureText(font, pct, smallPx).height(), cnt, px, kInk,
+                 {0.5f, 1.f});
     }
 
     // X axis: bin edges in data units
@@ -139,7 +148,8 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
     return fb;
 }
 
-Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font, const BandImageOptions &o) {
+Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font,
+                            const BandImageOptions &o) {
     const int p = tf.levels(), n = tf.bins();
     const int pw = std::max(1, o.pixelWidth);
     const int margin = 50, bandW = p * pw;
@@ -150,8 +160,8 @@ Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font, const 
 
     std::string title = o.title;
     if (title.empty()) {
-        title = toString(tf.kind()) + " TF: P = " + std::to_string(p) + " levels, N = " + std::to_string(n) +
-                " bins, palette " + tf.palette().name;
+        title = toString(tf.kind()) + " TF: P = " + std::to_string(p) +
+                " levels, N = " + std::to_string(n) + " bins, palette " + tf.palette().name;
     }
     drawText(fb, font, fb.width / 2, 8, title, titlePx, kInk, {0.5f, 0.f});
 
@@ -170,14 +180,15 @@ Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font, const 
     auto xOf = [&](double frac) { return margin + int(std::lround(frac * bandW)); };
     const double step = (tf.hi() - tf.lo()) / n;
     std::vector<std::pair<int, int>> placed[2];  // label extents per row
-    std::vector<int> order{0, n};                  // the ends first, so they always show
+    std::vector<int> order{0, n};                // the ends first, so they always show
     for (int i = 1; i < n; ++i) order.push_back(i);
     for (int i : order) {
         const int x = std::min(xOf(tf.boundaryPosition(i)), margin + bandW);
         vLine(fb, x, bandTop - 6, bandTop + 10, kInk);
         vLine(fb, x, bandTop + o.bandHeight - 10, bandTop + o.bandHeight + 7, kInk);
         if (i > 0 && i < n)  // a light hairline through the band
-            vLine(fb, x, bandTop + 10, bandTop + o.bandHeight - 10, glm::vec4(1.f, 1.f, 1.f, 0.55f));
+            vLine(fb, x, bandTop + 10, bandTop + o.bandHeight - 10,
+                  glm::vec4(1.f, 1.f, 1.f, 0.55f));
         // Labels: the first row that has room (frequency TF: crowded narrow bins)
         const std::string t = formatTickValue(tf.boundaryValue(i), step);
         const int w = measureText(font, t, labelPx).width;
@@ -186,7 +197,8 @@ Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font, const 
             bool free = true;
             for (const auto &[pa, pb] : placed[row]) free = free && (b <= pa || a >= pb);
             if (!free) continue;
-            if (row == 1) vLine(fb, x, bandTop + o.bandHeight + 7, bandTop + o.bandHeight + 26, kGrey);
+            if (row == 1)
+                vLine(fb, x, bandTop + o.bandHeight + 7, bandTop + o.bandHeight + 26, kGrey);
             drawText(fb, font, x, bandTop + o.bandHeight + 9 + row * 19, t, labelPx,
                      row == 0 ? kInk : kGrey, {0.5f, 0.f});
             placed[row].push_back({a, b});
@@ -202,7 +214,8 @@ Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font, const 
     drawText(fb, font, margin - 6, bandTop - 6,
              tf.kind() == TfKind::Frequency ? "m_i:" : "pixels:", smallPx, kGrey, {1.f, 1.f});
     if (!o.xLabel.empty())
-        drawText(fb, font, fb.width / 2, bandTop + o.bandHeight + 52, o.xLabel, labelPx + 1, kInk, {0.5f, 0.f});
+        drawText(fb, font, fb.width / 2, bandTop + o.bandHeight + 52, o.xLabel, labelPx + 1, kInk,
+                 {0.5f, 0.f});
     return fb;
 }
 

@@ -14,9 +14,9 @@ namespace lakecast {
 
 struct HistogramChartOptions {
     int width = 1000, height = 620;
-    std::string title;      // e.g. "Chlorophyll-a (ug/L): frequency distribution"
-    std::string subtitle;   // e.g. scope and voxel count
-    std::string xLabel;     // e.g. "chla (ug/L)"
+    std::string title;     // e.g. "Chlorophyll-a (ug/L): frequency distribution"
+    std::string subtitle;  // e.g. scope and voxel count
+    std::string xLabel;    // e.g. "chla (ug/L)"
     std::string yLabel = "Voxels";
     const Palette *barPalette = nullptr;  // bars coloured Ramp((i+0.5)/N); null = grey-blue
 };
@@ -27,10 +27,10 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
                                const HistogramChartOptions &options);
 
 struct BandImageOptions {
-    int pixelWidth = 3;    // image pixels per band pixel
+    int pixelWidth = 3;  // image pixels per band pixel
     int bandHeight = 80;
-    std::string title;     // drawn above; empty = a default naming the TF
-    std::string xLabel;    // under the value labels, e.g. "chla (ug/L)"
+    std::string title;   // drawn above; empty = a default naming the TF
+    std::string xLabel;  // under the value labels, e.g. "chla (ug/L)"
 };
 
 /// The P-pixel colour band (the paper's "global colour band"): column q shows the TF's

@@ -49,7 +49,8 @@ std::ostream &operator<<(std::ostream &os, const ColourMetrics &m) {
 }
 
 std::vector<ColourMetrics> computeColourMetrics(const std::vector<const TransferFunction *> &tfs,
-                                                const ValueSource &source, const ValueStats &stats) {
+                                                const ValueSource &source,
+                                                const ValueStats &stats) {
     if (stats.valid == 0) throw Error("colour metrics: the data has no valid (finite) value");
     std::vector<double> ps;
     for (int p = 1; p <= 99; ++p) ps.push_back(double(p));

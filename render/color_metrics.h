@@ -4,11 +4,10 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "render/histogram.h"
 #include "render/transfer_function.h"
@@ -22,11 +21,11 @@ double deltaE76(const glm::dvec3 &srgbA, const glm::dvec3 &srgbB);
 
 /// Metrics of one TF; colours are the 8-bit sRGB colours the TF gives the voxels.
 struct ColourMetrics {
-    std::string tf;                   // "segment" | "linear" | "frequency"
-    int topBin = 0;                   // most populated bin
-    std::uint64_t topBinCount = 0;    // its voxels
-    int distinctColoursTopBin = 0;    // (a) distinct 8-bit colours among those voxels
-    double meanDeltaE = 0.0;          // (b) mean CIE76 dE between percentiles 1..99
+    std::string tf;                        // "segment" | "linear" | "frequency"
+    int topBin = 0;                        // most populated bin
+    std::uint64_t topBinCount = 0;         // its voxels
+    int distinctColoursTopBin = 0;         // (a) distinct 8-bit colours among those voxels
+    double meanDeltaE = 0.0;               // (b) mean CIE76 dE between percentiles 1..99
     std::vector<double> percentileValues;  // the 99 raw values P1..P99
 };
 std::ostream &operator<<(std::ostream &os, const ColourMetrics &m);

@@ -17,12 +17,14 @@ struct Tick {
     bool shown;
 };
 
-std::vector<Tick> layoutTicks(const TransferFunction &tf, const Font &font, const ColourBarOptions &o) {
+std::vector<Tick> layoutTicks(const TransferFunction &tf, const Font &font,
+                              const ColourBarOptions &o) {
     const int n = tf.bins();
     const double step = (tf.hi() - tf.lo()) / n;
     std::vector<Tick> ticks;
     for (int i = 0; i <= n; ++i)
-        ticks.push_back({tf.boundaryPosition(i), formatTickValue(tf.boundaryValue(i), step), false});
+        ticks.push_back(
+            {tf.boundaryPosition(i), formatTickValue(tf.boundaryValue(i), step), false});
     // Keep the ends, then fill in labels with room around them, low to high
     auto extentAlong = [&](const Tick &t) {
         const TextExtent e = measureText(font, t.label, o.fontPx);
@@ -82,7 +84,8 @@ PixelRect drawColourBar(Framebuffer &fb, const TransferFunction &tf, const Font 
     const TextExtent titleE = measureText(font, o.title, titlePx);
     const int titleH = o.title.empty() ? 0 : titleE.height() + 6;
     const int halfLabel = measureText(font, "0", o.fontPx).height() / 2;
-    if (!o.title.empty()) drawText(fb, font, r.x + o.padding, r.y + o.padding, o.title, titlePx, o.textColour);
+    if (!o.title.empty())
+        drawText(fb, font, r.x + o.padding, r.y + o.padding, o.title, titlePx, o.textColour);
 
     // Bar origin: bx, by = top-left of the coloured bar
     const int bx = r.x + o.padding;
@@ -120,14 +123,14 @@ PixelRect drawColourBar(Framebuffer &fb, const TransferFunction &tf, const Font 
             const int y = std::min(by + o.length - along, by + o.length);
             fillRect(fb, bx + o.thickness, y, t.shown ? kTickLen : kTickLen / 2, 1, line);
             if (t.shown)
-                drawText(fb, font, bx + o.thickness + kTickLen + kGap, y, t.label, o.fontPx, o.textColour,
-                         {0.f, 0.5f});
+                drawText(fb, font, bx + o.thickness + kTickLen + kGap, y, t.label, o.fontPx,
+                         o.textColour, {0.f, 0.5f});
         } else {
             const int x = std::min(bx + along, bx + o.length);
             fillRect(fb, x, by + o.thickness, 1, t.shown ? kTickLen : kTickLen / 2, line);
             if (t.shown)
-                drawText(fb, font, x, by + o.thickness + kTickLen + kGap, t.label, o.fontPx, o.textColour,
-                         {0.5f, 0.f});
+                drawText(fb, font, x, by + o.thickness + kTickLen + kGap, t.label, o.fontPx,
+                         o.textColour, {0.5f, 0.f});
         }
     }
     return r;

@@ -2,9 +2,8 @@
 // labels where their data values fall, and the variable's name and units.
 #pragma once
 
-#include <string>
-
 #include <glm/vec4.hpp>
+#include <string>
 
 #include "render/framebuffer.h"
 #include "render/text.h"
@@ -17,14 +16,14 @@ struct PixelRect {
 };
 
 struct ColourBarOptions {
-    bool vertical = true;     // vertical: low values at the bottom; horizontal: at the left
-    int x = 0, y = 0;         // top-left corner of the whole overlay (panel included)
-    int length = 320;         // bar length in pixels
+    bool vertical = true;  // vertical: low values at the bottom; horizontal: at the left
+    int x = 0, y = 0;      // top-left corner of the whole overlay (panel included)
+    int length = 320;      // bar length in pixels
     int thickness = 22;
     float fontPx = 14.f;
-    std::string title;        // e.g. "chla (ug/L)"; drawn above the bar
-    glm::vec4 textColour{1.f, 1.f, 1.f, 1.f};    // straight sRGB + alpha
-    glm::vec4 panelColour{0.f, 0.f, 0.f, 0.45f}; // behind everything; alpha 0 = none
+    std::string title;                            // e.g. "chla (ug/L)"; drawn above the bar
+    glm::vec4 textColour{1.f, 1.f, 1.f, 1.f};     // straight sRGB + alpha
+    glm::vec4 panelColour{0.f, 0.f, 0.f, 0.45f};  // behind everything; alpha 0 = none
     int padding = 8;
 };
 

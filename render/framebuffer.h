@@ -2,9 +2,8 @@
 #pragma once
 
 #include <cstddef>
-#include <vector>
-
 #include <glm/vec4.hpp>
+#include <vector>
 
 namespace lakecast {
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/common.hpp>
 
 namespace lakecast {
@@ -68,8 +67,13 @@ void gridIntervals(const Volume &vol, const Ray &ray, RayIntervals &out) {
             for (int it = 0; it < 24; ++it) {
                 const float mid = 0.5f * (lo + hi);
                 const Surface sm = outsideReason(vol, at(mid));
-                if (inWater(sm) == inWater(sLo)) { lo = mid; sLo = sm; }
-                else { hi = mid; sHi = sm; }
+                if (inWater(sm) == inWater(sLo)) {
+                    lo = mid;
+                    sLo = sm;
+                } else {
+                    hi = mid;
+                    sHi = sm;
+                }
             }
             const float tc = 0.5f * (lo + hi);
             if (inWater(cur)) {

@@ -184,9 +184,11 @@ RangeSpec::End parseEnd(const std::string &text, double &value, bool isLo,
     auto bad = [&](const std::string &why) {
         return Error(optionName + " '" + whole + "': " + why +
                      "; expected LO:HI with each end a number, a percentile 'pN' (0..100), "
-                     "or '" + std::string(isLo ? "min" : "max") + "' (e.g. 0:40, p1:p99, min:p95)");
+                     "or '" +
+                     std::string(isLo ? "min" : "max") + "' (e.g. 0:40, p1:p99, min:p95)");
     };
-    if (text.empty() || text == (isLo ? "min" : "max") || text == "auto") return RangeSpec::End::Auto;
+    if (text.empty() || text == (isLo ? "min" : "max") || text == "auto")
+        return RangeSpec::End::Auto;
     const bool pct = text[0] == 'p' || text[0] == 'P';
     const std::string num = pct ? text.substr(1) : text;
     const char *b = num.c_str();
@@ -217,18 +219,23 @@ RangeSpec RangeSpec::parse(const std::string &text, const std::string &optionNam
     return s;
 }
 
-ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source, const ValueStats &stats) {
+ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
+                           const ValueStats &stats) {
     if (stats.valid == 0) throw Error("range: the data has no valid (finite) value");
     std::vector<double> ps;
     if (spec.loKind == RangeSpec::End::Percentile) ps.push_back(spec.loValue);
     if (spec.hiKind == RangeSpec::End::Percentile) ps.push_back(spec.hiValue);
-    const std::vector<double> pv = ps.empty() ? std::vector<double>{} : percentiles(source, stats, ps);
+    const std::vector<double> pv =
+        ps.empty() ? std::vector<double>{} : percentiles(source, stats, ps);
     std::size_t next = 0;
     auto resolve = [&](RangeSpec::End kind, double value, double automatic) {
         switch (kind) {
-        case RangeSpec::End::Auto: return automatic;
-        case RangeSpec::End::Value: return value;
-        case RangeSpec::End::Percentile: return pv[next++];
+            case RangeSpec::End::Auto:
+                return automatic;
+            case RangeSpec::End::Value:
+                return value;
+            case RangeSpec::End::Percentile:
+                return pv[next++];
         }
         return automatic;
     };
@@ -237,8 +244,8 @@ ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source, con
     r.hi = resolve(spec.hiKind, spec.hiValue, stats.max);
     if (r.lo > r.hi) {
         std::ostringstream ss;
-        ss << "--range: resolves to lo = " << r.lo << " > hi = " << r.hi
-           << " (data min " << stats.min << ", max " << stats.max << ")";
+        ss << "--range: resolves to lo = " << r.lo << " > hi = " << r.hi << " (data min "
+           << stats.min << ", max " << stats.max << ")";
         throw Error(ss.str());
     }
     return r;

@@ -45,9 +45,9 @@ inline int binOf(double v, int bins) {
 /// counted in below / above for information.
 struct Histogram {
     double lo = 0.0, hi = 1.0;
-    std::vector<std::uint64_t> counts;  // N entries
-    std::uint64_t blank = 0;            // blank voxels met (not in counts)
-    std::uint64_t below = 0, above = 0; // valid voxels outside [lo, hi] (in counts)
+    std::vector<std::uint64_t> counts;   // N entries
+    std::uint64_t blank = 0;             // blank voxels met (not in counts)
+    std::uint64_t below = 0, above = 0;  // valid voxels outside [lo, hi] (in counts)
 
     int bins() const { return int(counts.size()); }
     std::uint64_t total() const;
@@ -101,6 +101,7 @@ struct RangeSpec {
 struct ResolvedRange {
     double lo = 0.0, hi = 0.0;
 };
-ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source, const ValueStats &stats);
+ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
+                           const ValueStats &stats);
 
 }  // namespace lakecast

@@ -1,11 +1,11 @@
 #include "render/image_io.h"
 
+#include <OpenImageIO/imageio.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-
-#include <OpenImageIO/imageio.h>
 
 #include "geometry/error.h"
 
@@ -14,7 +14,8 @@ namespace {
 
 std::string lowerExtension(const std::string &path) {
     std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
 }
 
@@ -24,11 +25,14 @@ void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetad
     const std::string ext = lowerExtension(path);
     const bool png = ext == ".png", exr = ext == ".exr", tif = ext == ".tif" || ext == ".tiff";
     if (!png && !exr && !tif)
-        throw Error(path + ": unsupported image extension '" + ext + "'; expected .png, .exr, .tif or .tiff");
+        throw Error(path + ": unsupported image extension '" + ext +
+                    "'; expected .png, .exr, .tif or .tiff");
     if (fb.width <= 0 || fb.height <= 0) throw Error(path + ": empty image");
 
     const std::size_t n = std::size_t(fb.width) * fb.height;
-    OIIO::ImageSpec spec(fb.width, fb.height, 4, exr ? OIIO::TypeDesc::FLOAT : (png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16));
+    OIIO::ImageSpec spec(
+        fb.width, fb.height, 4,
+        exr ? OIIO::TypeDesc::FLOAT : (png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16));
     spec.alpha_channel = 3;
     for (const auto &kv : metadata) spec.attribute(kv.first, kv.second);
     std::vector<float> pixels(n * 4);
@@ -43,19 +47,21 @@ void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetad
         for (std::size_t i = 0; i < n; ++i) {
             const glm::vec4 p = fb.rgba[i];
             const float a = std::clamp(p.a, 0.f, 1.f);
-            for (int c = 0; c < 3; ++c)
-                pixels[4 * i + c] = a > 0.f ? linearToSrgb(p[c] / a) : 0.f;
+            for (int c = 0; c < 3; ++c) pixels[4 * i + c] = a > 0.f ? linearToSrgb(p[c] / a) : 0.f;
             pixels[4 * i + 3] = a;
         }
     }
 
     const std::filesystem::path target(path);
     if (target.has_parent_path() && !std::filesystem::is_directory(target.parent_path()))
-        throw Error(path + ": output folder '" + target.parent_path().string() + "' does not exist");
-    const std::string tmp = (target.parent_path() / ("." + target.filename().string() + ".tmp" + ext)).string();
+        throw Error(path + ": output folder '" + target.parent_path().string() +
+                    "' does not exist");
+    const std::string tmp =
+        (target.parent_path() / ("." + target.filename().string() + ".tmp" + ext)).string();
     auto out = OIIO::ImageOutput::create(path);
     if (!out) throw Error(path + ": cannot create an image writer: " + OIIO::geterror());
-    if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close()) {
+    if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) ||
+        !out->close()) {
         const std::string why = out->geterror();
         std::remove(tmp.c_str());
         throw Error(path + ": cannot write image: " + why);

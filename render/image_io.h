@@ -16,8 +16,7 @@ using ImageMetadata = std::vector<std::pair<std::string, std::string>>;
 /// premultiplied, .tif/.tiff 16-bit sRGB. Writes to a temporary name in the same
 /// folder, then renames, so a failure never leaves a half-written file.
 /// Throws lakecast::Error for an unsupported extension or an unwritable path.
-void writeImage(const std::string &path, const Framebuffer &fb,
-                const ImageMetadata &metadata = {});
+void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetadata &metadata = {});
 
 /// Reads an image written by writeImage (or any OIIO-readable file) back into linear,
 /// premultiplied RGBA. Throws lakecast::Error if it cannot be read.

@@ -5,10 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "geometry/ray_intervals.h"
 #include "render/detail/volume_view.h"
@@ -49,8 +48,8 @@ constexpr float kMaxAlpha = 0.999999f;
 /// Post-classification of a raw value x at true depth d (DESIGN 3), TfTable's formulas.
 inline void classify(const TfView &tf, float x, float depthM, float &r, float &g, float &b,
                      float &alpha) {
-    const float v = tf.hi > tf.lo ? std::min(std::max((x - tf.lo) / (tf.hi - tf.lo), 0.f), 1.f)
-                                  : 0.5f;
+    const float v =
+        tf.hi > tf.lo ? std::min(std::max((x - tf.lo) / (tf.hi - tf.lo), 0.f), 1.f) : 0.5f;
     const float s = v * float(tf.bins);
     const int i = std::min(int(s), tf.bins - 1);
     const float t = s - float(i);
@@ -89,9 +88,9 @@ struct MarchResult {
 };
 
 struct MarchParams {
-    float dt = 1.f;            // step along the ray, render units
-    float earlyExit = 0.995f;  // stop once alpha reaches this
-    bool shading = false;      // Blinn-Phong with a headlight, normal = -gradient
+    float dt = 1.f;                    // step along the ray, render units
+    float earlyExit = 0.995f;          // stop once alpha reaches this
+    bool shading = false;              // Blinn-Phong with a headlight, normal = -gradient
     float gradH[3] = {1.f, 1.f, 1.f};  // central-difference half steps (render units)
 };
 
@@ -147,8 +146,8 @@ void marchScalar(const VolumeView &vol, const TfView &tf, const MarchParams &p,
 
 /// Highway marcher: Lanes() rays at once as SoA, lanes refilled as rays finish. Agrees with
 /// marchScalar within kSimdTolerance per channel on every compiled target.
-void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p,
-               const MarchRay *rays, int n, MarchResult *out);
+void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p, const MarchRay *rays,
+               int n, MarchResult *out);
 
 /// The stated bound between marchSimd and marchScalar, per channel (colour and alpha).
 constexpr float kSimdTolerance = 1e-4f;

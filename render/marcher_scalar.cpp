@@ -68,20 +68,19 @@ void marchScalar(const VolumeView &vol, const TfView &tf, const MarchParams &p,
             classify(tf, v, std::max(-z * vol.invExaggeration, 0.f), sr, sg, sb, alpha);
             if (p.shading) {
                 // Gradient by central differences; headlight: L = H = -d
-                const float gx = centralDifference(sampleVolume(vol, x - p.gradH[0], y, z), v,
-                                                   sampleVolume(vol, x + p.gradH[0], y, z),
-                                                   p.gradH[0]);
-                const float gy = centralDifference(sampleVolume(vol, x, y - p.gradH[1], z), v,
-                                                   sampleVolume(vol, x, y + p.gradH[1], z),
-                                                   p.gradH[1]);
-                const float gz = centralDifference(sampleVolume(vol, x, y, z - p.gradH[2]), v,
-                                                   sampleVolume(vol, x, y, z + p.gradH[2]),
-                                                   p.gradH[2]);
+                const float gx =
+                    centralDifference(sampleVolume(vol, x - p.gradH[0], y, z), v,
+                                      sampleVolume(vol, x + p.gradH[0], y, z), p.gradH[0]);
+                const float gy =
+                    centralDifference(sampleVolume(vol, x, y - p.gradH[1], z), v,
+                                      sampleVolume(vol, x, y + p.gradH[1], z), p.gradH[1]);
+                const float gz =
+                    centralDifference(sampleVolume(vol, x, y, z - p.gradH[2]), v,
+                                      sampleVolume(vol, x, y, z + p.gradH[2]), p.gradH[2]);
                 const float len2 = gx * gx + gy * gy + gz * gz;
                 if (len2 > 0.f) {
                     const float inv = 1.f / std::sqrt(len2);
-                    const float ndl =
-                        std::abs((gx * ray.d.x + gy * ray.d.y + gz * ray.d.z) * inv);
+                    const float ndl = std::abs((gx * ray.d.x + gy * ray.d.y + gz * ray.d.z) * inv);
                     float spec = ndl * ndl;
                     spec *= spec;
                     spec *= spec;

@@ -15,7 +15,9 @@
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/marcher_simd.cpp"
+// clang-format off
 #include <hwy/foreach_target.h>  // must precede highway.h
+// clang-format on
 
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
@@ -65,10 +67,12 @@ HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
     MF ok = hn::And(hn::And(x >= hn::Set(df, v.boxLo[0]), x <= hn::Set(df, v.boxHi[0])),
                     hn::And(y >= hn::Set(df, v.boxLo[1]), y <= hn::Set(df, v.boxHi[1])));
     ok = hn::And(ok, hn::And(z >= hn::Set(df, v.boxLo[2]), z <= hn::Set(df, v.boxHi[2])));
-    const VF fi = hn::Min(hn::Max(hn::Mul(hn::Sub(x, hn::Set(df, v.x0)), hn::Set(df, v.invDx)), zero),
-                          hn::Set(df, float(v.nx - 1)));
-    const VF fj = hn::Min(hn::Max(hn::Mul(hn::Sub(y, hn::Set(df, v.y0)), hn::Set(df, v.invDy)), zero),
-                          hn::Set(df, float(v.ny - 1)));
+    const VF fi =
+        hn::Min(hn::Max(hn::Mul(hn::Sub(x, hn::Set(df, v.x0)), hn::Set(df, v.invDx)), zero),
+                hn::Set(df, float(v.nx - 1)));
+    const VF fj =
+        hn::Min(hn::Max(hn::Mul(hn::Sub(y, hn::Set(df, v.y0)), hn::Set(df, v.invDy)), zero),
+                hn::Set(df, float(v.ny - 1)));
     const VI nx = hn::Set(di, v.nx);
     const VF half = hn::Set(df, 0.5f);
     const VI ci = hn::ConvertTo(di, hn::Add(fi, half)), cj = hn::ConvertTo(di, hn::Add(fj, half));
@@ -118,7 +122,8 @@ HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
         const VI idx = hn::Add(base[n >> 2], col[n & 3]);
         const VF c = hn::GatherIndex(df, v.values, idx);
         const MF valid = hn::Not(hn::IsNaN(c));
-        const VF w = hn::IfThenElseZero(valid, hn::Mul(hn::Mul(wi[n & 1], wj[(n >> 1) & 1]), wk[n >> 2]));
+        const VF w =
+            hn::IfThenElseZero(valid, hn::Mul(hn::Mul(wi[n & 1], wj[(n >> 1) & 1]), wk[n >> 2]));
         sum = hn::Add(sum, hn::Mul(w, hn::IfThenElseZero(valid, c)));
         wsum = hn::Add(wsum, w);
     }
@@ -198,22 +203,25 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
     const VF invE = hn::Set(df, vol.invExaggeration);
     const VF dtV = hn::Set(df, p.dt), halfDtV = hn::Set(df, 0.5f * p.dt);
     const VF earlyExitV = hn::Set(df, p.earlyExit);
-    const VF hx = hn::Set(df, p.gradH[0]), hy = hn::Set(df, p.gradH[1]), hz = hn::Set(df, p.gradH[2]);
+    const VF hx = hn::Set(df, p.gradH[0]), hy = hn::Set(df, p.gradH[1]),
+             hz = hn::Set(df, p.gradH[2]);
 
     for (;;) {
         // Next sample of every lane. Fast path (vector): the next grid point of a regular lane
         // inside its current span, the same arithmetic as SampleCursor::next.
         const VF nv = hn::Load(df, nA), bv = hn::Load(df, bA), spanA = hn::Load(df, aA);
         const VF tFast = hn::Add(hn::Load(df, tgA), hn::Mul(hn::Add(nv, hn::Load(df, jitA)), dtV));
-        const MF fast = hn::And(hn::And(hn::Load(df, regF) > zero, tFast < bv),
-                                hn::Load(df, ca) < earlyExitV);
-        const VF lower = hn::IfThenElse(hn::Sub(tFast, dtV) < spanA, spanA, hn::Sub(tFast, halfDtV));
+        const MF fast =
+            hn::And(hn::And(hn::Load(df, regF) > zero, tFast < bv), hn::Load(df, ca) < earlyExitV);
+        const VF lower =
+            hn::IfThenElse(hn::Sub(tFast, dtV) < spanA, spanA, hn::Sub(tFast, halfDtV));
         const VF upper = hn::IfThenElse(hn::Add(tFast, dtV) >= bv, bv, hn::Add(tFast, halfDtV));
         hn::Store(hn::IfThenElse(fast, tFast, hn::Load(df, ts)), df, ts);
         hn::Store(hn::IfThenElse(fast, hn::Sub(upper, lower), hn::Load(df, dss)), df, dss);
         hn::Store(hn::Add(nv, hn::IfThenElseZero(fast, oneF)), df, nA);
         const auto fastI = hn::RebindMask(di, fast);
-        hn::Store(hn::Add(hn::Load(di, samples), hn::IfThenElseZero(fastI, hn::Set(di, 1))), di, samples);
+        hn::Store(hn::Add(hn::Load(di, samples), hn::IfThenElseZero(fastI, hn::Set(di, 1))), di,
+                  samples);
         bool any = !hn::AllFalse(df, fast);
         if (!hn::AllTrue(df, fast)) {
             HWY_ALIGN float fastF[kMaxLanes];
@@ -285,8 +293,8 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         }
         const VF av = hn::Add(aMin, hn::Mul(aSpan, wg));
         const VF depthM = hn::Max(hn::Mul(hn::Neg(z), invE), zero);
-        const VF alpha = hn::Min(hn::Max(hn::Mul(av, hn::Exp(df, hn::Mul(negDepthK, depthM))), zero),
-                                 maxAlpha);
+        const VF alpha =
+            hn::Min(hn::Max(hn::Mul(av, hn::Exp(df, hn::Mul(negDepthK, depthM))), zero), maxAlpha);
 
         if (p.shading) {
             // Gradient by central differences; headlight: L = H = -d
@@ -305,7 +313,8 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
             spec = hn::Mul(spec, spec);
             spec = hn::Mul(spec, spec);
             spec = hn::Mul(spec, spec);
-            const VF diffuse = hn::Add(hn::Set(df, kShadeAmbient), hn::Mul(hn::Set(df, kShadeDiffuse), ndl));
+            const VF diffuse =
+                hn::Add(hn::Set(df, kShadeAmbient), hn::Mul(hn::Set(df, kShadeDiffuse), ndl));
             const VF hl = hn::Mul(hn::Set(df, kShadeSpecular), spec);
             sr = hn::IfThenElse(lit, hn::Add(hn::Mul(sr, diffuse), hl), sr);
             sg = hn::IfThenElse(lit, hn::Add(hn::Mul(sg, diffuse), hl), sg);
@@ -313,7 +322,8 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         }
 
         // Opacity correction for the sample's length, then composite front to back
-        const VF as = hn::Sub(oneF, hn::Exp(df, hn::Mul(hn::Mul(ds, invRef), hn::Log(df, hn::Sub(oneF, alpha)))));
+        const VF as = hn::Sub(
+            oneF, hn::Exp(df, hn::Mul(hn::Mul(ds, invRef), hn::Log(df, hn::Sub(oneF, alpha)))));
         const VF a = hn::Load(df, ca);
         const VF wgt = hn::IfThenElseZero(active, hn::Mul(hn::Sub(oneF, a), as));
         hn::Store(hn::Add(hn::Load(df, cr), hn::Mul(wgt, sr)), df, cr);
@@ -337,8 +347,8 @@ namespace detail {
 HWY_EXPORT(MarchSimdImpl);
 HWY_EXPORT(TargetBits);
 
-void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p,
-               const MarchRay *rays, int n, MarchResult *out) {
+void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p, const MarchRay *rays,
+               int n, MarchResult *out) {
     HWY_DYNAMIC_DISPATCH(MarchSimdImpl)(vol, tf, p, rays, n, out);
 }
 

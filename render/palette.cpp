@@ -41,8 +41,8 @@ glm::dvec3 Palette::ramp(double u) const {
 std::ostream &operator<<(std::ostream &os, const Palette &p) {
     os << "Palette{" << p.name << ", " << p.stops.size() << " stops";
     for (std::size_t i = 0; i < p.stops.size() && i < 12; ++i)
-        os << (i ? " " : ": ") << "(" << p.stops[i].r << "," << p.stops[i].g << ","
-           << p.stops[i].b << ")";
+        os << (i ? " " : ": ") << "(" << p.stops[i].r << "," << p.stops[i].g << "," << p.stops[i].b
+           << ")";
     if (p.stops.size() > 12) os << " ...";
     return os << "}";
 }
@@ -82,9 +82,8 @@ glm::dvec3 parseHexColour(const std::string &hex, const std::string &what) {
 }
 
 Palette paperPalette() {
-    static const char *kPaper[] = {"#8B00FF", "#0000FF", "#00FFFF", "#008800",
-                                   "#00FF00", "#FFFF00", "#FF7F00", "#FF5500",
-                                   "#FF8888", "#FF0000", "#880000"};
+    static const char *kPaper[] = {"#8B00FF", "#0000FF", "#00FFFF", "#008800", "#00FF00", "#FFFF00",
+                                   "#FF7F00", "#FF5500", "#FF8888", "#FF0000", "#880000"};
     Palette p;
     p.name = "paper";
     for (const char *h : kPaper) p.stops.push_back(parseHexColour(h, "paper palette"));
@@ -106,7 +105,8 @@ Palette builtinPalette(const std::string &name) {
             Palette p;
             p.name = name;
             p.stops.reserve(256);
-            for (int k = 0; k < 256; ++k) p.stops.emplace_back(t.rgb[k][0], t.rgb[k][1], t.rgb[k][2]);
+            for (int k = 0; k < 256; ++k)
+                p.stops.emplace_back(t.rgb[k][0], t.rgb[k][1], t.rgb[k][2]);
             return p;
         }
     }
@@ -139,7 +139,8 @@ Palette parsePalette(const std::string &text, const std::string &sourceName) {
             }
             const bool hexEnd = pos + 7 == raw.size() ||
                                 (pos + 7 < raw.size() && std::isspace((unsigned char)raw[pos + 7]));
-            if (isSixHex(raw, pos) && hexEnd && !colourFromHex && trim(raw.substr(0, pos)).empty()) {
+            if (isSixHex(raw, pos) && hexEnd && !colourFromHex &&
+                trim(raw.substr(0, pos)).empty()) {
                 hexColour = parseHexColour(raw.substr(pos, 7), where);
                 colourFromHex = true;
                 raw.erase(pos, 7);
@@ -164,7 +165,8 @@ Palette parsePalette(const std::string &text, const std::string &sourceName) {
         std::vector<std::string> tok;
         for (std::string s; fields >> s;) tok.push_back(s);
         if (tok.size() != 3)
-            throw Error(where + ": expected 'r g b' (three numbers in [0, 1]) or '#rrggbb', found '" +
+            throw Error(where +
+                        ": expected 'r g b' (three numbers in [0, 1]) or '#rrggbb', found '" +
                         line + "'");
         glm::dvec3 c;
         for (int k = 0; k < 3; ++k) {
@@ -173,10 +175,12 @@ Palette parsePalette(const std::string &text, const std::string &sourceName) {
             errno = 0;
             const double x = std::strtod(b, &e);
             if (e == b || *e != '\0' || errno != 0 || !std::isfinite(x))
-                throw Error(where + ": '" + tok[k] + "' is not a number (expected 'r g b' in [0, 1])");
+                throw Error(where + ": '" + tok[k] +
+                            "' is not a number (expected 'r g b' in [0, 1])");
             if (x < 0.0 || x > 1.0)
-                throw Error(where + ": value " + tok[k] + " is outside [0, 1]" +
-                            (x > 1.0 && x <= 255.0 ? " (8-bit values? divide by 255 or use #rrggbb)" : ""));
+                throw Error(
+                    where + ": value " + tok[k] + " is outside [0, 1]" +
+                    (x > 1.0 && x <= 255.0 ? " (8-bit values? divide by 255 or use #rrggbb)" : ""));
             c[k] = x;
         }
         p.stops.push_back(c);

@@ -2,11 +2,10 @@
 // embedded cmocean / matplotlib tables, and user palette files.
 #pragma once
 
+#include <glm/vec3.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 namespace lakecast {
 
@@ -20,8 +19,8 @@ namespace lakecast {
 /// viridis, ...) is used whole (M = 255), i.e. the Ramp is the published colour map
 /// itself, instead of a coarse N+1-stop approximation of it.
 struct Palette {
-    std::string name;                // "paper", "algae", ... or the file path
-    std::vector<glm::dvec3> stops;   // sRGB in [0, 1] (double: 8-bit / 255 exactly)
+    std::string name;               // "paper", "algae", ... or the file path
+    std::vector<glm::dvec3> stops;  // sRGB in [0, 1] (double: 8-bit / 255 exactly)
 
     /// Ramp(u) of DESIGN 3 (u clamped to [0, 1]), sRGB in [0, 1].
     glm::dvec3 ramp(double u) const;

@@ -4,8 +4,8 @@
 namespace lakecast::detail {
 
 struct EmbeddedTable {
-    const char *name;    // lakecast palette name
-    const char *source;  // "cmocean" or "matplotlib"
+    const char *name;       // lakecast palette name
+    const char *source;     // "cmocean" or "matplotlib"
     const float (*rgb)[3];  // 256 rows of sRGB in [0, 1]
 };
 extern const EmbeddedTable kEmbeddedTables[];

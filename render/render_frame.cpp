@@ -2,15 +2,15 @@
 // march, the hybrid surfaces and the background (DESIGN 4).
 #include "render/render_frame.h"
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <sstream>
-
-#include <glm/geometric.hpp>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <sstream>
 
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
@@ -109,7 +109,7 @@ struct TileScratch {
     std::vector<float> jitter;
     std::vector<int> pixelOf;  // pixel index within the tile per ray
     std::vector<detail::MarchResult> results;
-    WetRays wet;               // used when there is no cache
+    WetRays wet;  // used when there is no cache
     double intervalMs = 0, marchMs = 0;
     std::uint64_t rays_ = 0, raysInWater = 0, samples = 0;
 };
@@ -133,11 +133,11 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
     return c.position == d.position && c.target == d.target && c.up == d.up &&
            c.fovDegrees == d.fovDegrees && c.orthographic == d.orthographic &&
            c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
-           a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed &&
-           a.jitter == b.jitter && a.drawWaterSurface == b.drawWaterSurface &&
-           a.waterSurfaceAlpha == b.waterSurfaceAlpha && a.bounds.lo == b.bounds.lo &&
-           a.bounds.hi == b.bounds.hi && a.exaggeration == b.exaggeration && a.shell == b.shell &&
-           a.clip == b.clip && (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi));
+           a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&
+           a.drawWaterSurface == b.drawWaterSurface && a.waterSurfaceAlpha == b.waterSurfaceAlpha &&
+           a.bounds.lo == b.bounds.lo && a.bounds.hi == b.bounds.hi &&
+           a.exaggeration == b.exaggeration && a.shell == b.shell && a.clip == b.clip &&
+           (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi));
 }
 
 }  // namespace
@@ -168,8 +168,9 @@ std::size_t FrameCache::memoryBytes() const {
 std::ostream &operator<<(std::ostream &os, const RenderSettings &s) {
     return os << "RenderSettings{" << s.width << "x" << s.height << ", spp=" << s.spp
               << ", seed=" << s.seed << ", step=" << s.stepFactor << ", earlyExit=" << s.earlyExit
-              << ", shading=" << s.shading << ", marcher="
-              << (s.marcher == RenderSettings::Marcher::Simd ? "simd" : "scalar") << "}";
+              << ", shading=" << s.shading
+              << ", marcher=" << (s.marcher == RenderSettings::Marcher::Simd ? "simd" : "scalar")
+              << "}";
 }
 
 std::ostream &operator<<(std::ostream &os, const RenderStats &s) {
@@ -322,8 +323,8 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
             for (int i = 0; i < count; ++i) {
                 detail::MarchRay mr;
                 SurfaceHit hit;
-                if (!prepareMarchRay(ts.rays[i], ts.intervals[i], box, s, waterColour, ts.jitter[i], mr,
-                                     hit))
+                if (!prepareMarchRay(ts.rays[i], ts.intervals[i], box, s, waterColour, ts.jitter[i],
+                                     mr, hit))
                     continue;
                 wet.march.push_back(mr);
                 wet.hits.push_back(hit);
@@ -338,8 +339,10 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         const int nWet = int(wet.march.size());
         if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
         const auto t1 = Clock::now();
-        if (simd) detail::marchSimd(vol, tfv, mp, wet.march.data(), nWet, ts.results.data());
-        else detail::marchScalar(vol, tfv, mp, wet.march.data(), nWet, ts.results.data());
+        if (simd)
+            detail::marchSimd(vol, tfv, mp, wet.march.data(), nWet, ts.results.data());
+        else
+            detail::marchScalar(vol, tfv, mp, wet.march.data(), nWet, ts.results.data());
         ts.marchMs += msSince(t1);
 
         // Background everywhere, then each wet sample replaces one background sample
@@ -421,19 +424,25 @@ std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene
     os << "ray o=(" << ray.o.x << ", " << ray.o.y << ", " << ray.o.z << ") d=(" << ray.d.x << ", "
        << ray.d.y << ", " << ray.d.z << ")\n";
     RayIntervals ri;
-    if (shell) shell->intervals(ray, ri);
-    else gridIntervals(volume, ray, ri);
+    if (shell)
+        shell->intervals(ray, ri);
+    else
+        gridIntervals(volume, ray, ri);
     os << "intervals (" << (shell ? "shell" : "grid") << "): " << ri << "\n";
     const Bounds3 box = volume.renderBounds();
     float tb0 = 0.f, tb1 = 0.f;
     const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
-    os << "grid box: " << (inBox ? "[" + std::to_string(tb0) + ", " + std::to_string(tb1) + ")" : std::string("missed")) << "\n";
+    os << "grid box: "
+       << (inBox ? "[" + std::to_string(tb0) + ", " + std::to_string(tb1) + ")"
+                 : std::string("missed"))
+       << "\n";
     detail::MarchRay mr;
     SurfaceHit hit;
-    prepareMarchRay(ray, ri, box, s, waterSurfaceColour(), s.jitter ? random01(s.seed, pixel, 0, 2) : 0.5f,
-                    mr, hit);
+    prepareMarchRay(ray, ri, box, s, waterSurfaceColour(),
+                    s.jitter ? random01(s.seed, pixel, 0, 2) : 0.5f, mr, hit);
     os << "spans:";
-    for (int k = 0; k < mr.spanCount; ++k) os << " [" << mr.spans[k].t0 << ", " << mr.spans[k].t1 << ")";
+    for (int k = 0; k < mr.spanCount; ++k)
+        os << " [" << mr.spans[k].t0 << ", " << mr.spans[k].t1 << ")";
     const float dt = s.stepFactor * volume.smallestSpacing();
     os << "\nstep dt=" << dt << " (refLength " << tf.refLength << "), jitter " << mr.jitter << "\n";
     const detail::PreparedTf prepared(tf);
@@ -444,8 +453,8 @@ std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene
     while (a < s.earlyExit && cursor.next(mr, dt, t, ds)) {
         const glm::vec3 p = ray.o + t * ray.d;
         const float v = volume.sample(p);
-        os << "  #" << n++ << " t=" << t << " ds=" << ds << " p=(" << p.x << ", " << p.y << ", " << p.z
-           << ")";
+        os << "  #" << n++ << " t=" << t << " ds=" << ds << " p=(" << p.x << ", " << p.y << ", "
+           << p.z << ")";
         if (v != v) {
             os << " blank\n";
             continue;
@@ -460,7 +469,9 @@ std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene
            << " A=" << a << "\n";
     }
     os << "surface behind: "
-       << (hit.kind == Surface::Bed ? "bed" : hit.kind == Surface::Wall ? "wall" : "none");
+       << (hit.kind == Surface::Bed    ? "bed"
+           : hit.kind == Surface::Wall ? "wall"
+                                       : "none");
     if (hit.kind != Surface::None) os << " at t=" << hit.t;
     os << "\nvolume colour (premultiplied, linear) = (" << c.r << ", " << c.g << ", " << c.b
        << "), alpha = " << a << " (shading not traced)\n";

@@ -2,12 +2,11 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "render/camera.h"
 #include "render/framebuffer.h"
@@ -22,13 +21,13 @@ class ShellScene;
 /// Everything about a frame except the camera, the volume and the TF. Colours are linear RGB.
 struct RenderSettings {
     int width = 960, height = 540;
-    int spp = 1;                 // samples per pixel, stratified, deterministic for `seed`
+    int spp = 1;  // samples per pixel, stratified, deterministic for `seed`
     std::uint32_t seed = 1;
-    bool jitter = true;          // per-sample offset of the ray's sample grid (no wood grain)
-    float stepFactor = 0.5f;     // step = stepFactor * Volume::smallestSpacing()
-    float earlyExit = 0.995f;    // stop marching once alpha reaches this
-    bool shading = false;        // Blinn-Phong gradient shading of the volume (headlight)
-    bool drawBed = true;         // opaque shaded lakebed behind the volume
+    bool jitter = true;        // per-sample offset of the ray's sample grid (no wood grain)
+    float stepFactor = 0.5f;   // step = stepFactor * Volume::smallestSpacing()
+    float earlyExit = 0.995f;  // stop marching once alpha reaches this
+    bool shading = false;      // Blinn-Phong gradient shading of the volume (headlight)
+    bool drawBed = true;       // opaque shaded lakebed behind the volume
     std::vector<glm::vec3> bedTintLinear;  // bed colour by depth / Hmax; empty = plain sand
     float contourInterval = 0.f;           // bed contour lines every N metres; 0 = off
     bool drawWalls = true;

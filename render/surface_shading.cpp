@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "render/detail/shading_constants.h"
@@ -26,8 +25,10 @@ glm::vec3 bedNormal(const Volume &vol, float x, float y) {
     const GridGeometry &g = vol.grid();
     const float hx = 0.5f * g.dx, hy = 0.5f * g.dy;
     const float h = vol.depthAt(x, y);
-    const float gx = detail::centralDifference(vol.depthAt(x - hx, y), h, vol.depthAt(x + hx, y), hx);
-    const float gy = detail::centralDifference(vol.depthAt(x, y - hy), h, vol.depthAt(x, y + hy), hy);
+    const float gx =
+        detail::centralDifference(vol.depthAt(x - hx, y), h, vol.depthAt(x + hx, y), hx);
+    const float gy =
+        detail::centralDifference(vol.depthAt(x, y - hy), h, vol.depthAt(x, y + hy), hy);
     // The bed is z = -E * H(x, y): upward normal along (E * dH/dx, E * dH/dy, 1).
     const float e = vol.exaggeration();
     return glm::normalize(glm::vec3(e * gx, e * gy, 1.f));

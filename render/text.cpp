@@ -1,12 +1,12 @@
 // text.cpp -- FreeType rasterisation of UTF-8 lines into a Framebuffer.
 #include "render/text.h"
 
+#include <ft2build.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include <ft2build.h>
 #include FT_FREETYPE_H
 
 #include "geometry/error.h"
@@ -27,7 +27,8 @@ Font::Font(const std::string &path) : m_impl(std::make_unique<Impl>()) {
     m_impl->path = path;
     if (FT_Init_FreeType(&m_impl->library) != 0) throw Error("FreeType: cannot initialise");
     if (FT_New_Face(m_impl->library, path.c_str(), 0, &m_impl->face) != 0)
-        throw Error(path + ": cannot load font (expected a TrueType/OpenType file, e.g. DejaVuSans.ttf)");
+        throw Error(path +
+                    ": cannot load font (expected a TrueType/OpenType file, e.g. DejaVuSans.ttf)");
 }
 Font::~Font() = default;
 Font::Font(Font &&) noexcept = default;
@@ -129,7 +130,8 @@ int padFor(float sizePx) { return int(std::ceil(sizePx * 0.25f)) + 1; }
 }  // namespace
 
 glm::vec4 premultipliedLinear(const glm::vec4 &c) {
-    return glm::vec4(srgbToLinear(c.r) * c.a, srgbToLinear(c.g) * c.a, srgbToLinear(c.b) * c.a, c.a);
+    return glm::vec4(srgbToLinear(c.r) * c.a, srgbToLinear(c.g) * c.a, srgbToLinear(c.b) * c.a,
+                     c.a);
 }
 
 void blendPixel(Framebuffer &fb, int x, int y, const glm::vec4 &src) {
@@ -150,7 +152,8 @@ TextExtent measureText(const Font &font, const std::string &utf8, float sizePx) 
     FT_Face face = font.impl().face;
     setSize(face, sizePx);
     TextExtent e;
-    e.width = int(std::ceil(layout(face, decodeUtf8(utf8), false, [](FT_GlyphSlot, long) {}) / 64.0));
+    e.width =
+        int(std::ceil(layout(face, decodeUtf8(utf8), false, [](FT_GlyphSlot, long) {}) / 64.0));
     e.ascent = lineAscent(face);
     e.descent = lineDescent(face);
     return e;

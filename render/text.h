@@ -2,10 +2,9 @@
 // labels, time stamps.
 #pragma once
 
+#include <glm/vec4.hpp>
 #include <memory>
 #include <string>
-
-#include <glm/vec4.hpp>
 
 #include "render/framebuffer.h"
 

@@ -4,9 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace lakecast {
 
@@ -28,8 +27,8 @@ struct TfTable {
     std::vector<float> wBase, wSlope;      // bins entries
     std::vector<glm::vec3> coloursLinear;  // linear RGB, from the 8-bit sRGB LUT
     float alphaMin = 0.02f, alphaMax = 0.6f, gamma = 1.f;
-    float depthK = 0.f;      // k_d, per true metre
-    float refLength = 1.f;   // render units
+    float depthK = 0.f;     // k_d, per true metre
+    float refLength = 1.f;  // render units
 
     float normalise(float x) const {
         if (!(hi > lo)) return 0.5f;

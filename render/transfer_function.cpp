@@ -15,9 +15,12 @@ namespace lakecast {
 
 std::string toString(TfKind kind) {
     switch (kind) {
-    case TfKind::Segment: return "segment";
-    case TfKind::Linear: return "linear";
-    case TfKind::Frequency: return "frequency";
+        case TfKind::Segment:
+            return "segment";
+        case TfKind::Linear:
+            return "linear";
+        case TfKind::Frequency:
+            return "frequency";
     }
     return "?";
 }
@@ -26,7 +29,8 @@ TfKind parseTfKind(const std::string &text) {
     if (text == "segment") return TfKind::Segment;
     if (text == "linear") return TfKind::Linear;
     if (text == "frequency") return TfKind::Frequency;
-    throw Error("--tf '" + text + "': unknown transfer function; available: segment, linear, frequency");
+    throw Error("--tf '" + text +
+                "': unknown transfer function; available: segment, linear, frequency");
 }
 
 std::vector<int> allocatePixels(const std::vector<std::uint64_t> &counts, int levels) {
@@ -71,7 +75,10 @@ double stepAlpha(double alpha, double ds, double refLength) {
 
 TransferFunction::TransferFunction(TfKind kind, Histogram histogram, Palette palette, int levels,
                                    ValueOpacity opacity)
-    : m_kind(kind), m_hist(std::move(histogram)), m_palette(std::move(palette)), m_opacity(opacity) {
+    : m_kind(kind),
+      m_hist(std::move(histogram)),
+      m_palette(std::move(palette)),
+      m_opacity(opacity) {
     if (levels < 1 || levels > kMaxLevels)
         throw Error("--levels: expected 1.." + std::to_string(kMaxLevels) + " levels, found " +
                     std::to_string(levels));
@@ -111,13 +118,15 @@ double TransferFunction::u(double v) const {
 int TransferFunction::colourIndex(double v) const {
     const int p = levels();
     switch (m_kind) {
-    case TfKind::Segment: return bin(v);
-    case TfKind::Linear: return std::min(int(std::floor(v * double(p))), p - 1);
-    case TfKind::Frequency: {
-        const int i = bin(v);
-        const double t = v * double(bins()) - double(i);
-        return std::min(int(std::floor(double(m_starts[i]) + t * double(m_pixels[i]))), p - 1);
-    }
+        case TfKind::Segment:
+            return bin(v);
+        case TfKind::Linear:
+            return std::min(int(std::floor(v * double(p))), p - 1);
+        case TfKind::Frequency: {
+            const int i = bin(v);
+            const double t = v * double(bins()) - double(i);
+            return std::min(int(std::floor(double(m_starts[i]) + t * double(m_pixels[i]))), p - 1);
+        }
     }
     return 0;
 }
@@ -143,7 +152,8 @@ double TransferFunction::boundaryPosition(int i) const {
 
 double TransferFunction::boundaryValue(int i) const {
     i = std::clamp(i, 0, bins());
-    return i == bins() ? m_hist.hi : m_hist.lo + (m_hist.hi - m_hist.lo) * double(i) / double(bins());
+    return i == bins() ? m_hist.hi
+                       : m_hist.lo + (m_hist.hi - m_hist.lo) * double(i) / double(bins());
 }
 
 std::vector<TransferFunction::LutEntry> TransferFunction::lut() const {
@@ -220,19 +230,29 @@ std::string jsonString(const std::string &s) {
     std::string out = "\"";
     for (unsigned char c : s) {
         switch (c) {
-        case '"': out += "\\\""; break;
-        case '\\': out += "\\\\"; break;
-        case '\n': out += "\\n"; break;
-        case '\r': out += "\\r"; break;
-        case '\t': out += "\\t"; break;
-        default:
-            if (c < 0x20) {
-                char buf[8];
-                std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                out += buf;
-            } else {
-                out += char(c);
-            }
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\r':
+                out += "\\r";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
+            default:
+                if (c < 0x20) {
+                    char buf[8];
+                    std::snprintf(buf, sizeof buf, "\\u%04x", c);
+                    out += buf;
+                } else {
+                    out += char(c);
+                }
         }
     }
     return out + "\"";

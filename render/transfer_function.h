@@ -3,12 +3,11 @@
 #pragma once
 
 #include <array>
+#include <glm/vec3.hpp>
 #include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "render/histogram.h"
 #include "render/palette.h"

@@ -38,15 +38,15 @@ Volume::Volume(const GridGeometry &grid, float exaggeration)
     for (int k = 1; k < grid.nk; ++k)
         if (!(grid.levels[k] > grid.levels[k - 1]))
             throw Error("volume grid: layer levels must increase with k; level " +
-                        std::to_string(k) + " is " + std::to_string(grid.levels[k]) +
-                        " after " + std::to_string(grid.levels[k - 1]));
+                        std::to_string(k) + " is " + std::to_string(grid.levels[k]) + " after " +
+                        std::to_string(grid.levels[k - 1]));
     for (float &h : m_grid.depth)
         if (std::isfinite(h) && h < 0.f) h = 0.f;
     m_maxDepth = m_grid.maxDepth();
 
     // Bounds: whole cells horizontally, the deepest column vertically
-    m_bounds.lo = glm::vec3(grid.x0 - 0.5f * grid.dx, grid.y0 - 0.5f * grid.dy,
-                            -m_maxDepth * exaggeration);
+    m_bounds.lo =
+        glm::vec3(grid.x0 - 0.5f * grid.dx, grid.y0 - 0.5f * grid.dy, -m_maxDepth * exaggeration);
     m_bounds.hi = glm::vec3(grid.x0 + (float(grid.nx) - 0.5f) * grid.dx,
                             grid.y0 + (float(grid.ny) - 0.5f) * grid.dy, 0.f);
 
@@ -54,7 +54,8 @@ Volume::Volume(const GridGeometry &grid, float exaggeration)
     float minDl = 1.f;  // smallest level step in level units
     if (grid.nk > 1) {
         minDl = grid.levels[1] - grid.levels[0];
-        for (int k = 2; k < grid.nk; ++k) minDl = std::min(minDl, grid.levels[k] - grid.levels[k - 1]);
+        for (int k = 2; k < grid.nk; ++k)
+            minDl = std::min(minDl, grid.levels[k] - grid.levels[k - 1]);
     } else {
         minDl = grid.vertical == VerticalKind::Sigma ? 1.f : std::max(m_maxDepth, 1e-3f);
     }

@@ -1,10 +1,9 @@
 // volume.h -- one time step of a lake grid prepared for sampling in render space (DESIGN 2).
 #pragma once
 
+#include <glm/vec3.hpp>
 #include <ostream>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "render/bounds.h"
 #include "render/detail/volume_view.h"

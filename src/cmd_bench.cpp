@@ -10,13 +10,12 @@
 //   FILE.toml  any scene file (see 'lakecast render --help')
 // Only the volume is timed (no overlays, no image output). interval_ms and march_ms are
 // summed over the worker threads; ms_per_frame is wall time.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
 #include <sstream>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "render/marcher.h"
@@ -71,7 +70,8 @@ void addBenchCommand(CLI::App &app) {
     auto *cmd = app.add_subcommand(
         "bench", "Render a named scene several times and print timings as JSON (DESIGN 5)");
     auto opt = std::make_shared<BenchOptions>();
-    cmd->add_option("--scene", opt->scene, "'reference' or a scene file (.toml)")->capture_default_str();
+    cmd->add_option("--scene", opt->scene, "'reference' or a scene file (.toml)")
+        ->capture_default_str();
     cmd->add_option("--frames", opt->frames, "timed frames per marcher")->capture_default_str();
     cmd->add_option("--warmup", opt->warmup, "untimed frames first")->capture_default_str();
     cmd->add_option("--marcher", opt->marcher, "simd | scalar | both")->capture_default_str();
@@ -84,11 +84,15 @@ void addBenchCommand(CLI::App &app) {
         if (opt->warmup < 0 || opt->warmup > 100)
             throw Error("--warmup: expected 0..100, found " + std::to_string(opt->warmup));
         std::vector<std::string> marchers;
-        if (opt->marcher == "both") marchers = {"simd", "scalar"};
-        else if (opt->marcher == "simd" || opt->marcher == "scalar") marchers = {opt->marcher};
-        else throw Error("--marcher '" + opt->marcher + "': expected simd, scalar or both");
+        if (opt->marcher == "both")
+            marchers = {"simd", "scalar"};
+        else if (opt->marcher == "simd" || opt->marcher == "scalar")
+            marchers = {opt->marcher};
+        else
+            throw Error("--marcher '" + opt->marcher + "': expected simd, scalar or both");
         SceneConfig scene;
-        if (opt->scene == "reference") scene = referenceScene();
+        if (opt->scene == "reference")
+            scene = referenceScene();
         else if (opt->scene.size() > 5 && opt->scene.substr(opt->scene.size() - 5) == ".toml")
             scene = loadSceneFile(opt->scene);
         else
@@ -101,7 +105,8 @@ void addBenchCommand(CLI::App &app) {
         ScenePipeline pipeline(scene, &std::cerr);
         const TransferFunction tf = pipeline.transferFunction(scene);
         const double setupMs =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
 
         std::ostringstream js;
         js << "{\n  \"scene\": \"" << opt->scene << "\",\n  \"width\": " << scene.width
@@ -134,7 +139,8 @@ void addBenchCommand(CLI::App &app) {
                << ", \"ms_per_frame_max\": " << num(*std::max_element(total.begin(), total.end()))
                << ", \"samples_per_frame\": " << last.samples << ", \"rays\": " << last.rays
                << ", \"rays_in_water\": " << last.raysInWater
-               << ", \"interval_ms\": " << num(median(interval)) << ", \"march_ms\": " << num(marchMs)
+               << ", \"interval_ms\": " << num(median(interval))
+               << ", \"march_ms\": " << num(marchMs)
                << ", \"msamples_per_s\": " << num(ms > 0 ? double(last.samples) / (ms * 1e3) : 0.0)
                << ", \"msamples_per_s_per_thread_march\": "
                << num(marchMs > 0 ? double(last.samples) / (marchMs * 1e3) : 0.0)

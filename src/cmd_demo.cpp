@@ -11,14 +11,13 @@
 //   fig5_{tf}.png             the 8 time steps, plume spreading west to east (Fig. 5)
 //   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency side by side
 //   metrics.json              colour-discrimination metrics of the three TFs
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "render/chart.h"
@@ -45,8 +44,9 @@ struct DemoOptions {
 };
 
 /// Lays images side by side in `columns` columns, each with a caption below, on white.
-Framebuffer montage(const std::vector<const Framebuffer *> &images, const std::vector<std::string> &captions,
-                    int columns, const Font &font, const std::string &title) {
+Framebuffer montage(const std::vector<const Framebuffer *> &images,
+                    const std::vector<std::string> &captions, int columns, const Font &font,
+                    const std::string &title) {
     const int w = images.front()->width, h = images.front()->height;
     const int rows = int((images.size() + columns - 1) / columns);
     const float captionPx = std::max(14.f, h / 22.f);
@@ -55,8 +55,8 @@ Framebuffer montage(const std::vector<const Framebuffer *> &images, const std::v
     Framebuffer m(columns * w + (columns + 1) * gap, titleH + rows * (h + captionH + gap) + gap,
                   glm::vec4(1.f));
     if (!title.empty())
-        drawText(m, font, m.width / 2, gap + titleH / 2, title, captionPx * 1.2f, glm::vec4(0.1f, 0.1f, 0.1f, 1.f),
-                 {0.5f, 0.5f});
+        drawText(m, font, m.width / 2, gap + titleH / 2, title, captionPx * 1.2f,
+                 glm::vec4(0.1f, 0.1f, 0.1f, 1.f), {0.5f, 0.5f});
     for (std::size_t n = 0; n < images.size(); ++n) {
         const int cx = int(n % columns), cy = int(n / columns);
         const int x0 = gap + cx * (w + gap), y0 = titleH + gap + cy * (h + captionH + gap);
@@ -101,7 +101,8 @@ void runDemo(const DemoOptions &o) {
     std::error_code ec;
     fs::create_directories(o.outDir, ec);
     if (ec || !fs::is_directory(o.outDir))
-        throw Error("-o " + o.outDir + ": cannot create the output folder" + (ec ? ": " + ec.message() : ""));
+        throw Error("-o " + o.outDir + ": cannot create the output folder" +
+                    (ec ? ": " + ec.message() : ""));
     std::ostream *log = o.quiet ? nullptr : &std::cerr;
     auto path = [&](const std::string &name) { return (fs::path(o.outDir) / name).string(); };
     auto wrote = [&](const std::string &name) {
@@ -114,7 +115,8 @@ void runDemo(const DemoOptions &o) {
         char x = 0;
         std::istringstream is(o.size);
         if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || w < 64 || h < 64)
-            throw Error("--size: expected WxH of at least 64x64, e.g. 1280x720, found '" + o.size + "'");
+            throw Error("--size: expected WxH of at least 64x64, e.g. 1280x720, found '" + o.size +
+                        "'");
         base.width = w;
         base.height = h;
     }
@@ -129,8 +131,8 @@ void runDemo(const DemoOptions &o) {
     {
         HistogramChartOptions ho;
         ho.title = variableTitle(setup.variable, true) + ": frequency distribution";
-        ho.subtitle = setup.scopeLabel + ", " + std::to_string(setup.stats.valid) + " valid voxels, " +
-                      std::to_string(setup.histogram.bins()) + " bins";
+        ho.subtitle = setup.scopeLabel + ", " + std::to_string(setup.stats.valid) +
+                      " valid voxels, " + std::to_string(setup.histogram.bins()) + " bins";
         ho.xLabel = varTitle;
         writeImage(path("fig2_histogram.png"), drawHistogramChart(setup.histogram, font, ho));
         wrote("fig2_histogram.png");
@@ -144,7 +146,8 @@ void runDemo(const DemoOptions &o) {
         const TransferFunction tf = pipeline.transferFunction(s);
         BandImageOptions bo;
         bo.xLabel = varTitle;
-        writeImage(path(std::string("band_") + kTfNames[k] + ".png"), drawTfBandImage(tf, font, bo));
+        writeImage(path(std::string("band_") + kTfNames[k] + ".png"),
+                   drawTfBandImage(tf, font, bo));
         writeTextFileAtomic(path(std::string("tf_") + kTfNames[k] + ".json"),
                             tfJsonWithContext(tf, setup, &metrics[k]));
         wrote(std::string("band_") + kTfNames[k] + ".png");
@@ -185,7 +188,8 @@ void runDemo(const DemoOptions &o) {
     wrote("montage_fig3.png");
     writeImage(path("montage_fig4.png"),
                montage({&fig4[0], &fig4[1], &fig4[2]}, captions, 3, font,
-                       "Perspective expression with depth-based opacity, " + pipeline.timeLabel(pipeline.timeStep())));
+                       "Perspective expression with depth-based opacity, " +
+                           pipeline.timeLabel(pipeline.timeStep())));
     wrote("montage_fig4.png");
 
     // Fig. 5: the time series, one montage per TF
@@ -209,7 +213,8 @@ void runDemo(const DemoOptions &o) {
             std::vector<const Framebuffer *> ptrs;
             for (const auto &f : frames) ptrs.push_back(&f);
             const std::string f5 = std::string("fig5_") + kTfNames[k] + ".png";
-            writeImage(path(f5), montage(ptrs, labels, 4, font, std::string(kTfTitles[k]) + ": 8 time steps"));
+            writeImage(path(f5), montage(ptrs, labels, 4, font,
+                                         std::string(kTfTitles[k]) + ": 8 time steps"));
             wrote(f5);
         }
         pipeline.setTimeStep(base.timeStep);
@@ -223,74 +228,95 @@ void runDemo(const DemoOptions &o) {
         metricsText << in.rdbuf();
     }
     std::vector<ReportSection> sections;
-    sections.push_back({"Fig. 2 - frequency distribution",
-                        "Histogram of the valid chlorophyll-a voxels over " + setup.scopeLabel +
-                            ": most voxels fall in a narrow range, which is why the frequency TF gives that range "
-                            "most of the colour levels.",
-                        {{"fig2_histogram.png", "Voxel counts per value range (" + std::to_string(setup.histogram.bins()) + " bins)", true}},
-                        {}});
-    sections.push_back({"Colour bands",
-                        "The P-level colour band of each TF with the bin boundaries marked; for the frequency TF "
-                        "a bin's share of the band equals its share of the voxels.",
-                        {{"band_segment.png", "Segment TF: one colour per range", true},
-                         {"band_linear.png", "Linear TF: the palette stretched evenly over the range", true},
-                         {"band_frequency.png", "Frequency TF: bins get pixels in proportion to their voxels", true}},
-                        {}});
-    sections.push_back({"Fig. 3 - colour expression",
-                        "Plan view (orthographic, north up) at " + pipeline.timeLabel(pipeline.timeStep()) +
-                            ", opacity from the value only. The frequency TF grades the densely populated "
-                            "background range finely, where the segment and linear TFs show one or two colours.",
-                        {{"montage_fig3.png", "(a) segment, (b) linear, (c) frequency", true},
-                         {"fig3_segment.png", "Segment TF", false},
-                         {"fig3_linear.png", "Linear TF", false},
-                         {"fig3_frequency.png", "Frequency TF", false}},
-                        {}});
-    sections.push_back({"Fig. 4 - perspective expression",
-                        "Perspective view of the lake cut open along an east-west section at mid-lake (southern "
-                        "half removed, --clip y>0.5), so the cut face shows the five sigma layers. (a) and (b) map "
-                        "the value linearly to opacity; (c) uses the frequency TF's u(v) and the depth attenuation "
-                        "exp(-k_d d), k_d = ln 4 / H_max, so the layers below the surface show through.",
-                        {{"montage_fig4.png", "(a) segment, (b) linear, (c) frequency with depth-based opacity", true},
-                         {"fig4_segment.png", "Segment TF", false},
-                         {"fig4_linear.png", "Linear TF", false},
-                         {"fig4_frequency.png", "Frequency TF", false}},
-                        {}});
-    sections.push_back({"Fig. 5 - time series",
-                        "The 8 daily time steps: the plume enters at the west shore and spreads east.",
-                        {{"fig5_segment.png", "Segment TF", true},
-                         {"fig5_linear.png", "Linear TF", true},
-                         {"fig5_frequency.png", "Frequency TF", true}},
-                        {}});
+    sections.push_back(
+        {"Fig. 2 - frequency distribution",
+         "Histogram of the valid chlorophyll-a voxels over " + setup.scopeLabel +
+             ": most voxels fall in a narrow range, which is why the frequency TF gives that range "
+             "most of the colour levels.",
+         {{"fig2_histogram.png",
+           "Voxel counts per value range (" + std::to_string(setup.histogram.bins()) + " bins)",
+           true}},
+         {}});
+    sections.push_back(
+        {"Colour bands",
+         "The P-level colour band of each TF with the bin boundaries marked; for the frequency TF "
+         "a bin's share of the band equals its share of the voxels.",
+         {{"band_segment.png", "Segment TF: one colour per range", true},
+          {"band_linear.png", "Linear TF: the palette stretched evenly over the range", true},
+          {"band_frequency.png", "Frequency TF: bins get pixels in proportion to their voxels",
+           true}},
+         {}});
+    sections.push_back(
+        {"Fig. 3 - colour expression",
+         "Plan view (orthographic, north up) at " + pipeline.timeLabel(pipeline.timeStep()) +
+             ", opacity from the value only. The frequency TF grades the densely populated "
+             "background range finely, where the segment and linear TFs show one or two colours.",
+         {{"montage_fig3.png", "(a) segment, (b) linear, (c) frequency", true},
+          {"fig3_segment.png", "Segment TF", false},
+          {"fig3_linear.png", "Linear TF", false},
+          {"fig3_frequency.png", "Frequency TF", false}},
+         {}});
+    sections.push_back(
+        {"Fig. 4 - perspective expression",
+         "Perspective view of the lake cut open along an east-west section at mid-lake (southern "
+         "half removed, --clip y>0.5), so the cut face shows the five sigma layers. (a) and (b) "
+         "map "
+         "the value linearly to opacity; (c) uses the frequency TF's u(v) and the depth "
+         "attenuation "
+         "exp(-k_d d), k_d = ln 4 / H_max, so the layers below the surface show through.",
+         {{"montage_fig4.png", "(a) segment, (b) linear, (c) frequency with depth-based opacity",
+           true},
+          {"fig4_segment.png", "Segment TF", false},
+          {"fig4_linear.png", "Linear TF", false},
+          {"fig4_frequency.png", "Frequency TF", false}},
+         {}});
+    sections.push_back(
+        {"Fig. 5 - time series",
+         "The 8 daily time steps: the plume enters at the west shore and spreads east.",
+         {{"fig5_segment.png", "Segment TF", true},
+          {"fig5_linear.png", "Linear TF", true},
+          {"fig5_frequency.png", "Frequency TF", true}},
+         {}});
     std::ostringstream mtext;
     mtext << "Distinct 8-bit colours given to the voxels of the most populated bin: segment "
-          << m[0].distinctColoursTopBin << ", linear " << m[1].distinctColoursTopBin << ", frequency "
-          << m[2].distinctColoursTopBin << ". Mean CIE76 colour difference between adjacent voxel percentiles: "
+          << m[0].distinctColoursTopBin << ", linear " << m[1].distinctColoursTopBin
+          << ", frequency " << m[2].distinctColoursTopBin
+          << ". Mean CIE76 colour difference between adjacent voxel percentiles: "
           << "segment " << m[0].meanDeltaE << ", linear " << m[1].meanDeltaE << ", frequency "
           << m[2].meanDeltaE << ".";
     sections.push_back({"Metrics", mtext.str(), {}, metricsText.str()});
-    writeHtmlReport(path("index.html"), "lakecast demo: Chao Hu chlorophyll-a",
-                    "Synthetic chlorophyll-a on the real Chao Hu outline (330 x 66 x 5 sigma grid, 8 daily steps), "
-                    "rendered with the segment, linear and frequency transfer functions of 'Transfer functions in "
-                    "volume rendering of lake water quality considering frequency distribution'. Images are "
-                    + std::to_string(base.width) + " x " + std::to_string(base.height) + ", " +
-                        std::to_string(base.spp) + " samples per pixel, inside the certified lake shell (vertical "
-                        "exaggeration " + std::to_string(int(pipeline.exaggeration() + 0.5f)) + ").",
-                    sections);
+    writeHtmlReport(
+        path("index.html"), "lakecast demo: Chao Hu chlorophyll-a",
+        "Synthetic chlorophyll-a on the real Chao Hu outline (330 x 66 x 5 sigma grid, 8 daily "
+        "steps), "
+        "rendered with the segment, linear and frequency transfer functions of 'Transfer functions "
+        "in "
+        "volume rendering of lake water quality considering frequency distribution'. Images are " +
+            std::to_string(base.width) + " x " + std::to_string(base.height) + ", " +
+            std::to_string(base.spp) +
+            " samples per pixel, inside the certified lake shell (vertical "
+            "exaggeration " +
+            std::to_string(int(pipeline.exaggeration() + 0.5f)) + ").",
+        sections);
     wrote("index.html");
     if (log)
         *log << "demo      done in "
-             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s; open "
-             << path("index.html") << "\n";
+             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+             << " s; open " << path("index.html") << "\n";
 }
 
 }  // namespace
 
 void addDemoCommand(CLI::App &app) {
-    auto *cmd = app.add_subcommand("demo", "Render the paper's figure set from the embedded demo lake");
+    auto *cmd =
+        app.add_subcommand("demo", "Render the paper's figure set from the embedded demo lake");
     auto o = std::make_shared<DemoOptions>();
     cmd->add_option("-o,--output", o->outDir, "output folder (created)")->capture_default_str();
-    cmd->add_option("--size", o->size, "image size WxH of the single figures")->capture_default_str();
-    cmd->add_option("--spp", o->spp, "samples per pixel")->capture_default_str()->check(CLI::Range(1, 64));
+    cmd->add_option("--size", o->size, "image size WxH of the single figures")
+        ->capture_default_str();
+    cmd->add_option("--spp", o->spp, "samples per pixel")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 64));
     cmd->add_option("--time", o->timeStep, "time step of Fig. 3 and Fig. 4")->capture_default_str();
     cmd->add_flag("-q,--quiet", o->quiet, "print nothing but errors");
     cmd->callback([o] { runDemo(*o); });

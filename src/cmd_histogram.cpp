@@ -1,10 +1,9 @@
 // cmd_histogram.cpp -- 'lakecast histogram': the frequency distribution F_i (the paper's
 // Fig. 2) as a chart, a CSV and a table on stdout.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
 #include <sstream>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "render/chart.h"
@@ -48,29 +47,32 @@ void runHistogram(const HistogramArgs &a, bool scopeGiven) {
     const std::string what = v.longName.empty() ? v.name : v.longName;
     o.title = "Frequency distribution of " + what + (v.units.empty() ? "" : " (" + v.units + ")");
     std::ostringstream sub;
-    sub << formatCount(h.total()) << " valid voxels, " << setup.scopeLabel << ", " << h.bins() << " bins over ["
-        << formatTickValue(h.lo, (h.hi - h.lo) / h.bins()) << ", " << formatTickValue(h.hi, (h.hi - h.lo) / h.bins())
-        << "]" << (v.units.empty() ? "" : " " + v.units);
+    sub << formatCount(h.total()) << " valid voxels, " << setup.scopeLabel << ", " << h.bins()
+        << " bins over [" << formatTickValue(h.lo, (h.hi - h.lo) / h.bins()) << ", "
+        << formatTickValue(h.hi, (h.hi - h.lo) / h.bins()) << "]"
+        << (v.units.empty() ? "" : " " + v.units);
     o.subtitle = sub.str();
     o.xLabel = variableTitle(v);
     o.yLabel = "Voxels (frequency F_i)";
     const Palette pal = setup.palette;
     o.barPalette = &pal;
     writeImage(a.output, drawHistogramChart(h, font, o),
-               {{"lakecast:command", "histogram"}, {"lakecast:data", path}, {"lakecast:variable", v.name}});
+               {{"lakecast:command", "histogram"},
+                {"lakecast:data", path},
+                {"lakecast:variable", v.name}});
 
     // CSV and table
     std::ostringstream csv;
     csv << "bin,lo,hi,count,fraction\n";
     std::printf("%s: %s, %s\n", path.c_str(), variableTitle(v).c_str(), setup.scopeLabel.c_str());
-    std::printf("range [%s, %s], %d bins, %llu valid voxels, %llu blank\n", jsonNumber(h.lo).c_str(),
-                jsonNumber(h.hi).c_str(), h.bins(), (unsigned long long)h.total(),
-                (unsigned long long)setup.stats.blank);
+    std::printf("range [%s, %s], %d bins, %llu valid voxels, %llu blank\n",
+                jsonNumber(h.lo).c_str(), jsonNumber(h.hi).c_str(), h.bins(),
+                (unsigned long long)h.total(), (unsigned long long)setup.stats.blank);
     std::printf("%4s %14s %14s %12s %8s\n", "bin", "lo", "hi", "count", "%");
     for (int i = 0; i < h.bins(); ++i) {
         const double frac = double(h.counts[i]) / double(h.total());
-        csv << i << "," << jsonNumber(h.binLo(i)) << "," << jsonNumber(h.binHi(i)) << "," << h.counts[i] << ","
-            << jsonNumber(frac) << "\n";
+        csv << i << "," << jsonNumber(h.binLo(i)) << "," << jsonNumber(h.binHi(i)) << ","
+            << h.counts[i] << "," << jsonNumber(frac) << "\n";
         std::printf("%4d %14.6g %14.6g %12llu %7.2f%%\n", i, h.binLo(i), h.binHi(i),
                     (unsigned long long)h.counts[i], 100.0 * frac);
     }
@@ -82,8 +84,8 @@ void runHistogram(const HistogramArgs &a, bool scopeGiven) {
 
 void addHistogramCommand(CLI::App &app) {
     auto args = std::make_shared<HistogramArgs>();
-    auto *cmd = app.add_subcommand("histogram",
-                                   "frequency distribution of a variable (chart, CSV): the paper's Fig. 2");
+    auto *cmd = app.add_subcommand(
+        "histogram", "frequency distribution of a variable (chart, CSV): the paper's Fig. 2");
     cmd->add_option("data", args->data, "CF NetCDF model output (default: the demo lake)");
     cmd->add_option("-o,--output", args->output, "chart image (.png, .tif, .exr)")->required();
     cmd->add_option("--csv", args->csv, "also write the bins as CSV");

@@ -1,4 +1,5 @@
 // cmd_info.cpp -- 'lakecast info DATA [--var V] [--json]': what is in a model output file.
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -6,8 +7,6 @@
 #include <optional>
 #include <sstream>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "src/app_paths.h"
@@ -61,19 +60,29 @@ std::string jsonString(const std::string &s) {
     std::string r = "\"";
     for (unsigned char c : s) {
         switch (c) {
-        case '"': r += "\\\""; break;
-        case '\\': r += "\\\\"; break;
-        case '\n': r += "\\n"; break;
-        case '\r': r += "\\r"; break;
-        case '\t': r += "\\t"; break;
-        default:
-            if (c < 0x20) {
-                char b[8];
-                std::snprintf(b, sizeof b, "\\u%04x", c);
-                r += b;
-            } else {
-                r += char(c);
-            }
+            case '"':
+                r += "\\\"";
+                break;
+            case '\\':
+                r += "\\\\";
+                break;
+            case '\n':
+                r += "\\n";
+                break;
+            case '\r':
+                r += "\\r";
+                break;
+            case '\t':
+                r += "\\t";
+                break;
+            default:
+                if (c < 0x20) {
+                    char b[8];
+                    std::snprintf(b, sizeof b, "\\u%04x", c);
+                    r += b;
+                } else {
+                    r += char(c);
+                }
         }
     }
     return r + "\"";
@@ -111,8 +120,8 @@ std::string verticalKind(const GridGeometry &g) {
 
 void printVariables(std::ostream &out, const std::vector<VariableSummary> &vars,
                     const std::string &fieldName, bool noRanges) {
-    out << "\nvariables" << (noRanges ? "" : " (unpacked ranges over valid values; mask not applied)")
-        << "\n";
+    out << "\nvariables"
+        << (noRanges ? "" : " (unpacked ranges over valid values; mask not applied)") << "\n";
     std::string scalars;
     for (const auto &v : vars) {
         if (v.dims.empty()) {  // model parameters: one compact line
@@ -125,7 +134,8 @@ void printVariables(std::ostream &out, const std::vector<VariableSummary> &vars,
         if (v.hasRange) {
             out << "  " << num(v.minValue) << " .. " << num(v.maxValue);
             if (v.validCount < v.totalCount)
-                out << "  fill " << num(100.0 * double(v.totalCount - v.validCount) / double(v.totalCount), 3)
+                out << "  fill "
+                    << num(100.0 * double(v.totalCount - v.validCount) / double(v.totalCount), 3)
                     << " %";
         } else if (!noRanges && v.totalCount) {
             out << "  (no valid values)";
@@ -152,7 +162,6 @@ void printVariables(std::ostream &out, const std::vector<VariableSummary> &vars,
         }
         out << "\n";
     }
-
 }
 
 void printText(const Dataset &ds, const InfoOptions &o) {
@@ -170,8 +179,9 @@ void printText(const Dataset &ds, const InfoOptions &o) {
     for (const auto &d : ds.dimensions())
         out << "  " << d.name << " = " << d.length << (d.unlimited ? " (unlimited)" : "") << "\n";
 
-    out << "\nfield " << (o.dataset.variable.empty() ? "(default: the first 3D/4D field; choose with --var)"
-                                                     : "(chosen with --var)")
+    out << "\nfield "
+        << (o.dataset.variable.empty() ? "(default: the first 3D/4D field; choose with --var)"
+                                       : "(chosen with --var)")
         << "\n";
     out << "  " << f.name << dimsText(f.dims) << "  " << f.type << (f.packed ? " packed" : "")
         << "  units: " << (f.units.empty() ? "(none)" : f.units) << "\n";
@@ -187,17 +197,19 @@ void printText(const Dataset &ds, const InfoOptions &o) {
                 << ", all " << ds.timeCount() << " steps)\n";
         else
             out << "no valid values\n";
-        out << "  blank: " << num(100.0 * double(s.total - s.valid) / double(std::max<std::size_t>(s.total, 1)), 4)
+        out << "  blank: "
+            << num(100.0 * double(s.total - s.valid) / double(std::max<std::size_t>(s.total, 1)), 4)
             << " % of " << s.total << " voxels (fill, missing, mask, land, below bed)\n";
     }
 
     out << "\ngrid\n";
-    out << "  columns: " << g.nx << " x " << g.ny << ", dx = " << num(g.dx) << " m, dy = " << num(g.dy)
-        << " m, extent " << num(g.nx * double(g.dx) / 1000.0, 4) << " x "
-        << num(g.ny * double(g.dy) / 1000.0, 4) << " km\n";
+    out << "  columns: " << g.nx << " x " << g.ny << ", dx = " << num(g.dx)
+        << " m, dy = " << num(g.dy) << " m, extent " << num(g.nx * double(g.dx) / 1000.0, 4)
+        << " x " << num(g.ny * double(g.dy) / 1000.0, 4) << " km\n";
     out << "  horizontal: " << l.horizontalDescription
         << (l.curvilinear ? "  [APPROXIMATED: curvilinear]" : "")
-        << (l.geographic ? "  [lon/lat -> metres]" : "") << (l.flippedY ? "  [rows flipped: y decreasing]" : "")
+        << (l.geographic ? "  [lon/lat -> metres]" : "")
+        << (l.flippedY ? "  [rows flipped: y decreasing]" : "")
         << (l.flippedX ? "  [columns flipped]" : "") << "\n";
     out << "  local origin: (" << num(g.originX, 10) << ", " << num(g.originY, 10)
         << ") in the CRS; cell (0,0) at local (" << num(g.x0) << ", " << num(g.y0) << ") m\n";
@@ -223,11 +235,12 @@ void printText(const Dataset &ds, const InfoOptions &o) {
             hmin = std::min(hmin, double(h));
             hmax = std::max(hmax, double(h));
         }
-    out << "  depth: " << (l.depthVariable.empty() ? "(none: nominal)" : "'" + l.depthVariable + "'")
-        << ", " << (wet ? num(hmin, 4) + " .. " + num(hmax, 4) + " m" : "no water")
-        << ", water columns " << wet << " of " << g.columnCount() << "\n";
-    out << "  mask: " << (l.maskVariable.empty() ? "(none)" : "'" + l.maskVariable + "' (0 = blank)")
-        << "\n";
+    out << "  depth: "
+        << (l.depthVariable.empty() ? "(none: nominal)" : "'" + l.depthVariable + "'") << ", "
+        << (wet ? num(hmin, 4) + " .. " + num(hmax, 4) + " m" : "no water") << ", water columns "
+        << wet << " of " << g.columnCount() << "\n";
+    out << "  mask: "
+        << (l.maskVariable.empty() ? "(none)" : "'" + l.maskVariable + "' (0 = blank)") << "\n";
 
     out << "\ntime\n";
     if (l.timeDim.empty()) {
@@ -235,7 +248,8 @@ void printText(const Dataset &ds, const InfoOptions &o) {
     } else {
         out << "  " << ds.timeCount() << " step" << (ds.timeCount() == 1 ? "" : "s") << ": "
             << ds.timeLabel(0);
-        if (ds.timeCount() > 1) out << " .. " << ds.timeLabel(ds.timeCount() - 1) << ", " << stepText(ds);
+        if (ds.timeCount() > 1)
+            out << " .. " << ds.timeLabel(ds.timeCount() - 1) << ", " << stepText(ds);
         out << "\n";
         if (!l.timeUnits.empty())
             out << "  units: \"" << l.timeUnits << "\", calendar " << l.calendar << "\n";
@@ -249,21 +263,24 @@ void printText(const Dataset &ds, const InfoOptions &o) {
     }
 }
 
-/// A NetCDF file without a (time?, layer, y, x) field: what is in it, and why it cannot be rendered.
+/// A NetCDF file without a (time?, layer, y, x) field: what is in it, and why it cannot be
+/// rendered.
 void printFileOnly(const FileSummary &f, const std::string &why, const InfoOptions &o) {
     std::ostream &out = std::cout;
     if (o.json) {
-        out << "{\n  \"path\": " << jsonString(f.path) << ",\n  \"field\": null,\n  \"error\": "
-            << jsonString(why) << ",\n  \"dimensions\": [";
+        out << "{\n  \"path\": " << jsonString(f.path)
+            << ",\n  \"field\": null,\n  \"error\": " << jsonString(why)
+            << ",\n  \"dimensions\": [";
         for (std::size_t d = 0; d < f.dimensions.size(); ++d)
             out << (d ? ", " : "") << "{\"name\": " << jsonString(f.dimensions[d].name)
                 << ", \"length\": " << f.dimensions[d].length << "}";
         out << "],\n  \"variables\": [";
         for (std::size_t v = 0; v < f.variables.size(); ++v) {
             const auto &x = f.variables[v];
-            out << (v ? "," : "") << "\n    {\"name\": " << jsonString(x.name) << ", \"type\": "
-                << jsonString(x.type) << ", \"units\": " << jsonString(x.units);
-            if (x.hasRange) out << ", \"min\": " << jsonNum(x.minValue) << ", \"max\": " << jsonNum(x.maxValue);
+            out << (v ? "," : "") << "\n    {\"name\": " << jsonString(x.name)
+                << ", \"type\": " << jsonString(x.type) << ", \"units\": " << jsonString(x.units);
+            if (x.hasRange)
+                out << ", \"min\": " << jsonNum(x.minValue) << ", \"max\": " << jsonNum(x.maxValue);
             out << "}";
         }
         out << "\n  ]\n}\n";
@@ -276,7 +293,8 @@ void printFileOnly(const FileSummary &f, const std::string &why, const InfoOptio
     out << "\ndimensions\n";
     for (const auto &d : f.dimensions)
         out << "  " << d.name << " = " << d.length << (d.unlimited ? " (unlimited)" : "") << "\n";
-    out << "\nfield\n  none: lakecast renders 3D/4D fields (time?, layer, y, x); this file has none\n";
+    out << "\nfield\n  none: lakecast renders 3D/4D fields (time?, layer, y, x); this file has "
+           "none\n";
     printVariables(out, f.variables, "", o.noRanges);
 }
 
@@ -300,22 +318,29 @@ void printJson(const Dataset &ds, const InfoOptions &o) {
     out << "\n  },\n  \"dimensions\": [";
     first = true;
     for (const auto &d : ds.dimensions()) {
-        out << (first ? "" : ",") << "\n    {\"name\": " << jsonString(d.name) << ", \"length\": " << d.length
+        out << (first ? "" : ",") << "\n    {\"name\": " << jsonString(d.name)
+            << ", \"length\": " << d.length
             << ", \"unlimited\": " << (d.unlimited ? "true" : "false") << "}";
         first = false;
     }
-    out << "\n  ],\n  \"field\": {\n    \"name\": " << jsonString(f.name) << ",\n    \"units\": "
-        << jsonString(f.units) << ",\n    \"standard_name\": " << jsonString(f.standardName)
-        << ",\n    \"long_name\": " << jsonString(f.longName) << ",\n    \"type\": " << jsonString(f.type)
-        << ",\n    \"packed\": " << (f.packed ? "true" : "false") << ",\n    \"dims\": " << strArray(f.dims)
+    out << "\n  ],\n  \"field\": {\n    \"name\": " << jsonString(f.name)
+        << ",\n    \"units\": " << jsonString(f.units)
+        << ",\n    \"standard_name\": " << jsonString(f.standardName)
+        << ",\n    \"long_name\": " << jsonString(f.longName)
+        << ",\n    \"type\": " << jsonString(f.type)
+        << ",\n    \"packed\": " << (f.packed ? "true" : "false")
+        << ",\n    \"dims\": " << strArray(f.dims)
         << ",\n    \"default\": " << (o.dataset.variable.empty() ? "true" : "false")
-        << ",\n    \"time_dim\": " << jsonString(l.timeDim) << ", \"layer_dim\": " << jsonString(l.layerDim)
-        << ", \"y_dim\": " << jsonString(l.yDim) << ", \"x_dim\": " << jsonString(l.xDim);
+        << ",\n    \"time_dim\": " << jsonString(l.timeDim)
+        << ", \"layer_dim\": " << jsonString(l.layerDim) << ", \"y_dim\": " << jsonString(l.yDim)
+        << ", \"x_dim\": " << jsonString(l.xDim);
     if (!o.noRanges) {
         const FieldStats s = fieldStats(ds);
-        out << ",\n    \"min\": " << jsonNum(s.valid ? s.lo : NAN) << ", \"max\": " << jsonNum(s.valid ? s.hi : NAN)
-            << ", \"mean\": " << jsonNum(s.valid ? s.mean : NAN) << ",\n    \"valid_voxels\": " << s.valid
-            << ", \"total_voxels\": " << s.total << ", \"blank_fraction\": "
+        out << ",\n    \"min\": " << jsonNum(s.valid ? s.lo : NAN)
+            << ", \"max\": " << jsonNum(s.valid ? s.hi : NAN)
+            << ", \"mean\": " << jsonNum(s.valid ? s.mean : NAN)
+            << ",\n    \"valid_voxels\": " << s.valid << ", \"total_voxels\": " << s.total
+            << ", \"blank_fraction\": "
             << jsonNum(double(s.total - s.valid) / double(std::max<std::size_t>(s.total, 1)));
     }
     out << "\n  },\n";
@@ -328,33 +353,40 @@ void printJson(const Dataset &ds, const InfoOptions &o) {
             hmax = std::max(hmax, double(h));
         }
     out << "  \"grid\": {\n    \"nx\": " << g.nx << ", \"ny\": " << g.ny << ", \"nk\": " << g.nk
-        << ",\n    \"dx\": " << jsonNum(g.dx) << ", \"dy\": " << jsonNum(g.dy) << ", \"x0\": " << jsonNum(g.x0)
-        << ", \"y0\": " << jsonNum(g.y0) << ",\n    \"origin\": [" << jsonNum(g.originX) << ", "
-        << jsonNum(g.originY) << "],\n    \"horizontal\": " << jsonString(l.horizontalDescription)
+        << ",\n    \"dx\": " << jsonNum(g.dx) << ", \"dy\": " << jsonNum(g.dy)
+        << ", \"x0\": " << jsonNum(g.x0) << ", \"y0\": " << jsonNum(g.y0) << ",\n    \"origin\": ["
+        << jsonNum(g.originX) << ", " << jsonNum(g.originY)
+        << "],\n    \"horizontal\": " << jsonString(l.horizontalDescription)
         << ",\n    \"curvilinear_approximated\": " << (l.curvilinear ? "true" : "false")
         << ", \"geographic\": " << (l.geographic ? "true" : "false")
-        << ",\n    \"flipped\": {\"x\": " << (l.flippedX ? "true" : "false") << ", \"y\": "
-        << (l.flippedY ? "true" : "false") << ", \"k\": " << (l.flippedK ? "true" : "false") << "}"
-        << ",\n    \"crs_name\": " << jsonString(l.crsName) << ",\n    \"crs_wkt\": " << jsonString(g.crsWkt)
-        << ",\n    \"vertical\": " << jsonString(verticalKind(g)) << ", \"vertical_description\": "
-        << jsonString(l.verticalDescription) << ",\n    \"levels\": [";
+        << ",\n    \"flipped\": {\"x\": " << (l.flippedX ? "true" : "false")
+        << ", \"y\": " << (l.flippedY ? "true" : "false")
+        << ", \"k\": " << (l.flippedK ? "true" : "false") << "}"
+        << ",\n    \"crs_name\": " << jsonString(l.crsName)
+        << ",\n    \"crs_wkt\": " << jsonString(g.crsWkt)
+        << ",\n    \"vertical\": " << jsonString(verticalKind(g))
+        << ", \"vertical_description\": " << jsonString(l.verticalDescription)
+        << ",\n    \"levels\": [";
     for (int k = 0; k < g.nk; ++k) out << (k ? ", " : "") << jsonNum(g.levels[k]);
-    out << "],\n    \"depth_variable\": " << jsonString(l.depthVariable) << ", \"mask_variable\": "
-        << jsonString(l.maskVariable) << ",\n    \"water_columns\": " << wet << ", \"depth_min\": "
-        << jsonNum(wet ? hmin : NAN) << ", \"depth_max\": " << jsonNum(wet ? hmax : NAN) << "\n  },\n";
-    out << "  \"time\": {\n    \"dim\": " << jsonString(l.timeDim) << ", \"steps\": " << ds.timeCount()
-        << ",\n    \"units\": " << jsonString(l.timeUnits) << ", \"calendar\": " << jsonString(l.calendar)
-        << ",\n    \"labels\": [";
+    out << "],\n    \"depth_variable\": " << jsonString(l.depthVariable)
+        << ", \"mask_variable\": " << jsonString(l.maskVariable)
+        << ",\n    \"water_columns\": " << wet << ", \"depth_min\": " << jsonNum(wet ? hmin : NAN)
+        << ", \"depth_max\": " << jsonNum(wet ? hmax : NAN) << "\n  },\n";
+    out << "  \"time\": {\n    \"dim\": " << jsonString(l.timeDim)
+        << ", \"steps\": " << ds.timeCount() << ",\n    \"units\": " << jsonString(l.timeUnits)
+        << ", \"calendar\": " << jsonString(l.calendar) << ",\n    \"labels\": [";
     for (int t = 0; t < ds.timeCount(); ++t) out << (t ? ", " : "") << jsonString(ds.timeLabel(t));
     out << "],\n    \"seconds_since_1970\": [";
     for (int t = 0; t < ds.timeCount(); ++t) out << (t ? ", " : "") << jsonNum(ds.timeSeconds(t));
     out << "]\n  },\n  \"variables\": [";
     first = true;
     for (const auto &v : ds.variables(!o.noRanges)) {
-        out << (first ? "" : ",") << "\n    {\"name\": " << jsonString(v.name) << ", \"type\": "
-            << jsonString(v.type) << ", \"dims\": " << strArray(v.dims) << ", \"units\": "
-            << jsonString(v.units) << ", \"standard_name\": " << jsonString(v.standardName)
-            << ", \"long_name\": " << jsonString(v.longName) << ", \"packed\": " << (v.packed ? "true" : "false");
+        out << (first ? "" : ",") << "\n    {\"name\": " << jsonString(v.name)
+            << ", \"type\": " << jsonString(v.type) << ", \"dims\": " << strArray(v.dims)
+            << ", \"units\": " << jsonString(v.units)
+            << ", \"standard_name\": " << jsonString(v.standardName)
+            << ", \"long_name\": " << jsonString(v.longName)
+            << ", \"packed\": " << (v.packed ? "true" : "false");
         if (v.hasRange)
             out << ", \"min\": " << jsonNum(v.minValue) << ", \"max\": " << jsonNum(v.maxValue);
         if (!o.noRanges && v.totalCount)
@@ -376,8 +408,10 @@ void addInfoCommand(CLI::App &app) {
     cmd->add_option("DATA", opts->path, "NetCDF file (default: the embedded demo dataset)");
     cmd->add_option("--var", opts->dataset.variable,
                     "field to describe, by name or standard_name (default: first 3D/4D field)");
-    cmd->add_option("--mask", opts->dataset.maskVariable, "mask variable (default: auto, e.g. mask_rho)");
-    cmd->add_option("--depth", opts->dataset.depthVariable, "bathymetry variable (default: auto, e.g. h)");
+    cmd->add_option("--mask", opts->dataset.maskVariable,
+                    "mask variable (default: auto, e.g. mask_rho)");
+    cmd->add_option("--depth", opts->dataset.depthVariable,
+                    "bathymetry variable (default: auto, e.g. h)");
     cmd->add_flag("--json", opts->json, "print JSON instead of text");
     cmd->add_flag("--no-ranges", opts->noRanges, "skip reading the data for value ranges (fast)");
     cmd->callback([opts] {

@@ -1,9 +1,8 @@
 // cmd_render.cpp -- 'lakecast render [SCENE.toml] [flags] -o out.png|.exr|.tif'.
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
 #include <sstream>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "render/image_io.h"
@@ -41,7 +40,8 @@ void addRenderCommand(CLI::App &app) {
             char comma = 0, extra = 0;
             std::istringstream is(*trace);
             if (!(is >> x >> comma >> y) || comma != ',' || (is >> extra))
-                throw Error("--trace-pixel: expected X,Y (pixel column and row), found '" + *trace + "'");
+                throw Error("--trace-pixel: expected X,Y (pixel column and row), found '" + *trace +
+                            "'");
             std::cout << pipeline.tracePixel(scene, x, y);
             return;
         }
@@ -49,11 +49,13 @@ void addRenderCommand(CLI::App &app) {
         const Framebuffer fb = pipeline.render(scene, &stats);
         writeImage(scene.output, fb, pipeline.metadata(scene, &stats));
         const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
         if (!*quiet)
-            std::cerr << "render    " << scene.width << " x " << scene.height << ", " << scene.tf << " TF, "
-                      << stats.totalMs << " ms (" << stats.samples << " samples, " << stats.simdTarget
-                      << ")\nwrote     " << scene.output << " (" << ms << " ms in all)\n";
+            std::cerr << "render    " << scene.width << " x " << scene.height << ", " << scene.tf
+                      << " TF, " << stats.totalMs << " ms (" << stats.samples << " samples, "
+                      << stats.simdTarget << ")\nwrote     " << scene.output << " (" << ms
+                      << " ms in all)\n";
     });
 }
 

@@ -1,9 +1,8 @@
 // cmd_shell.cpp -- 'lakecast shell [DATA] -o shell.ply|shell.obj': the certified lake shell.
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "src/app_paths.h"
@@ -25,9 +24,12 @@ struct ShellArgs {
 std::string jsonString(const std::string &s) {
     std::string r = "\"";
     for (unsigned char c : s) {
-        if (c == '"' || c == '\\') r += '\\', r += char(c);
-        else if (c < 0x20) r += ' ';
-        else r += char(c);
+        if (c == '"' || c == '\\')
+            r += '\\', r += char(c);
+        else if (c < 0x20)
+            r += ' ';
+        else
+            r += char(c);
     }
     return r + "\"";
 }

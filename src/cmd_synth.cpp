@@ -1,10 +1,9 @@
 // cmd_synth.cpp -- 'lakecast synth [-o DIR] [--seed N]': regenerate the embedded demo lake.
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "src/app_paths.h"
@@ -16,7 +15,8 @@ namespace lakecast {
 void addSynthCommand(CLI::App &app) {
     auto opts = std::make_shared<SynthOptions>();
     auto *cmd = app.add_subcommand(
-        "synth", "Write the demo lake: the real Chao Hu outline and a synthetic chlorophyll-a series");
+        "synth",
+        "Write the demo lake: the real Chao Hu outline and a synthetic chlorophyll-a series");
     cmd->add_option("-o,--output", opts->outDir, "output directory (default: data/demo)");
     cmd->add_option("--seed", opts->seed, "random seed; the same seed gives the same values")
         ->capture_default_str();

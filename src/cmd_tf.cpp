@@ -1,9 +1,8 @@
 // cmd_tf.cpp -- 'lakecast tf': the P-pixel colour band of a transfer function (the
 // paper's "global colour band") and its JSON (DESIGN 3) with colour metrics.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "render/chart.h"
@@ -27,7 +26,8 @@ void runTf(const TfArgs &a, bool scopeGiven) {
     TfSettings tf = a.tf;
     if (a.frame >= 0) {
         if (scopeGiven && tf.scope == "series")
-            throw Error("--frame " + std::to_string(a.frame) + " with --scope series: choose one scope");
+            throw Error("--frame " + std::to_string(a.frame) +
+                        " with --scope series: choose one scope");
         tf.scope = "frame";
         tf.frame = a.frame;
     }
@@ -41,12 +41,14 @@ void runTf(const TfArgs &a, bool scopeGiven) {
     BandImageOptions o;
     o.xLabel = variableTitle(setup.variable);
     if (t.kind() == TfKind::Frequency) o.xLabel += "   (marks: bin boundaries at S_i)";
-    writeImage(a.output, drawTfBandImage(t, font, o),
-               {{"lakecast:command", "tf"}, {"lakecast:tf", toString(t.kind())}, {"lakecast:data", path}});
+    writeImage(
+        a.output, drawTfBandImage(t, font, o),
+        {{"lakecast:command", "tf"}, {"lakecast:tf", toString(t.kind())}, {"lakecast:data", path}});
 
-    std::printf("%s TF on %s, %s: range [%s, %s], N = %d, P = %d, palette %s\n", toString(t.kind()).c_str(),
-                variableTitle(setup.variable).c_str(), setup.scopeLabel.c_str(), jsonNumber(t.lo()).c_str(),
-                jsonNumber(t.hi()).c_str(), t.bins(), t.levels(), t.palette().name.c_str());
+    std::printf("%s TF on %s, %s: range [%s, %s], N = %d, P = %d, palette %s\n",
+                toString(t.kind()).c_str(), variableTitle(setup.variable).c_str(),
+                setup.scopeLabel.c_str(), jsonNumber(t.lo()).c_str(), jsonNumber(t.hi()).c_str(),
+                t.bins(), t.levels(), t.palette().name.c_str());
     std::printf("pixels per bin:");
     for (int m : t.pixels()) std::printf(" %d", m);
     std::printf("\n");
@@ -56,10 +58,11 @@ void runTf(const TfArgs &a, bool scopeGiven) {
     if (!a.noMetrics) {
         all = computeAllTfMetrics(setup);
         for (const auto &m : all) {
-            std::printf("metrics %-9s: top bin %d (%llu voxels) gets %d distinct colours; mean dE76 of "
-                        "adjacent percentiles %.3f\n",
-                        m.tf.c_str(), m.topBin, (unsigned long long)m.topBinCount, m.distinctColoursTopBin,
-                        m.meanDeltaE);
+            std::printf(
+                "metrics %-9s: top bin %d (%llu voxels) gets %d distinct colours; mean dE76 of "
+                "adjacent percentiles %.3f\n",
+                m.tf.c_str(), m.topBin, (unsigned long long)m.topBinCount, m.distinctColoursTopBin,
+                m.meanDeltaE);
             if (m.tf == toString(t.kind())) mine = &m;
         }
         if (!a.metrics.empty()) writeMetricsJson(a.metrics, setup, all);
@@ -72,12 +75,15 @@ void runTf(const TfArgs &a, bool scopeGiven) {
 
 void addTfCommand(CLI::App &app) {
     auto args = std::make_shared<TfArgs>();
-    auto *cmd = app.add_subcommand("tf", "a transfer function's colour band (image) and LUT (JSON)");
+    auto *cmd =
+        app.add_subcommand("tf", "a transfer function's colour band (image) and LUT (JSON)");
     cmd->add_option("data", args->data, "CF NetCDF model output (default: the demo lake)");
-    cmd->add_option("-o,--output", args->output, "colour band image (.png, .tif, .exr)")->required();
+    cmd->add_option("-o,--output", args->output, "colour band image (.png, .tif, .exr)")
+        ->required();
     cmd->add_option("--json", args->json, "write the TF as JSON (range, bins, LUT, metrics)");
     cmd->add_option("--metrics", args->metrics, "write the metrics of all three TFs as JSON");
-    cmd->add_flag("--no-metrics", args->noMetrics, "skip the colour metrics (3 more passes over the data)");
+    cmd->add_flag("--no-metrics", args->noMetrics,
+                  "skip the colour metrics (3 more passes over the data)");
     cmd->add_option("--frame", args->frame, "TF of this time step only (scope frame)");
     addTfOptions(*cmd, args->tf, true);
     cmd->callback([args, cmd] { runTf(*args, cmd->count("--scope") > 0); });

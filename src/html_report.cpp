@@ -14,11 +14,20 @@ std::string htmlEscape(const std::string &text) {
     out.reserve(text.size());
     for (char c : text) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -29,16 +38,18 @@ void writeHtmlReport(const std::string &path, const std::string &title, const st
     std::ostringstream html;
     html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
          << htmlEscape(title) << "</title>\n<style>\n"
-         << "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1400px;margin:2em auto;"
+         << "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1400px;margin:2em "
+            "auto;"
             "padding:0 1em;color:#222;background:#fafafa;line-height:1.45}\n"
          << "h1{font-size:1.6em}h2{font-size:1.25em;margin-top:2em;border-bottom:1px solid #ccc}\n"
          << ".figs{display:flex;flex-wrap:wrap;gap:1em}\n"
          << "figure{margin:0;flex:1 1 380px;background:#fff;border:1px solid #ddd;padding:.5em}\n"
          << "figure.wide{flex-basis:100%}\nfigure img{width:100%;height:auto;display:block}\n"
          << "figcaption{font-size:.9em;color:#444;margin-top:.4em}\n"
-         << "pre{background:#fff;border:1px solid #ddd;padding:.8em;overflow-x:auto;font-size:.85em}\n"
-         << "</style>\n</head>\n<body>\n<h1>" << htmlEscape(title) << "</h1>\n<p>" << htmlEscape(intro)
-         << "</p>\n";
+         << "pre{background:#fff;border:1px solid "
+            "#ddd;padding:.8em;overflow-x:auto;font-size:.85em}\n"
+         << "</style>\n</head>\n<body>\n<h1>" << htmlEscape(title) << "</h1>\n<p>"
+         << htmlEscape(intro) << "</p>\n";
     for (const auto &s : sections) {
         html << "<h2>" << htmlEscape(s.title) << "</h2>\n";
         if (!s.text.empty()) html << "<p>" << htmlEscape(s.text) << "</p>\n";
@@ -56,7 +67,8 @@ void writeHtmlReport(const std::string &path, const std::string &title, const st
     html << "</body>\n</html>\n";
 
     const std::filesystem::path target(path);
-    const std::filesystem::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp");
+    const std::filesystem::path tmp =
+        target.parent_path() / ("." + target.filename().string() + ".tmp");
     {
         std::ofstream out(tmp, std::ios::binary);
         if (!out) throw Error(path + ": cannot write the report");

@@ -14,7 +14,7 @@ struct ReportFigure {
 
 struct ReportSection {
     std::string title;
-    std::string text;     // plain text paragraph (escaped)
+    std::string text;  // plain text paragraph (escaped)
     std::vector<ReportFigure> figures;
     std::string preformatted;  // optional <pre> block (e.g. metrics.json), escaped
 };

@@ -1,8 +1,7 @@
 // main.cpp -- the lakecast command line: subcommands, and the one place that catches.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "src/commands.h"

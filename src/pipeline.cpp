@@ -2,12 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <ostream>
-#include <sstream>
-
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <ostream>
+#include <sstream>
 
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
@@ -31,7 +30,7 @@ struct ScenePipeline::Impl {
     float exaggeration = 1.f;
     LakeShell shell;
     std::unique_ptr<EmbreeDevice> device;
-    std::unique_ptr<ShellScene> shellScene;     // stops each ray at the first bed / wall
+    std::unique_ptr<ShellScene> shellScene;             // stops each ray at the first bed / wall
     mutable std::unique_ptr<ShellScene> shellSceneAll;  // every interval (sections), on demand
     std::unique_ptr<Volume> volume;
     Bounds3 lakeBounds;  // the shell's horizontal extent x the grid box's depth (render space)
@@ -40,7 +39,9 @@ struct ScenePipeline::Impl {
     std::vector<glm::vec3> bedTint;
 
     Impl(const SceneConfig &scene, std::string path)
-        : base(scene), dataPath(std::move(path)), data(Dataset::open(dataPath, {scene.variable, {}, {}})) {}
+        : base(scene),
+          dataPath(std::move(path)),
+          data(Dataset::open(dataPath, {scene.variable, {}, {}})) {}
 };
 
 namespace {
@@ -63,8 +64,10 @@ double niceLength(double target) {
 
 std::string formatDistance(double metres) {
     char buf[64];
-    if (metres >= 1000.0) std::snprintf(buf, sizeof buf, "%g km", metres / 1000.0);
-    else std::snprintf(buf, sizeof buf, "%g m", metres);
+    if (metres >= 1000.0)
+        std::snprintf(buf, sizeof buf, "%g km", metres / 1000.0);
+    else
+        std::snprintf(buf, sizeof buf, "%g m", metres);
     return buf;
 }
 
@@ -83,7 +86,8 @@ RenderSettings renderSettingsFromScene(const SceneConfig &scene) {
     s.contourInterval = float(scene.contours);
     s.drawWalls = scene.walls;
     s.drawWaterSurface = scene.waterSurface;
-    s.marcher = scene.marcher == "scalar" ? RenderSettings::Marcher::Scalar : RenderSettings::Marcher::Simd;
+    s.marcher =
+        scene.marcher == "scalar" ? RenderSettings::Marcher::Scalar : RenderSettings::Marcher::Simd;
     if (scene.background == "transparent") {
         s.transparentBackground = true;
     } else if (scene.background != "gradient") {
@@ -97,11 +101,12 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
     Impl &m = *m_impl;
     const GridGeometry &grid = m.data.grid();
     if (log)
-        *log << "data      " << m.dataPath << ": " << m.data.variable().name << " on " << grid.nx << " x "
-             << grid.ny << " x " << grid.nk << ", " << m.data.timeCount() << " time steps\n";
+        *log << "data      " << m.dataPath << ": " << m.data.variable().name << " on " << grid.nx
+             << " x " << grid.ny << " x " << grid.nk << ", " << m.data.timeCount()
+             << " time steps\n";
     if (scene.timeStep >= m.data.timeCount())
-        throw Error("data.time: step " + std::to_string(scene.timeStep) + " requested, but " + m.dataPath +
-                    " has " + std::to_string(m.data.timeCount()) + " time steps (0.." +
+        throw Error("data.time: step " + std::to_string(scene.timeStep) + " requested, but " +
+                    m.dataPath + " has " + std::to_string(m.data.timeCount()) + " time steps (0.." +
                     std::to_string(m.data.timeCount() - 1) + ")");
 
     // Histogram and range over the TF scope (one step in memory at a time)
@@ -109,10 +114,12 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
     for (const auto &w : m.tf.warnings) std::fprintf(stderr, "lakecast: warning: %s\n", w.c_str());
 
     // Lake shell: shoreline + bathymetry at the chosen exaggeration, certified
-    m.exaggeration = scene.exaggeration > 0 ? float(scene.exaggeration) : automaticExaggeration(grid);
+    m.exaggeration =
+        scene.exaggeration > 0 ? float(scene.exaggeration) : automaticExaggeration(grid);
     LakeShellOptions shellOptions;
     shellOptions.shorelinePath = scene.shorelinePath;
-    if (shellOptions.shorelinePath.empty() && scene.dataPath.empty()) shellOptions.shorelinePath = demoShorelinePath();
+    if (shellOptions.shorelinePath.empty() && scene.dataPath.empty())
+        shellOptions.shorelinePath = demoShorelinePath();
     shellOptions.feature = scene.feature;
     shellOptions.bathymetryPath = scene.bathymetryPath;
     shellOptions.exaggeration = m.exaggeration;
@@ -124,8 +131,10 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
     sceneOptions.stopAtOpaque = true;
     m.shellScene = std::make_unique<ShellScene>(*m.device, m.shell.mesh, sceneOptions);
     if (log)
-        *log << "shell     " << m.shell.mesh.triangleCount() << " triangles, exaggeration " << m.exaggeration
-             << (m.shell.report.certified ? ", certified closed / outward / no self-intersections" : ", NOT certified")
+        *log << "shell     " << m.shell.mesh.triangleCount() << " triangles, exaggeration "
+             << m.exaggeration
+             << (m.shell.report.certified ? ", certified closed / outward / no self-intersections"
+                                          : ", NOT certified")
              << "\n";
 
     m.volume = std::make_unique<Volume>(grid, m.exaggeration);
@@ -148,7 +157,8 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
     const Palette deep = builtinPalette("deep");
     for (int i = 0; i < 256; ++i) {
         const glm::dvec3 c = deep.ramp(i / 255.0);
-        m.bedTint.emplace_back(srgbToLinear(float(c.r)), srgbToLinear(float(c.g)), srgbToLinear(float(c.b)));
+        m.bedTint.emplace_back(srgbToLinear(float(c.r)), srgbToLinear(float(c.g)),
+                               srgbToLinear(float(c.b)));
     }
 }
 
@@ -174,11 +184,13 @@ std::string ScenePipeline::shellSummary() const { return toJson(m_impl->shell.re
 
 TransferFunction ScenePipeline::transferFunction(const SceneConfig &scene) const {
     const TfSetup &setup = m_impl->tf;
-    if (scene.bins != setup.histogram.bins() || scene.range != m_impl->base.range || scene.scope != m_impl->base.scope)
-        throw std::logic_error("ScenePipeline: bins, range and scope are fixed when the pipeline is built");
+    if (scene.bins != setup.histogram.bins() || scene.range != m_impl->base.range ||
+        scene.scope != m_impl->base.scope)
+        throw std::logic_error(
+            "ScenePipeline: bins, range and scope are fixed when the pipeline is built");
     ValueOpacity opacity{scene.alphaMin, scene.alphaMax, scene.gamma};
-    return TransferFunction(parseTfKind(scene.tf), setup.histogram, resolvePalette(scene.palette), scene.levels,
-                            opacity);
+    return TransferFunction(parseTfKind(scene.tf), setup.histogram, resolvePalette(scene.palette),
+                            scene.levels, opacity);
 }
 
 Camera ScenePipeline::camera(const SceneConfig &scene) const {
@@ -188,7 +200,8 @@ Camera ScenePipeline::camera(const SceneConfig &scene) const {
         const auto &p = *scene.position, &t = *scene.target;
         cam.position = glm::vec3(float(p[0]), float(p[1]), float(p[2]));
         cam.target = glm::vec3(float(t[0]), float(t[1]), float(t[2]));
-        if (scene.up) cam.up = glm::vec3(float((*scene.up)[0]), float((*scene.up)[1]), float((*scene.up)[2]));
+        if (scene.up)
+            cam.up = glm::vec3(float((*scene.up)[0]), float((*scene.up)[1]), float((*scene.up)[2]));
         cam.fovDegrees = float(scene.fovDegrees);
         cam.orthographic = scene.projection == "orthographic";
         if (cam.orthographic) {
@@ -196,8 +209,10 @@ Camera ScenePipeline::camera(const SceneConfig &scene) const {
             cam.orthoHeight = (b.hi.y - b.lo.y) * 1.1f;
         }
     } else {
-        cam = namedView(scene.view, scene.view == "reference" ? m_impl->volume->renderBounds() : m_impl->lakeBounds,
-                        aspect);
+        cam = namedView(
+            scene.view,
+            scene.view == "reference" ? m_impl->volume->renderBounds() : m_impl->lakeBounds,
+            aspect);
         if (scene.projection == "orthographic" && !cam.orthographic) {
             const Bounds3 b = m_impl->volume->renderBounds();
             cam.orthographic = true;
@@ -215,7 +230,8 @@ Camera ScenePipeline::camera(const SceneConfig &scene) const {
             } else {
                 const float dist = glm::length(cam.target - cam.position) / (1.f - f);
                 cam.position = cam.target - fwd * dist;
-                shift = 0.5f * f * 2.f * dist * std::tan(glm::radians(0.5f * cam.fovDegrees)) * aspect;
+                shift =
+                    0.5f * f * 2.f * dist * std::tan(glm::radians(0.5f * cam.fovDegrees)) * aspect;
             }
             cam.position += right * shift;
             cam.target += right * shift;
@@ -232,7 +248,8 @@ struct ScenePipeline::Prepared {
     Camera camera;
 };
 
-ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene, const TransferFunction &tf) const {
+ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
+                                               const TransferFunction &tf) const {
     const Impl &m = *m_impl;
     Prepared p;
     const double depthK = scene.depthK >= 0 ? scene.depthK : defaultDepthK(m.volume->maxDepth());
@@ -243,18 +260,22 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene, const T
         // Keep one side of the cut through the grid box; everything else (bed, walls and
         // the shell's margin beyond the box included) is removed.
         const Bounds3 b = m.volume->renderBounds();
-        const float cut = b.lo[clip->axis] + float(clip->fraction) * (b.hi[clip->axis] - b.lo[clip->axis]);
+        const float cut =
+            b.lo[clip->axis] + float(clip->fraction) * (b.hi[clip->axis] - b.lo[clip->axis]);
         p.settings.clip = true;
         p.settings.clipBox.lo = glm::vec3(-1e30f);
         p.settings.clipBox.hi = glm::vec3(1e30f);
-        if (clip->keepBelow) p.settings.clipBox.hi[clip->axis] = cut;
-        else p.settings.clipBox.lo[clip->axis] = cut;
+        if (clip->keepBelow)
+            p.settings.clipBox.hi[clip->axis] = cut;
+        else
+            p.settings.clipBox.lo[clip->axis] = cut;
     }
     // The default scene stops each ray at the first bed / wall; a section can remove that
     // bed, so it needs every interval of the ray.
     p.shell = m.shellScene.get();
     if (p.settings.clip) {
-        if (!m.shellSceneAll) m.shellSceneAll = std::make_unique<ShellScene>(*m.device, m.shell.mesh);
+        if (!m.shellSceneAll)
+            m.shellSceneAll = std::make_unique<ShellScene>(*m.device, m.shell.mesh);
         p.shell = m.shellSceneAll.get();
     }
     p.camera = camera(scene);
@@ -272,7 +293,8 @@ std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) co
     return lakecast::tracePixel(*m_impl->volume, p.table, p.shell, p.camera, p.settings, x, y);
 }
 
-void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf) const {
+void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
+                                 const TransferFunction &tf) const {
     const Impl &m = *m_impl;
     if (!scene.colourBar && scene.title.empty() && !scene.timestamp && !scene.scaleBar) return;
     if (!m.font) m_impl->font = std::make_unique<Font>(fontPath());
@@ -319,14 +341,16 @@ void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene, cons
     if (scene.scaleBar) {
         const Camera cam = camera(scene);
         double metresPerPixel = 0.0;
-        if (cam.orthographic) metresPerPixel = cam.orthoHeight / fb.height;
+        if (cam.orthographic)
+            metresPerPixel = cam.orthoHeight / fb.height;
         else
             metresPerPixel = 2.0 * glm::length(cam.target - cam.position) *
                              std::tan(glm::radians(double(cam.fovDegrees)) / 2.0) / fb.height;
         if (metresPerPixel > 0) {
             const double len = niceLength(metresPerPixel * fb.width * 0.18);
             const int px = int(std::lround(len / metresPerPixel));
-            const std::string label = formatDistance(len) + (cam.orthographic ? "" : " (at view centre)");
+            const std::string label =
+                formatDistance(len) + (cam.orthographic ? "" : " (at view centre)");
             const float fontPx = 14.f * scale;
             const TextExtent e = measureText(font, label, fontPx);
             const int pad = int(8 * scale), barH = std::max(3, int(5 * scale));
@@ -351,14 +375,16 @@ ImageMetadata ScenePipeline::metadata(const SceneConfig &scene, const RenderStat
     ImageMetadata md;
     md.emplace_back("Software", "lakecast 0.1.0");
     std::ostringstream desc;
-    desc << "lakecast " << scene.tf << " TF volume rendering of " << m.data.variable().name << " from "
-         << m.dataPath << ", time step " << m.timeStep << " (" << m.data.timeLabel(m.timeStep) << ")";
+    desc << "lakecast " << scene.tf << " TF volume rendering of " << m.data.variable().name
+         << " from " << m.dataPath << ", time step " << m.timeStep << " ("
+         << m.data.timeLabel(m.timeStep) << ")";
     md.emplace_back("ImageDescription", desc.str());
     md.emplace_back("lakecast:scene", sceneToToml(scene));
     md.emplace_back("lakecast:data", m.dataPath);
     md.emplace_back("lakecast:variable", m.data.variable().name);
     md.emplace_back("lakecast:time", m.data.timeLabel(m.timeStep));
-    md.emplace_back("lakecast:range", std::to_string(m.tf.histogram.lo) + ":" + std::to_string(m.tf.histogram.hi));
+    md.emplace_back("lakecast:range",
+                    std::to_string(m.tf.histogram.lo) + ":" + std::to_string(m.tf.histogram.hi));
     md.emplace_back("lakecast:exaggeration", std::to_string(m.exaggeration));
     md.emplace_back("lakecast:shell", shellSummary());
     if (stats) {

@@ -27,32 +27,33 @@ struct SceneConfig {
     std::string range = "minmax";   // minmax | LO:HI | pA:pB
     std::string scope = "series";   // series | frame
     double alphaMin = 0.02, alphaMax = 0.6, gamma = 1.0;
-    double depthK = -1.0;           // k_d per metre; < 0 = ln 4 / H_max
+    double depthK = -1.0;  // k_d per metre; < 0 = ln 4 / H_max
     // [camera]
-    std::string view = "oblique";   // named view; ignored when position is given
-    std::optional<std::vector<double>> position, target, up;  // render space (lake-local m, z exaggerated)
+    std::string view = "oblique";  // named view; ignored when position is given
+    std::optional<std::vector<double>> position, target,
+        up;  // render space (lake-local m, z exaggerated)
     double fovDegrees = 35.0;
     std::string projection = "perspective";  // perspective | orthographic
     // [render]
     int width = 1280, height = 720;
     int spp = 1;
     unsigned seed = 1;
-    double step = 0.5;             // fraction of the smallest exaggerated voxel spacing
-    double exaggeration = 0.0;     // 0 = automatic (deepest point at 4 % of the extent)
+    double step = 0.5;          // fraction of the smallest exaggerated voxel spacing
+    double exaggeration = 0.0;  // 0 = automatic (deepest point at 4 % of the extent)
     bool shading = false;
     double earlyExit = 0.995;
     std::string marcher = "simd";  // simd | scalar
-    std::string clip;              // section: "" | x<F | x>F | y<F | y>F (F: fraction of the grid box)
+    std::string clip;  // section: "" | x<F | x>F | y<F | y>F (F: fraction of the grid box)
     // [surfaces]
     bool bed = true;
     bool bedTint = true;
-    double contours = 0.0;         // contour interval in m, 0 = none
+    double contours = 0.0;  // contour interval in m, 0 = none
     bool walls = true;
     bool waterSurface = false;
     std::string background = "gradient";  // gradient | transparent | #rrggbb
     // [overlays]
     bool colourBar = true;
-    std::string title;             // empty = none
+    std::string title;  // empty = none
     bool timestamp = true;
     bool scaleBar = true;
     // [output]

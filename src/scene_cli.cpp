@@ -1,8 +1,7 @@
 #include "src/scene_cli.h"
 
-#include <sstream>
-
 #include <CLI/CLI.hpp>
+#include <sstream>
 
 #include "geometry/error.h"
 
@@ -12,8 +11,8 @@ struct SceneFlags::Impl {
     std::string scenePath;
     SceneConfig values;  // flag storage
     std::string position, target, up, size;
-    bool noBed = false, noBedTint = false, noWalls = false, noColourBar = false, noTimestamp = false,
-         noScaleBar = false;
+    bool noBed = false, noBedTint = false, noWalls = false, noColourBar = false,
+         noTimestamp = false, noScaleBar = false;
     struct Bound {
         CLI::Option *option;
         std::function<void(SceneConfig &, const Impl &)> apply;
@@ -39,7 +38,8 @@ std::vector<double> parseVec3(const std::string &flag, const std::string &text) 
             throw Error("--" + flag + ": expected X,Y,Z numbers, found '" + text + "'");
         }
     }
-    if (out.size() != 3) throw Error("--" + flag + ": expected X,Y,Z (3 numbers), found '" + text + "'");
+    if (out.size() != 3)
+        throw Error("--" + flag + ": expected X,Y,Z (3 numbers), found '" + text + "'");
     return out;
 }
 
@@ -50,14 +50,15 @@ void SceneFlags::addTo(CLI::App &cmd, bool withSceneFile) {
     auto bind = [&](CLI::Option *opt, std::function<void(SceneConfig &, const Impl &)> apply) {
         s.bound.push_back({opt, std::move(apply)});
     };
-#define LAKECAST_FLAG(name, member, help)                                              \
-    bind(cmd.add_option(name, s.values.member, help),                                  \
+#define LAKECAST_FLAG(name, member, help)             \
+    bind(cmd.add_option(name, s.values.member, help), \
          [](SceneConfig &c, const Impl &i) { c.member = i.values.member; })
-#define LAKECAST_SWITCH(name, member, help)                                            \
-    bind(cmd.add_flag(name, s.values.member, help),                                    \
+#define LAKECAST_SWITCH(name, member, help)         \
+    bind(cmd.add_flag(name, s.values.member, help), \
          [](SceneConfig &c, const Impl &i) { c.member = i.values.member; })
     if (withSceneFile)
-        cmd.add_option("scene", s.scenePath, "TOML scene file (see --help-scene)")->check(CLI::ExistingFile);
+        cmd.add_option("scene", s.scenePath, "TOML scene file (see --help-scene)")
+            ->check(CLI::ExistingFile);
     LAKECAST_FLAG("--data", dataPath, "CF NetCDF model output (default: the demo lake)");
     LAKECAST_FLAG("--var", variable, "variable name or standard_name");
     LAKECAST_FLAG("--time", timeStep, "time step index");
@@ -102,7 +103,8 @@ void SceneFlags::addTo(CLI::App &cmd, bool withSceneFile) {
     LAKECAST_SWITCH("--shading", shading, "gradient (Blinn-Phong) shading of the volume");
     LAKECAST_FLAG("--early-exit", earlyExit, "stop a ray at this opacity");
     LAKECAST_FLAG("--marcher", marcher, "simd | scalar");
-    LAKECAST_FLAG("--clip", clip, "section: keep x<F, x>F, y<F or y>F of the grid box (e.g. y>0.5)");
+    LAKECAST_FLAG("--clip", clip,
+                  "section: keep x<F, x>F, y<F or y>F of the grid box (e.g. y>0.5)");
     bind(cmd.add_flag("--no-bed", s.noBed, "do not draw the lakebed"),
          [](SceneConfig &c, const Impl &) { c.bed = false; });
     bind(cmd.add_flag("--no-bed-tint", s.noBedTint, "plain (untinted) lakebed"),
@@ -131,7 +133,8 @@ bool SceneFlags::given(const std::string &name) const {
 }
 
 SceneConfig SceneFlags::resolve(SceneConfig defaults) const {
-    SceneConfig scene = m_impl->scenePath.empty() ? defaults : loadSceneFile(m_impl->scenePath, defaults);
+    SceneConfig scene =
+        m_impl->scenePath.empty() ? defaults : loadSceneFile(m_impl->scenePath, defaults);
     for (const auto &b : m_impl->bound)
         if (b.option->count() > 0) b.apply(scene, *m_impl);
     // Flags that set the camera explicitly replace a named view from the file, and vice versa.

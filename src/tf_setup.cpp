@@ -1,15 +1,14 @@
 // tf_setup.cpp -- settings -> histogram -> transfer function, for the app's commands.
 #include "src/tf_setup.h"
 
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <unistd.h>
-
-#include <CLI/CLI.hpp>
 
 #include "geometry/error.h"
 #include "src/scene.h"
@@ -35,21 +34,26 @@ TfSettings tfSettingsFromScene(const SceneConfig &scene) {
 
 void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind) {
     cmd.add_option("--var", s.variable, "variable name or standard_name (default: the main field)");
-    cmd.add_option("--range", s.range,
-                   "value range: minmax | LO:HI | pA:pB percentiles (e.g. p1:p99) | mixed (min:p95)")
+    cmd.add_option(
+           "--range", s.range,
+           "value range: minmax | LO:HI | pA:pB percentiles (e.g. p1:p99) | mixed (min:p95)")
         ->capture_default_str();
     cmd.add_option("--scope", s.scope, "range/histogram scope: series (all time steps) | frame")
         ->capture_default_str();
     cmd.add_option("--bins", s.bins, "histogram bins N")->capture_default_str();
-    cmd.add_option("--levels", s.levels, "colour levels P (pixels of the colour band)")->capture_default_str();
-    cmd.add_option("--palette", s.palette,
-                   "palette: paper, algae, deep, thermal, haline, turbid, oxy, matter, dense, viridis, "
-                   "cividis, magma, or a palette file")
+    cmd.add_option("--levels", s.levels, "colour levels P (pixels of the colour band)")
+        ->capture_default_str();
+    cmd.add_option(
+           "--palette", s.palette,
+           "palette: paper, algae, deep, thermal, haline, turbid, oxy, matter, dense, viridis, "
+           "cividis, magma, or a palette file")
         ->capture_default_str();
     if (withKind)
-        cmd.add_option("--tf", s.kind, "transfer function: segment | linear | frequency")->capture_default_str();
+        cmd.add_option("--tf", s.kind, "transfer function: segment | linear | frequency")
+            ->capture_default_str();
     cmd.add_option("--alpha-min", s.alphaMin, "opacity at the lowest value")->capture_default_str();
-    cmd.add_option("--alpha-max", s.alphaMax, "opacity at the highest value")->capture_default_str();
+    cmd.add_option("--alpha-max", s.alphaMax, "opacity at the highest value")
+        ->capture_default_str();
     cmd.add_option("--gamma", s.gamma, "opacity exponent")->capture_default_str();
     cmd.add_option("--kd", s.depthK, "depth attenuation per metre (negative: ln 4 / H_max)")
         ->capture_default_str();
@@ -58,8 +62,9 @@ void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind) {
 ValueSource datasetSource(const Dataset &data, const std::string &scope, int frame) {
     if (scope == "frame") {
         if (frame < 0 || frame >= data.timeCount())
-            throw Error(data.path() + ": time step " + std::to_string(frame) + " out of range; the file has " +
-                        std::to_string(data.timeCount()) + " (0.." + std::to_string(data.timeCount() - 1) + ")");
+            throw Error(data.path() + ": time step " + std::to_string(frame) +
+                        " out of range; the file has " + std::to_string(data.timeCount()) +
+                        " (0.." + std::to_string(data.timeCount() - 1) + ")");
         const Dataset *d = &data;
         return ValueSource{1, [d, frame](int) { return d->readStep(frame); }};
     }
@@ -81,14 +86,19 @@ TransferFunction TfSetup::makeTf(TfKind k) const {
 TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
     // Validate the settings first: cheap, and before any data is read
     const TfKind kind = parseTfKind(s.kind);
-    if (s.bins < 1 || s.bins > 1000) throw Error("--bins: expected 1..1000, found " + std::to_string(s.bins));
+    if (s.bins < 1 || s.bins > 1000)
+        throw Error("--bins: expected 1..1000, found " + std::to_string(s.bins));
     if (s.levels < 1 || s.levels > kMaxLevels)
-        throw Error("--levels: expected 1.." + std::to_string(kMaxLevels) + ", found " + std::to_string(s.levels));
+        throw Error("--levels: expected 1.." + std::to_string(kMaxLevels) + ", found " +
+                    std::to_string(s.levels));
     const RangeSpec spec = RangeSpec::parse(s.range);
     ValueOpacity op{s.alphaMin, s.alphaMax, s.gamma};
-    if (!(op.alphaMin >= 0 && op.alphaMin <= 1)) throw Error("--alpha-min: expected a value in [0, 1]");
-    if (!(op.alphaMax >= 0 && op.alphaMax <= 1)) throw Error("--alpha-max: expected a value in [0, 1]");
-    if (!(op.gamma > 0) || !std::isfinite(op.gamma)) throw Error("--gamma: expected a positive number");
+    if (!(op.alphaMin >= 0 && op.alphaMin <= 1))
+        throw Error("--alpha-min: expected a value in [0, 1]");
+    if (!(op.alphaMax >= 0 && op.alphaMax <= 1))
+        throw Error("--alpha-max: expected a value in [0, 1]");
+    if (!(op.gamma > 0) || !std::isfinite(op.gamma))
+        throw Error("--gamma: expected a positive number");
     if (!std::isfinite(s.depthK)) throw Error("--kd: expected a number");
 
     TfSetup out;
@@ -104,14 +114,16 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
         const std::string label = data.timeLabel(s.frame);
         if (!label.empty()) out.scopeLabel += " (" + label + ")";
     } else {
-        out.scopeLabel = data.timeCount() == 1 ? "the single time step"
-                                               : "all " + std::to_string(data.timeCount()) + " time steps";
+        out.scopeLabel = data.timeCount() == 1
+                             ? "the single time step"
+                             : "all " + std::to_string(data.timeCount()) + " time steps";
     }
 
     out.stats = scanValues(out.source);
     if (out.stats.valid == 0)
-        throw Error(data.path() + ": variable '" + data.variable().name + "' has no valid voxel in " +
-                    out.scopeLabel + " (all " + std::to_string(out.stats.blank) +
+        throw Error(data.path() + ": variable '" + data.variable().name +
+                    "' has no valid voxel in " + out.scopeLabel + " (all " +
+                    std::to_string(out.stats.blank) +
                     " are blank: fill value, missing value, mask or NaN)");
     const ResolvedRange r = resolveRange(spec, out.source, out.stats);
     out.histogram = buildHistogram(out.source, r.lo, r.hi, s.bins);
@@ -121,7 +133,8 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
             w << "variable '" << data.variable().name << "' is constant (" << r.lo << ") over "
               << out.scopeLabel << "; every voxel gets v = 0.5";
         else
-            w << "--range '" << s.range << "' has lo == hi = " << r.lo << "; every voxel gets v = 0.5";
+            w << "--range '" << s.range << "' has lo == hi = " << r.lo
+              << "; every voxel gets v = 0.5";
         out.warnings.push_back(w.str());
     }
     const double hMax = data.grid().maxDepth();
@@ -140,15 +153,18 @@ namespace {
 
 std::string contextMembers(const TfSetup &setup) {
     std::ostringstream os;
-    os << "\"data\": " << jsonString(setup.dataPath) << ", \"variable\": " << jsonString(setup.variable.name)
+    os << "\"data\": " << jsonString(setup.dataPath)
+       << ", \"variable\": " << jsonString(setup.variable.name)
        << ", \"long_name\": " << jsonString(setup.variable.longName)
-       << ", \"units\": " << jsonString(setup.variable.units) << ", \"scope\": " << jsonString(setup.scopeLabel);
+       << ", \"units\": " << jsonString(setup.variable.units)
+       << ", \"scope\": " << jsonString(setup.scopeLabel);
     return os.str();
 }
 
 }  // namespace
 
-std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup, const ColourMetrics *metrics) {
+std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
+                              const ColourMetrics *metrics) {
     JsonMembers extra{{"data", jsonString(setup.dataPath)},
                       {"variable", jsonString(setup.variable.name)},
                       {"long_name", jsonString(setup.variable.longName)},
@@ -160,14 +176,18 @@ std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup, 
     return tfToJson(tf, extra);
 }
 
-void writeMetricsJson(const std::string &path, const TfSetup &setup, const std::vector<ColourMetrics> &metrics) {
+void writeMetricsJson(const std::string &path, const TfSetup &setup,
+                      const std::vector<ColourMetrics> &metrics) {
     std::ostringstream os;
     os << "{\n  " << contextMembers(setup) << ",\n";
-    os << "  \"range\": [" << jsonNumber(setup.histogram.lo) << ", " << jsonNumber(setup.histogram.hi)
-       << "], \"bins\": " << setup.histogram.bins() << ", \"levels\": " << setup.levels
-       << ", \"palette\": " << jsonString(setup.palette.name) << ",\n";
-    os << "  \"definitions\": {\"distinct_colours_top_bin\": \"number of distinct 8-bit sRGB colours "
-          "given to the voxels of the most populated bin\", \"mean_delta_e76_percentiles\": \"mean CIE76 "
+    os << "  \"range\": [" << jsonNumber(setup.histogram.lo) << ", "
+       << jsonNumber(setup.histogram.hi) << "], \"bins\": " << setup.histogram.bins()
+       << ", \"levels\": " << setup.levels << ", \"palette\": " << jsonString(setup.palette.name)
+       << ",\n";
+    os << "  \"definitions\": {\"distinct_colours_top_bin\": \"number of distinct 8-bit sRGB "
+          "colours "
+          "given to the voxels of the most populated bin\", \"mean_delta_e76_percentiles\": \"mean "
+          "CIE76 "
           "dE (CIELAB, D65) between the colours of adjacent voxel percentiles 1..99\"},\n";
     const ColourMetrics *freq = nullptr;
     for (const auto &m : metrics) {
@@ -177,7 +197,8 @@ void writeMetricsJson(const std::string &path, const TfSetup &setup, const std::
     bool beats = freq != nullptr;
     for (const auto &m : metrics)
         if (freq && &m != freq)
-            beats = beats && freq->distinctColoursTopBin > m.distinctColoursTopBin && freq->meanDeltaE > m.meanDeltaE;
+            beats = beats && freq->distinctColoursTopBin > m.distinctColoursTopBin &&
+                    freq->meanDeltaE > m.meanDeltaE;
     os << "  \"frequency_beats_others\": " << (beats ? "true" : "false") << "\n}\n";
     writeTextFileAtomic(path, os.str());
 }
@@ -186,8 +207,10 @@ void writeTextFileAtomic(const std::string &path, const std::string &text) {
     namespace fs = std::filesystem;
     const fs::path target(path);
     const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir)) throw Error(path + ": cannot write: folder '" + dir.string() + "' does not exist");
-    const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+    if (!fs::is_directory(dir))
+        throw Error(path + ": cannot write: folder '" + dir.string() + "' does not exist");
+    const fs::path tmp =
+        dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
     {
         std::ofstream f(tmp, std::ios::binary);
         if (!f) throw Error(path + ": cannot write (permission?)");

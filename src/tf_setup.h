@@ -29,7 +29,7 @@ struct TfSettings {
     std::string palette = "paper";   // --palette NAME|FILE
     std::string kind = "frequency";  // --tf segment | linear | frequency
     double alphaMin = 0.02, alphaMax = 0.6, gamma = 1.0;  // --alpha-min --alpha-max --gamma
-    double depthK = -1.0;            // --kd per metre; < 0 = ln 4 / H_max
+    double depthK = -1.0;                                 // --kd per metre; < 0 = ln 4 / H_max
 };
 
 /// The TF settings of a scene ([tf] keys, data.variable; frame = data.time_step).
@@ -46,15 +46,15 @@ ValueSource datasetSource(const Dataset &data, const std::string &scope, int fra
 struct TfSetup {
     std::string dataPath;
     VariableSummary variable;
-    std::string scopeLabel;        // "all 8 time steps" / "time step 3 (2024-...)"
-    ValueSource source;            // the scope; reads through the Dataset, which must outlive it
-    ValueStats stats;              // over the scope
+    std::string scopeLabel;  // "all 8 time steps" / "time step 3 (2024-...)"
+    ValueSource source;      // the scope; reads through the Dataset, which must outlive it
+    ValueStats stats;        // over the scope
     Histogram histogram;
     Palette palette;
     ValueOpacity opacity;
     TfKind kind = TfKind::Frequency;
     int levels = 256;
-    double depthK = 0.0;           // resolved (default ln 4 / H_max)
+    double depthK = 0.0;                // resolved (default ln 4 / H_max)
     std::vector<std::string> warnings;  // e.g. the constant-field warning
 
     /// The TF of `kind` on this histogram (the other kinds share the histogram).

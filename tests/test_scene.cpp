@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 
@@ -64,13 +63,17 @@ TEST_CASE("bad scene files name the key and what was expected", "[io]") {
         }
         return std::string("no error");
     };
-    CHECK_THAT(message("[tf]\nkind = \"fancy\"\n"), Catch::Contains("tf.kind") && Catch::Contains("fancy"));
-    CHECK_THAT(message("[tf]\nbinz = 3\n"), Catch::Contains("unknown key 'tf.binz'") && Catch::Contains("bins"));
+    CHECK_THAT(message("[tf]\nkind = \"fancy\"\n"),
+               Catch::Contains("tf.kind") && Catch::Contains("fancy"));
+    CHECK_THAT(message("[tf]\nbinz = 3\n"),
+               Catch::Contains("unknown key 'tf.binz'") && Catch::Contains("bins"));
     CHECK_THAT(message("[colour]\nx = 1\n"), Catch::Contains("unknown section [colour]"));
-    CHECK_THAT(message("[render]\nwidth = \"wide\"\n"), Catch::Contains("render.width") && Catch::Contains("integer"));
+    CHECK_THAT(message("[render]\nwidth = \"wide\"\n"),
+               Catch::Contains("render.width") && Catch::Contains("integer"));
     CHECK_THAT(message("[render\nwidth = 3\n"), Catch::Contains("not a valid TOML"));
     CHECK_THAT(message("[camera]\nposition = [1, 2]\n"), Catch::Contains("3 numbers"));
-    CHECK_THAT(message("[surfaces]\nbackground = \"#12\"\n"), Catch::Contains("surfaces.background"));
+    CHECK_THAT(message("[surfaces]\nbackground = \"#12\"\n"),
+               Catch::Contains("surfaces.background"));
     CHECK_THROWS_AS(loadSceneFile("/nonexistent/scene.toml"), Error);
 }
 

@@ -53,8 +53,8 @@ inline float bilinearDepth(const VolumeView &v, float fi, float fj) {
     const int i0 = std::min(int(fi), std::max(v.nx - 2, 0)), i1 = std::min(i0 + 1, v.nx - 1);
     const int j0 = std::min(int(fj), std::max(v.ny - 2, 0)), j1 = std::min(j0 + 1, v.ny - 1);
     const float ti = fi - float(i0), tj = fj - float(j0);
-    const float h[4] = {v.depth[j0 * v.nx + i0], v.depth[j0 * v.nx + i1],
-                        v.depth[j1 * v.nx + i0], v.depth[j1 * v.nx + i1]};
+    const float h[4] = {v.depth[j0 * v.nx + i0], v.depth[j0 * v.nx + i1], v.depth[j1 * v.nx + i0],
+                        v.depth[j1 * v.nx + i1]};
     const float w[4] = {(1 - ti) * (1 - tj), ti * (1 - tj), (1 - ti) * tj, ti * tj};
     float sum = 0.f, wsum = 0.f;
     for (int c = 0; c < 4; ++c)
@@ -68,8 +68,7 @@ inline float bilinearDepth(const VolumeView &v, float fi, float fj) {
 /// Column coordinates of a render-space point; false (transparent) outside the box or over
 /// a land column (the column whose cell holds the point has no depth).
 inline bool columnCoords(const VolumeView &v, float x, float y, float &fi, float &fj) {
-    if (!(x >= v.boxLo[0] && x <= v.boxHi[0] && y >= v.boxLo[1] && y <= v.boxHi[1]))
-        return false;
+    if (!(x >= v.boxLo[0] && x <= v.boxHi[0] && y >= v.boxLo[1] && y <= v.boxHi[1])) return false;
     fi = std::min(std::max((x - v.x0) * v.invDx, 0.f), float(v.nx - 1));
     fj = std::min(std::max((y - v.y0) * v.invDy, 0.f), float(v.ny - 1));
     const int ci = int(fi + 0.5f), cj = int(fj + 0.5f);

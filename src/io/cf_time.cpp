@@ -24,7 +24,9 @@ std::string trim(const std::string &s) {
     return s.substr(b, e - b + 1);
 }
 
-long long floorDiv(long long a, long long b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }
+long long floorDiv(long long a, long long b) {
+    return a / b - ((a % b != 0) && ((a < 0) != (b < 0)));
+}
 
 // Cumulative days before each month (non-leap / leap).
 constexpr int kCum[2][13] = {{0, 31, 59, 90, 120, 151, 181, 212, 243, 273, 304, 334, 365},
@@ -68,11 +70,15 @@ Calendar parseCalendar(const std::string &name, const std::string &what) {
 
 long long calendarDayNumber(Calendar c, int year, int month, int day) {
     switch (c) {
-    case Calendar::Standard:
-    case Calendar::ProlepticGregorian: return daysFromCivil(year, month, day);
-    case Calendar::NoLeap: return (long long)year * 365 + kCum[0][month - 1] + day - 1;
-    case Calendar::AllLeap: return (long long)year * 366 + kCum[1][month - 1] + day - 1;
-    case Calendar::Day360: return (long long)year * 360 + (month - 1) * 30 + day - 1;
+        case Calendar::Standard:
+        case Calendar::ProlepticGregorian:
+            return daysFromCivil(year, month, day);
+        case Calendar::NoLeap:
+            return (long long)year * 365 + kCum[0][month - 1] + day - 1;
+        case Calendar::AllLeap:
+            return (long long)year * 366 + kCum[1][month - 1] + day - 1;
+        case Calendar::Day360:
+            return (long long)year * 360 + (month - 1) * 30 + day - 1;
     }
     return 0;
 }
@@ -118,7 +124,8 @@ CfTimeAxis::CfTimeAxis(const std::string &units, const std::string &calendar,
     const std::string u = lower(trim(units));
     const auto pos = u.find(" since ");
     if (pos == std::string::npos)
-        throw Error(what + ": time units '" + units + "' are not of the form '<unit> since <date>'");
+        throw Error(what + ": time units '" + units +
+                    "' are not of the form '<unit> since <date>'");
     const std::string unit = trim(u.substr(0, pos));
     if (unit == "s" || unit == "sec" || unit == "secs" || unit == "second" || unit == "seconds")
         m_unitSeconds = 1.0;

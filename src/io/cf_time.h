@@ -34,8 +34,8 @@ class CfTimeAxis {
   private:
     Calendar m_calendar = Calendar::Standard;
     double m_unitSeconds = 1.0;
-    long long m_refDay = 0;   // reference date as a day number in m_calendar
-    double m_refSecond = 0.0; // seconds into that day (timezone applied)
+    long long m_refDay = 0;    // reference date as a day number in m_calendar
+    double m_refSecond = 0.0;  // seconds into that day (timezone applied)
 };
 
 Calendar parseCalendar(const std::string &name, const std::string &what);

@@ -1,6 +1,10 @@
 // dataset.cpp -- the CF NetCDF reader (netCDF-C stays in this file).
 #include "src/io/dataset.h"
 
+#include <cpl_conv.h>
+#include <netcdf.h>
+#include <ogr_srs_api.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -11,10 +15,6 @@
 #include <map>
 #include <numeric>
 #include <sstream>
-
-#include <netcdf.h>
-#include <ogr_srs_api.h>
-#include <cpl_conv.h>
 
 #include "geometry/error.h"
 #include "src/io/cf_time.h"
@@ -47,19 +47,32 @@ std::string fmtNum(double v) {
 
 const char *typeName(nc_type t) {
     switch (t) {
-    case NC_BYTE: return "byte";
-    case NC_CHAR: return "char";
-    case NC_SHORT: return "short";
-    case NC_INT: return "int";
-    case NC_FLOAT: return "float";
-    case NC_DOUBLE: return "double";
-    case NC_UBYTE: return "ubyte";
-    case NC_USHORT: return "ushort";
-    case NC_UINT: return "uint";
-    case NC_INT64: return "int64";
-    case NC_UINT64: return "uint64";
-    case NC_STRING: return "string";
-    default: return "other";
+        case NC_BYTE:
+            return "byte";
+        case NC_CHAR:
+            return "char";
+        case NC_SHORT:
+            return "short";
+        case NC_INT:
+            return "int";
+        case NC_FLOAT:
+            return "float";
+        case NC_DOUBLE:
+            return "double";
+        case NC_UBYTE:
+            return "ubyte";
+        case NC_USHORT:
+            return "ushort";
+        case NC_UINT:
+            return "uint";
+        case NC_INT64:
+            return "int64";
+        case NC_UINT64:
+            return "uint64";
+        case NC_STRING:
+            return "string";
+        default:
+            return "other";
     }
 }
 
@@ -91,7 +104,8 @@ std::string attText(int nc, int var, const char *name) {
     return {};
 }
 
-bool attDoubles(int nc, int var, const char *name, std::vector<double> &out, nc_type *type = nullptr) {
+bool attDoubles(int nc, int var, const char *name, std::vector<double> &out,
+                nc_type *type = nullptr) {
     nc_type t;
     std::size_t len;
     if (nc_inq_att(nc, var, name, &t, &len) != NC_NOERR || !isNumeric(t) || len == 0) return false;
@@ -118,15 +132,25 @@ std::string attAsText(int nc, int var, const char *name) {
 double defaultFill(nc_type t, bool &has) {
     has = true;
     switch (t) {
-    case NC_SHORT: return NC_FILL_SHORT;
-    case NC_INT: return NC_FILL_INT;
-    case NC_FLOAT: return double(NC_FILL_FLOAT);
-    case NC_DOUBLE: return NC_FILL_DOUBLE;
-    case NC_USHORT: return NC_FILL_USHORT;
-    case NC_UINT: return NC_FILL_UINT;
-    case NC_INT64: return double(NC_FILL_INT64);
-    case NC_UINT64: return double(NC_FILL_UINT64);
-    default: has = false; return 0.0;  // bytes: no default fill (as netCDF4-python)
+        case NC_SHORT:
+            return NC_FILL_SHORT;
+        case NC_INT:
+            return NC_FILL_INT;
+        case NC_FLOAT:
+            return double(NC_FILL_FLOAT);
+        case NC_DOUBLE:
+            return NC_FILL_DOUBLE;
+        case NC_USHORT:
+            return NC_FILL_USHORT;
+        case NC_UINT:
+            return NC_FILL_UINT;
+        case NC_INT64:
+            return double(NC_FILL_INT64);
+        case NC_UINT64:
+            return double(NC_FILL_UINT64);
+        default:
+            has = false;
+            return 0.0;  // bytes: no default fill (as netCDF4-python)
     }
 }
 
@@ -328,8 +352,9 @@ struct Dataset::Impl {
         std::size_t n = 1;
         for (auto c : count) n *= c;
         std::vector<double> raw(n);
-        if (n) check(nc_get_vara_double(nc, v.id, start.data(), count.data(), raw.data()),
-                     "reading variable '" + v.name + "'");
+        if (n)
+            check(nc_get_vara_double(nc, v.id, start.data(), count.data(), raw.data()),
+                  "reading variable '" + v.name + "'");
         const Packing p = readPacking(nc, v.id, v.type);
         for (double &r : raw) r = p.unpackDouble(r);
         return raw;
@@ -377,7 +402,8 @@ struct Dataset::Impl {
             if (hasAtt(nc, c->id, "positive")) return Role::Layer;
         }
         const std::string n = lower(dim);
-        if (inList(n, {"time", "ocean_time", "t", "times", "time_counter", "nt"})) return Role::Time;
+        if (inList(n, {"time", "ocean_time", "t", "times", "time_counter", "nt"}))
+            return Role::Time;
         if (inList(n, {"sigma", "s_rho", "layer", "layers", "depth", "z", "lev", "level", "levels",
                        "k", "nz", "kmax", "nlay", "sigma_layers", "siglay", "zc", "deptht"}))
             return Role::Layer;
@@ -432,8 +458,8 @@ struct Dataset::Impl {
         // Prefer fields on the main (rho) grid with units.
         int s = 0;
         for (const auto &d : v.dims)
-            if (inList(lower(d), {"x", "y", "xi_rho", "eta_rho", "lon", "lat", "longitude",
-                                  "latitude"}))
+            if (inList(lower(d),
+                       {"x", "y", "xi_rho", "eta_rho", "lon", "lat", "longitude", "latitude"}))
                 ++s;
         if (hasAtt(nc, v.id, "units")) ++s;
         return s;
@@ -482,7 +508,8 @@ struct Dataset::Impl {
             const auto d = dataVariables();
             std::string list;
             for (std::size_t i = 0; i < d.size(); ++i) list += (i ? ", " : "") + d[i];
-            throw Error(where() + ": no 3D or 4D field (time?, layer, y, x) found; data variables: " +
+            throw Error(where() +
+                        ": no 3D or 4D field (time?, layer, y, x) found; data variables: " +
                         (list.empty() ? std::string("(none)") : list));
         }
     }
@@ -501,8 +528,9 @@ struct Dataset::Impl {
     /// A 2D variable on (y, x) in either order, read into grid order (flips applied).
     std::vector<float> readColumns(const NcVar &v) const {
         const std::string yd = layout.yDim, xd = layout.xDim;
-        if (v.dims.size() < 2) throw Error(where(v.name) + ": expected dims (" + yd + ", " + xd +
-                                           "), found " + joinDims(v.dims));
+        if (v.dims.size() < 2)
+            throw Error(where(v.name) + ": expected dims (" + yd + ", " + xd + "), found " +
+                        joinDims(v.dims));
         // Allow leading singleton/time dims (take index 0).
         int yi = -1, xi = -1;
         for (std::size_t d = 0; d < v.dims.size(); ++d) {
@@ -532,8 +560,10 @@ struct Dataset::Impl {
     bool onFieldGrid(const NcVar &v) const {
         int n = 0;
         for (std::size_t d = 0; d < v.dims.size(); ++d) {
-            if (v.dims[d] == layout.yDim || v.dims[d] == layout.xDim) ++n;
-            else if (v.shape[d] != 1) return false;
+            if (v.dims[d] == layout.yDim || v.dims[d] == layout.xDim)
+                ++n;
+            else if (v.shape[d] != 1)
+                return false;
         }
         return n == 2;
     }
@@ -548,7 +578,8 @@ struct Dataset::Impl {
         if (big.size() != 2) return false;
         const Role r0 = roleOfDim(v.dims[big[0]]), r1 = roleOfDim(v.dims[big[1]]);
         const bool yFirst = !(r0 == Role::X && r1 == Role::Y);
-        const std::size_t vy = v.shape[yFirst ? big[0] : big[1]], vx = v.shape[yFirst ? big[1] : big[0]];
+        const std::size_t vy = v.shape[yFirst ? big[0] : big[1]],
+                          vx = v.shape[yFirst ? big[1] : big[0]];
         const std::size_t ny = std::size_t(grid.ny), nx = std::size_t(grid.nx);
         const int ax = vx == nx + 1 && vy == ny ? 1 : 0, ay = vy == ny + 1 && vx == nx ? 1 : 0;
         if (!((vx == nx && vy == ny) || ax || ay)) return false;
@@ -583,8 +614,8 @@ struct Dataset::Impl {
                 if (lower(v.name) == n && onGrid(v) && isNumeric(v.type)) return &v;
         if (snPart)
             for (const auto &v : vars)
-                if (onGrid(v) && lower(attText(nc, v.id, "standard_name")).find(snPart) !=
-                                     std::string::npos)
+                if (onGrid(v) &&
+                    lower(attText(nc, v.id, "standard_name")).find(snPart) != std::string::npos)
                     return &v;
         return nullptr;
     }
@@ -608,9 +639,8 @@ struct Dataset::Impl {
                 worst = std::max(worst, std::abs((double(c[i]) - double(c[i - 1])) * scale - d));
             if (worst > 0.01 * std::abs(d))
                 layout.notes.push_back(std::string("coordinate '") + axis +
-                                       "' is not evenly spaced (deviation up to " +
-                                       fmtNum(worst) + " m); using the mean spacing " +
-                                       fmtNum(std::abs(d)) + " m");
+                                       "' is not evenly spaced (deviation up to " + fmtNum(worst) +
+                                       " m); using the mean spacing " + fmtNum(std::abs(d)) + " m");
             return std::abs(d);
         };
         if (cx && cy) {
@@ -643,11 +673,12 @@ struct Dataset::Impl {
                 grid.y0 = float(-0.5 * (grid.ny - 1) * grid.dy);
                 setLocalEquirectangular(lon0, lat0);
                 layout.geographic = true;
-                layout.horizontalDescription = "regular lon/lat ('" + cx->name + "', '" + cy->name +
-                                               "', degrees)";
-                layout.notes.push_back("lon/lat degrees converted to metres with a local "
-                                       "equirectangular projection about lon " + fmtNum(lon0) +
-                                       ", lat " + fmtNum(lat0) + " (approximation)");
+                layout.horizontalDescription =
+                    "regular lon/lat ('" + cx->name + "', '" + cy->name + "', degrees)";
+                layout.notes.push_back(
+                    "lon/lat degrees converted to metres with a local "
+                    "equirectangular projection about lon " +
+                    fmtNum(lon0) + ", lat " + fmtNum(lat0) + " (approximation)");
                 return;
             }
         }
@@ -668,8 +699,10 @@ struct Dataset::Impl {
             const std::string sn = lower(attText(nc, v->id, "standard_name"));
             const std::string u = attText(nc, v->id, "units");
             const std::string ln = lower(v->name);
-            if (!lon && (sn == "longitude" || isDegreesEast(u) || startsWith(ln, "lon"))) lon = v;
-            else if (!lat && (sn == "latitude" || isDegreesNorth(u) || startsWith(ln, "lat"))) lat = v;
+            if (!lon && (sn == "longitude" || isDegreesEast(u) || startsWith(ln, "lon")))
+                lon = v;
+            else if (!lat && (sn == "latitude" || isDegreesNorth(u) || startsWith(ln, "lat")))
+                lat = v;
         }
         const auto degenerate = [](const std::vector<float> &v) {
             float lo = INFINITY, hi = -INFINITY;
@@ -716,14 +749,15 @@ struct Dataset::Impl {
                       lat0, lat0, lon0, kEarthRadius);
         OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
         char *wkt = nullptr;
-        if (OSRImportFromProj4(srs, proj) == OGRERR_NONE && OSRExportToWkt(srs, &wkt) == OGRERR_NONE &&
-            wkt)
+        if (OSRImportFromProj4(srs, proj) == OGRERR_NONE &&
+            OSRExportToWkt(srs, &wkt) == OGRERR_NONE && wkt)
             grid.crsWkt = wkt;
         else
             grid.crsWkt = proj;
         if (wkt) CPLFree(wkt);
         OSRDestroySpatialReference(srs);
-        layout.crsName = "local equirectangular about lon " + fmtNum(lon0) + ", lat " + fmtNum(lat0);
+        layout.crsName =
+            "local equirectangular about lon " + fmtNum(lon0) + ", lat " + fmtNum(lat0);
         grid.originX = grid.originY = 0.0;
     }
 
@@ -780,11 +814,13 @@ struct Dataset::Impl {
         grid.y0 = float(-0.5 * (ny - 1) * dy);
         setLocalEquirectangular(lon0, lat0);
         layout.curvilinear = true;
-        layout.horizontalDescription = "curvilinear 2D lon/lat ('" + lonName + "', '" + latName + "')";
+        layout.horizontalDescription =
+            "curvilinear 2D lon/lat ('" + lonName + "', '" + latName + "')";
         layout.notes.push_back(
             "curvilinear lon/lat grid approximated by a regular grid of mean spacing dx = " +
-            fmtNum(dx) + " m, dy = " + fmtNum(dy) + " m (local equirectangular projection about lon " +
-            fmtNum(lon0) + ", lat " + fmtNum(lat0) + "); the grid's x axis runs " + fmtNum(angle) +
+            fmtNum(dx) + " m, dy = " + fmtNum(dy) +
+            " m (local equirectangular projection about lon " + fmtNum(lon0) + ", lat " +
+            fmtNum(lat0) + "); the grid's x axis runs " + fmtNum(angle) +
             " deg from east, drawn as if it ran east; cell sizes that vary are not represented");
     }
 
@@ -823,7 +859,8 @@ struct Dataset::Impl {
         }
         const std::string epsg = attAsText(nc, v->id, "epsg_code");
         if (!epsg.empty() && layout.crsName != epsg)
-            layout.crsName += " (" + (epsg.find(':') == std::string::npos ? "EPSG:" + epsg : epsg) + ")";
+            layout.crsName +=
+                " (" + (epsg.find(':') == std::string::npos ? "EPSG:" + epsg : epsg) + ")";
     }
 
     std::map<std::string, std::string> formulaTerms(const NcVar &c) const {
@@ -831,7 +868,8 @@ struct Dataset::Impl {
         std::istringstream in(attText(nc, c.id, "formula_terms"));
         std::string key;
         for (std::string w; in >> w;) {
-            if (w.back() == ':') key = w.substr(0, w.size() - 1);
+            if (w.back() == ':')
+                key = w.substr(0, w.size() - 1);
             else if (!key.empty()) {
                 m[key] = w;
                 key.clear();
@@ -843,13 +881,15 @@ struct Dataset::Impl {
     void setupDepthAndMask(const DatasetOptions &o, const std::string &formulaDepth) {
         const std::size_t nc2 = grid.columnCount();
         water.assign(nc2, 1);
-        const NcVar *mask = find2D(o.maskVariable, "mask",
-                                   {"mask_rho", "mask", "land_mask", "landmask", "lsm", "wetdry_mask",
-                                    "mask_water", "watermask", "tmask", "mask_u", "mask_v"},
-                                   nullptr);
+        const NcVar *mask =
+            find2D(o.maskVariable, "mask",
+                   {"mask_rho", "mask", "land_mask", "landmask", "lsm", "wetdry_mask", "mask_water",
+                    "watermask", "tmask", "mask_u", "mask_v"},
+                   nullptr);
         if (mask) {
             const auto m = readColumns(*mask);
-            const bool inverted = startsWith(lower(attText(nc, mask->id, "flag_meanings")), "water");
+            const bool inverted =
+                startsWith(lower(attText(nc, mask->id, "flag_meanings")), "water");
             std::size_t land = 0;
             for (std::size_t c = 0; c < nc2; ++c) {
                 const bool isWater = std::isfinite(m[c]) && (inverted ? m[c] < 0.5f : m[c] >= 0.5f);
@@ -863,13 +903,15 @@ struct Dataset::Impl {
                                    std::to_string(nc2) + " columns are land (blank)");
         }
         std::string depthName = o.depthVariable;
-        if (depthName.empty() && !formulaDepth.empty() && find(formulaDepth)) depthName = formulaDepth;
+        if (depthName.empty() && !formulaDepth.empty() && find(formulaDepth))
+            depthName = formulaDepth;
         const NcVar *dv = nullptr;
         if (!depthName.empty()) {
             dv = find2D(depthName, "depth", {}, nullptr);
         } else {
-            dv = find2D({}, "depth", {"h", "depth", "bathymetry", "bathy", "dep", "hb",
-                                     "bottom_depth", "sea_floor_depth", "elevation"},
+            dv = find2D({}, "depth",
+                        {"h", "depth", "bathymetry", "bathy", "dep", "hb", "bottom_depth",
+                         "sea_floor_depth", "elevation"},
                         "sea_floor_depth");
         }
         grid.depth.assign(nc2, kNaN);
@@ -897,12 +939,13 @@ struct Dataset::Impl {
                 std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
                 negate = finite[finite.size() / 2] < 0;
             }
-            if (negate)
-                layout.notes.push_back("depth '" + dv->name + "' is positive up: negated");
+            if (negate) layout.notes.push_back("depth '" + dv->name + "' is positive up: negated");
             for (std::size_t c = 0; c < nc2; ++c) {
                 const float v = negate ? -h[c] : h[c];
-                if (water[c] && std::isfinite(v)) grid.depth[c] = v;
-                else water[c] = 0;
+                if (water[c] && std::isfinite(v))
+                    grid.depth[c] = v;
+                else
+                    water[c] = 0;
             }
             layout.depthVariable = dv->name;
         }
@@ -937,14 +980,16 @@ struct Dataset::Impl {
         const auto uniform = [&](const std::string &why) {
             grid.vertical = VerticalKind::Sigma;
             for (int k = 0; k < nk; ++k) frac[k] = (k + 0.5) / nk;
-            layout.verticalDescription = "sigma, " + std::to_string(nk) + " uniform layers (assumed)";
+            layout.verticalDescription =
+                "sigma, " + std::to_string(nk) + " uniform layers (assumed)";
             layout.notes.push_back(why + ": layers taken as uniform sigma, k = 0 at the surface");
         };
         const bool allFinite =
             c && std::all_of(vals.begin(), vals.end(), [](float v) { return std::isfinite(v); });
         const NcVar *vtransform = find("Vtransform");
-        if (c && allFinite && (startsWith(sn, "ocean_s_coordinate_g") ||
-                               (sn.empty() && vtransform && startsWith(lower(c->name), "s_")))) {
+        if (c && allFinite &&
+            (startsWith(sn, "ocean_s_coordinate_g") ||
+             (sn.empty() && vtransform && startsWith(lower(c->name), "s_")))) {
             int g = sn == "ocean_s_coordinate_g1" ? 1 : 2;
             if (sn.empty()) g = int(std::lround(readScalar(*vtransform)));
             const NcVar *cv = ft.count("C") ? find(ft["C"]) : find("Cs_r");
@@ -958,8 +1003,8 @@ struct Dataset::Impl {
                 const double H = hmed;
                 for (int k = 0; k < nk; ++k) {
                     const double s = vals[k];
-                    const double z = g == 1 ? hc * s + (H - hc) * C[k]
-                                            : H * (hc * s + H * C[k]) / (hc + H);
+                    const double z =
+                        g == 1 ? hc * s + (H - hc) * C[k] : H * (hc * s + H * C[k]) / (hc + H);
                     frac[k] = -z / H;
                 }
                 grid.vertical = VerticalKind::Sigma;
@@ -970,17 +1015,20 @@ struct Dataset::Impl {
                 layout.notes.push_back(
                     "s-coordinate (Vtransform " + std::to_string(g) + ", hc = " + fmtNum(hc) +
                     " m): layer depth fractions computed at the median water depth H = " +
-                    fmtNum(H) + " m with zeta = 0 and used for every column (approximation: the "
+                    fmtNum(H) +
+                    " m with zeta = 0 and used for every column (approximation: the "
                     "true fractions vary with H)");
             }
         } else if (c && allFinite &&
                    (sn == "ocean_sigma_coordinate" ||
-                    (sn.empty() && inList(lower(c->name), {"sigma", "sig", "siglay", "sigma_layers"})))) {
-            const bool neg = std::all_of(vals.begin(), vals.end(), [](float v) { return v <= 0.f; });
+                    (sn.empty() &&
+                     inList(lower(c->name), {"sigma", "sig", "siglay", "sigma_layers"})))) {
+            const bool neg =
+                std::all_of(vals.begin(), vals.end(), [](float v) { return v <= 0.f; });
             for (int k = 0; k < nk; ++k) frac[k] = neg ? -vals[k] : vals[k];
             grid.vertical = VerticalKind::Sigma;
-            layout.verticalDescription = "ocean_sigma_coordinate '" + c->name + "', " +
-                                         std::to_string(nk) + " layers";
+            layout.verticalDescription =
+                "ocean_sigma_coordinate '" + c->name + "', " + std::to_string(nk) + " layers";
             if (ft.count("eta"))
                 layout.notes.push_back("sigma: the free surface '" + ft["eta"] +
                                        "' is taken as 0 (depth fraction = -sigma)");
@@ -988,8 +1036,9 @@ struct Dataset::Impl {
             uniform("vertical coordinate '" + c->name + "' (" + sn + ") is not supported");
         } else if (c && allFinite &&
                    (sn == "depth" || sn == "altitude" || sn == "height" ||
-                    (metresPerUnit(units) > 0 && (!positive.empty() || inList(lower(c->name),
-                                                 {"depth", "z", "lev", "level", "deptht"}))))) {
+                    (metresPerUnit(units) > 0 &&
+                     (!positive.empty() ||
+                      inList(lower(c->name), {"depth", "z", "lev", "level", "deptht"}))))) {
             const double m = metresPerUnit(units) > 0 ? metresPerUnit(units) : 1.0;
             bool up = positive == "up" || sn == "altitude" || sn == "height";
             if (positive.empty() && sn != "altitude" && sn != "height")
@@ -997,11 +1046,11 @@ struct Dataset::Impl {
             for (int k = 0; k < nk; ++k) frac[k] = (up ? -vals[k] : vals[k]) * m;
             grid.vertical = VerticalKind::ZLevel;
             blankBelowBed = true;
-            layout.verticalDescription = "z-levels '" + c->name + "' (" + std::to_string(nk) +
-                                         " fixed depths, m)";
+            layout.verticalDescription =
+                "z-levels '" + c->name + "' (" + std::to_string(nk) + " fixed depths, m)";
         } else {
-            uniform(c ? "vertical coordinate '" + c->name + "' not recognised (standard_name '" + sn +
-                            "', units '" + units + "')"
+            uniform(c ? "vertical coordinate '" + c->name + "' not recognised (standard_name '" +
+                            sn + "', units '" + units + "')"
                       : "no coordinate variable for the layer dimension '" + layout.layerDim + "'");
         }
         // k = 0 at the surface: flip if the file's layers run from the bed up.
@@ -1016,8 +1065,9 @@ struct Dataset::Impl {
         if (layout.depthVariable.empty()) {
             float h = 1.f;
             if (grid.vertical == VerticalKind::ZLevel && nk > 0)
-                h = grid.levels.back() + (nk > 1 ? 0.5f * (grid.levels[nk - 1] - grid.levels[nk - 2])
-                                                 : grid.levels.back());
+                h = grid.levels.back() + (nk > 1
+                                              ? 0.5f * (grid.levels[nk - 1] - grid.levels[nk - 2])
+                                              : grid.levels.back());
             for (std::size_t col = 0; col < grid.depth.size(); ++col)
                 grid.depth[col] = water[col] ? h : kNaN;
             layout.notes.push_back("no bathymetry variable found: every water column is " +
@@ -1135,11 +1185,14 @@ void Dataset::Impl::openHeader(const std::string &filePath) {
     if (st != NC_NOERR) {
         m.nc = -1;
         if (st == NC_EHDFERR)
-            throw Error("'" + filePath + "': not a readable NetCDF file (the HDF5 layer failed: a "
+            throw Error("'" + filePath +
+                        "': not a readable NetCDF file (the HDF5 layer failed: a "
                         "damaged or truncated netCDF-4 file?)");
         if (st == NC_ENOTNC || st == NC_ENOTBUILT)
-            throw Error("'" + filePath + "': not a NetCDF file (expected netCDF-3 or netCDF-4/HDF5; "
-                        "netCDF-C says: " + nc_strerror(st) + ")");
+            throw Error("'" + filePath +
+                        "': not a NetCDF file (expected netCDF-3 or netCDF-4/HDF5; "
+                        "netCDF-C says: " +
+                        nc_strerror(st) + ")");
         throw Error("'" + filePath + "': cannot open as NetCDF: " + nc_strerror(st));
     }
     // Dimensions, global attributes, variables.
@@ -1233,11 +1286,22 @@ std::vector<float> Dataset::readStep(int t) const {
     std::size_t sK = 0, sY = 0, sX = 0, stride = 1;
     for (std::size_t d = rank; d-- > 0;) {
         switch (m.roles[d]) {
-        case Role::Time: start[d] = std::size_t(t); count[d] = 1; break;
-        case Role::Layer: sK = stride; break;
-        case Role::Y: sY = stride; break;
-        case Role::X: sX = stride; break;
-        case Role::None: count[d] = 1; break;
+            case Role::Time:
+                start[d] = std::size_t(t);
+                count[d] = 1;
+                break;
+            case Role::Layer:
+                sK = stride;
+                break;
+            case Role::Y:
+                sY = stride;
+                break;
+            case Role::X:
+                sX = stride;
+                break;
+            case Role::None:
+                count[d] = 1;
+                break;
         }
         stride *= count[d];
     }

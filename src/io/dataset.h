@@ -10,9 +10,9 @@
 namespace lakecast {
 
 struct DatasetOptions {
-    std::string variable;      // name or standard_name; empty = pick the first 3D/4D field
-    std::string maskVariable;  // optional (e.g. mask_rho); empty = auto-detect
-    std::string depthVariable; // optional bathymetry variable (e.g. h); empty = auto-detect
+    std::string variable;       // name or standard_name; empty = pick the first 3D/4D field
+    std::string maskVariable;   // optional (e.g. mask_rho); empty = auto-detect
+    std::string depthVariable;  // optional bathymetry variable (e.g. h); empty = auto-detect
 };
 
 /// Everything `lakecast info` reports about one variable of the file.
@@ -46,7 +46,7 @@ struct FieldLayout {
     std::string verticalDescription;            // e.g. "ocean_sigma_coordinate 'sigma'"
     std::string horizontalDescription;          // e.g. "projected x/y (m)"
     std::string timeUnits, calendar;
-    std::string crsName;                        // short CRS name (from the WKT), "" = unknown
+    std::string crsName;       // short CRS name (from the WKT), "" = unknown
     bool curvilinear = false;  // 2D lon/lat approximated by a regular grid (see notes)
     bool geographic = false;   // lon/lat degrees converted to metres (local equirectangular)
     bool flippedY = false, flippedX = false, flippedK = false;

@@ -1,18 +1,18 @@
 // gis.cpp -- GDAL/OGR shoreline and bathymetry readers (GDAL stays in this file).
 #include "src/io/gis.h"
 
+#include <cpl_error.h>
+#include <cpl_vsi.h>
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <memory>
 #include <mutex>
 #include <vector>
-
-#include <cpl_error.h>
-#include <cpl_vsi.h>
-#include <gdal_priv.h>
-#include <ogr_spatialref.h>
-#include <ogrsf_frmts.h>
 
 #include "geometry/error.h"
 
@@ -84,7 +84,8 @@ void appendPolygons(const OGRGeometry *g, Shoreline &out) {
         auto ring = [](const OGRLinearRing *r) {
             Ring out;
             if (!r) return out;
-            for (int i = 0; i < r->getNumPoints(); ++i) out.points.push_back({r->getX(i), r->getY(i)});
+            for (int i = 0; i < r->getNumPoints(); ++i)
+                out.points.push_back({r->getX(i), r->getY(i)});
             return out;
         };
         lp.outer = ring(poly->getExteriorRing());
@@ -108,8 +109,8 @@ std::unique_ptr<OGRSpatialReference> frameCrs(const LakeFrame &frame, const std:
     if (frame.crsWkt.empty()) return nullptr;
     auto s = std::make_unique<OGRSpatialReference>();
     if (s->SetFromUserInput(frame.crsWkt.c_str()) != OGRERR_NONE)
-        throw Error(path + ": the grid's CRS cannot be parsed: '" +
-                    frame.crsWkt.substr(0, 80) + "'" + QuietGdal::lastError());
+        throw Error(path + ": the grid's CRS cannot be parsed: '" + frame.crsWkt.substr(0, 80) +
+                    "'" + QuietGdal::lastError());
     s->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     return s;
 }
@@ -125,8 +126,9 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
     DatasetPtr ds(static_cast<GDALDataset *>(
         GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
     if (!ds)
-        throw Error(path + ": cannot open as a shoreline (expected a GeoJSON, shapefile or "
-                           "GeoPackage file with polygons)" +
+        throw Error(path +
+                    ": cannot open as a shoreline (expected a GeoJSON, shapefile or "
+                    "GeoPackage file with polygons)" +
                     QuietGdal::lastError());
 
     // Parse the feature filter.
@@ -190,8 +192,9 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
             throw Error(path + ": no polygon feature with " + key + "='" + value +
                         "'; values found: " + (seen.empty() ? "(none)" : seen));
         }
-        throw Error(path + ": no polygon or multipolygon feature found (a shoreline needs "
-                           "at least one polygon)");
+        throw Error(path +
+                    ": no polygon or multipolygon feature found (a shoreline needs "
+                    "at least one polygon)");
     }
     Shoreline s;
     appendPolygons(chosen->GetGeometryRef(), s);
@@ -214,7 +217,7 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
         ct.reset(OGRCreateCoordinateTransformation(src.get(), dst.get()));
         if (!ct) {
             const glm::dvec2 q = s.polygons[0].outer.points.empty() ? glm::dvec2(0.0)
-                                                                     : s.polygons[0].outer.points[0];
+                                                                    : s.polygons[0].outer.points[0];
             throw Error(path + ": cannot transform the shoreline from " + crsName(*src) +
                         " to the grid's CRS " + crsName(*dst) + " (" + ringName(0, -1) +
                         ", vertex 0 at (" + std::to_string(q.x) + ", " + std::to_string(q.y) +
@@ -228,13 +231,13 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
                 std::vector<double> xs, ys;
                 for (const auto &q : r.points) xs.push_back(q.x), ys.push_back(q.y);
                 std::vector<int> ok(xs.size(), 0);
-                const bool all = ct->Transform(int(xs.size()), xs.data(), ys.data(), nullptr,
-                                               ok.data());
+                const bool all =
+                    ct->Transform(int(xs.size()), xs.data(), ys.data(), nullptr, ok.data());
                 for (std::size_t i = 0; i < xs.size(); ++i)
                     if (!all || !ok[i] || !std::isfinite(xs[i]) || !std::isfinite(ys[i]))
-                        throw Error(path + ": " + ringName(p, h) + ": vertex " +
-                                    std::to_string(i) + " (" + std::to_string(r.points[i].x) +
-                                    ", " + std::to_string(r.points[i].y) +
+                        throw Error(path + ": " + ringName(p, h) + ": vertex " + std::to_string(i) +
+                                    " (" + std::to_string(r.points[i].x) + ", " +
+                                    std::to_string(r.points[i].y) +
                                     ") cannot be transformed from " + crsName(*src) + " to " +
                                     crsName(*dst) + QuietGdal::lastError());
                 for (std::size_t i = 0; i < xs.size(); ++i) r.points[i] = {xs[i], ys[i]};
@@ -254,22 +257,23 @@ Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame) {
     DatasetPtr ds(static_cast<GDALDataset *>(
         GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
     if (!ds)
-        throw Error(path + ": cannot open as a bathymetry raster (expected a GeoTIFF or "
-                           "ESRI ASCII grid)" +
+        throw Error(path +
+                    ": cannot open as a bathymetry raster (expected a GeoTIFF or "
+                    "ESRI ASCII grid)" +
                     QuietGdal::lastError());
     if (ds->GetRasterCount() < 1) throw Error(path + ": the raster has no band");
     double gt[6];
     if (ds->GetGeoTransform(gt) != CE_None)
         throw Error(path + ": the raster has no georeferencing (geotransform)");
     if (gt[2] != 0.0 || gt[4] != 0.0)
-        throw Error(path + ": rotated rasters are not supported; warp it north-up first "
-                           "(gdalwarp)");
+        throw Error(path +
+                    ": rotated rasters are not supported; warp it north-up first "
+                    "(gdalwarp)");
     const OGRSpatialReference *rs = ds->GetSpatialRef();
     auto dst = frameCrs(frame, path);
     if (rs && dst && !rs->IsSame(dst.get()))
-        throw Error(path + ": the raster's CRS (" + crsName(*rs) +
-                    ") differs from the grid's (" + crsName(*dst) +
-                    "); reproject it first, e.g. gdalwarp -t_srs EPSG:<grid>");
+        throw Error(path + ": the raster's CRS (" + crsName(*rs) + ") differs from the grid's (" +
+                    crsName(*dst) + "); reproject it first, e.g. gdalwarp -t_srs EPSG:<grid>");
     GDALRasterBand *band = ds->GetRasterBand(1);
     const int nx = ds->GetRasterXSize(), ny = ds->GetRasterYSize();
     if (nx < 2 || ny < 2) throw Error(path + ": the raster needs at least 2 x 2 cells");
@@ -297,9 +301,9 @@ Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame) {
             const int srcRow = northUp ? ny - 1 - j : j;
             const int srcCol = gt[1] > 0 ? i : nx - 1 - i;
             float v = rows[std::size_t(srcRow) * nx + srcCol];
-            if (!std::isfinite(v) || (hasNoData && (double(v) == noData ||
-                                                    std::abs(double(v) - noData) <=
-                                                        1e-6 * std::abs(noData))))
+            if (!std::isfinite(v) ||
+                (hasNoData &&
+                 (double(v) == noData || std::abs(double(v) - noData) <= 1e-6 * std::abs(noData))))
                 v = std::nanf("");
             if (std::isfinite(v)) {
                 anyValid = true;

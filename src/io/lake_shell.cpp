@@ -54,9 +54,8 @@ void checkInsideGrid(const Shoreline &s, const GridGeometry &g, const std::strin
                     std::ostringstream m;
                     m.precision(10);
                     m << what << ": " << ringName(p, h) << ": vertex " << i << " at lake-local ("
-                      << q.x << ", " << q.y << ") m lies outside the grid (x " << x0 << " .. "
-                      << x1 << ", y " << y0 << " .. " << y1
-                      << " m); is it the right lake / CRS?";
+                      << q.x << ", " << q.y << ") m lies outside the grid (x " << x0 << " .. " << x1
+                      << ", y " << y0 << " .. " << y1 << " m); is it the right lake / CRS?";
                     throw Error(m.str());
                 }
             }
@@ -82,8 +81,9 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
         bool any = false;
         for (float h : out.bathymetry.depth) any = any || std::isfinite(h);
         if (!any)
-            throw Error("lake shell: the grid has no finite depth (bathymetry) column; give "
-                        "--bathymetry FILE");
+            throw Error(
+                "lake shell: the grid has no finite depth (bathymetry) column; give "
+                "--bathymetry FILE");
     }
 
     // Shoreline: a file, or the outline of the water columns.
@@ -92,20 +92,20 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
         out.shorelineSource = options.shorelinePath;
         checkInsideGrid(out.shoreline, grid, options.shorelinePath);
     } else {
-        if (!options.feature.empty())
-            throw Error("--feature needs --shoreline FILE");
+        if (!options.feature.empty()) throw Error("--feature needs --shoreline FILE");
         out.shoreline = shorelineFromGrid(grid, options.smoothing);
         out.shorelineSource = "water mask of the grid";
     }
 
     ShellOptions so;
-    so.exaggeration = options.exaggeration > 0.f ? options.exaggeration : automaticExaggeration(grid);
+    so.exaggeration =
+        options.exaggeration > 0.f ? options.exaggeration : automaticExaggeration(grid);
     if (!std::isfinite(options.exaggeration) || options.exaggeration < 0.f)
         throw Error("--exaggeration: expected a positive number (0 = automatic), found " +
                     std::to_string(options.exaggeration));
     // One cell's size (geometric mean of dx, dy): the bed is sampled about once per cell.
-    so.maxEdge = options.maxEdge > 0.0 ? options.maxEdge
-                                       : std::sqrt(double(grid.dx) * double(grid.dy));
+    so.maxEdge =
+        options.maxEdge > 0.0 ? options.maxEdge : std::sqrt(double(grid.dx) * double(grid.dy));
     out.mesh = buildLakeShell(out.shoreline, out.bathymetry, so, &out.report);
     return out;
 }

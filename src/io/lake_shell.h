@@ -21,11 +21,11 @@ struct LakeShellOptions {
 };
 
 struct LakeShell {
-    Shoreline shoreline;         // lake-local metres
-    Bathymetry bathymetry;       // what the bed was sampled from
-    ShellMesh mesh;              // render space (z scaled by report.exaggeration)
+    Shoreline shoreline;    // lake-local metres
+    Bathymetry bathymetry;  // what the bed was sampled from
+    ShellMesh mesh;         // render space (z scaled by report.exaggeration)
     ShellReport report;
-    std::string shorelineSource; // the file, or "water mask of the grid"
+    std::string shorelineSource;  // the file, or "water mask of the grid"
     std::string bathymetrySource;
 };
 

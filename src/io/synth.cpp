@@ -2,6 +2,12 @@
 // synthetic bathymetry and a synthetic chlorophyll-a series, written as CF NetCDF-4.
 #include "src/io/synth.h"
 
+#include <cpl_conv.h>
+#include <gdal.h>
+#include <netcdf.h>
+#include <ogr_api.h>
+#include <ogr_srs_api.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -10,12 +16,6 @@
 #include <fstream>
 #include <limits>
 #include <vector>
-
-#include <cpl_conv.h>
-#include <gdal.h>
-#include <netcdf.h>
-#include <ogr_api.h>
-#include <ogr_srs_api.h>
 
 #include "geometry/error.h"
 #include "src/app_paths.h"
@@ -122,11 +122,13 @@ struct Outline {
 
 Outline readOutline(const std::string &path, const std::string &featureName) {
     if (!fs::exists(path))
-        throw Error("'" + path + "': outline source not found (expected a GeoJSON/shapefile with "
-                    "a feature named '" + featureName + "'; use --outline)");
+        throw Error("'" + path +
+                    "': outline source not found (expected a GeoJSON/shapefile with "
+                    "a feature named '" +
+                    featureName + "'; use --outline)");
     GDALAllRegister();
-    GDALDatasetH ds = GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr,
-                                 nullptr);
+    GDALDatasetH ds =
+        GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
     if (!ds) throw Error("'" + path + "': not a vector dataset GDAL/OGR can read");
     Outline out;
     bool found = false;
@@ -162,7 +164,8 @@ Outline readOutline(const std::string &path, const std::string &featureName) {
                 };
                 if (g) {
                     const auto type = wkbFlatten(OGR_G_GetGeometryType(g));
-                    if (type == wkbPolygon) addPolygon(g);
+                    if (type == wkbPolygon)
+                        addPolygon(g);
                     else if (type == wkbMultiPolygon)
                         for (int k = 0; k < OGR_G_GetGeometryCount(g); ++k)
                             addPolygon(OGR_G_GetGeometryRef(g, k));
@@ -175,20 +178,23 @@ Outline readOutline(const std::string &path, const std::string &featureName) {
     }
     GDALClose(ds);
     if (!found) throw Error("'" + path + "': no feature named '" + featureName + "'");
-    if (out.lonLat.empty()) throw Error("'" + path + "': feature '" + featureName + "' is not a polygon");
+    if (out.lonLat.empty())
+        throw Error("'" + path + "': feature '" + featureName + "' is not a polygon");
     return out;
 }
 
 void writeShoreline(const Outline &o, const std::string &source, const std::string &path) {
     std::string s = "{\n\"type\": \"FeatureCollection\",\n\"name\": \"chaohu_shoreline\",\n";
-    s += "\"features\": [\n{ \"type\": \"Feature\", \"properties\": { \"name\": \"" + jsonEscape(o.name) +
-         "\"";
+    s += "\"features\": [\n{ \"type\": \"Feature\", \"properties\": { \"name\": \"" +
+         jsonEscape(o.name) + "\"";
     if (!o.nameAlt.empty()) s += ", \"name_alt\": \"" + jsonEscape(o.nameAlt) + "\"";
     if (!o.featurecla.empty()) s += ", \"featurecla\": \"" + jsonEscape(o.featurecla) + "\"";
     s += ", \"source\": \"Natural Earth 1:10m lakes (ne_10m_lakes.json from GitHub "
          "martynafford/natural-earth-geojson, 10m/physical), feature 'Chao Hu', coordinates "
-         "unchanged; extracted by lakecast synth from " + jsonEscape(fs::path(source).filename().string()) +
-         "\", \"licence\": \"CC0 1.0 (Natural Earth: public domain)\", \"crs\": \"WGS 84 lon/lat (EPSG:4326)\" },\n";
+         "unchanged; extracted by lakecast synth from " +
+         jsonEscape(fs::path(source).filename().string()) +
+         "\", \"licence\": \"CC0 1.0 (Natural Earth: public domain)\", \"crs\": \"WGS 84 lon/lat "
+         "(EPSG:4326)\" },\n";
     const bool multi = o.lonLat.size() > 1;
     s += std::string("\"geometry\": { \"type\": \"") + (multi ? "MultiPolygon" : "Polygon") +
          "\", \"coordinates\": ";
@@ -232,7 +238,8 @@ std::string utm50nWkt() {
 }
 
 std::vector<Polygon> projectToUtm50n(const std::vector<Polygon> &ll) {
-    OGRSpatialReferenceH src = OSRNewSpatialReference(nullptr), dst = OSRNewSpatialReference(nullptr);
+    OGRSpatialReferenceH src = OSRNewSpatialReference(nullptr),
+                         dst = OSRNewSpatialReference(nullptr);
     OSRImportFromEPSG(src, 4326);
     OSRImportFromEPSG(dst, 32650);
     OSRSetAxisMappingStrategy(src, OAMS_TRADITIONAL_GIS_ORDER);
@@ -292,7 +299,8 @@ SynthReport writeDemoData(const SynthOptions &o) {
     const std::string outDir = o.outDir.empty() ? dataDir() + "/demo" : o.outDir;
     std::error_code ec;
     fs::create_directories(outDir, ec);
-    if (!fs::is_directory(outDir)) throw Error("'" + outDir + "': cannot create the output directory");
+    if (!fs::is_directory(outDir))
+        throw Error("'" + outDir + "': cannot create the output directory");
     rep.shorelinePath = (fs::path(outDir) / "chaohu_shoreline.geojson").string();
     rep.datasetPath = (fs::path(outDir) / "chaohu_chla.nc").string();
 
@@ -300,8 +308,8 @@ SynthReport writeDemoData(const SynthOptions &o) {
     const Outline outline = readOutline(rep.outlineSource, o.featureName);
     // Write the shoreline unless we are regenerating from that very file.
     std::error_code eq;
-    const bool sameFile = fs::exists(rep.shorelinePath) &&
-                          fs::equivalent(rep.outlineSource, rep.shorelinePath, eq);
+    const bool sameFile =
+        fs::exists(rep.shorelinePath) && fs::equivalent(rep.outlineSource, rep.shorelinePath, eq);
     if (!sameFile) writeShoreline(outline, rep.outlineSource, rep.shorelinePath);
     const std::vector<Polygon> utm = projectToUtm50n(outline.lonLat);
 
@@ -321,7 +329,8 @@ SynthReport writeDemoData(const SynthOptions &o) {
     const double dx = std::ceil((xmax - xmin + 2 * margin) / nx * 10.0) / 10.0;
     const double dy = std::ceil((ymax - ymin + 2 * margin) / ny * 10.0) / 10.0;
     const double cx = 0.5 * (xmin + xmax), cy = 0.5 * (ymin + ymax);
-    const double x0 = std::round(cx - 0.5 * (nx - 1) * dx), y0 = std::round(cy - 0.5 * (ny - 1) * dy);
+    const double x0 = std::round(cx - 0.5 * (nx - 1) * dx),
+                 y0 = std::round(cy - 0.5 * (ny - 1) * dy);
     std::vector<double> xs(nx), ys(ny);
     for (int i = 0; i < nx; ++i) xs[i] = x0 + i * dx;
     for (int j = 0; j < ny; ++j) ys[j] = y0 + j * dy;
@@ -422,12 +431,14 @@ SynthReport writeDemoData(const SynthOptions &o) {
                     const double s = std::max(0.0, x - xSource);
                     const double n = y - centre[i];
                     const double width = 1300.0 + 0.07 * s;
-                    const double along = std::exp(-s / 40000.0) / (1.0 + std::exp((s - front) / 2500.0));
+                    const double along =
+                        std::exp(-s / 40000.0) / (1.0 + std::exp((s - front) / 2500.0));
                     const double across = std::exp(-0.5 * n * n / (width * width));
-                    const double plume = 45.0 * along * across * vPlume *
-                                         (1.0 + 0.12 * plumeNoise(x, y, 0.5 * t));
+                    const double plume =
+                        45.0 * along * across * vPlume * (1.0 + 0.12 * plumeNoise(x, y, 0.5 * t));
                     const double bg = (14.0 + 0.9 * bgNoise(x, y, 0.3 * t)) * vBg;
-                    const float v = float(std::round((bg + std::max(0.0, plume)) * 1000.0) / 1000.0);
+                    const float v =
+                        float(std::round((bg + std::max(0.0, plume)) * 1000.0) / 1000.0);
                     chla[(std::size_t(t) * nk + k) * ncol + col] = v;
                     rep.minValue = std::min(rep.minValue, double(v));
                     rep.maxValue = std::max(rep.maxValue, double(v));
@@ -514,14 +525,16 @@ SynthReport writeDemoData(const SynthOptions &o) {
         w.text(vChl, "coordinates", "time sigma y x");
         const int G = NC_GLOBAL;
         w.text(G, "Conventions", "CF-1.8");
-        w.text(G, "title", "Chaohu Lake demo: synthetic chlorophyll-a on a 330 x 66 x 5 sigma grid");
+        w.text(G, "title",
+               "Chaohu Lake demo: synthetic chlorophyll-a on a 330 x 66 x 5 sigma grid");
         w.text(G, "institution", "lakecast demo data (synthetic)");
         w.text(G, "source",
                "lakecast synth: real Chao Hu outline (Natural Earth 1:10m lakes, CC0); synthetic "
                "bathymetry and chlorophyll-a (not observations or model output)");
         w.text(G, "history", "lakecast synth --seed " + std::to_string(o.seed));
         w.text(G, "comment",
-               "Water columns: cells whose centre lies inside the outline reprojected to UTM 50N, or that the outline crosses. Bathymetry "
+               "Water columns: cells whose centre lies inside the outline reprojected to UTM 50N, "
+               "or that the outline crosses. Bathymetry "
                "from the distance to the shore. Chlorophyll-a: a background of about 14 ug/L with "
                "smooth noise and a plume entering at the west shore, spreading east, richer at the "
                "surface. See data/README.md.");
@@ -548,7 +561,8 @@ SynthReport writeDemoData(const SynthOptions &o) {
                 if (water[c]) zeta[std::size_t(t) * ncol + c] = 0.f;
         const std::size_t cZ[3] = {std::size_t(nt), std::size_t(ny), std::size_t(nx)};
         w.check(nc_put_vara_float(w.id, vZeta, s0, cZ, zeta.data()), "zeta");
-        const std::size_t cC[4] = {std::size_t(nt), std::size_t(nk), std::size_t(ny), std::size_t(nx)};
+        const std::size_t cC[4] = {std::size_t(nt), std::size_t(nk), std::size_t(ny),
+                                   std::size_t(nx)};
         w.check(nc_put_vara_float(w.id, vChl, s0, cC, chla.data()), "chla");
         w.check(nc_close(w.id), "close");
         w.id = -1;

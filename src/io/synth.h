@@ -7,9 +7,9 @@
 namespace lakecast {
 
 struct SynthOptions {
-    std::string outDir;          // where the two files go (created if missing)
-    std::uint64_t seed = 1;      // same seed => identical values
-    std::string outlineSource;   // GeoJSON/shapefile holding feature "Chao Hu"; empty = default
+    std::string outDir;         // where the two files go (created if missing)
+    std::uint64_t seed = 1;     // same seed => identical values
+    std::string outlineSource;  // GeoJSON/shapefile holding feature "Chao Hu"; empty = default
     std::string featureName = "Chao Hu";
     int nx = 330, ny = 66, nk = 5, nt = 8;
     double stepHours = 24.0;
@@ -17,8 +17,8 @@ struct SynthOptions {
 
 struct SynthReport {
     std::string datasetPath, shorelinePath, outlineSource;
-    double dx = 0, dy = 0;          // metres
-    double originX = 0, originY = 0; // UTM 50N coordinates of the first cell centre
+    double dx = 0, dy = 0;            // metres
+    double originX = 0, originY = 0;  // UTM 50N coordinates of the first cell centre
     std::size_t waterColumns = 0;
     double maxDepth = 0, minValue = 0, maxValue = 0;
 };

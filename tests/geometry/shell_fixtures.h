@@ -51,7 +51,8 @@ struct Bowl {
 /// The unit cube [0,1]^3, 12 triangles, counter-clockwise seen from outside.
 inline ShellMesh unitCube() {
     ShellMesh m;
-    for (int i = 0; i < 8; ++i) m.vertices.push_back({float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1)});
+    for (int i = 0; i < 8; ++i)
+        m.vertices.push_back({float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1)});
     // Each face as a quad (a, b, c, d) CCW from outside.
     const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                              {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};

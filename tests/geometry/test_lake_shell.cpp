@@ -1,7 +1,6 @@
 // test_lake_shell.cpp -- GIS readers, the water-mask outline, buildLakeShellForGrid and
 // 'lakecast shell' through the real binary (exit status 2 on bad shorelines).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -76,12 +75,14 @@ bool fileExists(const std::string &p) { return bool(std::ifstream(p)); }
 
 }  // namespace
 
-TEST_CASE("readShoreline reprojects lon/lat to the grid's CRS and lake-local metres", "[io][geometry]") {
+TEST_CASE("readShoreline reprojects lon/lat to the grid's CRS and lake-local metres",
+          "[io][geometry]") {
     // A 0.01 x 0.01 degree square whose west edge is the central meridian (x = 500000).
-    const std::string p = writeFile(
-        "square.geojson",
-        collection(polygonJson("[[[117.0,31.45],[117.01,31.45],[117.01,31.46],[117.0,31.46],[117.0,31.45]]]",
-                               "{\"name\":\"Square\"}")));
+    const std::string p =
+        writeFile("square.geojson",
+                  collection(polygonJson(
+                      "[[[117.0,31.45],[117.01,31.45],[117.01,31.46],[117.0,31.46],[117.0,31.45]]]",
+                      "{\"name\":\"Square\"}")));
     const LakeFrame frame{"EPSG:32650", 500000.0, 3480000.0};
     const Shoreline s = readShoreline(p, "", frame);
     REQUIRE(s.polygons.size() == 1);
@@ -102,8 +103,8 @@ TEST_CASE("readShoreline reprojects lon/lat to the grid's CRS and lake-local met
 }
 
 TEST_CASE("readShoreline picks features and keeps islands", "[io][geometry]") {
-    const std::string small = polygonJson("[[[117.0,31.0],[117.01,31.0],[117.01,31.01],[117.0,31.0]]]",
-                                          "{\"name\":\"Small\"}");
+    const std::string small = polygonJson(
+        "[[[117.0,31.0],[117.01,31.0],[117.01,31.01],[117.0,31.0]]]", "{\"name\":\"Small\"}");
     const std::string big = polygonJson(
         "[[[117.1,31.0],[117.2,31.0],[117.2,31.1],[117.1,31.1],[117.1,31.0]],"
         "[[117.14,31.04],[117.14,31.06],[117.16,31.06],[117.16,31.04],[117.14,31.04]]]",
@@ -117,9 +118,9 @@ TEST_CASE("readShoreline picks features and keeps islands", "[io][geometry]") {
     s = readShoreline(p, "name=\"small\"", frame);  // case-insensitive, quotes
     CHECK(s.polygons[0].holes.empty());
     CHECK(s.polygons[0].outer.points.size() == 3);
-    CHECK_THROWS_WITH(readShoreline(p, "name=Tai Hu", frame),
-                      Catch::Contains("no polygon feature with name='Tai Hu'") &&
-                          Catch::Contains("'Chao Hu'"));
+    CHECK_THROWS_WITH(
+        readShoreline(p, "name=Tai Hu", frame),
+        Catch::Contains("no polygon feature with name='Tai Hu'") && Catch::Contains("'Chao Hu'"));
     CHECK_THROWS_WITH(readShoreline(p, "lake=x", frame),
                       Catch::Contains("no attribute 'lake'") && Catch::Contains("name"));
     CHECK_THROWS_WITH(readShoreline(p, "nokey", frame), Catch::Contains("KEY=VALUE"));
@@ -132,13 +133,15 @@ TEST_CASE("readShoreline rejects bad geometry and CRS with lakecast::Error", "[i
     SECTION("self-intersecting") {
         const std::string p = writeFile(
             "bow.geojson",
-            collection(polygonJson("[[[117.0,31.45],[117.01,31.45],[117.0,31.46],[117.014,31.462],[117.0,31.45]]]")));
+            collection(polygonJson(
+                "[[[117.0,31.45],[117.01,31.45],[117.0,31.46],[117.014,31.462],[117.0,31.45]]]")));
         CHECK_THROWS_WITH(readShoreline(p, "", frame),
                           Catch::Contains("self-intersection") && Catch::Contains("vertex"));
     }
     SECTION("fewer than 3 points") {
-        const std::string p = writeFile(
-            "two_points.geojson", collection(polygonJson("[[[117.0,31.45],[117.01,31.45],[117.0,31.45]]]")));
+        const std::string p =
+            writeFile("two_points.geojson",
+                      collection(polygonJson("[[[117.0,31.45],[117.01,31.45],[117.0,31.45]]]")));
         CHECK_THROWS_WITH(readShoreline(p, "", frame),
                           Catch::Contains("polygon 0 outer ring") && Catch::Contains("at least 3"));
     }
@@ -149,15 +152,17 @@ TEST_CASE("readShoreline rejects bad geometry and CRS with lakecast::Error", "[i
     SECTION("a CRS that cannot be transformed (Mars)") {
         const std::string p = writeFile(
             "mars.geojson",
-            collection(polygonJson("[[[117.0,31.45],[117.01,31.45],[117.01,31.46],[117.0,31.45]]]"),
-                       ",\"crs\":{\"type\":\"name\",\"properties\":{\"name\":\"IAU_2015:49900\"}}"));
+            collection(
+                polygonJson("[[[117.0,31.45],[117.01,31.45],[117.01,31.46],[117.0,31.45]]]"),
+                ",\"crs\":{\"type\":\"name\",\"properties\":{\"name\":\"IAU_2015:49900\"}}"));
         CHECK_THROWS_WITH(readShoreline(p, "", frame),
                           Catch::Contains("cannot transform") &&
                               Catch::Contains("polygon 0 outer ring, vertex 0"));
     }
 }
 
-TEST_CASE("readBathymetry reads an ESRI ASCII grid with nodata, north row first", "[io][geometry]") {
+TEST_CASE("readBathymetry reads an ESRI ASCII grid with nodata, north row first",
+          "[io][geometry]") {
     const std::string p = writeFile("bath.asc",
                                     "ncols 3\nnrows 2\nxllcorner 500000\nyllcorner 3480000\n"
                                     "cellsize 10\nNODATA_value -9999\n"
@@ -168,8 +173,8 @@ TEST_CASE("readBathymetry reads an ESRI ASCII grid with nodata, north row first"
     CHECK(b.dx == 10.0);
     CHECK(b.x0 == Approx(5.0));  // first cell centre, lake-local
     CHECK(b.y0 == Approx(5.0));
-    CHECK(b.at(0, 0) == 1.f);    // south row
-    CHECK(b.at(1, 1) == 5.f);    // north row
+    CHECK(b.at(0, 0) == 1.f);  // south row
+    CHECK(b.at(1, 1) == 5.f);  // north row
     CHECK(std::isnan(b.at(2, 1)));
     CHECK(b.sample(10.0, 10.0) == Approx((1 + 2 + 4 + 5) / 4.0));
     // Elevations (all <= 0) are taken as depths below the surface.
@@ -182,7 +187,8 @@ TEST_CASE("readBathymetry reads an ESRI ASCII grid with nodata, north row first"
     CHECK_THROWS_AS(readBathymetry(tempPath("nope.tif"), LakeFrame{}), Error);
 }
 
-TEST_CASE("outlineMask: marching squares with islands, smoothed, inside the water cells", "[geometry]") {
+TEST_CASE("outlineMask: marching squares with islands, smoothed, inside the water cells",
+          "[geometry]") {
     CellMask m;
     m.nx = 30, m.ny = 20, m.dx = 100, m.dy = 50, m.x0 = 0, m.y0 = 0;
     m.water.assign(std::size_t(m.nx) * m.ny, 0);
@@ -206,7 +212,8 @@ TEST_CASE("outlineMask: marching squares with islands, smoothed, inside the wate
     // Every vertex lies within the union of the water cells (cell faces included).
     for (const auto &q : lake->outer.points) {
         INFO(q.x << ", " << q.y);
-        const int i = int(std::floor(q.x / m.dx + 0.5 - 1e-9)), j = int(std::floor(q.y / m.dy + 0.5 - 1e-9));
+        const int i = int(std::floor(q.x / m.dx + 0.5 - 1e-9)),
+                  j = int(std::floor(q.y / m.dy + 0.5 - 1e-9));
         CHECK(q.x >= 1.5 * m.dx - 1e-6);
         CHECK(q.x <= 27.5 * m.dx + 1e-6);
         CHECK(q.y >= 1.5 * m.dy - 1e-6);
@@ -243,8 +250,8 @@ TEST_CASE("buildLakeShellForGrid: mask outline, shoreline file, bad shorelines",
         GridGeometry local = g;
         local.crsWkt = "LOCAL_CS[\"model grid\",UNIT[\"metre\",1]]";
         const std::string p = writeFile(
-            "sq.geojson",
-            collection(polygonJson("[[[117.0,31.45],[117.01,31.45],[117.01,31.46],[117.0,31.45]]]")));
+            "sq.geojson", collection(polygonJson(
+                              "[[[117.0,31.45],[117.01,31.45],[117.01,31.46],[117.0,31.45]]]")));
         LakeShellOptions o;
         o.shorelinePath = p;
         CHECK_THROWS_AS(buildLakeShellForGrid(local, o), Error);
@@ -292,11 +299,13 @@ TEST_CASE("lakecast shell: writes a certified mesh; bad shorelines exit 2", "[io
     };
     SECTION("self-intersecting") {
         bad("cli_bow.geojson",
-            collection(polygonJson("[[[117.4,31.55],[117.5,31.55],[117.4,31.65],[117.54,31.67],[117.4,31.55]]]")),
+            collection(polygonJson(
+                "[[[117.4,31.55],[117.5,31.55],[117.4,31.65],[117.54,31.67],[117.4,31.55]]]")),
             "polygon 0 outer ring edge from vertex");
     }
     SECTION("fewer than 3 points") {
-        bad("cli_two.geojson", collection(polygonJson("[[[117.4,31.55],[117.5,31.55],[117.4,31.55]]]")),
+        bad("cli_two.geojson",
+            collection(polygonJson("[[[117.4,31.55],[117.5,31.55],[117.4,31.55]]]")),
             "polygon 0 outer ring");
     }
     SECTION("empty") { bad("cli_empty.geojson", collection(""), "no polygon"); }
@@ -319,10 +328,12 @@ TEST_CASE("lakecast shell: writes a certified mesh; bad shorelines exit 2", "[io
     std::remove(out.c_str());
 }
 
-TEST_CASE("real island lake: Lake Erie from Natural Earth (needs realdata)", "[io][geometry][realdata]") {
+TEST_CASE("real island lake: Lake Erie from Natural Earth (needs realdata)",
+          "[io][geometry][realdata]") {
     const std::string path = "/work/shared/realdata/natural-earth-lakes/ne_10m_lakes.json";
     if (!std::ifstream(path)) {
-        if (std::getenv("LAKECAST_REALDATA")) FAIL("LAKECAST_REALDATA is set but " << path << " is absent");
+        if (std::getenv("LAKECAST_REALDATA"))
+            FAIL("LAKECAST_REALDATA is set but " << path << " is absent");
         WARN("skipped: " << path << " not present");
         return;
     }

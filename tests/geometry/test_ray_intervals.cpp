@@ -1,6 +1,5 @@
 // test_ray_intervals.cpp -- the pure hits -> intervals logic, without Embree.
 #include <catch2/catch.hpp>
-
 #include <random>
 #include <vector>
 
@@ -24,8 +23,7 @@ void checkInvariants(const RayIntervals &r, float tMin, float tMax) {
 }  // namespace
 
 TEST_CASE("buildIntervals pairs crossings into water intervals", "[geometry]") {
-    const std::vector<BoundaryHit> h = {in(1), out(2, Surface::Wall), in(5, Surface::Wall),
-                                        out(7)};
+    const std::vector<BoundaryHit> h = {in(1), out(2, Surface::Wall), in(5, Surface::Wall), out(7)};
     RayIntervals r = buildIntervals(h.data(), int(h.size()), 0, 0.f, 100.f);
     REQUIRE(r.count == 2);
     CHECK(r.iv[0].t0 == 1.f);

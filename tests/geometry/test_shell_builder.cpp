@@ -1,6 +1,5 @@
 // test_shell_builder.cpp -- CGAL lake shell: certification, volume, tags, export.
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -40,8 +39,7 @@ TEST_CASE("bowl lake: enclosed volume equals the integral of depth", "[geometry]
                 if (mesh.surface[t] == Surface::WaterSurface) REQUIRE(v.z == 0.f);
                 if (mesh.surface[t] == Surface::Bed) {
                     REQUIRE(v.z < 0.f);
-                    REQUIRE(-v.z / E == Approx(std::max(bowl.depth(v.x, v.y), 1e-4f))
-                                            .margin(1e-3));
+                    REQUIRE(-v.z / E == Approx(std::max(bowl.depth(v.x, v.y), 1e-4f)).margin(1e-3));
                 }
             }
     }
@@ -53,8 +51,8 @@ TEST_CASE("island lake and multipolygon shells certify", "[geometry]") {
         opt.maxEdge = 150;
         opt.exaggeration = 50;
         ShellReport rep;
-        const ShellMesh m =
-            buildLakeShell(test::islandLake(), [](double, double) { return 3.f; }, opt, &rep);
+        const ShellMesh m = buildLakeShell(
+            test::islandLake(), [](double, double) { return 3.f; }, opt, &rep);
         CHECK(rep.certified);
         // Box volume minus the island: (8e6 - 0.6e6) m2 * 3 m.
         CHECK(rep.volume == Approx(7.4e6 * 3).epsilon(1e-3));
@@ -63,7 +61,8 @@ TEST_CASE("island lake and multipolygon shells certify", "[geometry]") {
         for (std::size_t t = 0; t < m.triangleCount(); ++t) {
             if (m.surface[t] != Surface::WaterSurface) continue;
             const glm::vec3 c = (m.vertices[m.indices[3 * t]] + m.vertices[m.indices[3 * t + 1]] +
-                                 m.vertices[m.indices[3 * t + 2]]) / 3.f;
+                                 m.vertices[m.indices[3 * t + 2]]) /
+                                3.f;
             REQUIRE_FALSE((c.x > 1500 && c.x < 2500 && c.y > 700 && c.y < 1300));
         }
     }
@@ -73,7 +72,8 @@ TEST_CASE("island lake and multipolygon shells certify", "[geometry]") {
         ShellOptions opt;
         opt.maxEdge = 200;
         ShellReport rep;
-        buildLakeShell(s, [](double, double) { return 2.f; }, opt, &rep);
+        buildLakeShell(
+            s, [](double, double) { return 2.f; }, opt, &rep);
         CHECK(rep.certified);
         CHECK(rep.surfaceArea == Approx(7.4e6 + 0.08e6).epsilon(1e-6));
     }
@@ -82,7 +82,8 @@ TEST_CASE("island lake and multipolygon shells certify", "[geometry]") {
         ShellOptions opt;
         opt.maxEdge = 100;
         ShellReport rep;
-        buildLakeShell(bowl.shoreline(64), [](double, double) { return 0.f; }, opt, &rep);
+        buildLakeShell(
+            bowl.shoreline(64), [](double, double) { return 0.f; }, opt, &rep);
         CHECK(rep.certified);
         CHECK(rep.volume == Approx(rep.surfaceArea * opt.minDepth).epsilon(1e-3));
     }
@@ -90,8 +91,8 @@ TEST_CASE("island lake and multipolygon shells certify", "[geometry]") {
         ShellOptions opt;
         opt.maxEdge = 500;
         ShellReport rep;
-        const ShellMesh m = buildLakeShell(test::islandLake(),
-                                           [](double, double) { return NAN; }, opt, &rep);
+        const ShellMesh m = buildLakeShell(
+            test::islandLake(), [](double, double) { return NAN; }, opt, &rep);
         CHECK(rep.certified);
         for (const auto &v : m.vertices) REQUIRE(std::isfinite(v.z));
     }
@@ -107,8 +108,7 @@ TEST_CASE("buildLakeShell rejects bad input with lakecast::Error", "[geometry]")
     CHECK_THROWS_AS(buildLakeShell(bow, depth, opt), Error);
     CHECK_THROWS_AS(buildLakeShell(Shoreline{}, depth, opt), Error);
     opt.maxEdge = 0.01;  // would be billions of triangles
-    CHECK_THROWS_WITH(buildLakeShell(test::islandLake(), depth, opt),
-                      Catch::Contains("triangles"));
+    CHECK_THROWS_WITH(buildLakeShell(test::islandLake(), depth, opt), Catch::Contains("triangles"));
     opt.maxEdge = 100;
     opt.exaggeration = 0;
     CHECK_THROWS_AS(buildLakeShell(test::islandLake(), depth, opt), Error);
@@ -137,8 +137,8 @@ TEST_CASE("certifyShell flags an open or inverted mesh", "[geometry]") {
 TEST_CASE("PLY and OBJ export round trip the counts and tags", "[geometry]") {
     ShellOptions opt;
     opt.maxEdge = 800;
-    const ShellMesh m =
-        buildLakeShell(test::islandLake(), [](double, double) { return 2.f; }, opt);
+    const ShellMesh m = buildLakeShell(
+        test::islandLake(), [](double, double) { return 2.f; }, opt);
     const std::string ply = "lakecast_test_shell.ply", obj = "lakecast_test_shell.obj";
     writePly(ply, m, /*ascii=*/true);
     std::ifstream in(ply);

@@ -1,11 +1,9 @@
 // test_shell_scene.cpp -- Embree water intervals: winding, parity, islands, inside, grazing.
 #include <catch2/catch.hpp>
-
+#include <glm/geometric.hpp>
 #include <random>
 #include <sstream>
 #include <vector>
-
-#include <glm/geometric.hpp>
 
 #include "geometry/embree_device.h"
 #include "geometry/shell_scene.h"
@@ -56,8 +54,7 @@ Ray rayThrough(glm::vec3 o, glm::vec3 target) {
 
 }  // namespace
 
-TEST_CASE("unit cube pins the winding: outward CCW => entering when dot(d, Ng) < 0",
-          "[embree]") {
+TEST_CASE("unit cube pins the winding: outward CCW => entering when dot(d, Ng) < 0", "[embree]") {
     EmbreeDevice device;
     const ShellMesh cube = test::unitCube();
     for (const Variant &v : kVariants) {
@@ -91,8 +88,8 @@ TEST_CASE("a ray across an island gets two intervals", "[embree]") {
     ShellOptions opt;
     opt.maxEdge = 150;
     opt.exaggeration = 20;
-    const ShellMesh mesh =
-        buildLakeShell(test::islandLake(), [](double, double) { return 2.f; }, opt);
+    const ShellMesh mesh = buildLakeShell(
+        test::islandLake(), [](double, double) { return 2.f; }, opt);
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
         const ShellScene scene(device, mesh, {v.method, v.analytic});
@@ -139,7 +136,8 @@ TEST_CASE("crossing parity for rays aimed exactly at shared vertices and edges",
         }
     }
     REQUIRE(targets.size() > 100);
-    const glm::vec3 cams[] = {{0.f, -3000.f, 2500.f}, {200.f, 100.f, 4000.f}, {-2500.f, 10.f, 10.f}};
+    const glm::vec3 cams[] = {
+        {0.f, -3000.f, 2500.f}, {200.f, 100.f, 4000.f}, {-2500.f, 10.f, 10.f}};
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
         const ShellScene scene(device, mesh, {v.method, v.analytic});
@@ -166,7 +164,10 @@ TEST_CASE("all interval methods agree on random rays", "[embree]") {
     opt.exaggeration = 100;
     const ShellMesh mesh = buildLakeShell(
         test::islandLake(),
-        [](double x, double y) { return float(1.0 + 4.0 * std::sin(x / 700.0) * std::cos(y / 500.0) * std::sin(x / 700.0)); },
+        [](double x, double y) {
+            return float(1.0 +
+                         4.0 * std::sin(x / 700.0) * std::cos(y / 500.0) * std::sin(x / 700.0));
+        },
         opt);
     std::mt19937 rng(3);
     std::uniform_real_distribution<float> u(0.f, 1.f);
@@ -194,8 +195,10 @@ TEST_CASE("all interval methods agree on random rays", "[embree]") {
             checkInvariants(got[k], rays[k]);
             bool same = got[k].count == expect[k].count;
             for (int i = 0; same && i < got[k].count; ++i)
-                same = std::abs(got[k].iv[i].t0 - expect[k].iv[i].t0) <= 1e-3f * (1.f + expect[k].iv[i].t0) &&
-                       std::abs(got[k].iv[i].t1 - expect[k].iv[i].t1) <= 1e-3f * (1.f + expect[k].iv[i].t1) &&
+                same = std::abs(got[k].iv[i].t0 - expect[k].iv[i].t0) <=
+                           1e-3f * (1.f + expect[k].iv[i].t0) &&
+                       std::abs(got[k].iv[i].t1 - expect[k].iv[i].t1) <=
+                           1e-3f * (1.f + expect[k].iv[i].t1) &&
                        got[k].iv[i].enter == expect[k].iv[i].enter &&
                        got[k].iv[i].exit == expect[k].iv[i].exit;
             if (!same) {
@@ -216,8 +219,8 @@ TEST_CASE("a camera inside the lake starts its interval at tMin", "[embree]") {
     ShellOptions opt;
     opt.maxEdge = 200;
     opt.exaggeration = 10;
-    const ShellMesh mesh =
-        buildLakeShell(test::islandLake(), [](double, double) { return 5.f; }, opt);
+    const ShellMesh mesh = buildLakeShell(
+        test::islandLake(), [](double, double) { return 5.f; }, opt);
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
         const ShellScene scene(device, mesh, {v.method, v.analytic});
@@ -225,9 +228,9 @@ TEST_CASE("a camera inside the lake starts its interval at tMin", "[embree]") {
         rays[0].o = {500.f, 500.f, -25.f};  // mid-depth (bed at -50)
         rays[0].d = {0.f, 0.f, 1.f};        // up: leaves through the surface
         rays[1].o = rays[0].o;
-        rays[1].d = {0.f, 0.f, -1.f};       // down: leaves through the bed
+        rays[1].d = {0.f, 0.f, -1.f};  // down: leaves through the bed
         rays[2].o = {500.f, 1000.f, -25.f};
-        rays[2].d = {1.f, 0.f, 0.f};        // east: across the island
+        rays[2].d = {1.f, 0.f, 0.f};  // east: across the island
         rays[2].tMin = 10.f;
         const auto res = query(scene, rays, v.packets);
         REQUIRE(res[0].count == 1);
@@ -251,8 +254,8 @@ TEST_CASE("grazing rays give sane intervals", "[embree]") {
     ShellOptions opt;
     opt.maxEdge = 200;
     opt.exaggeration = 10;
-    const ShellMesh mesh =
-        buildLakeShell(test::islandLake(), [](double, double) { return 5.f; }, opt);
+    const ShellMesh mesh = buildLakeShell(
+        test::islandLake(), [](double, double) { return 5.f; }, opt);
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
         const ShellScene scene(device, mesh, {v.method, v.analytic});

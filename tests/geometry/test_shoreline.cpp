@@ -1,6 +1,5 @@
 // test_shoreline.cpp -- shoreline validation, orientation and bathymetry sampling.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "geometry/bathymetry.h"
@@ -33,11 +32,11 @@ TEST_CASE("validateShoreline reorients rings silently", "[geometry]") {
     CHECK(s.polygons[0].outer.points.size() == 16);  // closing repeat dropped
     CHECK(signedArea(s.polygons[0].outer) > 0);
     CHECK(signedArea(s.polygons[0].holes[0]) < 0);
-    const double expected = 0.5 * 16 * 100 * 100 * std::sin(2 * M_PI / 16) -
-                            0.5 * 8 * 20 * 20 * std::sin(2 * M_PI / 8);
+    const double expected =
+        0.5 * 16 * 100 * 100 * std::sin(2 * M_PI / 16) - 0.5 * 8 * 20 * 20 * std::sin(2 * M_PI / 8);
     CHECK(waterArea(s) == Approx(expected).epsilon(1e-12));
     CHECK(containsPoint(s, {50, 0}));
-    CHECK_FALSE(containsPoint(s, {0, 0}));   // on the island
+    CHECK_FALSE(containsPoint(s, {0, 0}));    // on the island
     CHECK_FALSE(containsPoint(s, {200, 0}));  // outside
 }
 
@@ -104,7 +103,7 @@ TEST_CASE("Bathymetry samples bilinearly and honours nodata", "[geometry]") {
     b.depth = {1.f, 1.5f, 2.f, 3.f, 3.5f, NAN};
     CHECK(b.sample(10, 20) == Approx(1.0));
     CHECK(b.sample(11, 22) == Approx(1.0 + 0.25 + 1.0));  // exact on a linear field
-    CHECK(b.sample(0, 0) == Approx(1.0));                  // clamped outside
+    CHECK(b.sample(0, 0) == Approx(1.0));                 // clamped outside
     // In the cell with the NaN corner the weights renormalise over the three valid ones.
     const float v = b.sample(13, 22);
     const double w[3] = {0.25, 0.25, 0.25};  // (1.5, 2, 3.5) at tx = ty = 0.5

@@ -1,14 +1,13 @@
 // nc_fixture.h -- tiny helpers to write NetCDF fixtures with the netCDF-C API in tests.
 #pragma once
 
-#include <catch2/catch.hpp>
-
-#include <filesystem>
+#include <netcdf.h>
 #include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
 #include <string>
 #include <vector>
-
-#include <netcdf.h>
 
 namespace lakecast::test {
 
@@ -50,7 +49,8 @@ struct NcOut {
     }
     int var(const char *name, nc_type type, std::vector<int> dims) {
         int v;
-        ncCheck(nc_def_var(id, name, type, int(dims.size()), dims.empty() ? nullptr : dims.data(), &v));
+        ncCheck(
+            nc_def_var(id, name, type, int(dims.size()), dims.empty() ? nullptr : dims.data(), &v));
         return v;
     }
     void text(int var, const char *name, const std::string &value) {
@@ -60,7 +60,9 @@ struct NcOut {
         ncCheck(nc_put_att_double(id, var, name, type, values.size(), values.data()));
     }
     void endDef() { ncCheck(nc_enddef(id)); }
-    void put(int var, const std::vector<double> &values) { ncCheck(nc_put_var_double(id, var, values.data())); }
+    void put(int var, const std::vector<double> &values) {
+        ncCheck(nc_put_var_double(id, var, values.data()));
+    }
     void close() {
         ncCheck(nc_close(id));
         id = -1;

@@ -57,7 +57,8 @@ TEST_CASE("CF time: noleap, all_leap and 360_day calendars", "[io]") {
 }
 
 TEST_CASE("CF time: unsupported units and calendars are errors naming the variable", "[io]") {
-    CHECK_THROWS_AS(CfTimeAxis("days since 2000-01-01", "julian_like", "f.nc: variable 'time'"), Error);
+    CHECK_THROWS_AS(CfTimeAxis("days since 2000-01-01", "julian_like", "f.nc: variable 'time'"),
+                    Error);
     try {
         CfTimeAxis("days since 2000-01-01", "lunar", "f.nc: variable 'time'");
         FAIL("no error");

@@ -1,10 +1,10 @@
 // test_cli_io.cpp -- bad inputs through the real binary: one clear message, exit status 2.
-#include <catch2/catch.hpp>
+#include <sys/wait.h>
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 
 #include "tests/io/nc_fixture.h"
 #include "tests/support/cli.h"

@@ -1,6 +1,5 @@
 // test_dataset.cpp -- the CF NetCDF reader against fixtures written here with netCDF-C.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -39,8 +38,10 @@ struct FixtureLayout {
 /// surface-first) indices; column (i=0, j=0) is land (h = _FillValue).
 void writeBasic(const std::string &path, const FixtureLayout &L) {
     NcOut f(path);
-    std::map<char, int> dim{{'t', f.dim("time", kT)}, {'k', f.dim("sigma", kK)},
-                            {'y', f.dim("y", kY)}, {'x', f.dim("x", kX)}};
+    std::map<char, int> dim{{'t', f.dim("time", kT)},
+                            {'k', f.dim("sigma", kK)},
+                            {'y', f.dim("y", kY)},
+                            {'x', f.dim("x", kX)}};
     std::map<char, int> len{{'t', kT}, {'k', kK}, {'y', kY}, {'x', kX}};
     const int vt = f.var("time", NC_DOUBLE, {dim['t']});
     f.text(vt, "units", "days since 2000-01-01 00:00:00");
@@ -90,10 +91,18 @@ void writeBasic(const std::string &path, const FixtureLayout &L) {
         }
         int t = 0, k = 0, j = 0, i = 0;
         for (int d = 0; d < 4; ++d) switch (L.order[d]) {
-            case 't': t = idx[d]; break;
-            case 'k': k = kLogical(idx[d]); break;
-            case 'y': j = jLogical(idx[d]); break;
-            case 'x': i = idx[d]; break;
+                case 't':
+                    t = idx[d];
+                    break;
+                case 'k':
+                    k = kLogical(idx[d]);
+                    break;
+                case 'y':
+                    j = jLogical(idx[d]);
+                    break;
+                case 'x':
+                    i = idx[d];
+                    break;
             }
         data[n] = truth(t, k, j, i);
     }
@@ -195,8 +204,9 @@ TEST_CASE("reader round trip: coordinates, sigma, depth, time and values", "[io]
     CHECK_THROWS_AS(ds.readStep(-1), Error);
 }
 
-TEST_CASE("reader: any dimension order, north-to-south rows and bed-first layers give the same voxels",
-          "[io]") {
+TEST_CASE(
+    "reader: any dimension order, north-to-south rows and bed-first layers give the same voxels",
+    "[io]") {
     TempDir dir("dimorder");
     writeBasic(dir.file("ref.nc"), {});
     const auto reference = readAllSteps(Dataset::open(dir.file("ref.nc")));
@@ -210,7 +220,8 @@ TEST_CASE("reader: any dimension order, north-to-south rows and bed-first layers
             const auto all = readAllSteps(ds);
             REQUIRE(all.size() == reference.size());
             for (std::size_t n = 0; n < all.size(); ++n)
-                if (!(std::isnan(all[n]) && std::isnan(reference[n]))) REQUIRE(all[n] == reference[n]);
+                if (!(std::isnan(all[n]) && std::isnan(reference[n])))
+                    REQUIRE(all[n] == reference[n]);
         }
     }
     SECTION("rows stored north to south") {
@@ -275,19 +286,21 @@ TEST_CASE("reader: scale_factor/add_offset packing and _FillValue", "[io]") {
         CHECK(v[5] == Approx(340.0));
     }
     SECTION("ROMS quirk: a float _FillValue on a short variable cannot apply and is ignored") {
-        const auto p = writeSmall(dir, "roms", NC_SHORT, {-32767, 0, 100, 200, -100, 32000},
-                                  [](NcOut &f, int v) {
-                                      f.att(v, "scale_factor", NC_FLOAT, {0.01});
-                                      f.att(v, "add_offset", NC_FLOAT, {20.0});
-                                      // netCDF-C now refuses a mismatched _FillValue (old
-                                      // writers made it): write it under a name of the
-                                      // same length and patch the classic-format header.
-                                      f.att(v, "_FillValuZ", NC_FLOAT, {1e37});
-                                  },
-                                  1, NC_CLOBBER);
+        const auto p = writeSmall(
+            dir, "roms", NC_SHORT, {-32767, 0, 100, 200, -100, 32000},
+            [](NcOut &f, int v) {
+                f.att(v, "scale_factor", NC_FLOAT, {0.01});
+                f.att(v, "add_offset", NC_FLOAT, {20.0});
+                // netCDF-C now refuses a mismatched _FillValue (old
+                // writers made it): write it under a name of the
+                // same length and patch the classic-format header.
+                f.att(v, "_FillValuZ", NC_FLOAT, {1e37});
+            },
+            1, NC_CLOBBER);
         {
             std::fstream io(p, std::ios::in | std::ios::out | std::ios::binary);
-            std::string bytes((std::istreambuf_iterator<char>(io)), std::istreambuf_iterator<char>());
+            std::string bytes((std::istreambuf_iterator<char>(io)),
+                              std::istreambuf_iterator<char>());
             const auto at = bytes.find("_FillValuZ");
             REQUIRE(at != std::string::npos);
             io.seekp(std::streamoff(at + 9));
@@ -311,11 +324,12 @@ TEST_CASE("reader: scale_factor/add_offset packing and _FillValue", "[io]") {
 TEST_CASE("reader: missing_value and valid_min/valid_max/valid_range", "[io]") {
     TempDir dir("valid");
     SECTION("float: _FillValue, missing_value, valid_range") {
-        const auto p = writeSmall(dir, "f", NC_FLOAT, {-999, -1, 150, 50, 0, 100}, [](NcOut &f, int v) {
-            f.att(v, "_FillValue", NC_FLOAT, {-999});
-            f.att(v, "missing_value", NC_FLOAT, {-1});
-            f.att(v, "valid_range", NC_FLOAT, {0, 100});
-        });
+        const auto p =
+            writeSmall(dir, "f", NC_FLOAT, {-999, -1, 150, 50, 0, 100}, [](NcOut &f, int v) {
+                f.att(v, "_FillValue", NC_FLOAT, {-999});
+                f.att(v, "missing_value", NC_FLOAT, {-1});
+                f.att(v, "valid_range", NC_FLOAT, {0, 100});
+            });
         const auto v = fileOrder(Dataset::open(p));
         CHECK(std::isnan(v[0]));
         CHECK(std::isnan(v[1]));
@@ -336,12 +350,12 @@ TEST_CASE("reader: missing_value and valid_min/valid_max/valid_range", "[io]") {
         CHECK(std::isnan(v[5]));
     }
     SECTION("packed: valid_range of the variable's type is in packed units") {
-        const auto p = writeSmall(dir, "pr", NC_SHORT, {0, 1000, 1001, -1, 500, 2},
-                                  [](NcOut &f, int v) {
-                                      f.att(v, "scale_factor", NC_FLOAT, {0.01});
-                                      f.att(v, "add_offset", NC_FLOAT, {20});
-                                      f.att(v, "valid_range", NC_SHORT, {0, 1000});
-                                  });
+        const auto p =
+            writeSmall(dir, "pr", NC_SHORT, {0, 1000, 1001, -1, 500, 2}, [](NcOut &f, int v) {
+                f.att(v, "scale_factor", NC_FLOAT, {0.01});
+                f.att(v, "add_offset", NC_FLOAT, {20});
+                f.att(v, "valid_range", NC_SHORT, {0, 1000});
+            });
         const auto v = fileOrder(Dataset::open(p));
         CHECK(v[0] == Approx(20.0));
         CHECK(v[1] == Approx(30.0));
@@ -350,12 +364,12 @@ TEST_CASE("reader: missing_value and valid_min/valid_max/valid_range", "[io]") {
         CHECK(v[4] == Approx(25.0));
     }
     SECTION("packed: valid_max of the scale_factor's type is in unpacked units") {
-        const auto p = writeSmall(dir, "pu", NC_SHORT, {400, 600, 0, 500, 501, -2000},
-                                  [](NcOut &f, int v) {
-                                      f.att(v, "scale_factor", NC_FLOAT, {0.01});
-                                      f.att(v, "add_offset", NC_FLOAT, {20});
-                                      f.att(v, "valid_max", NC_FLOAT, {25});
-                                  });
+        const auto p =
+            writeSmall(dir, "pu", NC_SHORT, {400, 600, 0, 500, 501, -2000}, [](NcOut &f, int v) {
+                f.att(v, "scale_factor", NC_FLOAT, {0.01});
+                f.att(v, "add_offset", NC_FLOAT, {20});
+                f.att(v, "valid_max", NC_FLOAT, {25});
+            });
         const auto v = fileOrder(Dataset::open(p));
         CHECK(v[0] == Approx(24.0));
         CHECK(std::isnan(v[1]));
@@ -462,8 +476,8 @@ TEST_CASE("reader: z-levels blank the layers below the bed", "[io]") {
 
 TEST_CASE("reader: CF time in non-standard calendars", "[io]") {
     TempDir dir("calendars");
-    const auto write = [&](const std::string &name, const std::string &units, const std::string &cal,
-                           const std::vector<double> &times) {
+    const auto write = [&](const std::string &name, const std::string &units,
+                           const std::string &cal, const std::vector<double> &times) {
         const std::string p = dir.file(name);
         NcOut f(p);
         const int dt = f.dim("time", times.size()), dk = f.dim("layer", 1), dy = f.dim("y", 1),
@@ -478,11 +492,13 @@ TEST_CASE("reader: CF time in non-standard calendars", "[io]") {
         f.close();
         return p;
     };
-    const Dataset noleap = Dataset::open(write("noleap.nc", "days since 2001-02-27", "noleap", {0, 1, 2, 365}));
+    const Dataset noleap =
+        Dataset::open(write("noleap.nc", "days since 2001-02-27", "noleap", {0, 1, 2, 365}));
     CHECK(noleap.timeLabel(1) == "2001-02-28T00:00:00Z");
     CHECK(noleap.timeLabel(2) == "2001-03-01T00:00:00Z");
     CHECK(noleap.timeLabel(3) == "2002-02-27T00:00:00Z");
-    const Dataset d360 = Dataset::open(write("360.nc", "hours since 2000-02-29 12:00", "360_day", {0, 12, 24 * 31}));
+    const Dataset d360 =
+        Dataset::open(write("360.nc", "hours since 2000-02-29 12:00", "360_day", {0, 12, 24 * 31}));
     CHECK(d360.timeLabel(0) == "2000-02-29T12:00:00Z");
     CHECK(d360.timeLabel(1) == "2000-02-30T00:00:00Z");
     CHECK(d360.timeLabel(2) == "2000-03-30T12:00:00Z");
@@ -551,7 +567,8 @@ TEST_CASE("reader: lon/lat grids are converted to metres and flagged", "[io]") {
         CHECK_FALSE(ds.layout().flippedY);
         const double k = 3.14159265358979 / 180.0 * 6371008.8;
         CHECK(ds.grid().dy == Approx(0.01 * k).epsilon(1e-3));
-        CHECK(ds.grid().dx == Approx(0.02 * k * std::cos(60.01 * 3.14159265358979 / 180.0)).epsilon(1e-3));
+        CHECK(ds.grid().dx ==
+              Approx(0.02 * k * std::cos(60.01 * 3.14159265358979 / 180.0)).epsilon(1e-3));
         bool said = false;
         for (const auto &n : ds.layout().notes) said |= n.find("curvilinear") != std::string::npos;
         CHECK(said);
@@ -593,7 +610,8 @@ TEST_CASE("reader: bad inputs throw one clear lakecast::Error", "[io]") {
 TEST_CASE("reader: the ROMS Nordic-4km file (needs realdata)", "[io][realdata]") {
     const std::string path = "/work/shared/realdata/roms-nordic4km-sigma/Nordic_subset.nc";
     if (!std::filesystem::exists(path)) {
-        if (std::getenv("LAKECAST_REALDATA")) FAIL("LAKECAST_REALDATA is set but " << path << " is absent");
+        if (std::getenv("LAKECAST_REALDATA"))
+            FAIL("LAKECAST_REALDATA is set but " << path << " is absent");
         WARN("skipped: " << path << " not present");
         return;
     }

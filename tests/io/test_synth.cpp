@@ -1,6 +1,5 @@
 // test_synth.cpp -- the demo-lake generator: determinism and the properties DESIGN 6 asks for.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "geometry/error.h"
@@ -30,14 +29,16 @@ TEST_CASE("image round trip through PNG and EXR", "[render]") {
         const Framebuffer back = readImage(p);
         REQUIRE(back.width == 8);
         for (std::size_t i = 0; i < fb.rgba.size(); ++i)
-            for (int c = 0; c < 4; ++c) CHECK(back.rgba[i][c] == Approx(fb.rgba[i][c]).margin(2e-3));
+            for (int c = 0; c < 4; ++c)
+                CHECK(back.rgba[i][c] == Approx(fb.rgba[i][c]).margin(2e-3));
     }
     SECTION("PNG keeps colour to 8-bit sRGB precision") {
         const std::string p = (dir / "rt.png").string();
         writeImage(p, fb);
         const Framebuffer back = readImage(p);
         for (std::size_t i = 0; i < fb.rgba.size(); ++i)
-            for (int c = 0; c < 4; ++c) CHECK(back.rgba[i][c] == Approx(fb.rgba[i][c]).margin(1.5e-2));
+            for (int c = 0; c < 4; ++c)
+                CHECK(back.rgba[i][c] == Approx(fb.rgba[i][c]).margin(1.5e-2));
     }
     SECTION("unsupported extension and missing folder are input errors, no file left") {
         CHECK_THROWS_AS(writeImage((dir / "x.bmpx").string(), fb), Error);

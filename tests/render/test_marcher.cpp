@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 
@@ -84,9 +83,9 @@ TEST_CASE("a constant medium's transmittance is exp(-sigma L) whatever the step"
                     glm::vec3 o, d;
                     rays.ray(x + 0.5f, y + 0.5f, o, d);
                     float t0, t1;
-                    const float expected =
-                        b.intersect(o, d, 0.f, 1e30f, t0, t1) ? 1.f - std::exp(-sigma * (t1 - t0))
-                                                               : 0.f;
+                    const float expected = b.intersect(o, d, 0.f, 1e30f, t0, t1)
+                                               ? 1.f - std::exp(-sigma * (t1 - t0))
+                                               : 0.f;
                     hits += expected > 0.f;
                     CAPTURE(factor, x, y);
                     CHECK(fb.at(x, y).a == Approx(expected).margin(2e-4));
@@ -99,9 +98,8 @@ TEST_CASE("a constant medium's transmittance is exp(-sigma L) whatever the step"
 TEST_CASE("opacity does not depend on the step size", "[render]") {
     const GridGeometry g = test::islandLake(24, 16, 5, 40.f, 5.f);
     Volume vol(g, 30.f);
-    vol.setValues(test::fillValues(g, [](int i, int j, int k) {
-        return std::sin(0.4f * i) * std::cos(0.3f * j) + 0.3f * k;
-    }));
+    vol.setValues(test::fillValues(
+        g, [](int i, int j, int k) { return std::sin(0.4f * i) * std::cos(0.3f * j) + 0.3f * k; }));
     const TfTable tf = test::rampTf(-1.f, 2.2f, vol.smallestSpacing(), std::log(4.f) / 5.f);
     const Camera cam = namedView("oblique", vol.renderBounds(), 4.f / 3.f);
     RenderSettings s = bareSettings(64, 48);

@@ -1,6 +1,5 @@
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <string>
 
 #include "geometry/error.h"
@@ -66,7 +65,8 @@ TEST_CASE("embedded tables", "[tf]") {
 
 TEST_CASE("palette files", "[tf]") {
     SECTION("floats, hex and comments") {
-        const Palette p = parsePalette("# my palette\n0 0 0\n\n#FF8000  # orange\n1, 1, 0.5\n#\n", "a.pal");
+        const Palette p =
+            parsePalette("# my palette\n0 0 0\n\n#FF8000  # orange\n1, 1, 0.5\n#\n", "a.pal");
         REQUIRE(p.stops.size() == 3);
         CHECK(p.stops[1].r == 1.f);
         CHECK(p.stops[1].g == Approx(128 / 255.f));
@@ -78,7 +78,8 @@ TEST_CASE("palette files", "[tf]") {
         CHECK(errorOf("0 0 0\n255 0 0\n").find("my.pal:2") != std::string::npos);
         CHECK(errorOf("0 0 0\n255 0 0\n").find("outside [0, 1]") != std::string::npos);
         CHECK(errorOf("#abc\n0 0 0\n1 1 1\n").find("my.pal:1") != std::string::npos);
-        CHECK(errorOf("0 0 0\n#comment without space\n1 1 1\n").find("my.pal:2") != std::string::npos);
+        CHECK(errorOf("0 0 0\n#comment without space\n1 1 1\n").find("my.pal:2") !=
+              std::string::npos);
         CHECK(errorOf("0 0 0\n#FF0000 0.5\n").find("my.pal:2") != std::string::npos);
         CHECK(errorOf("0 0 0 #FF0000\n").find("my.pal:1") != std::string::npos);
         CHECK(errorOf("0 0 nan\n1 1 1\n").find("my.pal:1") != std::string::npos);

@@ -1,11 +1,10 @@
-#include <catch2/catch.hpp>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
@@ -127,7 +126,8 @@ TEST_CASE("renderFrame is deterministic for a seed and the marchers agree", "[re
     const Framebuffer d = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
     float maxDiff = 0.f;
     for (std::size_t i = 0; i < a.rgba.size(); ++i)
-        for (int ch = 0; ch < 4; ++ch) maxDiff = std::max(maxDiff, std::abs(a.rgba[i][ch] - d.rgba[i][ch]));
+        for (int ch = 0; ch < 4; ++ch)
+            maxDiff = std::max(maxDiff, std::abs(a.rgba[i][ch] - d.rgba[i][ch]));
     CHECK(maxDiff <= detail::kSimdTolerance);
 }
 
@@ -216,8 +216,10 @@ TEST_CASE("with a shell, nothing outside it contributes and the medium is exact 
                 glm::vec3 o, d;
                 rays.ray(x + 0.5f, y + 0.5f, o, d);
                 const glm::vec4 c = fb.at(x, y);
-                const bool in = o.x > lo.x + 1.f && o.x < hi.x - 1.f && o.y > lo.y + 1.f && o.y < hi.y - 1.f;
-                const bool out = o.x < lo.x - 1.f || o.x > hi.x + 1.f || o.y < lo.y - 1.f || o.y > hi.y + 1.f;
+                const bool in =
+                    o.x > lo.x + 1.f && o.x < hi.x - 1.f && o.y > lo.y + 1.f && o.y < hi.y - 1.f;
+                const bool out =
+                    o.x < lo.x - 1.f || o.x > hi.x + 1.f || o.y < lo.y - 1.f || o.y > hi.y + 1.f;
                 CAPTURE(x, y, o.x, o.y);
                 if (out) {
                     ++outside;
@@ -233,7 +235,8 @@ TEST_CASE("with a shell, nothing outside it contributes and the medium is exact 
     }
 }
 
-TEST_CASE("tracePixel reports the intervals, samples and the same alpha as the render", "[render]") {
+TEST_CASE("tracePixel reports the intervals, samples and the same alpha as the render",
+          "[render]") {
     GoldenScene scene;
     RenderSettings s;
     s.width = 32;
@@ -279,11 +282,13 @@ TEST_CASE("a section (clip box) removes everything outside it and keeps the rest
             const glm::vec4 background((1.f - u) * s.backgroundTop + u * s.backgroundBottom, 1.f);
             if (o.x > cut + 1e-3f * (b.hi.x - b.lo.x)) {
                 ++east;
-                for (int c = 0; c < 4; ++c) CHECK(half.at(x, y)[c] == Approx(background[c]).margin(1e-6));
+                for (int c = 0; c < 4; ++c)
+                    CHECK(half.at(x, y)[c] == Approx(background[c]).margin(1e-6));
             } else if (o.x < cut - 1e-3f * (b.hi.x - b.lo.x)) {
                 ++west;
                 bool same = true;
-                for (int c = 0; c < 4; ++c) same = same && std::abs(half.at(x, y)[c] - full.at(x, y)[c]) <= 1e-6f;
+                for (int c = 0; c < 4; ++c)
+                    same = same && std::abs(half.at(x, y)[c] - full.at(x, y)[c]) <= 1e-6f;
                 if (!same) ++westChanged;
             }
         }

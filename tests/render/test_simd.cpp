@@ -1,9 +1,7 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
-#include <random>
-
 #include <glm/geometric.hpp>
+#include <random>
 
 #include "render/camera.h"
 #include "render/grid_intervals.h"
@@ -25,8 +23,8 @@ std::vector<detail::MarchRay> randomRays(const Volume &vol, int count, std::uint
         // From above the lake towards a random point inside the box
         const glm::vec3 target = b.lo + glm::vec3(u(rng), u(rng), u(rng)) * b.extent();
         const glm::vec3 from = b.centre() + glm::vec3((u(rng) - 0.5f) * 3.f * b.extent().x,
-                                                       (u(rng) - 0.5f) * 3.f * b.extent().y,
-                                                       (0.2f + u(rng)) * b.extent().x);
+                                                      (u(rng) - 0.5f) * 3.f * b.extent().y,
+                                                      (0.2f + u(rng)) * b.extent().x);
         Ray ray;
         ray.o = from;
         ray.d = glm::normalize(target - from);
@@ -39,8 +37,7 @@ std::vector<detail::MarchRay> randomRays(const Volume &vol, int count, std::uint
         mr.d = ray.d;
         mr.tGrid = tb0;
         mr.jitter = u(rng);
-        for (int k = 0; k < ri.count; ++k)
-            mr.spans[mr.spanCount++] = {ri.iv[k].t0, ri.iv[k].t1};
+        for (int k = 0; k < ri.count; ++k) mr.spans[mr.spanCount++] = {ri.iv[k].t0, ri.iv[k].t1};
         if (rays.size() % 5 == 0) {  // some start partly composited (a water surface)
             mr.a = 0.1f;
             mr.c = glm::vec3(0.05f, 0.07f, 0.08f);
@@ -75,9 +72,10 @@ std::vector<SimdCase> simdCases() {
     {
         SimdCase c;
         c.name = "z-level grid, non-uniform levels, gamma 2.2, shading";
-        c.grid = test::makeGrid(18, 14, 7, 25.f, 35.f,
-                                [](int i, int j) { return (i + j) % 11 == 0 ? test::nan() : 2.f + 0.4f * i; },
-                                VerticalKind::ZLevel, {0.5f, 1.f, 2.f, 3.5f, 5.f, 7.f, 9.5f});
+        c.grid = test::makeGrid(
+            18, 14, 7, 25.f, 35.f,
+            [](int i, int j) { return (i + j) % 11 == 0 ? test::nan() : 2.f + 0.4f * i; },
+            VerticalKind::ZLevel, {0.5f, 1.f, 2.f, 3.5f, 5.f, 7.f, 9.5f});
         c.values = test::fillValues(c.grid, [&](int i, int j, int k) {
             return c.grid.levels[k] > 2.f + 0.4f * i ? test::nan() : 0.1f * i * j - 0.3f * k;
         });
@@ -99,7 +97,8 @@ std::vector<SimdCase> simdCases() {
     return cases;
 }
 
-float maxDifference(const std::vector<detail::MarchResult> &a, const std::vector<detail::MarchResult> &b) {
+float maxDifference(const std::vector<detail::MarchResult> &a,
+                    const std::vector<detail::MarchResult> &b) {
     float m = 0.f;
     for (std::size_t i = 0; i < a.size(); ++i) {
         m = std::max({m, std::abs(a[i].c.r - b[i].c.r), std::abs(a[i].c.g - b[i].c.g),
@@ -128,7 +127,8 @@ TEST_CASE("the SIMD marcher matches the scalar marcher on every target", "[rende
         p.gradH[2] = 0.5f * vol.verticalSpacing();
         const std::vector<detail::MarchRay> rays = randomRays(vol, 301, 5);
         std::vector<detail::MarchResult> ref(rays.size());
-        detail::marchScalar(vol.view(), prepared.view(), p, rays.data(), int(rays.size()), ref.data());
+        detail::marchScalar(vol.view(), prepared.view(), p, rays.data(), int(rays.size()),
+                            ref.data());
         std::uint64_t refSamples = 0;
         float maxA = 0.f;
         for (const auto &r : ref) {
@@ -143,7 +143,8 @@ TEST_CASE("the SIMD marcher matches the scalar marcher on every target", "[rende
             REQUIRE(simdTargetName() == detail::simdTargetName(target));
             // Whole batch, then partly filled packets of every size up to 2 * 16 + 3
             std::vector<detail::MarchResult> got(rays.size());
-            detail::marchSimd(vol.view(), prepared.view(), p, rays.data(), int(rays.size()), got.data());
+            detail::marchSimd(vol.view(), prepared.view(), p, rays.data(), int(rays.size()),
+                              got.data());
             CHECK(maxDifference(ref, got) <= detail::kSimdTolerance);
             std::uint64_t samples = 0;
             for (std::size_t i = 0; i < got.size(); ++i) {
@@ -154,7 +155,8 @@ TEST_CASE("the SIMD marcher matches the scalar marcher on every target", "[rende
             for (int n = 1; n <= 35; ++n) {
                 std::vector<detail::MarchResult> part(n), partRef(n);
                 const int offset = (n * 7) % 200;
-                detail::marchSimd(vol.view(), prepared.view(), p, rays.data() + offset, n, part.data());
+                detail::marchSimd(vol.view(), prepared.view(), p, rays.data() + offset, n,
+                                  part.data());
                 partRef.assign(ref.begin() + offset, ref.begin() + offset + n);
                 CAPTURE(n);
                 CHECK(maxDifference(partRef, part) <= detail::kSimdTolerance);

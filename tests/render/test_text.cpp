@@ -1,6 +1,5 @@
 // test_text.cpp -- FreeType text, charts and the colour-bar overlay.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 
@@ -58,10 +57,12 @@ TEST_CASE("FreeType text: measuring and drawing", "[tf][render]") {
     CHECK(a.width > 0);
     CHECK(b.width > a.width);
     CHECK(measureText(font, "WWWWWWWW", 20.f).width == Approx(2 * b.width).margin(2));
-    CHECK(measureText(font, "Ab", 40.f).height() == Approx(2 * measureText(font, "Ab", 20.f).height()).margin(2));
+    CHECK(measureText(font, "Ab", 40.f).height() ==
+          Approx(2 * measureText(font, "Ab", 20.f).height()).margin(2));
     CHECK(measureText(font, "", 20.f).width == 0);
     // Multi-byte UTF-8 (µ, °) is one glyph each, not two replacement boxes
-    CHECK(measureText(font, "\xC2\xB5g/L", 20.f).width < measureText(font, "\xC2\xB5\xC2\xB5g/L", 20.f).width);
+    CHECK(measureText(font, "\xC2\xB5g/L", 20.f).width <
+          measureText(font, "\xC2\xB5\xC2\xB5g/L", 20.f).width);
 
     Framebuffer fb(200, 60, glm::vec4(0.f, 0.f, 0.f, 1.f));
     drawText(fb, font, 100, 30, "Chl-a 12.5", 20.f, glm::vec4(1.f), {0.5f, 0.5f});
@@ -136,7 +137,8 @@ TEST_CASE("colour bar overlay puts frequency ticks at S_i / P", "[tf][render]") 
     const glm::vec4 bg(0.15f, 0.2f, 0.3f, 1.f);
     for (int yy = 0; yy < fb.height; ++yy)
         for (int xx = 0; xx < fb.width; ++xx)
-            if (xx < r.x || xx >= r.x + r.w || yy < r.y || yy >= r.y + r.h) REQUIRE(fb.at(xx, yy) == bg);
+            if (xx < r.x || xx >= r.x + r.w || yy < r.y || yy >= r.y + r.h)
+                REQUIRE(fb.at(xx, yy) == bg);
     // Inside the bar, position s from the bottom shows band[floor(s P)]
     const int titleH = measureText(font, o.title, o.fontPx * 1.1f).height() + 6;
     const int halfLabel = measureText(font, "0", o.fontPx).height() / 2;

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 #include <set>
@@ -91,8 +90,8 @@ TEST_CASE("u(v) of the frequency TF", "[tf]") {
 }
 
 TEST_CASE("uniform data: frequency equals linear up to quantisation", "[tf]") {
-    const TransferFunction freq(TfKind::Frequency, histogramOf(std::vector<std::uint64_t>(10, 1000)),
-                                paperPalette(), 256);
+    const TransferFunction freq(
+        TfKind::Frequency, histogramOf(std::vector<std::uint64_t>(10, 1000)), paperPalette(), 256);
     const TransferFunction lin(TfKind::Linear, histogramOf(std::vector<std::uint64_t>(10, 1000)),
                                paperPalette(), 256);
     // 256/10 = 25.6: floors of 25, the 6 leftover pixels go to bins 0..5 (equal
@@ -175,16 +174,19 @@ TEST_CASE("segment and linear TFs and the LUT", "[tf]") {
 }
 
 TEST_CASE("a constant field and an empty one", "[tf]") {
-    const TransferFunction tf(TfKind::Frequency, histogramOf({0, 0, 0, 0, 0, 50, 0, 0, 0, 0}, 3.0, 3.0),
+    const TransferFunction tf(TfKind::Frequency,
+                              histogramOf({0, 0, 0, 0, 0, 50, 0, 0, 0, 0}, 3.0, 3.0),
                               paperPalette(), 256);
     CHECK(tf.constantField());
     CHECK(tf.normalise(3.0) == 0.5);
     CHECK(tf.normalise(-100.0) == 0.5);
     CHECK(tf.pixels()[5] == 256);
-    CHECK_THROWS_AS(TransferFunction(TfKind::Frequency, histogramOf(std::vector<std::uint64_t>(10, 0)),
-                                     paperPalette(), 256),
+    CHECK_THROWS_AS(
+        TransferFunction(TfKind::Frequency, histogramOf(std::vector<std::uint64_t>(10, 0)),
+                         paperPalette(), 256),
+        Error);
+    CHECK_THROWS_AS(TransferFunction(TfKind::Linear, histogramOf({1, 1}), paperPalette(), 0),
                     Error);
-    CHECK_THROWS_AS(TransferFunction(TfKind::Linear, histogramOf({1, 1}), paperPalette(), 0), Error);
     CHECK_THROWS_AS(parseTfKind("freq"), Error);
     CHECK(parseTfKind("segment") == TfKind::Segment);
 }
@@ -198,7 +200,8 @@ TEST_CASE("opacity: value term, depth term, step correction", "[tf]") {
     CHECK(lin.valueAlpha(0.0) == Approx(0.1));
     CHECK(lin.valueAlpha(1.0) == Approx(0.9));
     CHECK(lin.valueAlpha(0.5) == Approx(0.1 + 0.8 * 0.25));
-    const TransferFunction freq(TfKind::Frequency, histogramOf({3, 1, 0, 0}), paperPalette(), 64, op);
+    const TransferFunction freq(TfKind::Frequency, histogramOf({3, 1, 0, 0}), paperPalette(), 64,
+                                op);
     CHECK(freq.weight(0.125) == Approx(freq.u(0.125)));
     CHECK(freq.valueAlpha(0.25) == Approx(0.1 + 0.8 * 0.75 * 0.75));  // u(0.25) = 48/64
     // Depth: a voxel at the deepest point keeps a quarter of its opacity
@@ -211,7 +214,8 @@ TEST_CASE("opacity: value term, depth term, step correction", "[tf]") {
     CHECK(stepAlpha(a, 0.0, 2.0) == 0.0);
     ValueOpacity bad;
     bad.gamma = 0.0;
-    CHECK_THROWS_AS(TransferFunction(TfKind::Linear, histogramOf({1}), paperPalette(), 8, bad), Error);
+    CHECK_THROWS_AS(TransferFunction(TfKind::Linear, histogramOf({1}), paperPalette(), 8, bad),
+                    Error);
 }
 
 TEST_CASE("bakeTfTable reproduces TransferFunction::colour and u", "[tf]") {
@@ -226,10 +230,11 @@ TEST_CASE("bakeTfTable reproduces TransferFunction::colour and u", "[tf]") {
         REQUIRE(t.coloursLinear.size() == (kind == TfKind::Segment ? 10u : 256u));
         // The linear colours are the 8-bit sRGB LUT colours: they round-trip to the bytes
         for (std::size_t q = 0; q < t.coloursLinear.size(); ++q) {
-            const glm::dvec3 srgb = kind == TfKind::Segment ? tf.palette().ramp((q + 0.5) / 10.0)
-                                                           : tf.band()[q];
+            const glm::dvec3 srgb =
+                kind == TfKind::Segment ? tf.palette().ramp((q + 0.5) / 10.0) : tf.band()[q];
             for (int ch = 0; ch < 3; ++ch)
-                CHECK(int(std::lround(255.f * linearToSrgb(t.coloursLinear[q][ch]))) == toByte(srgb[ch]));
+                CHECK(int(std::lround(255.f * linearToSrgb(t.coloursLinear[q][ch]))) ==
+                      toByte(srgb[ch]));
         }
         std::uniform_real_distribution<double> U(-3.0, 33.0);
         int ties = 0;
@@ -260,7 +265,8 @@ TEST_CASE("bakeTfTable reproduces TransferFunction::colour and u", "[tf]") {
 TEST_CASE("CIELAB and the colour metrics", "[tf]") {
     // Published D65 values: white (100, 0, 0), sRGB red (53.24, 80.09, 67.20),
     // sRGB blue (32.30, 79.19, -107.86)
-    const glm::dvec3 white = srgbToLab({1, 1, 1}), red = srgbToLab({1, 0, 0}), blue = srgbToLab({0, 0, 1});
+    const glm::dvec3 white = srgbToLab({1, 1, 1}), red = srgbToLab({1, 0, 0}),
+                     blue = srgbToLab({0, 0, 1});
     CHECK(white.x == Approx(100.0).margin(0.01));
     CHECK(white.y == Approx(0.0).margin(0.01));
     CHECK(white.z == Approx(0.0).margin(0.01));

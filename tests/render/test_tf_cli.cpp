@@ -1,16 +1,15 @@
 // test_tf_cli.cpp -- 'lakecast histogram' and 'lakecast tf' through the real binary:
 // outputs on good input, one clear message and exit status 2 on bad input.
-#include <catch2/catch.hpp>
+#include <netcdf.h>
+#include <sys/wait.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-
-#include <netcdf.h>
 
 #include "tests/io/nc_fixture.h"
 #include "tests/support/cli.h"
@@ -62,17 +61,19 @@ std::string slurp(const std::string &path) {
 
 TEST_CASE("tf and histogram commands on a small field", "[tf][cli]") {
     TempDir dir("tf_cli");
-    const std::string good = writeField(dir, "ramp", [](int n) { return n % 7 == 0 ? -999.0 : 1.0 + n; });
+    const std::string good =
+        writeField(dir, "ramp", [](int n) { return n % 7 == 0 ? -999.0 : 1.0 + n; });
     SECTION("outputs are written") {
-        const Run h = run("histogram " + good + " --bins 5 -o " + dir.file("h.png") + " --csv " + dir.file("h.csv"));
+        const Run h = run("histogram " + good + " --bins 5 -o " + dir.file("h.png") + " --csv " +
+                          dir.file("h.csv"));
         INFO(h.out);
         REQUIRE(h.status == 0);
         CHECK(std::filesystem::file_size(dir.file("h.png")) > 1000);
         const std::string csv = slurp(dir.file("h.csv"));
         CHECK(csv.rfind("bin,lo,hi,count,fraction\n", 0) == 0);
         CHECK(std::count(csv.begin(), csv.end(), '\n') == 6);
-        const Run t = run("tf " + good + " --tf linear --levels 64 -o " + dir.file("b.png") + " --json " +
-                          dir.file("t.json"));
+        const Run t = run("tf " + good + " --tf linear --levels 64 -o " + dir.file("b.png") +
+                          " --json " + dir.file("t.json"));
         INFO(t.out);
         REQUIRE(t.status == 0);
         const std::string j = slurp(dir.file("t.json"));
@@ -83,7 +84,8 @@ TEST_CASE("tf and histogram commands on a small field", "[tf][cli]") {
         CHECK(t.out.find("range [2, 48]") != std::string::npos);
     }
     SECTION("one frame") {
-        const Run h = run("histogram " + good + " --frame 1 -o " + dir.file("f.png") + " --csv " + dir.file("f.csv"));
+        const Run h = run("histogram " + good + " --frame 1 -o " + dir.file("f.png") + " --csv " +
+                          dir.file("f.csv"));
         INFO(h.out);
         REQUIRE(h.status == 0);
         CHECK(h.out.find("range [25, 48]") != std::string::npos);
@@ -98,11 +100,13 @@ TEST_CASE("tf and histogram commands on a small field", "[tf][cli]") {
     SECTION("bad options name themselves") {
         checkError(run("tf " + good + " --tf freq -o " + dir.file("x.png")), "--tf 'freq'");
         checkError(run("tf " + good + " --range 5 -o " + dir.file("x.png")), "--range '5'");
-        checkError(run("tf " + good + " --palette nosuch -o " + dir.file("x.png")), "available: paper");
+        checkError(run("tf " + good + " --palette nosuch -o " + dir.file("x.png")),
+                   "available: paper");
         checkError(run("tf " + good + " --bins 0 -o " + dir.file("x.png")), "--bins");
         std::ofstream(dir.file("bad.pal")) << "0 0 0\n1 1 1\n0.5 0.5\n";
-        checkError(run("tf " + good + " --palette " + dir.file("bad.pal") + " -o " + dir.file("x.png")),
-                   "bad.pal:3");
+        checkError(
+            run("tf " + good + " --palette " + dir.file("bad.pal") + " -o " + dir.file("x.png")),
+            "bad.pal:3");
         checkError(run("tf " + good + " -o " + dir.file("x.bmpx")), "x.bmpx");
         CHECK_FALSE(std::filesystem::exists(dir.file("x.png")));
     }

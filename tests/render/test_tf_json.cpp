@@ -1,16 +1,15 @@
 // test_tf_json.cpp -- the tf JSON (DESIGN 3) against an independent recomputation from
 // its own exported bins, and the metrics on the demo data.
+#include <array>
 #include <catch2/catch.hpp>
-
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <array>
 #include <cstring>
+#include <filesystem>
 #include <map>
-#include <random>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -157,7 +156,8 @@ std::vector<std::array<double, 3>> paperStops() {
     std::vector<std::array<double, 3>> c;
     for (const char *h : kPaperHex) {
         const long x = std::strtol(h, nullptr, 16);
-        c.push_back({double((x >> 16) & 255) / 255.0, double((x >> 8) & 255) / 255.0, double(x & 255) / 255.0});
+        c.push_back({double((x >> 16) & 255) / 255.0, double((x >> 8) & 255) / 255.0,
+                     double(x & 255) / 255.0});
     }
     return c;
 }
@@ -237,7 +237,8 @@ void checkAgainstRecomputation(const Json &j, double alphaMin, double alphaMax) 
         }
         REQUIRE(lut[q].items.size() == 4);
         bool same = true;
-        for (int ch = 0; ch < 3; ++ch) same = same && int(lut[q][ch].number) == int(std::lround(255 * c[ch]));
+        for (int ch = 0; ch < 3; ++ch)
+            same = same && int(lut[q][ch].number) == int(std::lround(255 * c[ch]));
         CHECK(lut[q][3].number == Approx(alphaMin + (alphaMax - alphaMin) * w).epsilon(1e-12));
         mismatches += !same;
     }
@@ -269,10 +270,13 @@ TEST_CASE("tf JSON matches an independent recomputation from its bins", "[tf]") 
 }
 
 namespace {
-bool demoAvailable() { return std::filesystem::exists(LAKECAST_SOURCE_DIR "/data/demo/chaohu_chla.nc"); }
+bool demoAvailable() {
+    return std::filesystem::exists(LAKECAST_SOURCE_DIR "/data/demo/chaohu_chla.nc");
+}
 }  // namespace
 
-TEST_CASE("demo data: JSON, and the frequency TF beats linear and segment on both metrics", "[tf][io]") {
+TEST_CASE("demo data: JSON, and the frequency TF beats linear and segment on both metrics",
+          "[tf][io]") {
     if (!demoAvailable()) FAIL("data/demo/chaohu_chla.nc is missing");
     const Dataset data = Dataset::open(LAKECAST_SOURCE_DIR "/data/demo/chaohu_chla.nc");
     TfSettings s;

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <random>
 
 #include "geometry/error.h"
@@ -13,8 +12,8 @@ TEST_CASE("trilinear sampling is exact on a linear field (sigma grid)", "[render
     // Depth linear in (i, j) so its bilinear interpolation is exact too.
     const int nx = 9, ny = 7, nk = 5;
     const float dx = 20.f, dy = 30.f, e = 10.f;
-    const GridGeometry g = test::makeGrid(nx, ny, nk, dx, dy,
-                                          [](int i, int j) { return 2.f + 0.5f * i + 0.25f * j; });
+    const GridGeometry g =
+        test::makeGrid(nx, ny, nk, dx, dy, [](int i, int j) { return 2.f + 0.5f * i + 0.25f * j; });
     Volume vol(g, e);
     auto field = [](float i, float j, float k) { return 3.f + 0.7f * i - 0.4f * j + 1.3f * k; };
     vol.setValues(test::fillValues(g, [&](int i, int j, int k) { return field(i, j, k); }));
@@ -37,8 +36,8 @@ TEST_CASE("trilinear sampling is exact on a linear field (z-level grid)", "[rend
     const std::vector<float> levels = {0.5f, 1.5f, 3.f, 5.f, 8.f};
     const int nx = 6, ny = 5, nk = 5;
     const float dx = 10.f, e = 4.f;
-    const GridGeometry g =
-        test::makeGrid(nx, ny, nk, dx, dx, [](int, int) { return 9.f; }, VerticalKind::ZLevel, levels);
+    const GridGeometry g = test::makeGrid(
+        nx, ny, nk, dx, dx, [](int, int) { return 9.f; }, VerticalKind::ZLevel, levels);
     Volume vol(g, e);
     // Linear in i, j and in depth: between layer centres it is linear in k too.
     vol.setValues(test::fillValues(
@@ -61,9 +60,9 @@ TEST_CASE("corner values worked by hand, with blank corners renormalised", "[ren
     vol.setValues(v);
     const glm::vec3 centre(10.f, 10.f, -2.f);  // midway between all eight centres
     CHECK(vol.sample(centre) == Approx(4.5f));
-    CHECK(vol.sample({5.f, 5.f, -1.f}) == Approx(1.f));   // voxel (0,0,0) centre
+    CHECK(vol.sample({5.f, 5.f, -1.f}) == Approx(1.f));    // voxel (0,0,0) centre
     CHECK(vol.sample({15.f, 15.f, -3.f}) == Approx(8.f));  // voxel (1,1,1) centre
-    v[7] = nan();  // blank corner: mean of the other seven
+    v[7] = nan();                                          // blank corner: mean of the other seven
     vol.setValues(v);
     CHECK(vol.sample(centre) == Approx((1 + 2 + 3 + 4 + 5 + 6 + 7) / 7.f));
     CHECK(std::isnan(vol.sample({15.f, 15.f, -3.f})));  // at a blank centre
@@ -76,7 +75,8 @@ TEST_CASE("outside the box, above the surface and over land is transparent", "[r
     GridGeometry g = test::boxLake(4, 4, 3, 10.f, 5.f);
     g.depth[g.columnIndex(3, 3)] = nan();  // a land column
     Volume vol(g, 2.f);
-    vol.setValues(test::fillValues(g, [](int, int, int) { return 1.f; }, false));
+    vol.setValues(test::fillValues(
+        g, [](int, int, int) { return 1.f; }, false));
     CHECK(vol.sample({20.f, 20.f, -3.f}) == Approx(1.f));
     CHECK(std::isnan(vol.sample({-1.f, 20.f, -3.f})));
     CHECK(std::isnan(vol.sample({20.f, 41.f, -3.f})));
@@ -88,7 +88,8 @@ TEST_CASE("outside the box, above the surface and over land is transparent", "[r
 }
 
 TEST_CASE("bounds, exaggeration and the reference spacing", "[render]") {
-    const GridGeometry g = test::makeGrid(10, 4, 5, 100.f, 80.f, [](int i, int) { return 1.f + i; });
+    const GridGeometry g =
+        test::makeGrid(10, 4, 5, 100.f, 80.f, [](int i, int) { return 1.f + i; });
     Volume vol(g, 20.f);
     const Bounds3 b = vol.renderBounds();
     CHECK(b.lo.x == Approx(0.f));

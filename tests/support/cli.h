@@ -1,11 +1,11 @@
 // cli.h -- running the real lakecast binary from tests (exit status and what it printed).
 #pragma once
 
-#include <catch2/catch.hpp>
+#include <sys/wait.h>
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 namespace lakecast::test {
 

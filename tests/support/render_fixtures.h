@@ -3,10 +3,9 @@
 
 #include <cmath>
 #include <functional>
+#include <glm/vec3.hpp>
 #include <limits>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "render/tf_table.h"
 #include "render/volume_grid.h"
