@@ -3,6 +3,13 @@ add_library(lakecast_io STATIC
     app_paths.cpp
     tf_setup.cpp
     io/cf_time.cpp
+    io/netcdf_file.cpp
+    io/cf_roles.cpp
+    io/grid_columns.cpp
+    io/horizontal_grid.cpp
+    io/water_columns.cpp
+    io/vertical_coord.cpp
+    io/time_coord.cpp
     io/dataset.cpp
     io/synth.cpp
     io/gis.cpp

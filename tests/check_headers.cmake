@@ -1,6 +1,6 @@
-# Fails if a public header of geometry/ or render/ (outside detail/) includes a
+# Fails if a header of geometry/, render/ or src/io/ (outside detail/) includes a
 # third-party API (CGAL, Embree, OIIO, Highway, netCDF, GDAL, TBB).
-file(GLOB _headers ${SOURCE_DIR}/geometry/*.h ${SOURCE_DIR}/render/*.h)
+file(GLOB _headers ${SOURCE_DIR}/geometry/*.h ${SOURCE_DIR}/render/*.h ${SOURCE_DIR}/src/io/*.h)
 set(_bad "")
 foreach(_h ${_headers})
   file(STRINGS ${_h} _lines REGEX "#include *[<\"](CGAL/|embree3/|OpenImageIO/|hwy/|netcdf|gdal|ogr_|tbb/)")

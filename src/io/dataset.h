@@ -1,6 +1,7 @@
 // dataset.h -- reading CF NetCDF model output one time step at a time (netCDF-C inside).
 #pragma once
 
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,7 +51,8 @@ struct FieldLayout {
     bool curvilinear = false;  // 2D lon/lat approximated by a regular grid (see notes)
     bool geographic = false;   // lon/lat degrees converted to metres (local equirectangular)
     bool flippedY = false, flippedX = false, flippedK = false;
-    std::vector<std::string> notes;  // approximations and ignored attributes, for the user
+    std::vector<std::string> notes;     // everything `info` lists under "notes"
+    std::vector<std::string> warnings;  // the notes that are approximations / assumptions
 };
 
 /// The file-level contents, for files without a renderable field (see Dataset::summarizeFile).
@@ -62,14 +64,21 @@ struct FileSummary {
 };
 
 /// An open CF NetCDF file and one chosen scalar field on a (time, layer, y, x) grid.
-/// Memory is bounded by one time step: readStep() reads only that step.
 /// Not thread-safe: netCDF-C is not, so call readStep() from one thread at a time.
 /// Blank (NaN) voxels: fill, missing_value, outside valid_min/max/range, mask = 0, land
 /// (no valid depth) and, for z-levels, layer centres below the bed.
+///
+/// Streaming (movies, long series): open() reads only the header, the coordinates, the
+/// mask and the depth -- never the field. readStep(t) reads exactly one time step (one
+/// hyperslab) and keeps nothing: resident memory is what the caller holds, stepBytes()
+/// per step (plus a transient raw buffer of the same size during the call). A caller that
+/// keeps at most two steps (e.g. for interpolation) uses readStep(t, buffer) to reuse two
+/// buffers. One Dataset per variable: open another for a second field on the same file.
 class Dataset {
   public:
-    /// Opens and validates; throws lakecast::Error (missing file, not NetCDF, missing
-    /// variable -- the message lists the available ones --, wrong rank, ...).
+    /// Opens and validates; throws lakecast::Error (missing / truncated file, not NetCDF,
+    /// missing variable -- the message lists the available ones --, wrong rank, a grid
+    /// that does not fit in memory, non-monotonic coordinates, empty lake, ...).
     static Dataset open(const std::string &path, const DatasetOptions &options = {});
     ~Dataset();
     Dataset(Dataset &&) noexcept;
@@ -83,7 +92,15 @@ class Dataset {
     std::string timeLabel(int t) const;  // ISO 8601
     /// Time step t as grid().voxelCount() floats in voxelIndex() order, NaN blank.
     std::vector<float> readStep(int t) const;
+    /// The same into out (resized; its capacity is reused from step to step).
+    void readStep(int t, std::vector<float> &out) const;
+    /// Bytes of one step as readStep returns it (voxelCount() floats).
+    std::size_t stepBytes() const;
     VolumeGrid readVolume(int t) const;
+    /// The approximations and assumptions made reading the file ("no x/y or lon/lat
+    /// coordinates found: unit spacing (1 m) assumed", ...): commands print them as
+    /// warnings (printDatasetWarnings); `info` lists every note of layout().
+    const std::vector<std::string> &warnings() const;
 
     // -- what `lakecast info` reports --
     const FieldLayout &layout() const;
@@ -102,5 +119,9 @@ class Dataset {
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };
+
+/// Prints data.warnings() to err as "lakecast: warning: FILE: ..." lines, each once per
+/// process (commands that open the same file several times warn once).
+void printDatasetWarnings(const Dataset &data, std::ostream &err);
 
 }  // namespace lakecast

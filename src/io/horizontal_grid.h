@@ -1,0 +1,30 @@
+// horizontal_grid.h -- the field's columns in lake-local metres: projected x/y, regular
+// lon/lat or curvilinear 2D lon/lat (approximated by a regular grid), and the CRS.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "src/io/netcdf_file.h"
+
+namespace lakecast {
+
+/// What horizontalGrid() found; GridGeometry's horizontal part plus how it was read.
+struct HorizontalGrid {
+    int nx = 0, ny = 0;
+    float dx = 1.f, dy = 1.f, x0 = 0.f, y0 = 0.f;
+    double originX = 0.0, originY = 0.0;
+    std::string crsWkt;       // WKT (or "EPSG:n"); "" = unknown
+    std::string crsName;      // short name for `info`
+    std::string description;  // e.g. "projected x/y ('x', 'y', m)"
+    bool curvilinear = false, geographic = false;
+    bool flipX = false, flipY = false;  // file rows/columns run west / south-to-north reversed
+    std::vector<std::string> notes;     // approximations, for the user
+};
+
+/// The horizontal grid of a field whose (y, x) dimensions are yDim, xDim (sizes ny, nx).
+/// Throws lakecast::Error for coordinates that are not finite or not strictly monotonic.
+HorizontalGrid horizontalGrid(const NcFile &file, const NcVar &field, const std::string &yDim,
+                              const std::string &xDim, int ny, int nx);
+
+}  // namespace lakecast

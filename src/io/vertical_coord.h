@@ -1,0 +1,46 @@
+// vertical_coord.h -- the layer dimension as depth fractions (ocean sigma, ROMS
+// s-coordinate) or fixed depths (z-levels), k = 0 at the surface.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "render/volume_grid.h"
+#include "src/io/netcdf_file.h"
+
+namespace lakecast {
+
+/// The layer dimension's coordinate variable and its CF attributes (read before the
+/// bathymetry, whose variable the formula_terms may name).
+struct VerticalTerms {
+    std::string layerDim;
+    const NcVar *coord = nullptr;  // nullptr = no coordinate variable
+    std::string standardName, positive, units;
+    std::vector<float> values;
+    std::map<std::string, std::string> formulaTerms;  // e.g. {"sigma": "sigma", "depth": "h"}
+    std::string formulaDepth() const;
+};
+
+VerticalTerms verticalTerms(const NcFile &file, const std::string &layerDim);
+
+struct VerticalCoord {
+    VerticalKind kind = VerticalKind::Sigma;
+    std::vector<float> levels;   // GridGeometry::levels, strictly increasing
+    bool flipK = false;          // the file's layers run from the bed up
+    bool blankBelowBed = false;  // z-levels: centres below the bed are blank
+    std::string description;
+    std::vector<std::string> notes;
+};
+
+/// The levels of nk layers; medianDepth (m) is used by the ROMS s-coordinate. Throws
+/// lakecast::Error for sigma outside [-1, 0] (or [0, 1]), and layer values that are not
+/// strictly monotonic.
+VerticalCoord verticalCoord(const NcFile &file, const VerticalTerms &terms, int nk,
+                            float medianDepth);
+
+/// The nominal column depth used when the file has no bathymetry: 1 m for sigma, the
+/// bottom of the deepest layer for z-levels.
+float nominalDepth(const VerticalCoord &v);
+
+}  // namespace lakecast
