@@ -11,6 +11,7 @@ target_link_libraries(lakecast_geometry_cgal PRIVATE CGAL::CGAL glm::glm lakecas
 set_target_properties(lakecast_geometry_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(lakecast_geometry STATIC
+    atomic_file.cpp
     shoreline.cpp
     mask_outline.cpp
     bathymetry.cpp

@@ -1,52 +1,17 @@
-// shell_mesh.cpp -- ShellMesh printing and PLY / OBJ export (temp file, then rename).
+// shell_mesh.cpp -- ShellMesh printing and PLY / OBJ export (through AtomicFile).
 #include "geometry/shell_mesh.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 
 namespace lakecast {
 
 namespace {
-
-/// Opens `path + ".tmp"` for writing; commit() renames it into place, otherwise the
-/// destructor removes it (no half-written outputs).
-class TempFile {
-  public:
-    explicit TempFile(const std::string &path, bool binary)
-        : m_path(path),
-          m_tmp(path + ".tmp"),
-          m_out(m_tmp, binary ? std::ios::binary | std::ios::out : std::ios::out) {
-        if (!m_out) throw Error(path + ": cannot open for writing");
-    }
-    ~TempFile() {
-        if (!m_done) {
-            m_out.close();
-            std::remove(m_tmp.c_str());
-        }
-    }
-    std::ofstream &out() { return m_out; }
-    void commit() {
-        m_out.flush();
-        const bool ok = bool(m_out);
-        m_out.close();
-        if (!ok || std::rename(m_tmp.c_str(), m_path.c_str()) != 0) {
-            std::remove(m_tmp.c_str());
-            m_done = true;
-            throw Error(m_path + ": write failed (disk full or not writable?)");
-        }
-        m_done = true;
-    }
-
-  private:
-    std::string m_path, m_tmp;
-    std::ofstream m_out;
-    bool m_done = false;
-};
 
 void surfaceColour(Surface s, unsigned char rgb[3]) {
     switch (s) {
@@ -86,8 +51,8 @@ std::ostream &operator<<(std::ostream &os, const ShellMesh &m) {
 }
 
 void writePly(const std::string &path, const ShellMesh &mesh, bool ascii) {
-    TempFile f(path, !ascii);
-    auto &o = f.out();
+    AtomicFile f(path);
+    auto &o = f.stream();
     o << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
       << "comment lakecast lake shell: lake-local metres, z up, water surface z = 0, "
          "bed z = -depth * exaggeration\n"
@@ -128,8 +93,8 @@ void writePly(const std::string &path, const ShellMesh &mesh, bool ascii) {
 }
 
 void writeObj(const std::string &path, const ShellMesh &mesh) {
-    TempFile f(path, false);
-    auto &o = f.out();
+    AtomicFile f(path);
+    auto &o = f.stream();
     o << "# lakecast lake shell: lake-local metres, z up, water surface z = 0, bed z = "
          "-depth * exaggeration (exaggeration "
       << mesh.exaggeration << ")\n";

@@ -1,5 +1,6 @@
 #include "render/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 
 namespace lakecast {
@@ -21,7 +23,16 @@ std::string lowerExtension(const std::string &path) {
 
 }  // namespace
 
-void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetadata &metadata) {
+void checkImagePath(const std::string &path) {
+    const std::string ext = lowerExtension(path);
+    if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
+        throw Error(path + ": unsupported image extension '" + ext +
+                    "'; expected .png, .exr, .tif or .tiff");
+    checkOutputPath(path);
+}
+
+std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffer &fb,
+                                       const ImageMetadata &metadata) {
     const std::string ext = lowerExtension(path);
     const bool png = ext == ".png", exr = ext == ".exr", tif = ext == ".tif" || ext == ".tiff";
     if (!png && !exr && !tif)
@@ -52,26 +63,27 @@ void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetad
         }
     }
 
-    const std::filesystem::path target(path);
-    if (target.has_parent_path() && !std::filesystem::is_directory(target.parent_path()))
-        throw Error(path + ": output folder '" + target.parent_path().string() +
-                    "' does not exist");
-    const std::string tmp =
-        (target.parent_path() / ("." + target.filename().string() + ".tmp" + ext)).string();
+    // Encode into memory (OIIO's file writers do not report every write error, e.g. PNG
+    // on a full disk); the bytes then go to disk through the checked atomic writer.
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
     auto out = OIIO::ImageOutput::create(path);
     if (!out) throw Error(path + ": cannot create an image writer: " + OIIO::geterror());
-    if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) ||
-        !out->close()) {
-        const std::string why = out->geterror();
-        std::remove(tmp.c_str());
-        throw Error(path + ": cannot write image: " + why);
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, target, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw Error(path + ": cannot move the finished image into place: " + ec.message());
-    }
+    if (!out->supports("ioproxy") || !out->set_ioproxy(&proxy))
+        throw Error(path + ": the image writer cannot encode into memory");
+    if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) ||
+        !out->close())
+        throw Error(path + ": cannot encode image: " + out->geterror());
+    out.reset();
+    if (bytes.size() < 8) throw Error(path + ": the image encoder produced no data");
+    return bytes;
+}
+
+void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetadata &metadata) {
+    checkImagePath(path);
+    const std::vector<unsigned char> bytes = encodeImage(path, fb, metadata);
+    writeFileAtomically(
+        path, std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size()));
 }
 
 Framebuffer readImage(const std::string &path) {

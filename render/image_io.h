@@ -13,10 +13,21 @@ namespace lakecast {
 using ImageMetadata = std::vector<std::pair<std::string, std::string>>;
 
 /// Writes by extension: .png 8-bit sRGB (straight alpha), .exr 32-bit float linear
-/// premultiplied, .tif/.tiff 16-bit sRGB. Writes to a temporary name in the same
-/// folder, then renames, so a failure never leaves a half-written file.
-/// Throws lakecast::Error for an unsupported extension or an unwritable path.
+/// premultiplied, .tif/.tiff 16-bit sRGB. Encodes in memory, then writes through
+/// writeFileAtomically (geometry/atomic_file.h): a failure never leaves a half-written
+/// file or replaces an earlier one. Throws lakecast::Error for an unsupported extension,
+/// an unwritable path or a failed write (with the system's reason).
 void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetadata &metadata = {});
+
+/// Checks, writing nothing, that writeImage(path, ...) could write: a supported extension
+/// and a writable folder (checkOutputPath). Throws lakecast::Error otherwise.
+void checkImagePath(const std::string &path);
+
+/// The encoded file bytes writeImage would write (format by the extension of `path`;
+/// nothing is written). For commands that write several outputs as one step
+/// (writeFilesAtomically).
+std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffer &fb,
+                                       const ImageMetadata &metadata = {});
 
 /// Reads an image written by writeImage (or any OIIO-readable file) back into linear,
 /// premultiplied RGBA. Throws lakecast::Error if it cannot be read.

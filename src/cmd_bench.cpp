@@ -17,6 +17,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "render/marcher.h"
 #include "render/render_frame.h"
@@ -150,8 +151,7 @@ void addBenchCommand(CLI::App &app) {
         if (opt->output.empty()) {
             std::cout << js.str();
         } else {
-            std::ofstream out(opt->output);
-            if (!(out << js.str())) throw Error("-o " + opt->output + ": cannot write");
+            writeFileAtomically(opt->output, js.str());
         }
     });
 }

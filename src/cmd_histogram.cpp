@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "render/chart.h"
 #include "render/image_io.h"
@@ -34,6 +35,12 @@ void applyFrame(TfSettings &tf, int frame, bool scopeGiven) {
 void runHistogram(const HistogramArgs &a, bool scopeGiven) {
     TfSettings tf = a.tf;
     applyFrame(tf, a.frame, scopeGiven);
+    // Every output is checked before the work and written together at the end, so a bad
+    // --csv never leaves -o replaced.
+    checkImagePath(a.output);
+    if (!a.csv.empty()) checkOutputPath(a.csv);
+    if (!a.csv.empty() && a.csv == a.output)
+        throw Error("--csv " + a.csv + ": the same file as -o; choose two names");
     const std::string path = a.data.empty() ? demoDatasetPath() : a.data;
     const Dataset data = Dataset::open(path, DatasetOptions{tf.variable, {}, {}});
     const TfSetup setup = buildTfSetup(data, tf);
@@ -56,10 +63,10 @@ void runHistogram(const HistogramArgs &a, bool scopeGiven) {
     o.yLabel = "Voxels (frequency F_i)";
     const Palette pal = setup.palette;
     o.barPalette = &pal;
-    writeImage(a.output, drawHistogramChart(h, font, o),
-               {{"lakecast:command", "histogram"},
-                {"lakecast:data", path},
-                {"lakecast:variable", v.name}});
+    const std::vector<unsigned char> png = encodeImage(a.output, drawHistogramChart(h, font, o),
+                                                       {{"lakecast:command", "histogram"},
+                                                        {"lakecast:data", path},
+                                                        {"lakecast:variable", v.name}});
 
     // CSV and table
     std::ostringstream csv;
@@ -76,7 +83,10 @@ void runHistogram(const HistogramArgs &a, bool scopeGiven) {
         std::printf("%4d %14.6g %14.6g %12llu %7.2f%%\n", i, h.binLo(i), h.binHi(i),
                     (unsigned long long)h.counts[i], 100.0 * frac);
     }
-    if (!a.csv.empty()) writeTextFileAtomic(a.csv, csv.str());
+    std::vector<std::pair<std::string, std::string>> files{
+        {a.output, std::string(png.begin(), png.end())}};
+    if (!a.csv.empty()) files.emplace_back(a.csv, csv.str());
+    writeFilesAtomically(files);
     std::printf("wrote %s%s%s\n", a.output.c_str(), a.csv.empty() ? "" : " and ", a.csv.c_str());
 }
 

@@ -33,6 +33,7 @@ void addRenderCommand(CLI::App &app) {
             std::cout << sceneToToml(scene);
             return;
         }
+        if (trace->empty()) checkImagePath(scene.output);  // before the work, not after
         const auto t0 = std::chrono::steady_clock::now();
         ScenePipeline pipeline(scene, *quiet ? nullptr : &std::cerr);
         if (!trace->empty()) {

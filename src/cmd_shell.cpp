@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
@@ -67,6 +68,7 @@ void addShellCommand(CLI::App &app) {
         for (auto &c : ext) c = char(std::tolower((unsigned char)c));
         if (ext != ".ply" && ext != ".obj")
             throw Error("-o " + a->output + ": expected a .ply or .obj file name");
+        checkOutputPath(a->output);  // before the work, not after
         const Dataset ds = Dataset::open(path, DatasetOptions{{}, {}, a->depthVariable});
         const LakeShell shell = buildLakeShellForGrid(ds.grid(), opt);
         writeShellMesh(a->output, shell.mesh);

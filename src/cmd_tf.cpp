@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "render/chart.h"
 #include "render/image_io.h"
@@ -31,6 +32,13 @@ void runTf(const TfArgs &a, bool scopeGiven) {
         tf.scope = "frame";
         tf.frame = a.frame;
     }
+    // Every output is checked before the work and written together at the end.
+    checkImagePath(a.output);
+    for (const std::string *o : {&a.json, &a.metrics})
+        if (!o->empty()) checkOutputPath(*o);
+    if ((!a.json.empty() && a.json == a.output) || (!a.metrics.empty() && a.metrics == a.output) ||
+        (!a.json.empty() && a.json == a.metrics))
+        throw Error("tf: -o, --json and --metrics name the same file; choose distinct names");
     const std::string path = a.data.empty() ? demoDatasetPath() : a.data;
     const Dataset data = Dataset::open(path, DatasetOptions{tf.variable, {}, {}});
     const TfSetup setup = buildTfSetup(data, tf);
@@ -41,9 +49,11 @@ void runTf(const TfArgs &a, bool scopeGiven) {
     BandImageOptions o;
     o.xLabel = variableTitle(setup.variable);
     if (t.kind() == TfKind::Frequency) o.xLabel += "   (marks: bin boundaries at S_i)";
-    writeImage(
+    const std::vector<unsigned char> band = encodeImage(
         a.output, drawTfBandImage(t, font, o),
         {{"lakecast:command", "tf"}, {"lakecast:tf", toString(t.kind())}, {"lakecast:data", path}});
+    std::vector<std::pair<std::string, std::string>> files{
+        {a.output, std::string(band.begin(), band.end())}};
 
     std::printf("%s TF on %s, %s: range [%s, %s], N = %d, P = %d, palette %s\n",
                 toString(t.kind()).c_str(), variableTitle(setup.variable).c_str(),
@@ -65,9 +75,10 @@ void runTf(const TfArgs &a, bool scopeGiven) {
                 m.meanDeltaE);
             if (m.tf == toString(t.kind())) mine = &m;
         }
-        if (!a.metrics.empty()) writeMetricsJson(a.metrics, setup, all);
+        if (!a.metrics.empty()) files.emplace_back(a.metrics, metricsJson(setup, all));
     }
-    if (!a.json.empty()) writeTextFileAtomic(a.json, tfJsonWithContext(t, setup, mine));
+    if (!a.json.empty()) files.emplace_back(a.json, tfJsonWithContext(t, setup, mine));
+    writeFilesAtomically(files);
     std::printf("wrote %s%s%s\n", a.output.c_str(), a.json.empty() ? "" : " and ", a.json.c_str());
 }
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 
 namespace lakecast {
@@ -66,21 +67,7 @@ void writeHtmlReport(const std::string &path, const std::string &title, const st
     }
     html << "</body>\n</html>\n";
 
-    const std::filesystem::path target(path);
-    const std::filesystem::path tmp =
-        target.parent_path() / ("." + target.filename().string() + ".tmp");
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        if (!out) throw Error(path + ": cannot write the report");
-        out << html.str();
-        if (!out.flush()) throw Error(path + ": cannot write the report");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, target, ec);
-    if (ec) {
-        std::remove(tmp.string().c_str());
-        throw Error(path + ": cannot move the report into place: " + ec.message());
-    }
+    writeFileAtomically(path, html.str());
 }
 
 }  // namespace lakecast

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "src/scene.h"
 
@@ -176,8 +177,7 @@ std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
     return tfToJson(tf, extra);
 }
 
-void writeMetricsJson(const std::string &path, const TfSetup &setup,
-                      const std::vector<ColourMetrics> &metrics) {
+std::string metricsJson(const TfSetup &setup, const std::vector<ColourMetrics> &metrics) {
     std::ostringstream os;
     os << "{\n  " << contextMembers(setup) << ",\n";
     os << "  \"range\": [" << jsonNumber(setup.histogram.lo) << ", "
@@ -200,34 +200,16 @@ void writeMetricsJson(const std::string &path, const TfSetup &setup,
             beats = beats && freq->distinctColoursTopBin > m.distinctColoursTopBin &&
                     freq->meanDeltaE > m.meanDeltaE;
     os << "  \"frequency_beats_others\": " << (beats ? "true" : "false") << "\n}\n";
-    writeTextFileAtomic(path, os.str());
+    return os.str();
+}
+
+void writeMetricsJson(const std::string &path, const TfSetup &setup,
+                      const std::vector<ColourMetrics> &metrics) {
+    writeTextFileAtomic(path, metricsJson(setup, metrics));
 }
 
 void writeTextFileAtomic(const std::string &path, const std::string &text) {
-    namespace fs = std::filesystem;
-    const fs::path target(path);
-    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir))
-        throw Error(path + ": cannot write: folder '" + dir.string() + "' does not exist");
-    const fs::path tmp =
-        dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
-    {
-        std::ofstream f(tmp, std::ios::binary);
-        if (!f) throw Error(path + ": cannot write (permission?)");
-        f << text;
-        f.close();
-        if (!f) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw Error(path + ": write failed (disk full?)");
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(path + ": cannot rename the temporary file into place");
-    }
+    writeFileAtomically(path, text);
 }
 
 }  // namespace lakecast

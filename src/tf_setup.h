@@ -76,6 +76,8 @@ std::vector<ColourMetrics> computeAllTfMetrics(const TfSetup &setup);
 /// "frequency": {...}, "frequency_beats_others": bool} to path (atomically).
 void writeMetricsJson(const std::string &path, const TfSetup &setup,
                       const std::vector<ColourMetrics> &metrics);
+/// The text writeMetricsJson writes.
+std::string metricsJson(const TfSetup &setup, const std::vector<ColourMetrics> &metrics);
 
 /// The JSON of DESIGN 3 for one TF plus "variable", "units", "scope" and "metrics".
 std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
@@ -84,7 +86,7 @@ std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
 /// "chla (ug/L)" from the variable's long name / name and units.
 std::string variableTitle(const VariableSummary &v, bool preferLongName = false);
 
-/// Writes text to path via a temporary file and a rename; lakecast::Error on failure.
+/// Writes text to path atomically (writeFileAtomically); lakecast::Error on failure.
 void writeTextFileAtomic(const std::string &path, const std::string &text);
 
 }  // namespace lakecast

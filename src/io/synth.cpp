@@ -13,10 +13,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <vector>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "src/app_paths.h"
 
@@ -212,14 +212,7 @@ void writeShoreline(const Outline &o, const std::string &source, const std::stri
     }
     if (multi) s += " ]";
     s += " }\n}\n]\n}\n";
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        if (!f) throw Error("'" + tmp + "': cannot write");
-        f << s;
-        if (!f) throw Error("'" + tmp + "': write failed");
-    }
-    fs::rename(tmp, path);
+    writeFileAtomically(path, s);
 }
 
 std::string utm50nWkt() {
@@ -447,11 +440,11 @@ SynthReport writeDemoData(const SynthOptions &o) {
     }
 
     // --- write the NetCDF-4 file (temporary name, then rename) ---
-    const std::string tmp = rep.datasetPath + ".tmp";
+    AtomicFile file(rep.datasetPath);  // netCDF writes the unique temporary by name
     {
         NcWriter w;
-        w.path = tmp;
-        w.check(nc_create(tmp.c_str(), NC_NETCDF4 | NC_CLOBBER, &w.id), "create");
+        w.path = rep.datasetPath;
+        w.check(nc_create(file.tempPath().c_str(), NC_NETCDF4 | NC_CLOBBER, &w.id), "create");
         int dT, dK, dY, dX;
         w.check(nc_def_dim(w.id, "time", NC_UNLIMITED, &dT), "dim time");
         w.check(nc_def_dim(w.id, "sigma", std::size_t(nk), &dK), "dim sigma");
@@ -567,7 +560,7 @@ SynthReport writeDemoData(const SynthOptions &o) {
         w.check(nc_close(w.id), "close");
         w.id = -1;
     }
-    fs::rename(tmp, rep.datasetPath);
+    file.commit(8);
     return rep;
 }
 
