@@ -70,6 +70,7 @@ void addShellCommand(CLI::App &app) {
             throw Error("-o " + a->output + ": expected a .ply or .obj file name");
         checkOutputPath(a->output);  // before the work, not after
         const Dataset ds = Dataset::open(path, DatasetOptions{{}, {}, a->depthVariable});
+        printDatasetWarnings(ds, std::cerr);
         const LakeShell shell = buildLakeShellForGrid(ds.grid(), opt);
         writeShellMesh(a->output, shell.mesh);
         if (a->json) {

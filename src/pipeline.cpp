@@ -5,6 +5,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <iostream>
 #include <ostream>
 #include <sstream>
 
@@ -104,6 +105,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
         *log << "data      " << m.dataPath << ": " << m.data.variable().name << " on " << grid.nx
              << " x " << grid.ny << " x " << grid.nk << ", " << m.data.timeCount()
              << " time steps\n";
+    printDatasetWarnings(m.data, std::cerr);  // approximations: always, even when quiet
     if (scene.timeStep >= m.data.timeCount())
         throw Error("data.time: step " + std::to_string(scene.timeStep) + " requested, but " +
                     m.dataPath + " has " + std::to_string(m.data.timeCount()) + " time steps (0.." +

@@ -262,6 +262,7 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     l.flippedK = vc.flipK;
     l.verticalDescription = vc.description;
     m.blankBelowBed = vc.blankBelowBed;
+    m.inform(vc.info);
     m.warn(vc.notes);
     if (l.depthVariable.empty()) {
         // No bathymetry: give water columns a nominal depth so the geometry is usable.

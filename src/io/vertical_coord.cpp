@@ -132,8 +132,8 @@ VerticalCoord verticalCoord(const NcFile &f, const VerticalTerms &t, int nk, flo
             "ocean_sigma_coordinate '" + c->name + "', " + std::to_string(nk) + " layers";
         const auto eta = t.formulaTerms.find("eta");
         if (eta != t.formulaTerms.end())
-            out.notes.push_back("sigma: the free surface '" + eta->second +
-                                "' is taken as 0 (depth fraction = -sigma)");
+            out.info.push_back("sigma: the free surface '" + eta->second +
+                               "' is taken as 0 (depth fraction = -sigma)");
     } else if (c && allFinite && !sn.empty() && isSigmaLikeName(sn)) {
         uniform("vertical coordinate '" + c->name + "' (" + sn + ") is not supported");
         checkMonotonic = false;

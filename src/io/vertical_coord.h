@@ -30,7 +30,8 @@ struct VerticalCoord {
     bool flipK = false;          // the file's layers run from the bed up
     bool blankBelowBed = false;  // z-levels: centres below the bed are blank
     std::string description;
-    std::vector<std::string> notes;
+    std::vector<std::string> notes;  // approximations (warnings)
+    std::vector<std::string> info;   // interpretations for `info` (free surface as 0)
 };
 
 /// The levels of nk layers; medianDepth (m) is used by the ROMS s-coordinate. Throws
