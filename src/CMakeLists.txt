@@ -6,6 +6,7 @@ add_library(lakecast_io STATIC
     io/netcdf_file.cpp
     io/cf_roles.cpp
     io/grid_columns.cpp
+    io/crs.cpp
     io/horizontal_grid.cpp
     io/water_columns.cpp
     io/vertical_coord.cpp

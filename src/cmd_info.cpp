@@ -214,7 +214,10 @@ void printText(const Dataset &ds, const InfoOptions &o) {
     out << "  local origin: (" << num(g.originX, 10) << ", " << num(g.originY, 10)
         << ") in the CRS; cell (0,0) at local (" << num(g.x0) << ", " << num(g.y0) << ") m\n";
     out << "  CRS: " << (l.crsName.empty() ? (g.crsWkt.empty() ? "unknown" : g.crsWkt) : l.crsName)
-        << (l.curvilinear || l.geographic ? " (derived from lon/lat, WGS 84 assumed)" : "") << "\n";
+        << (l.curvilinear || l.geographic ? " (lake-local frame derived from lon/lat)" : "")
+        << "\n";
+    out << "  CRS of the file: " << (l.fileCrsName.empty() ? "unknown" : l.fileCrsName)
+        << (l.crsSource.empty() ? "" : ", from " + l.crsSource) << "\n";
     out << "  vertical: " << verticalKind(g) << " -- " << l.verticalDescription
         << (l.flippedK ? "  [layers flipped: file runs bed to surface]" : "") << "\n";
     out << "    " << (g.vertical == VerticalKind::Sigma ? "depth fractions" : "depths (m)")
@@ -270,6 +273,7 @@ void printFileOnly(const FileSummary &f, const std::string &why, const InfoOptio
     if (o.json) {
         out << "{\n  \"path\": " << jsonString(f.path)
             << ",\n  \"field\": null,\n  \"error\": " << jsonString(why)
+            << ",\n  \"unsupported_grid\": " << jsonString(f.unsupportedGrid)
             << ",\n  \"dimensions\": [";
         for (std::size_t d = 0; d < f.dimensions.size(); ++d)
             out << (d ? ", " : "") << "{\"name\": " << jsonString(f.dimensions[d].name)
@@ -293,8 +297,13 @@ void printFileOnly(const FileSummary &f, const std::string &why, const InfoOptio
     out << "\ndimensions\n";
     for (const auto &d : f.dimensions)
         out << "  " << d.name << " = " << d.length << (d.unlimited ? " (unlimited)" : "") << "\n";
-    out << "\nfield\n  none: lakecast renders 3D/4D fields (time?, layer, y, x); this file has "
-           "none\n";
+    if (!f.unsupportedGrid.empty())
+        out << "\nfield\n  none: this file is " << f.unsupportedGrid
+            << "; not supported yet: lakecast renders structured 3D/4D fields (time?, layer, "
+               "y, x)\n";
+    else
+        out << "\nfield\n  none: lakecast renders 3D/4D fields (time?, layer, y, x); this file "
+               "has none\n";
     printVariables(out, f.variables, "", o.noRanges);
 }
 
@@ -364,6 +373,8 @@ void printJson(const Dataset &ds, const InfoOptions &o) {
         << ", \"k\": " << (l.flippedK ? "true" : "false") << "}"
         << ",\n    \"crs_name\": " << jsonString(l.crsName)
         << ",\n    \"crs_wkt\": " << jsonString(g.crsWkt)
+        << ",\n    \"file_crs\": " << jsonString(l.fileCrsName)
+        << ", \"crs_source\": " << jsonString(l.crsSource)
         << ",\n    \"vertical\": " << jsonString(verticalKind(g))
         << ", \"vertical_description\": " << jsonString(l.verticalDescription)
         << ",\n    \"levels\": [";
@@ -421,8 +432,10 @@ void addInfoCommand(CLI::App &app) {
             opened.emplace(Dataset::open(path, opts->dataset));
         } catch (const Error &e) {
             // No renderable field and none asked for: still describe the file.
+            const std::string why = e.what();
             if (!opts->dataset.variable.empty() ||
-                std::string(e.what()).find("no 3D or 4D field") == std::string::npos)
+                (why.find("no 3D or 4D field") == std::string::npos &&
+                 why.find("unstructured") == std::string::npos))
                 throw;
             printFileOnly(Dataset::summarizeFile(path, !opts->noRanges), e.what(), *opts);
             std::cout.flush();

@@ -9,6 +9,7 @@ add_executable(lakecast_tests
     io/test_synth.cpp
     io/test_cli_io.cpp
     io/test_bad_files.cpp
+    io/test_crs.cpp
     # -- geometry (shoreline, shell, intervals, Embree)
     geometry/test_shoreline.cpp
     geometry/test_shell_builder.cpp

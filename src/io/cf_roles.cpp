@@ -188,6 +188,48 @@ std::string availableFields(const NcFile &f) {
     return r;
 }
 
+std::string unstructuredMesh(const NcFile &f) {
+    for (const auto &v : f.variables())
+        if (f.attLower(v, "cf_role") == "mesh_topology")
+            return "an unstructured UGRID mesh ('" + v.name + "', topology_dimension " +
+                   f.attAsText(v, "topology_dimension") + ")";
+    // 1-D horizontal positions on a dimension that is not their own (lon(node), x(node)).
+    for (const auto &v : f.variables()) {
+        if (v.dims.size() != 1 || v.dims[0] == v.name || !ncIsNumeric(v.type)) continue;
+        const std::string sn = f.attLower(v, "standard_name");
+        const std::string u = f.attText(v, "units");
+        const std::string ln = lowerCase(v.name);
+        const bool xName = ln == "x" || (ln.size() > 2 && ln.compare(ln.size() - 2, 2, "_x") == 0);
+        const bool position = sn == "longitude" || sn == "projection_x_coordinate" ||
+                              isDegreesEast(u) || (metresPerUnit(u) > 0 && xName);
+        if (!position) continue;
+        const std::string &node = v.dims[0];
+        // The most field-like variable on those points: with units, floating point, most dims.
+        const NcVar *best = nullptr;
+        int bestScore = -1;
+        for (const auto &d : f.variables()) {
+            if (d.dims.size() < 2 || !ncIsNumeric(d.type)) continue;
+            if (std::find(d.dims.begin(), d.dims.end(), node) == d.dims.end()) continue;
+            const int score =
+                4 * f.hasAtt(d, "units") + 2 * ncIsFloating(d.type) + int(d.dims.size());
+            if (score > bestScore) {
+                bestScore = score;
+                best = &d;
+            }
+        }
+        if (best) {
+            const NcVar &d = *best;
+            std::string kind = "unstructured mesh";
+            if (f.find("nv") && f.find("siglay")) kind = "unstructured (triangular, FVCOM) mesh";
+            if (startsWith(node, "nSCHISM")) kind = "unstructured (SCHISM) mesh";
+            return "an " + kind + ": '" + v.name + "' gives one position per '" + node + "' (" +
+                   std::to_string(v.shape[0]) + " points) and fields such as '" + d.name + "' " +
+                   joinDims(d.dims) + " live on those points, not on a (y, x) grid";
+        }
+    }
+    return {};
+}
+
 FieldChoice chooseField(const NcFile &f, const std::string &name) {
     FieldChoice c;
     if (!name.empty()) {
@@ -211,7 +253,13 @@ FieldChoice chooseField(const NcFile &f, const std::string &name) {
             throw Error(f.where(v->name) + ": expected a numeric field, found type " +
                         ncTypeName(v->type));
         std::string why;
-        if (!assignRoles(f, *v, c.roles, why)) throw Error(f.where(v->name) + ": " + why);
+        if (!assignRoles(f, *v, c.roles, why)) {
+            const std::string mesh = unstructuredMesh(f);
+            if (!mesh.empty())
+                why += "; the file is " + mesh +
+                       ", which lakecast does not support yet (structured grids only)";
+            throw Error(f.where(v->name) + ": " + why);
+        }
         c.field = v;
         return c;
     }
@@ -229,6 +277,10 @@ FieldChoice chooseField(const NcFile &f, const std::string &name) {
         }
     }
     if (!c.field) {
+        const std::string mesh = unstructuredMesh(f);
+        if (!mesh.empty())
+            throw Error(f.where() + ": expected a structured grid (time?, layer, y, x), found " +
+                        mesh + "; unstructured meshes are not supported yet");
         const auto d = dataVariables(f);
         std::string list;
         for (std::size_t i = 0; i < d.size(); ++i) list += (i ? ", " : "") + d[i];

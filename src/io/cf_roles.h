@@ -51,6 +51,11 @@ struct FieldChoice {
 /// the best-scoring 3D/4D field. Throws lakecast::Error listing the available fields.
 FieldChoice chooseField(const NcFile &file, const std::string &name);
 
+/// When the file holds an unstructured mesh (UGRID mesh_topology, or FVCOM / SCHISM
+/// style: 1-D positions per node and fields on that node dimension), a description of
+/// it ("an unstructured mesh: ..."); "" otherwise.
+std::string unstructuredMesh(const NcFile &file);
+
 /// "a(t, k, y, x), ...; other data variables: ..." as listed in error messages.
 std::string availableFields(const NcFile &file);
 std::vector<std::string> dataVariables(const NcFile &file);

@@ -237,6 +237,8 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     g.originY = h.originY;
     g.crsWkt = h.crsWkt;
     l.crsName = h.crsName;
+    l.fileCrsName = h.fileCrsName;
+    l.crsSource = h.crsSource;
     l.horizontalDescription = h.description;
     l.curvilinear = h.curvilinear;
     l.geographic = h.geographic;
@@ -378,6 +380,7 @@ FileSummary Dataset::summarizeFile(const std::string &path, bool withRanges) {
         if (withRanges) computeRange(f, v, vs);
         s.variables.push_back(std::move(vs));
     }
+    s.unsupportedGrid = unstructuredMesh(f);
     return s;
 }
 

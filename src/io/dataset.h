@@ -47,7 +47,9 @@ struct FieldLayout {
     std::string verticalDescription;            // e.g. "ocean_sigma_coordinate 'sigma'"
     std::string horizontalDescription;          // e.g. "projected x/y (m)"
     std::string timeUnits, calendar;
-    std::string crsName;       // short CRS name (from the WKT), "" = unknown
+    std::string crsName;       // the lake-local frame's CRS, short name; "" = unknown
+    std::string fileCrsName;   // the CRS of the file's coordinates; "" = unknown
+    std::string crsSource;     // where fileCrsName came from, e.g. "grid_mapping 'crs': crs_wkt"
     bool curvilinear = false;  // 2D lon/lat approximated by a regular grid (see notes)
     bool geographic = false;   // lon/lat degrees converted to metres (local equirectangular)
     bool flippedY = false, flippedX = false, flippedK = false;
@@ -61,6 +63,7 @@ struct FileSummary {
     std::vector<DimensionSummary> dimensions;
     std::vector<AttributeSummary> globalAttributes;
     std::vector<VariableSummary> variables;
+    std::string unsupportedGrid;  // e.g. "an unstructured (triangular, FVCOM) mesh: ..."
 };
 
 /// An open CF NetCDF file and one chosen scalar field on a (time, layer, y, x) grid.

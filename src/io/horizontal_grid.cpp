@@ -11,6 +11,7 @@
 
 #include "geometry/error.h"
 #include "src/io/cf_roles.h"
+#include "src/io/crs.h"
 #include "src/io/grid_columns.h"
 
 namespace lakecast {
@@ -184,39 +185,6 @@ bool fromCoordinates(const NcFile &f, HorizontalGrid &h, const NcVar &cx, const 
     return false;
 }
 
-/// The CRS named by the field's grid_mapping (crs_wkt, spatial_ref or epsg_code).
-void gridMappingCrs(const NcFile &f, const NcVar &field, HorizontalGrid &h) {
-    const std::string gm = f.attText(field, "grid_mapping");
-    if (gm.empty()) return;
-    // "crs" or the CF-1.7 extended form "crs: x y"
-    const std::string name = gm.substr(0, gm.find_first_of(": "));
-    const NcVar *v = f.find(name);
-    if (!v) {
-        h.notes.push_back("grid_mapping variable '" + name + "' not found");
-        return;
-    }
-    std::string wkt = f.attText(*v, "crs_wkt");
-    if (wkt.empty()) wkt = f.attText(*v, "spatial_ref");
-    const std::string epsgAtt = f.attAsText(*v, "epsg_code");
-    const std::string epsg =
-        epsgAtt.empty() || epsgAtt.find(':') != std::string::npos ? epsgAtt : "EPSG:" + epsgAtt;
-    if (wkt.empty()) wkt = epsg;
-    if (wkt.empty()) {
-        h.notes.push_back("grid_mapping '" + name + "' (" + f.attText(*v, "grid_mapping_name") +
-                          ") has no crs_wkt, spatial_ref or epsg_code: CRS unknown");
-        return;
-    }
-    h.crsWkt = wkt;
-    const auto q = wkt.find('"');
-    if (q != std::string::npos) {
-        const auto e = wkt.find('"', q + 1);
-        h.crsName = wkt.substr(q + 1, e - q - 1);
-    } else {
-        h.crsName = wkt;
-    }
-    if (!epsg.empty() && h.crsName != epsg) h.crsName += " (" + epsg + ")";
-}
-
 }  // namespace
 
 HorizontalGrid horizontalGrid(const NcFile &f, const NcVar &field, const std::string &yDim,
@@ -278,7 +246,21 @@ HorizontalGrid horizontalGrid(const NcFile &f, const NcVar &field, const std::st
         h.description = "no horizontal coordinates (grid indices)";
         h.notes.push_back("no x/y or lon/lat coordinates found: unit spacing (1 m) assumed");
     }
-    gridMappingCrs(f, field, h);
+    const FileCrs crs = fileCrs(f, field, h.geographic || h.curvilinear);
+    h.fileCrsName = crs.name;
+    h.crsSource = crs.source;
+    h.notes.insert(h.notes.end(), crs.notes.begin(), crs.notes.end());
+    if (!crs.wkt.empty() && !h.geographic && !h.curvilinear) {
+        // Projected x/y: lake-local metres are in the file's CRS. (Lon/lat grids keep their
+        // local equirectangular frame; the file's geographic CRS is reported only.)
+        h.crsWkt = crs.wkt;
+        h.crsName = crs.name;
+        if (crs.geographic)
+            h.notes.push_back("the CRS (" + crs.name +
+                              ") is geographic but the coordinates are in metres: CRS ignored "
+                              "for reprojection");
+        if (crs.geographic) h.crsWkt.clear();
+    }
     return h;
 }
 

@@ -16,6 +16,8 @@ struct HorizontalGrid {
     double originX = 0.0, originY = 0.0;
     std::string crsWkt;       // WKT (or "EPSG:n"); "" = unknown
     std::string crsName;      // short name for `info`
+    std::string fileCrsName;  // the CRS the file's coordinates are in ("" = unknown)
+    std::string crsSource;    // where fileCrsName came from
     std::string description;  // e.g. "projected x/y ('x', 'y', m)"
     bool curvilinear = false, geographic = false;
     bool flipX = false, flipY = false;  // file rows/columns run west / south-to-north reversed

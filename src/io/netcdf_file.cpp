@@ -56,6 +56,8 @@ const char *ncTypeName(int t) {
 
 bool ncIsNumeric(int t) { return t != NC_CHAR && t != NC_STRING && t > NC_NAT && t <= NC_UINT64; }
 
+bool ncIsFloating(int t) { return t == NC_FLOAT || t == NC_DOUBLE; }
+
 bool ncFitsFloat(int t) {
     return t == NC_BYTE || t == NC_UBYTE || t == NC_SHORT || t == NC_USHORT || t == NC_FLOAT;
 }
@@ -328,6 +330,7 @@ NcFile::NcFile(const std::string &filePath) {
         throw Error("'" + filePath + "': cannot open as NetCDF: " + nc_strerror(st));
     }
     nc_inq_format(m_nc, &m_format);
+    m_global.id = NC_GLOBAL;
     int ndims = 0, nvars = 0, ngatts = 0, unlim = -1;
     check(nc_inq(m_nc, &ndims, &nvars, &ngatts, &unlim), "reading the header");
     std::vector<int> unlimIds(NC_MAX_DIMS);

@@ -48,6 +48,7 @@ struct Packing {
 
 const char *ncTypeName(int type);
 bool ncIsNumeric(int type);
+bool ncIsFloating(int type);  // float or double
 /// True for types whose every value a float holds exactly (byte, short, ushort, float).
 bool ncFitsFloat(int type);
 std::string joinDims(const std::vector<std::string> &dims);
@@ -74,6 +75,8 @@ class NcFile {
     void check(int status, const std::string &what) const;
 
     const NcVar *find(const std::string &name) const;
+    /// A pseudo-variable whose attributes are the global attributes.
+    const NcVar &globalVariable() const { return m_global; }
     /// The 1D coordinate variable of a dimension (same name), or nullptr.
     const NcVar *coordinateOf(const std::string &dim) const;
 
@@ -112,6 +115,7 @@ class NcFile {
     int m_nc = -1;
     int m_format = 0;
     std::vector<NcVar> m_vars;
+    NcVar m_global;
     std::vector<NcDim> m_dims;
     std::vector<NcAttribute> m_globals;
 };

@@ -1,0 +1,263 @@
+// crs.cpp -- the file's CRS through GDAL/OSR.
+#include "src/io/crs.h"
+
+#include <cpl_conv.h>
+#include <ogr_srs_api.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+
+#include "src/io/cf_roles.h"
+
+namespace lakecast {
+namespace {
+
+using Params = std::map<std::string, std::vector<double>>;
+
+struct Srs {
+    OGRSpatialReferenceH h = OSRNewSpatialReference(nullptr);
+    ~Srs() { OSRDestroySpatialReference(h); }
+    /// A PROJ string, "EPSG:n" or WKT (never a file name or URL: no file or network use).
+    bool set(const std::string &text) {
+        OSRSetAxisMappingStrategy(h, OAMS_TRADITIONAL_GIS_ORDER);
+        const std::size_t b = text.find_first_not_of(" \t\r\n");
+        if (b == std::string::npos) return false;
+        const std::string t = text.substr(b);
+        if (t[0] == '+') return OSRImportFromProj4(h, t.c_str()) == OGRERR_NONE;
+        if (t.size() > 5 && (t.compare(0, 5, "EPSG:") == 0 || t.compare(0, 5, "epsg:") == 0)) {
+            char *end = nullptr;
+            const long code = std::strtol(t.c_str() + 5, &end, 10);
+            return end && *end == '\0' && code > 0 &&
+                   OSRImportFromEPSG(h, int(code)) == OGRERR_NONE;
+        }
+        char *w = const_cast<char *>(t.c_str());
+        return OSRImportFromWkt(h, &w) == OGRERR_NONE;
+    }
+    std::string wkt() const {
+        char *w = nullptr;
+        std::string r;
+        if (OSRExportToWkt(h, &w) == OGRERR_NONE && w) r = w;
+        if (w) CPLFree(w);
+        return r;
+    }
+    std::string name() const {
+        const char *n = OSRGetName(h);
+        std::string r = n ? n : "";
+        if (r.empty() || r == "unknown") {
+            // A PROJ string of a known CRS (e.g. +proj=utm +zone=33): name it by its match.
+            int n = 0;
+            int *confidence = nullptr;
+            OGRSpatialReferenceH *m = OSRFindMatches(h, nullptr, &n, &confidence);
+            std::string matched;
+            if (m && n >= 1 && confidence && confidence[0] >= 70) {
+                const char *mn = OSRGetName(m[0]);
+                const char *auth = OSRGetAuthorityName(m[0], nullptr);
+                const char *code = OSRGetAuthorityCode(m[0], nullptr);
+                if (mn) matched = mn;
+                if (mn && auth && code) matched += std::string(" (") + auth + ":" + code + ")";
+            }
+            if (m) OSRFreeSRSArray(m);
+            if (confidence) CPLFree(confidence);
+            if (!matched.empty()) return matched;
+        }
+        const char *auth = OSRGetAuthorityName(h, nullptr);
+        const char *code = OSRGetAuthorityCode(h, nullptr);
+        if (auth && code) r += std::string(" (") + auth + ":" + code + ")";
+        return r;
+    }
+};
+
+std::string num(double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.12g", v);
+    return b;
+}
+
+bool has(const Params &p, const char *k) { return p.count(k) && !p.at(k).empty(); }
+double get(const Params &p, const char *k, double dflt) { return has(p, k) ? p.at(k)[0] : dflt; }
+
+std::string ellipsoid(const Params &p, std::string &note) {
+    if (has(p, "earth_radius")) return " +R=" + num(get(p, "earth_radius", 0));
+    if (has(p, "semi_major_axis") && has(p, "inverse_flattening"))
+        return " +a=" + num(get(p, "semi_major_axis", 0)) +
+               " +rf=" + num(get(p, "inverse_flattening", 0));
+    if (has(p, "semi_major_axis") && has(p, "semi_minor_axis"))
+        return " +a=" + num(get(p, "semi_major_axis", 0)) +
+               " +b=" + num(get(p, "semi_minor_axis", 0));
+    if (has(p, "semi_major_axis")) return " +R=" + num(get(p, "semi_major_axis", 0));
+    note = "the grid mapping names no ellipsoid: WGS 84 assumed";
+    return " +datum=WGS84";
+}
+
+std::string falseOrigin(const Params &p) {
+    return " +x_0=" + num(get(p, "false_easting", 0)) + " +y_0=" + num(get(p, "false_northing", 0));
+}
+
+std::string parallels(const Params &p) {
+    if (!has(p, "standard_parallel")) return {};
+    const auto &sp = p.at("standard_parallel");
+    return " +lat_1=" + num(sp[0]) + " +lat_2=" + num(sp.size() > 1 ? sp[1] : sp[0]);
+}
+
+std::string projFromParams(const std::string &gmn, const Params &p, std::string &why,
+                           std::string &note) {
+    const std::string lat0 = num(get(p, "latitude_of_projection_origin", 0));
+    const std::string lonCm = num(get(p, "longitude_of_central_meridian", 0));
+    const std::string lonPo = num(get(p, "longitude_of_projection_origin", 0));
+    std::string proj;
+    if (gmn == "polar_stereographic") {
+        const double lon = has(p, "straight_vertical_longitude_from_pole")
+                               ? get(p, "straight_vertical_longitude_from_pole", 0)
+                               : get(p, "longitude_of_projection_origin", 0);
+        proj = "+proj=stere +lat_0=" + num(get(p, "latitude_of_projection_origin", 90)) +
+               " +lon_0=" + num(lon);
+        if (has(p, "standard_parallel"))
+            proj += " +lat_ts=" + num(get(p, "standard_parallel", 0));
+        else
+            proj += " +k_0=" + num(get(p, "scale_factor_at_projection_origin", 1));
+        proj += falseOrigin(p);
+    } else if (gmn == "lambert_conformal_conic") {
+        proj = "+proj=lcc" + parallels(p) + " +lat_0=" + lat0 + " +lon_0=" + lonCm + falseOrigin(p);
+    } else if (gmn == "transverse_mercator") {
+        proj = "+proj=tmerc +lat_0=" + lat0 + " +lon_0=" + lonCm +
+               " +k_0=" + num(get(p, "scale_factor_at_central_meridian", 1)) + falseOrigin(p);
+    } else if (gmn == "mercator") {
+        proj = "+proj=merc +lon_0=" + lonPo;
+        if (has(p, "standard_parallel"))
+            proj += " +lat_ts=" + num(get(p, "standard_parallel", 0));
+        else
+            proj += " +k_0=" + num(get(p, "scale_factor_at_projection_origin", 1));
+        proj += falseOrigin(p);
+    } else if (gmn == "lambert_azimuthal_equal_area") {
+        proj = "+proj=laea +lat_0=" + lat0 + " +lon_0=" + lonPo + falseOrigin(p);
+    } else if (gmn == "albers_conical_equal_area") {
+        proj = "+proj=aea" + parallels(p) + " +lat_0=" + lat0 + " +lon_0=" + lonCm + falseOrigin(p);
+    } else if (gmn == "stereographic") {
+        proj = "+proj=stere +lat_0=" + lat0 + " +lon_0=" + lonPo +
+               " +k_0=" + num(get(p, "scale_factor_at_projection_origin", 1)) + falseOrigin(p);
+    } else if (gmn == "rotated_latitude_longitude") {
+        if (!has(p, "grid_north_pole_latitude") || !has(p, "grid_north_pole_longitude")) {
+            why = "rotated_latitude_longitude without grid_north_pole_latitude/longitude";
+            return {};
+        }
+        proj = "+proj=ob_tran +o_proj=longlat +o_lat_p=" +
+               num(get(p, "grid_north_pole_latitude", 90)) +
+               " +o_lon_p=" + num(get(p, "north_pole_grid_longitude", 0)) +
+               " +lon_0=" + num(180.0 + get(p, "grid_north_pole_longitude", 0));
+    } else if (gmn == "latitude_longitude") {
+        proj = "+proj=longlat";
+    } else {
+        why = "grid_mapping_name '" + gmn + "' is not supported";
+        return {};
+    }
+    proj += ellipsoid(p, note);
+    if (proj.find("longlat") == std::string::npos) proj += " +units=m";
+    return proj + " +no_defs";
+}
+
+const char *const kTextAttributes[] = {"crs_wkt",      "spatial_ref", "proj4",
+                                       "proj4_string", "proj4text",   "proj4_params"};
+
+/// The CRS from the attributes of v (a grid mapping variable or the globals).
+bool fromAttributes(const NcFile &f, const NcVar &v, const std::string &what, FileCrs &out) {
+    for (const char *att : kTextAttributes) {
+        const std::string text = f.attText(v, att);
+        if (text.empty()) continue;
+        Srs s;
+        if (!s.set(text)) {
+            out.notes.push_back(what + " attribute '" + att + "' is not a CRS GDAL can read");
+            continue;
+        }
+        const bool raw = std::string(att) == "crs_wkt" || std::string(att) == "spatial_ref";
+        out.wkt = raw ? text : s.wkt();  // WKT as written, PROJ strings as WKT
+        out.name = s.name();
+        out.source = what + ": " + att;
+        out.geographic = OSRIsGeographic(s.h) != 0;
+        return true;
+    }
+    const std::string epsgAtt = f.attAsText(v, "epsg_code");
+    if (!epsgAtt.empty()) {
+        const std::string epsg =
+            epsgAtt.find(':') == std::string::npos ? "EPSG:" + epsgAtt : epsgAtt;
+        Srs s;
+        out.wkt = epsg;
+        out.name = s.set(epsg) ? s.name() : epsg;
+        if (out.name.find(epsg) == std::string::npos) out.name += " (" + epsg + ")";
+        out.source = what + ": epsg_code";
+        out.geographic = OSRIsGeographic(s.h) != 0;
+        return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+std::string projFromCfGridMapping(const std::string &gmn,
+                                  const std::vector<std::pair<std::string, double>> &params,
+                                  std::string &why) {
+    Params p;
+    for (const auto &kv : params) p[kv.first].push_back(kv.second);
+    std::string note;
+    return projFromParams(gmn, p, why, note);
+}
+
+FileCrs fileCrs(const NcFile &f, const NcVar &field, bool lonLat) {
+    FileCrs out;
+    const std::string gm = f.attText(field, "grid_mapping");
+    if (!gm.empty()) {
+        // "crs" or the CF-1.7 extended form "crs: x y"
+        const std::string name = gm.substr(0, gm.find_first_of(": "));
+        const NcVar *v = f.find(name);
+        if (!v) {
+            out.notes.push_back("grid_mapping variable '" + name + "' not found");
+        } else {
+            const std::string what = "grid_mapping '" + name + "'";
+            if (fromAttributes(f, *v, what, out)) return out;
+            const std::string gmn = f.attLower(*v, "grid_mapping_name");
+            Params p;
+            for (const char *k :
+                 {"latitude_of_projection_origin", "longitude_of_central_meridian",
+                  "longitude_of_projection_origin", "straight_vertical_longitude_from_pole",
+                  "standard_parallel", "scale_factor_at_projection_origin",
+                  "scale_factor_at_central_meridian", "false_easting", "false_northing",
+                  "grid_north_pole_latitude", "grid_north_pole_longitude",
+                  "north_pole_grid_longitude", "earth_radius", "semi_major_axis", "semi_minor_axis",
+                  "inverse_flattening"}) {
+                std::vector<double> d;
+                if (f.attDoubles(*v, k, d)) p[k] = d;
+            }
+            std::string why, note;
+            const std::string proj =
+                gmn.empty() ? std::string() : projFromParams(gmn, p, why, note);
+            Srs s;
+            if (!proj.empty() && s.set(proj)) {
+                out.wkt = s.wkt();
+                out.name = s.name();
+                if (out.name.empty() || out.name == "unknown") out.name = gmn + " (" + proj + ")";
+                out.source = what + ": CF parameters of " + gmn;
+                out.geographic = OSRIsGeographic(s.h) != 0;
+                if (!note.empty()) out.notes.push_back(note);
+                return out;
+            }
+            out.notes.push_back(what + " (" + (gmn.empty() ? "no grid_mapping_name" : gmn) +
+                                ") has no crs_wkt, spatial_ref, proj4 or epsg_code" +
+                                (why.empty() ? std::string() : " and " + why) + ": CRS unknown");
+        }
+    }
+    if (fromAttributes(f, f.globalVariable(), "global attribute", out)) return out;
+    if (lonLat) {
+        Srs s;
+        s.set("EPSG:4326");
+        out.wkt = "EPSG:4326";
+        out.name = s.name();
+        if (out.name.empty()) out.name = "WGS 84 (EPSG:4326)";
+        out.source = "longitude/latitude coordinates (EPSG:4326 assumed: the file names no datum)";
+        out.geographic = true;
+    }
+    return out;
+}
+
+}  // namespace lakecast
