@@ -45,8 +45,25 @@ endforeach()
 add_library(lakecast_warnings INTERFACE)
 target_compile_options(lakecast_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 
-# Where the embedded demo data and fonts live at run time.
-set(LAKECAST_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+# --- Install layout ------------------------------------------------------------------
+# bin/lakecast and share/lakecast/ (demo lake, colour-table licences). The binary finds
+# its data relative to itself (bin/../share/lakecast), so an installed tree can be moved.
+include(GNUInstallDirs)
+set(LAKECAST_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/lakecast")
+file(RELATIVE_PATH LAKECAST_DATA_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${LAKECAST_INSTALL_DATADIR}")
+# The build tree's fallback (used only by executables that live in this build tree).
+set(LAKECAST_BUILD_TREE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+
+# The .deb's Depends: the Debian 12 packages of the libraries the binary links (readelf
+# NEEDED -> dpkg -S; the ctest debian_package checks this list against the built binary)
+# and the overlay font.
+set(LAKECAST_DEB_DEPENDS
+    libc6 libgcc-s1 libstdc++6 libembree3-3 libopenimageio2.4 libnetcdf19 libgdal32
+    libtbb12 libhwy1 libfreetype6 libgmp10 fonts-dejavu-core)
+
+# The version, in one place: project(VERSION) -> src/version.h (generated).
+configure_file(${PROJECT_SOURCE_DIR}/src/version.h.in
+               ${PROJECT_BINARY_DIR}/generated/src/version.h @ONLY)
 
 if(LAKECAST_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
@@ -65,3 +82,21 @@ if(LAKECAST_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/demo ${PROJECT_SOURCE_DIR}/data/colormaps
+        DESTINATION ${LAKECAST_INSTALL_DATADIR})
+install(FILES ${PROJECT_SOURCE_DIR}/data/README.md DESTINATION ${LAKECAST_INSTALL_DATADIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# --- Debian package: cpack -G DEB (in the build folder) -----------------------------
+list(JOIN LAKECAST_DEB_DEPENDS ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME lakecast)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "volume renderer for 3D lake water-quality model output (CF NetCDF)")
+set(CPACK_PACKAGE_CONTACT "lakecast maintainers <lakecast@localhost>")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)

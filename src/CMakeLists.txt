@@ -12,8 +12,11 @@ add_library(lakecast_io STATIC
     scene_cli.cpp
     pipeline.cpp
 )
-target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(lakecast_io PRIVATE LAKECAST_DATA_DIR="${LAKECAST_DATA_DIR}")
+target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(lakecast_io PRIVATE
+    LAKECAST_DATA_FROM_BIN="${LAKECAST_DATA_FROM_BIN}"
+    LAKECAST_BUILD_TREE="${PROJECT_BINARY_DIR}"
+    LAKECAST_BUILD_TREE_DATA_DIR="${LAKECAST_BUILD_TREE_DATA_DIR}")
 target_link_libraries(lakecast_io
     PUBLIC  lakecast_render lakecast_geometry
     PRIVATE netCDF::netcdf GDAL::GDAL toml11::toml11 TBB::tbb CLI11::CLI11 lakecast_warnings)
@@ -32,3 +35,5 @@ add_executable(lakecast
 )
 target_link_libraries(lakecast PRIVATE lakecast_io lakecast_render lakecast_geometry
     CLI11::CLI11 TBB::tbb lakecast_warnings)
+
+install(TARGETS lakecast RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,14 +2,16 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "geometry/error.h"
 #include "src/commands.h"
+#include "src/version.h"
 
 int main(int argc, char **argv) {
     CLI::App app{"lakecast -- volume rendering of 3D lake water-quality model output"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "lakecast 0.1.0");
+    app.set_version_flag("--version", std::string("lakecast ") + lakecast::kVersion);
     lakecast::addInfoCommand(app);
     lakecast::addSynthCommand(app);
     lakecast::addShellCommand(app);

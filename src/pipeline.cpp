@@ -19,6 +19,7 @@
 #include "src/io/dataset.h"
 #include "src/io/lake_shell.h"
 #include "src/tf_setup.h"
+#include "src/version.h"
 
 namespace lakecast {
 
@@ -373,7 +374,7 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats) 
 ImageMetadata ScenePipeline::metadata(const SceneConfig &scene, const RenderStats *stats) const {
     const Impl &m = *m_impl;
     ImageMetadata md;
-    md.emplace_back("Software", "lakecast 0.1.0");
+    md.emplace_back("Software", std::string("lakecast ") + kVersion);
     std::ostringstream desc;
     desc << "lakecast " << scene.tf << " TF volume rendering of " << m.data.variable().name
          << " from " << m.dataPath << ", time step " << m.timeStep << " ("

@@ -40,3 +40,16 @@ catch_discover_tests(lakecast_tests)
 add_test(NAME architecture_public_headers
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_headers.cmake)
+
+# Install and package: the installed tree runs on its own and can be moved; the .deb's
+# Depends match what the binary links.
+add_test(NAME install_relocatable
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DVERSION=${PROJECT_VERSION}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_relocatable.cmake)
+list(JOIN LAKECAST_DEB_DEPENDS "," _deb_depends)
+add_test(NAME debian_package
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXE=$<TARGET_FILE:lakecast>
+            -DVERSION=${PROJECT_VERSION} -DDEPENDS=${_deb_depends}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/install/debian_package.cmake)
+set_tests_properties(debian_package PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
