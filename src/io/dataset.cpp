@@ -63,32 +63,53 @@ VariableSummary summarize(const NcFile &f, const NcVar &v) {
     return s;
 }
 
-/// Value range over the valid values, read slab by slab (first dimension) when large.
+/// Value range over the valid values, read in pieces of bounded size.
 void computeRange(const NcFile &f, const NcVar &v, VariableSummary &s) {
     if (!ncIsNumeric(v.type)) return;
     const std::size_t total = v.valueCount();
     s.totalCount = total;
     if (total == 0) return;
     const Packing p = f.packing(v);
-    std::vector<std::size_t> start(v.shape.size(), 0), count = v.shape;
-    std::size_t slabs = 1;
-    if (!v.shape.empty() && total > (1u << 20)) {
-        slabs = v.shape[0];
-        count[0] = 1;
+    // Read in pieces of at most kPiece values: leading dims one index at a time, the next
+    // one in blocks (a huge variable never needs more than one piece of memory).
+    constexpr std::size_t kPiece = std::size_t(1) << 20;
+    const std::size_t rank = v.shape.size();
+    std::vector<std::size_t> start(rank, 0), count = v.shape;
+    std::size_t lead = 0, per = total;
+    while (lead + 1 < rank && per > kPiece) {
+        per /= v.shape[lead];
+        count[lead] = 1;
+        ++lead;
     }
-    const std::size_t per = total / slabs;
-    std::vector<double> raw(per);
+    const std::size_t inner = rank ? per / v.shape[lead] : 1;
+    const std::size_t block =
+        rank ? std::max<std::size_t>(
+                   1, std::min(v.shape[lead], kPiece / std::max<std::size_t>(inner, 1)))
+             : 1;
+    std::vector<double> raw(block * inner);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::size_t valid = 0;
-    for (std::size_t sl = 0; sl < slabs; ++sl) {
-        if (!v.shape.empty()) start[0] = slabs > 1 ? sl : 0;
+    for (std::size_t done = 0; done < total;) {
+        std::size_t n = inner;
+        if (rank) {
+            count[lead] = std::min(block, v.shape[lead] - start[lead]);
+            n = count[lead] * inner;
+        }
         f.readRaw(v, start, count, raw.data());
-        for (double r : raw) {
-            const double x = p.unpackDouble(r);
+        for (std::size_t q = 0; q < n; ++q) {
+            const double x = p.unpackDouble(raw[q]);
             if (std::isnan(x)) continue;
             ++valid;
             lo = std::min(lo, x);
             hi = std::max(hi, x);
+        }
+        done += n;
+        if (!rank) break;
+        // Next piece: advance dim `lead` by the block, then the leading dims (odometer).
+        start[lead] += count[lead];
+        for (std::size_t d = lead; d > 0 && start[d] >= v.shape[d]; --d) {
+            start[d] = 0;
+            ++start[d - 1];
         }
     }
     s.validCount = valid;

@@ -674,3 +674,42 @@ TEST_CASE("reader: the ROMS Nordic-4km file (needs realdata)", "[io][realdata]")
             CHECK(x < 36.f);
         }
 }
+
+TEST_CASE("reader: value ranges of large variables are read in bounded pieces", "[io]") {
+    TempDir dir("pieces");
+    const std::string p = dir.file("big.nc");
+    // 1 x 3 x 700 x 701 = 1.47 M values (more than one piece); the extremes sit at the first,
+    // a middle and the very last value, a fill value in between.
+    const std::size_t nk = 3, ny = 700, nx = 701, n = nk * ny * nx;
+    {
+        NcOut f(p);
+        const int dt = f.dim("time", 1), dk = f.dim("sigma", nk), dy = f.dim("y", ny),
+                  dx = f.dim("x", nx);
+        const int v = f.var("big", NC_FLOAT, {dt, dk, dy, dx});
+        f.att(v, "_FillValue", NC_FLOAT, {-999.0});
+        const int w = f.var("flat", NC_FLOAT, {dy, dx});
+        f.endDef();
+        std::vector<double> data(n);
+        for (std::size_t q = 0; q < n; ++q) data[q] = double(q % 1000) / 100.0;
+        data[0] = -5.0;
+        data[n / 2 + 17] = 42.0;
+        data[n - 1] = -7.5;
+        data[n / 3] = -999.0;
+        f.put(v, data);
+        f.put(w, std::vector<double>(ny * nx, 3.0));
+        f.close();
+    }
+    const Dataset ds = Dataset::open(p);
+    for (const auto &s : ds.variables(true)) {
+        if (s.name == "big") {
+            CHECK(s.totalCount == n);
+            CHECK(s.validCount == n - 1);
+            CHECK(s.minValue == Approx(-7.5));
+            CHECK(s.maxValue == Approx(42.0));
+        } else if (s.name == "flat") {
+            CHECK(s.validCount == ny * nx);
+            CHECK(s.minValue == 3.0);
+            CHECK(s.maxValue == 3.0);
+        }
+    }
+}
