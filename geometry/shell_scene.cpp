@@ -12,6 +12,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -196,6 +197,7 @@ struct ShellScene::Impl {
     bool lake = false;  // surface at z = 0, nothing above: the origin state is decidable
     glm::vec3 lo{0.f}, hi{0.f};
     float extent = 1.f;
+    std::uint64_t id = 0;
 
     ~Impl() {
         if (full.scene) rtcReleaseScene(full.scene);
@@ -525,6 +527,8 @@ ShellScene::ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
         for (std::uint32_t i : mesh.indices)
             if (i >= mesh.vertices.size())
                 throw Error("lake shell scene: triangle index out of range");
+        static std::atomic<std::uint64_t> nextId{1};
+        m_impl->id = nextId++;
         m_impl->device = device.handle();
         rtcRetainDevice(m_impl->device);
         m_impl->lo = glm::vec3(kInf);
@@ -589,6 +593,7 @@ ShellScene &ShellScene::operator=(ShellScene &&other) noexcept {
 
 IntervalMethod ShellScene::method() const { return m_impl->method; }
 bool ShellScene::analyticSurface() const { return m_impl->plane; }
+std::uint64_t ShellScene::id() const { return m_impl ? m_impl->id : 0; }
 glm::vec3 ShellScene::boundsMin() const { return m_impl->lo; }
 glm::vec3 ShellScene::boundsMax() const { return m_impl->hi; }
 

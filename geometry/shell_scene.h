@@ -1,6 +1,7 @@
 // shell_scene.h -- Embree scene over the lake shell: per-ray water intervals.
 #pragma once
 
+#include <cstdint>
 #include <glm/vec3.hpp>
 
 #include "geometry/ray_intervals.h"
@@ -73,6 +74,9 @@ class ShellScene {
     /// The method actually used (Auto resolved) and whether z = 0 is analytic.
     IntervalMethod method() const;
     bool analyticSurface() const;
+    /// A number unique to this scene among all ShellScenes built by the process (kept when
+    /// moved): lets a cache tell a rebuilt scene from the one it was filled with.
+    std::uint64_t id() const;
     /// Bounds of the mesh in render space.
     glm::vec3 boundsMin() const;
     glm::vec3 boundsMax() const;

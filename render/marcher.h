@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/ray_intervals.h"
+#include "render/detail/classify.h"
 #include "render/detail/volume_view.h"
 
 namespace lakecast {
@@ -17,17 +18,6 @@ namespace lakecast {
 struct TfTable;
 
 namespace detail {
-
-/// A TfTable flattened for the marchers (colours split into r, g, b arrays).
-struct TfView {
-    float lo = 0.f, hi = 1.f;
-    int bins = 1;
-    const float *colBase = nullptr, *colSlope = nullptr, *wBase = nullptr, *wSlope = nullptr;
-    const float *r = nullptr, *g = nullptr, *b = nullptr;
-    int colours = 1;
-    float alphaMin = 0.f, alphaMax = 1.f, gamma = 1.f, depthK = 0.f;
-    float invRefLength = 1.f;
-};
 
 /// Owns the arrays a TfView points into. Throws lakecast::Error on an inconsistent table.
 class PreparedTf {
@@ -41,27 +31,6 @@ class PreparedTf {
     std::vector<float> m_data;
     TfView m_view;
 };
-
-/// Largest opacity a sample may have (keeps log(1 - alpha) finite in both marchers).
-constexpr float kMaxAlpha = 0.999999f;
-
-/// Post-classification of a raw value x at true depth d (DESIGN 3), TfTable's formulas.
-inline void classify(const TfView &tf, float x, float depthM, float &r, float &g, float &b,
-                     float &alpha) {
-    const float v =
-        tf.hi > tf.lo ? std::min(std::max((x - tf.lo) / (tf.hi - tf.lo), 0.f), 1.f) : 0.5f;
-    const float s = v * float(tf.bins);
-    const int i = std::min(int(s), tf.bins - 1);
-    const float t = s - float(i);
-    const int q = std::min(int(tf.colBase[i] + t * tf.colSlope[i]), tf.colours - 1);
-    r = tf.r[q];
-    g = tf.g[q];
-    b = tf.b[q];
-    const float w = std::min(std::max(tf.wBase[i] + t * tf.wSlope[i], 0.f), 1.f);
-    const float wg = tf.gamma == 1.f ? w : (w > 0.f ? std::exp(tf.gamma * std::log(w)) : 0.f);
-    const float av = tf.alphaMin + (tf.alphaMax - tf.alphaMin) * wg;
-    alpha = std::min(std::max(av * std::exp(-tf.depthK * depthM), 0.f), kMaxAlpha);
-}
 
 /// One stretch of a ray to march, [t0, t1) in render units.
 struct MarchSpan {
@@ -139,15 +108,43 @@ struct SampleCursor {
     }
 };
 
+/// One sample of a ray as marchScalar composites it (for tracePixel and tests).
+struct SampleEvent {
+    int index = 0;            // sample number along the ray
+    float t = 0.f, ds = 0.f;  // position along the ray and the length it stands for
+    glm::vec3 p{0.f};         // render-space position
+    float value = 0.f;        // sampled value; NaN = blank (nothing composited)
+    float depthM = 0.f;       // true depth, metres
+    float alpha = 0.f;        // opacity of a reference-length segment (classification)
+    float alphaS = 0.f;       // opacity of this sample (opacity-corrected for ds)
+    glm::vec3 colour{0.f};    // the sample's linear colour after shading
+    glm::vec3 c{0.f};         // premultiplied colour accumulated so far (after this sample)
+    float a = 0.f;            // alpha accumulated so far (after this sample)
+};
+
+/// Receives every sample marchScalar takes.
+class SampleObserver {
+  public:
+    virtual ~SampleObserver() = default;
+    virtual void sample(int ray, const SampleEvent &e) = 0;
+};
+
 /// Scalar reference marcher: front-to-back, premultiplied, opacity-corrected compositing
-/// (DESIGN 4) of n rays.
+/// (DESIGN 4) of n rays. With an observer, every sample is reported as it is composited
+/// (the same code path; without one the reports compile away).
 void marchScalar(const VolumeView &vol, const TfView &tf, const MarchParams &p,
-                 const MarchRay *rays, int n, MarchResult *out);
+                 const MarchRay *rays, int n, MarchResult *out, SampleObserver *observer = nullptr);
 
 /// Highway marcher: Lanes() rays at once as SoA, lanes refilled as rays finish. Agrees with
 /// marchScalar within kSimdTolerance per channel on every compiled target.
 void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p, const MarchRay *rays,
                int n, MarchResult *out);
+
+/// classify and stepOpacity on the dispatched Highway target, n values at a time (tests:
+/// the vector instantiation of the same formulas).
+void classifySimd(const TfView &tf, const float *x, const float *depthM, int n, float *r, float *g,
+                  float *b, float *alpha);
+void stepOpacitySimd(const float *alpha, const float *ds, float invRefLength, int n, float *out);
 
 /// The stated bound between marchSimd and marchScalar, per channel (colour and alpha).
 constexpr float kSimdTolerance = 1e-4f;

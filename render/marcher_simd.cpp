@@ -5,6 +5,7 @@
 // result and takes the next ray of the batch. The vector part samples, classifies and
 // composites exactly as marchScalar does; only the rounding of exp/log and of fused
 // multiply-adds differs (bounded by kSimdTolerance, tested per target).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -35,6 +36,27 @@ using VI = hn::Vec<DI>;
 using MF = hn::Mask<DF>;
 
 constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(float);
+
+/// The vector backend of classify-inl.h (same formulas as ScalarMath, Lanes() at a time).
+struct SimdMath {
+    using F = VF;
+    using I = VI;
+    using M = MF;
+    static F set(float x) { return hn::Set(DF(), x); }
+    static F min(F a, F b) { return hn::Min(a, b); }
+    static F max(F a, F b) { return hn::Max(a, b); }
+    static I toInt(F x) { return hn::ConvertTo(DI(), x); }
+    static F toFloat(I i) { return hn::ConvertTo(DF(), i); }
+    static I minI(I a, int b) { return hn::Min(a, hn::Set(DI(), b)); }
+    static F gather(const float *table, I i) { return hn::GatherIndex(DF(), table, i); }
+    static F exp(F x) { return hn::Exp(DF(), x); }
+    static F log(F x) { return hn::Log(DF(), x); }
+    static F select(M m, F a, F b) { return hn::IfThenElse(m, a, b); }
+};
+
+// clang-format off
+#include "render/detail/classify-inl.h"
+// clang-format on
 
 /// invertLevels, vectorised: same table walk, fixed number of forward steps.
 HWY_INLINE VF InvertLevels(const VolumeView &v, VF s) {
@@ -166,6 +188,7 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
             ox[l] = oy[l] = oz[l] = dxs[l] = dys[l] = dzs[l] = 0.f;
             ts[l] = dss[l] = 0.f;
             cr[l] = cg[l] = cb[l] = ca[l] = 0.f;
+            samples[l] = 0;
             return;
         }
         const MarchRay &r = rays[nextRay];
@@ -189,17 +212,9 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         assign(l);
     }
 
-    // Constants of the classification and the shading
-    const bool rangeOk = tf.hi > tf.lo;
-    const VF lo = hn::Set(df, tf.lo), range = hn::Set(df, tf.hi - tf.lo);
+    // Constants of the sampling and the shading
+    const VF lo = hn::Set(df, tf.lo);
     const VF zero = hn::Zero(df), oneF = hn::Set(df, 1.f);
-    const VF binsF = hn::Set(df, float(tf.bins));
-    const VI binMax = hn::Set(di, tf.bins - 1), colMax = hn::Set(di, tf.colours - 1);
-    const VF aMin = hn::Set(df, tf.alphaMin), aSpan = hn::Set(df, tf.alphaMax - tf.alphaMin);
-    const VF gamma = hn::Set(df, tf.gamma);
-    const VF negDepthK = hn::Set(df, -tf.depthK);
-    const VF invRef = hn::Set(df, tf.invRefLength);
-    const VF maxAlpha = hn::Set(df, kMaxAlpha);
     const VF invE = hn::Set(df, vol.invExaggeration);
     const VF dtV = hn::Set(df, p.dt), halfDtV = hn::Set(df, 0.5f * p.dt);
     const VF earlyExitV = hn::Set(df, p.earlyExit);
@@ -272,29 +287,11 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         const MF active = hn::And(ds > zero, hn::Not(hn::IsNaN(v)));
         if (hn::AllFalse(df, active)) continue;
 
-        const VF vn = rangeOk ? hn::Min(hn::Max(hn::Div(hn::Sub(v, lo), range), zero), oneF)
-                              : hn::Set(df, 0.5f);
-        const VF s = hn::Mul(vn, binsF);
-        const VI bin = hn::Min(hn::ConvertTo(di, hn::IfThenElseZero(active, s)), binMax);
-        const VF frac = hn::Sub(s, hn::ConvertTo(df, bin));
-        const VF cBase = hn::GatherIndex(df, tf.colBase, bin);
-        const VF cSlope = hn::GatherIndex(df, tf.colSlope, bin);
-        VI q = hn::ConvertTo(di, hn::IfThenElseZero(active, hn::Add(cBase, hn::Mul(frac, cSlope))));
-        q = hn::Min(q, colMax);
-        VF sr = hn::GatherIndex(df, tf.r, q);
-        VF sg = hn::GatherIndex(df, tf.g, q);
-        VF sb = hn::GatherIndex(df, tf.b, q);
-        const VF wB = hn::GatherIndex(df, tf.wBase, bin), wS = hn::GatherIndex(df, tf.wSlope, bin);
-        const VF w = hn::Min(hn::Max(hn::Add(wB, hn::Mul(frac, wS)), zero), oneF);
-        VF wg = w;
-        if (tf.gamma != 1.f) {
-            const VF safeW = hn::IfThenElse(w > zero, w, oneF);
-            wg = hn::IfThenElseZero(w > zero, hn::Exp(df, hn::Mul(gamma, hn::Log(df, safeW))));
-        }
-        const VF av = hn::Add(aMin, hn::Mul(aSpan, wg));
+        // Inactive lanes classify lo (any valid value) and are not composited
         const VF depthM = hn::Max(hn::Mul(hn::Neg(z), invE), zero);
-        const VF alpha =
-            hn::Min(hn::Max(hn::Mul(av, hn::Exp(df, hn::Mul(negDepthK, depthM))), zero), maxAlpha);
+        VF sr, sg, sb, alpha;
+        HWY_NAMESPACE::classifyWith<SimdMath>(tf, hn::IfThenElse(active, v, lo), depthM, sr, sg, sb,
+                                              alpha);
 
         if (p.shading) {
             // Gradient by central differences; headlight: L = H = -d
@@ -322,14 +319,60 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         }
 
         // Opacity correction for the sample's length, then composite front to back
-        const VF as = hn::Sub(
-            oneF, hn::Exp(df, hn::Mul(hn::Mul(ds, invRef), hn::Log(df, hn::Sub(oneF, alpha)))));
+        const VF as = HWY_NAMESPACE::stepOpacityWith<SimdMath>(alpha, ds, tf.invRefLength);
         const VF a = hn::Load(df, ca);
         const VF wgt = hn::IfThenElseZero(active, hn::Mul(hn::Sub(oneF, a), as));
         hn::Store(hn::Add(hn::Load(df, cr), hn::Mul(wgt, sr)), df, cr);
         hn::Store(hn::Add(hn::Load(df, cg), hn::Mul(wgt, sg)), df, cg);
         hn::Store(hn::Add(hn::Load(df, cb), hn::Mul(wgt, sb)), df, cb);
         hn::Store(hn::Add(a, wgt), df, ca);
+    }
+}
+
+/// classifyWith over arrays, Lanes() at a time (the tail padded with lo).
+void ClassifyImpl(const TfView &tf, const float *x, const float *depthM, int n, float *r, float *g,
+                  float *b, float *alpha) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    HWY_ALIGN float xs[kMaxLanes], ds[kMaxLanes], rs[kMaxLanes], gs[kMaxLanes], bs[kMaxLanes],
+        as[kMaxLanes];
+    for (int base = 0; base < n; base += int(lanes)) {
+        const int m = std::min(int(lanes), n - base);
+        for (std::size_t l = 0; l < lanes; ++l) {
+            xs[l] = int(l) < m ? x[base + l] : tf.lo;
+            ds[l] = int(l) < m ? depthM[base + l] : 0.f;
+        }
+        VF vr, vg, vb, va;
+        HWY_NAMESPACE::classifyWith<SimdMath>(tf, hn::Load(df, xs), hn::Load(df, ds), vr, vg, vb,
+                                              va);
+        hn::Store(vr, df, rs);
+        hn::Store(vg, df, gs);
+        hn::Store(vb, df, bs);
+        hn::Store(va, df, as);
+        for (int l = 0; l < m; ++l) {
+            r[base + l] = rs[l];
+            g[base + l] = gs[l];
+            b[base + l] = bs[l];
+            alpha[base + l] = as[l];
+        }
+    }
+}
+
+/// stepOpacityWith over arrays.
+void StepOpacityImpl(const float *alpha, const float *ds, float invRefLength, int n, float *out) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    HWY_ALIGN float as[kMaxLanes], dss[kMaxLanes], os[kMaxLanes];
+    for (int base = 0; base < n; base += int(lanes)) {
+        const int m = std::min(int(lanes), n - base);
+        for (std::size_t l = 0; l < lanes; ++l) {
+            as[l] = int(l) < m ? alpha[base + l] : 0.f;
+            dss[l] = int(l) < m ? ds[base + l] : 0.f;
+        }
+        hn::Store(HWY_NAMESPACE::stepOpacityWith<SimdMath>(hn::Load(df, as), hn::Load(df, dss),
+                                                           invRefLength),
+                  df, os);
+        for (int l = 0; l < m; ++l) out[base + l] = os[l];
     }
 }
 
@@ -346,6 +389,17 @@ namespace detail {
 
 HWY_EXPORT(MarchSimdImpl);
 HWY_EXPORT(TargetBits);
+HWY_EXPORT(ClassifyImpl);
+HWY_EXPORT(StepOpacityImpl);
+
+void classifySimd(const TfView &tf, const float *x, const float *depthM, int n, float *r, float *g,
+                  float *b, float *alpha) {
+    HWY_DYNAMIC_DISPATCH(ClassifyImpl)(tf, x, depthM, n, r, g, b, alpha);
+}
+
+void stepOpacitySimd(const float *alpha, const float *ds, float invRefLength, int n, float *out) {
+    HWY_DYNAMIC_DISPATCH(StepOpacityImpl)(alpha, ds, invRefLength, n, out);
+}
 
 void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p, const MarchRay *rays,
                int n, MarchResult *out) {

@@ -50,20 +50,188 @@ struct SurfaceHit {
     float t = 0.f;
 };
 
+// ---------------------------------------------------------------------------------
+// Stage 1: validate
+
+void validateSettings(const Volume &volume, const RenderSettings &s) {
+    if (s.width < 1 || s.height < 1 || s.width > 32768 || s.height > 32768)
+        throw Error("render: image size must be 1..32768 pixels each way, found " +
+                    std::to_string(s.width) + "x" + std::to_string(s.height));
+    if (s.spp < 1 || s.spp > 4096)
+        throw Error("render: spp must be 1..4096, found " + std::to_string(s.spp));
+    if (!(s.stepFactor > 0.f) || !std::isfinite(s.stepFactor))
+        throw Error("render: step factor must be positive, found " + std::to_string(s.stepFactor));
+    if (s.tileSize < 1 || s.tileSize > 256)
+        throw Error("render: tile size must be 1..256, found " + std::to_string(s.tileSize));
+    if (!volume.hasValues()) throw Error("render: the volume has no values (setValues not called)");
+}
+
+/// Everything a frame derives once from its inputs (shared by renderFrame and tracePixel).
+struct FrameSetup {
+    const Volume &volume;
+    const ShellScene *shell;
+    const Camera &camera;
+    const RenderSettings &s;
+    detail::PreparedTf prepared;
+    detail::MarchParams mp;
+    CameraRays cam;
+    Bounds3 box;
+    int tilesX = 0, tilesY = 0;
+    int sx = 1, sy = 1;  // spp strata
+    glm::vec3 waterColour;
+    bool simd = true;
+
+    FrameSetup(const Volume &v, const TfTable &tf, const ShellScene *sh, const Camera &c,
+               const RenderSettings &settings)
+        : volume(v),
+          shell(sh),
+          camera(c),
+          s(settings),
+          prepared(tf),
+          cam(c, settings.width, settings.height),
+          box(v.renderBounds()),
+          waterColour(waterSurfaceColour()) {
+        mp.dt = s.stepFactor * v.smallestSpacing();
+        mp.earlyExit = s.earlyExit;
+        mp.shading = s.shading;
+        mp.gradH[0] = 0.5f * v.grid().dx;
+        mp.gradH[1] = 0.5f * v.grid().dy;
+        mp.gradH[2] = 0.5f * v.verticalSpacing();
+        simd = s.marcher == RenderSettings::Marcher::Simd;
+        tilesX = (s.width + s.tileSize - 1) / s.tileSize;
+        tilesY = (s.height + s.tileSize - 1) / s.tileSize;
+        sx = int(std::ceil(std::sqrt(float(s.spp))));
+        sy = (s.spp + sx - 1) / sx;
+    }
+
+    /// Camera ray of sample k of pixel (x, y) (stratified jitter for spp > 1) and the
+    /// offset of its sample grid.
+    void sampleRay(int x, int y, int k, Ray &ray, float &jitter) const {
+        const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(s.width) + x;
+        float px = float(x) + 0.5f, py = float(y) + 0.5f;
+        if (s.spp > 1) {
+            px = float(x) + (float(k % sx) + random01(s.seed, pixel, k, 0)) / sx;
+            py = float(y) + (float(k / sx) + random01(s.seed, pixel, k, 1)) / sy;
+        }
+        cam.ray(px, py, ray.o, ray.d);
+        ray.tMin = 0.f;
+        ray.tMax = 1e30f;
+        jitter = s.jitter ? random01(s.seed, pixel, k, 2) : 0.5f;
+    }
+
+    glm::vec4 background(int py) const {
+        if (s.transparentBackground) return glm::vec4(0.f);
+        const float u = s.height > 1 ? float(py) / float(s.height - 1) : 0.f;
+        return glm::vec4((1.f - u) * s.backgroundTop + u * s.backgroundBottom, 1.f);
+    }
+};
+
+// ---------------------------------------------------------------------------------
+// Stage 2: cull -- the screen rectangle that can see anything: the projected corners of the
+// grid box and the shell's bounds, plus a margin. Tiles outside it are background only.
+
+struct ScreenCull {
+    bool active = false;
+    float x0 = 0.f, y0 = 0.f, x1 = 0.f, y1 = 0.f;
+    bool culled(int tx0, int ty0, int tx1, int ty1) const {
+        return active && (float(tx1) < x0 || float(tx0) > x1 || float(ty1) < y0 || float(ty0) > y1);
+    }
+};
+
+ScreenCull cullRect(const FrameSetup &f) {
+    ScreenCull c;
+    if (!f.s.cullTiles) return c;
+    Bounds3 seen = f.box;
+    if (f.shell) {
+        seen.lo = glm::min(seen.lo, f.shell->boundsMin());
+        seen.hi = glm::max(seen.hi, f.shell->boundsMax());
+    }
+    c.x0 = c.y0 = 1e30f;
+    c.x1 = c.y1 = -1e30f;
+    for (int k = 0; k < 8; ++k) {
+        const glm::vec3 p((k & 1) ? seen.hi.x : seen.lo.x, (k & 2) ? seen.hi.y : seen.lo.y,
+                          (k & 4) ? seen.hi.z : seen.lo.z);
+        float px, py;
+        if (!f.cam.project(p, px, py)) return ScreenCull{};  // a corner behind the camera
+        c.x0 = std::min(c.x0, px);
+        c.y0 = std::min(c.y0, py);
+        c.x1 = std::max(c.x1, px);
+        c.y1 = std::max(c.y1, py);
+    }
+    const float margin = 2.f;
+    c.x0 -= margin;
+    c.y0 -= margin;
+    c.x1 += margin;
+    c.y1 += margin;
+    c.active = true;
+    return c;
+}
+
+// ---------------------------------------------------------------------------------
+// Stage 3: generate tile rays
+
+struct TileRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int width() const { return x1 - x0; }
+    int count(int spp) const { return (x1 - x0) * (y1 - y0) * spp; }
+};
+
+TileRect tileRect(const FrameSetup &f, int tileIndex) {
+    TileRect t;
+    t.x0 = (tileIndex % f.tilesX) * f.s.tileSize;
+    t.y0 = (tileIndex / f.tilesX) * f.s.tileSize;
+    t.x1 = std::min(t.x0 + f.s.tileSize, f.s.width);
+    t.y1 = std::min(t.y0 + f.s.tileSize, f.s.height);
+    return t;
+}
+
+/// Per-thread scratch of the tile stages.
+struct TileScratch {
+    std::vector<Ray> rays;
+    std::vector<RayIntervals> intervals;
+    std::vector<float> jitter;
+    std::vector<int> pixelOf;  // pixel index within the tile per ray
+    std::vector<detail::MarchResult> results;
+    double intervalMs = 0, marchMs = 0;
+    std::uint64_t rays_ = 0, raysInWater = 0, samples = 0;
+};
+
+int generateTileRays(const FrameSetup &f, const TileRect &t, TileScratch &ts) {
+    const int count = t.count(f.s.spp);
+    if (int(ts.rays.size()) < count) {
+        ts.rays.resize(count);
+        ts.intervals.resize(count);
+        ts.jitter.resize(count);
+        ts.pixelOf.resize(count);
+    }
+    int r = 0;
+    for (int y = t.y0; y < t.y1; ++y)
+        for (int x = t.x0; x < t.x1; ++x)
+            for (int k = 0; k < f.s.spp; ++k, ++r) {
+                f.sampleRay(x, y, k, ts.rays[r], ts.jitter[r]);
+                ts.pixelOf[r] = (y - t.y0) * t.width() + (x - t.x0);
+            }
+    return r;
+}
+
+// ---------------------------------------------------------------------------------
+// Stage 4: prepare (the camera-fixed, cacheable part) -- water intervals, march spans and
+// the surface behind them, for the rays that meet anything.
+
 /// Turns a ray's water intervals into march spans (clipped to the grid box and, when
 /// set, the clip box) and the opaque surface that ends them. Returns false if the ray
 /// meets nothing. The spans keep the ray's one global sample grid (tGrid = box entry).
 bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
                      const RenderSettings &s, const glm::vec3 &waterColour, float jitter,
                      detail::MarchRay &mr, SurfaceHit &hit) {
-    if (ri.count == 0) return false;
-    float c0 = ray.tMin, c1 = ray.tMax;
-    if (s.clip && !s.clipBox.intersect(ray.o, ray.d, ray.tMin, ray.tMax, c0, c1)) return false;
     mr = detail::MarchRay{};
     hit = SurfaceHit{};
     mr.o = ray.o;
     mr.d = ray.d;
     mr.jitter = jitter;
+    if (ri.count == 0) return false;
+    float c0 = ray.tMin, c1 = ray.tMax;
+    if (s.clip && !s.clipBox.intersect(ray.o, ray.d, ray.tMin, ray.tMax, c0, c1)) return false;
     float tb0 = 0.f, tb1 = 0.f;
     const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
     mr.tGrid = inBox ? tb0 : 0.f;
@@ -89,44 +257,128 @@ bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
     return true;
 }
 
-/// The rays of one tile that reach the water (or a surface), ready to march.
+/// The rays of one tile that reach the water (or a surface), ready to march: the output of
+/// the prepare stage, and what a FrameCache keeps per tile.
 struct WetRays {
     std::vector<detail::MarchRay> march;
     std::vector<SurfaceHit> hits;
     std::vector<int> pixel;  // sample's pixel index within the tile
-    std::uint64_t inWater = 0;
     void clear() {
         march.clear();
         hits.clear();
         pixel.clear();
-        inWater = 0;
     }
 };
 
-struct TileScratch {
-    std::vector<Ray> rays;
-    std::vector<RayIntervals> intervals;
-    std::vector<float> jitter;
-    std::vector<int> pixelOf;  // pixel index within the tile per ray
-    std::vector<detail::MarchResult> results;
-    WetRays wet;  // used when there is no cache
-    double intervalMs = 0, marchMs = 0;
-    std::uint64_t rays_ = 0, raysInWater = 0, samples = 0;
-};
+void intervalsOf(const FrameSetup &f, const Ray *rays, int n, RayIntervals *out) {
+    if (f.shell)
+        f.shell->intervals(rays, n, out);
+    else
+        for (int i = 0; i < n; ++i) gridIntervals(f.volume, rays[i], out[i]);
+}
 
-/// Everything the cached rays depend on.
+void prepareTile(const FrameSetup &f, const TileRect &t, TileScratch &ts, WetRays &wet) {
+    wet.clear();
+    const int count = generateTileRays(f, t, ts);
+    const auto t0 = Clock::now();
+    intervalsOf(f, ts.rays.data(), count, ts.intervals.data());
+    ts.intervalMs += msSince(t0);
+    for (int i = 0; i < count; ++i) {
+        detail::MarchRay mr;
+        SurfaceHit hit;
+        if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, f.waterColour, ts.jitter[i],
+                             mr, hit))
+            continue;
+        wet.march.push_back(mr);
+        wet.hits.push_back(hit);
+        wet.pixel.push_back(ts.pixelOf[i]);
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// Stage 5: march
+
+void marchRays(const FrameSetup &f, const detail::MarchRay *rays, int n, detail::MarchResult *out,
+               detail::SampleObserver *observer = nullptr) {
+    const detail::TfView &tfv = f.prepared.view();
+    const detail::VolumeView &vol = f.volume.view();
+    if (f.simd && !observer)
+        detail::marchSimd(vol, tfv, f.mp, rays, n, out);
+    else
+        detail::marchScalar(vol, tfv, f.mp, rays, n, out, observer);
+}
+
+// ---------------------------------------------------------------------------------
+// Stage 6: shade -- the opaque surface behind the volume, else the background.
+
+glm::vec4 shadeSample(const FrameSetup &f, const detail::MarchRay &ray, const SurfaceHit &hit,
+                      const detail::MarchResult &res, const glm::vec4 &bg) {
+    glm::vec3 c = res.c;
+    float a = res.a;
+    if (hit.kind == Surface::Bed && f.s.drawBed) {
+        const glm::vec3 pBed = ray.o + hit.t * ray.d;
+        const float footprint =
+            f.camera.orthographic ? f.cam.pixelSize() : hit.t * f.cam.pixelAngle();
+        c += (1.f - a) * shadeBed(f.volume, f.s, pBed, footprint);
+        a = 1.f;
+    } else if (hit.kind == Surface::Wall && f.s.drawWalls) {
+        c += (1.f - a) * shadeWall(f.s, ray.d);
+        a = 1.f;
+    } else {
+        c += (1.f - a) * glm::vec3(bg);
+        a += (1.f - a) * bg.a;
+    }
+    return glm::vec4(c, a);
+}
+
+void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
+               const detail::MarchResult *results, Framebuffer &fb, TileScratch &ts) {
+    for (int y = t.y0; y < t.y1; ++y) {
+        const glm::vec4 bg = f.background(y);
+        for (int x = t.x0; x < t.x1; ++x) fb.at(x, y) = bg;
+    }
+    // Each wet sample replaces one background sample of its pixel
+    const float invSpp = 1.f / float(f.s.spp);
+    const int tw = t.width();
+    for (std::size_t i = 0; i < wet.march.size(); ++i) {
+        ts.samples += results[i].samples;
+        const int p = wet.pixel[i];
+        const int px = t.x0 + p % tw, py = t.y0 + p / tw;
+        const glm::vec4 bg = f.background(py);
+        fb.at(px, py) += invSpp * (shadeSample(f, wet.march[i], wet.hits[i], results[i], bg) - bg);
+    }
+}
+
+/// Everything the prepare stage's output depends on (the FrameCache key).
 struct CacheKey {
     Camera camera;
     int width = 0, height = 0, spp = 0, tileSize = 0;
     std::uint32_t seed = 0;
     bool jitter = false, drawWaterSurface = false;
     float waterSurfaceAlpha = 0.f;
-    Bounds3 bounds;
-    float exaggeration = 0.f;
-    const ShellScene *shell = nullptr;
+    std::uint64_t volumeGeometry = 0;
+    std::uint64_t shell = 0;
     bool clip = false;
     Bounds3 clipBox;
 };
+
+CacheKey cacheKey(const FrameSetup &f) {
+    CacheKey key;
+    key.camera = f.camera;
+    key.width = f.s.width;
+    key.height = f.s.height;
+    key.spp = f.s.spp;
+    key.tileSize = f.s.tileSize;
+    key.seed = f.s.seed;
+    key.jitter = f.s.jitter;
+    key.drawWaterSurface = f.s.drawWaterSurface;
+    key.waterSurfaceAlpha = f.s.waterSurfaceAlpha;
+    key.volumeGeometry = f.volume.geometryId();
+    key.shell = f.shell ? f.shell->id() : 0;
+    key.clip = f.s.clip;
+    key.clipBox = f.s.clipBox;
+    return key;
+}
 
 bool sameKey(const CacheKey &a, const CacheKey &b) {
     const Camera &c = a.camera, &d = b.camera;
@@ -135,8 +387,7 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
            c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
            a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&
            a.drawWaterSurface == b.drawWaterSurface && a.waterSurfaceAlpha == b.waterSurfaceAlpha &&
-           a.bounds.lo == b.bounds.lo && a.bounds.hi == b.bounds.hi &&
-           a.exaggeration == b.exaggeration && a.shell == b.shell && a.clip == b.clip &&
+           a.volumeGeometry == b.volumeGeometry && a.shell == b.shell && a.clip == b.clip &&
            (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi));
 }
 
@@ -184,204 +435,42 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
                         const Camera &camera, const RenderSettings &s, RenderStats *stats,
                         FrameCache *cache) {
     const auto tStart = Clock::now();
-    // Validate the settings
-    if (s.width < 1 || s.height < 1 || s.width > 32768 || s.height > 32768)
-        throw Error("render: image size must be 1..32768 pixels each way, found " +
-                    std::to_string(s.width) + "x" + std::to_string(s.height));
-    if (s.spp < 1 || s.spp > 4096)
-        throw Error("render: spp must be 1..4096, found " + std::to_string(s.spp));
-    if (!(s.stepFactor > 0.f) || !std::isfinite(s.stepFactor))
-        throw Error("render: step factor must be positive, found " + std::to_string(s.stepFactor));
-    if (s.tileSize < 1 || s.tileSize > 256)
-        throw Error("render: tile size must be 1..256, found " + std::to_string(s.tileSize));
-    if (!volume.hasValues()) throw Error("render: the volume has no values (setValues not called)");
-
-    const detail::PreparedTf prepared(tf);
-    const detail::TfView &tfv = prepared.view();
-    const detail::VolumeView &vol = volume.view();
-    detail::MarchParams mp;
-    mp.dt = s.stepFactor * volume.smallestSpacing();
-    mp.earlyExit = s.earlyExit;
-    mp.shading = s.shading;
-    mp.gradH[0] = 0.5f * volume.grid().dx;
-    mp.gradH[1] = 0.5f * volume.grid().dy;
-    mp.gradH[2] = 0.5f * volume.verticalSpacing();
-    const bool simd = s.marcher == RenderSettings::Marcher::Simd;
-
-    const CameraRays cam(camera, s.width, s.height);
-    const Bounds3 box = volume.renderBounds();
-    const int tile = s.tileSize;
-    const int tilesX = (s.width + tile - 1) / tile, tilesY = (s.height + tile - 1) / tile;
-    const int sx = int(std::ceil(std::sqrt(float(s.spp))));
-    const int sy = (s.spp + sx - 1) / sx;
-    const glm::vec3 waterColour = waterSurfaceColour();
+    validateSettings(volume, s);
+    const FrameSetup f(volume, tf, shell, camera, s);
 
     // The camera-fixed part: reuse the cache when nothing it depends on changed
-    CacheKey key;
-    key.camera = camera;
-    key.width = s.width;
-    key.height = s.height;
-    key.spp = s.spp;
-    key.tileSize = s.tileSize;
-    key.seed = s.seed;
-    key.jitter = s.jitter;
-    key.drawWaterSurface = s.drawWaterSurface;
-    key.waterSurfaceAlpha = s.waterSurfaceAlpha;
-    key.bounds = box;
-    key.clip = s.clip;
-    key.clipBox = s.clipBox;
-    key.exaggeration = volume.exaggeration();
-    key.shell = shell;
     FrameCache::Impl *cached = cache ? &cache->impl() : nullptr;
+    const CacheKey key = cached ? cacheKey(f) : CacheKey{};
     const bool reuse = cached && cached->valid && sameKey(cached->key, key);
     if (cached && !reuse) {
         cached->valid = false;
         cached->key = key;
-        cached->tiles.assign(std::size_t(tilesX) * tilesY, WetRays{});
+        cached->tiles.assign(std::size_t(f.tilesX) * f.tilesY, WetRays{});
     }
-
-    // The screen rectangle that can see anything: the projected corners of the grid box
-    // and the shell's bounds. Tiles outside it are background only (cullTiles).
-    bool cull = s.cullTiles;
-    float sx0 = 1e30f, sy0 = 1e30f, sx1 = -1e30f, sy1 = -1e30f;
-    if (cull) {
-        Bounds3 seen = box;
-        if (shell) {
-            seen.lo = glm::min(seen.lo, shell->boundsMin());
-            seen.hi = glm::max(seen.hi, shell->boundsMax());
-        }
-        for (int c = 0; c < 8 && cull; ++c) {
-            const glm::vec3 p((c & 1) ? seen.hi.x : seen.lo.x, (c & 2) ? seen.hi.y : seen.lo.y,
-                              (c & 4) ? seen.hi.z : seen.lo.z);
-            float px, py;
-            if (!cam.project(p, px, py)) cull = false;  // a corner behind the camera
-            sx0 = std::min(sx0, px);
-            sy0 = std::min(sy0, py);
-            sx1 = std::max(sx1, px);
-            sy1 = std::max(sy1, py);
-        }
-        const float margin = 2.f;
-        sx0 -= margin;
-        sy0 -= margin;
-        sx1 += margin;
-        sy1 += margin;
-    }
+    const ScreenCull cull = cullRect(f);
 
     Framebuffer fb(s.width, s.height);
     tbb::enumerable_thread_specific<TileScratch> scratch;
-
-    tbb::parallel_for(0, tilesX * tilesY, [&](int tileIndex) {
+    tbb::enumerable_thread_specific<WetRays> uncached;
+    tbb::parallel_for(0, f.tilesX * f.tilesY, [&](int tileIndex) {
         TileScratch &ts = scratch.local();
-        const int tx0 = (tileIndex % tilesX) * tile, ty0 = (tileIndex / tilesX) * tile;
-        const int tx1 = std::min(tx0 + tile, s.width), ty1 = std::min(ty0 + tile, s.height);
-        const int tw = tx1 - tx0;
-        const int count = tw * (ty1 - ty0) * s.spp;
-        WetRays &wet = cached ? cached->tiles[tileIndex] : ts.wet;
-        const bool culled =
-            cull && (float(tx1) < sx0 || float(tx0) > sx1 || float(ty1) < sy0 || float(ty0) > sy1);
-        if (culled) wet.clear();
-        if (!reuse && !culled) {
+        const TileRect t = tileRect(f, tileIndex);
+        WetRays &wet = cached ? cached->tiles[tileIndex] : uncached.local();
+        const bool culled = cull.culled(t.x0, t.y0, t.x1, t.y1);
+        if (culled)
             wet.clear();
-            if (int(ts.rays.size()) < count) {
-                ts.rays.resize(count);
-                ts.intervals.resize(count);
-                ts.jitter.resize(count);
-                ts.pixelOf.resize(count);
-            }
+        else if (!reuse)
+            prepareTile(f, t, ts, wet);
+        ts.rays_ += std::uint64_t(t.count(s.spp));
+        ts.raysInWater += wet.march.size();
 
-            // Generate the tile's camera rays (stratified sub-pixel positions)
-            int r = 0;
-            for (int y = ty0; y < ty1; ++y)
-                for (int x = tx0; x < tx1; ++x) {
-                    const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(s.width) + x;
-                    for (int k = 0; k < s.spp; ++k, ++r) {
-                        float px = float(x) + 0.5f, py = float(y) + 0.5f;
-                        if (s.spp > 1) {
-                            px = float(x) + (float(k % sx) + random01(s.seed, pixel, k, 0)) / sx;
-                            py = float(y) + (float(k / sx) + random01(s.seed, pixel, k, 1)) / sy;
-                        }
-                        Ray &ray = ts.rays[r];
-                        cam.ray(px, py, ray.o, ray.d);
-                        ray.tMin = 0.f;
-                        ray.tMax = 1e30f;
-                        ts.pixelOf[r] = (y - ty0) * tw + (x - tx0);
-                        ts.jitter[r] = s.jitter ? random01(s.seed, pixel, k, 2) : 0.5f;
-                    }
-                }
-
-            // Water intervals: the shell (one packet query per tile) or the grid's columns
-            const auto t0 = Clock::now();
-            if (shell) {
-                shell->intervals(ts.rays.data(), count, ts.intervals.data());
-            } else {
-                for (int i = 0; i < count; ++i) gridIntervals(volume, ts.rays[i], ts.intervals[i]);
-            }
-            ts.intervalMs += msSince(t0);
-
-            // Clip to the grid box, stop at the first opaque surface, add the water surface;
-            // keep only the rays that meet something
-            for (int i = 0; i < count; ++i) {
-                detail::MarchRay mr;
-                SurfaceHit hit;
-                if (!prepareMarchRay(ts.rays[i], ts.intervals[i], box, s, waterColour, ts.jitter[i],
-                                     mr, hit))
-                    continue;
-                wet.march.push_back(mr);
-                wet.hits.push_back(hit);
-                wet.pixel.push_back(ts.pixelOf[i]);
-                ++wet.inWater;
-            }
-        }
-        ts.rays_ += std::uint64_t(count);
-        ts.raysInWater += wet.inWater;
-
-        // March the wet rays
         const int nWet = int(wet.march.size());
         if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
         const auto t1 = Clock::now();
-        if (simd)
-            detail::marchSimd(vol, tfv, mp, wet.march.data(), nWet, ts.results.data());
-        else
-            detail::marchScalar(vol, tfv, mp, wet.march.data(), nWet, ts.results.data());
+        marchRays(f, wet.march.data(), nWet, ts.results.data());
         ts.marchMs += msSince(t1);
 
-        // Background everywhere, then each wet sample replaces one background sample
-        auto background = [&](int py) {
-            if (s.transparentBackground) return glm::vec4(0.f);
-            const float u = s.height > 1 ? float(py) / float(s.height - 1) : 0.f;
-            return glm::vec4((1.f - u) * s.backgroundTop + u * s.backgroundBottom, 1.f);
-        };
-        for (int y = ty0; y < ty1; ++y) {
-            const glm::vec4 bg = background(y);
-            for (int x = tx0; x < tx1; ++x) fb.at(x, y) = bg;
-        }
-        const float invSpp = 1.f / float(s.spp);
-        for (int i = 0; i < nWet; ++i) {
-            const detail::MarchResult &res = ts.results[i];
-            const SurfaceHit &hit = wet.hits[i];
-            const detail::MarchRay &ray = wet.march[i];
-            ts.samples += res.samples;
-            const int p = wet.pixel[i];
-            const int px = tx0 + p % tw, py = ty0 + p / tw;
-            const glm::vec4 bg = background(py);
-            glm::vec3 c = res.c;
-            float a = res.a;
-            // The opaque surface behind the volume, else the background
-            if (hit.kind == Surface::Bed && s.drawBed) {
-                const glm::vec3 pBed = ray.o + hit.t * ray.d;
-                const float footprint =
-                    camera.orthographic ? cam.pixelSize() : hit.t * cam.pixelAngle();
-                c += (1.f - a) * shadeBed(volume, s, pBed, footprint);
-                a = 1.f;
-            } else if (hit.kind == Surface::Wall && s.drawWalls) {
-                c += (1.f - a) * shadeWall(s, ray.d);
-                a = 1.f;
-            } else {
-                c += (1.f - a) * glm::vec3(bg);
-                a += (1.f - a) * bg.a;
-            }
-            fb.at(px, py) += invSpp * (glm::vec4(c, a) - bg);
-        }
+        shadeTile(f, t, wet, ts.results.data(), fb, ts);
     });
     if (cached) cached->valid = true;
 
@@ -395,7 +484,7 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
             st.samples += ts.samples;
         }
         st.threads = tbb::this_task_arena::max_concurrency();
-        st.simdTarget = simd ? simdTargetName() : std::string("scalar");
+        st.simdTarget = f.simd ? simdTargetName() : std::string("scalar");
         st.cachedRays = reuse;
         st.totalMs = msSince(tStart);
         *stats = st;
@@ -403,79 +492,94 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
     return fb;
 }
 
-std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene *shell,
-                       const Camera &camera, const RenderSettings &s, int x, int y) {
+namespace {
+
+/// Writes each sample of the traced ray as one line.
+class TraceWriter : public detail::SampleObserver {
+  public:
+    explicit TraceWriter(std::ostream &os) : m_os(os) {}
+    void sample(int, const detail::SampleEvent &e) override {
+        m_os << "  #" << e.index << " t=" << e.t << " ds=" << e.ds << " p=(" << e.p.x << ", "
+             << e.p.y << ", " << e.p.z << ")";
+        if (e.value != e.value) {
+            m_os << " blank\n";
+            return;
+        }
+        m_os << " value=" << e.value << " depth=" << e.depthM << "m alpha=" << e.alpha
+             << " alpha_s=" << e.alphaS << " colour=(" << e.colour.r << ", " << e.colour.g << ", "
+             << e.colour.b << ") A=" << e.a << "\n";
+    }
+
+  private:
+    std::ostream &m_os;
+};
+
+}  // namespace
+
+PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const ShellScene *shell,
+                              const Camera &camera, const RenderSettings &s, int x, int y) {
+    validateSettings(volume, s);
     if (x < 0 || y < 0 || x >= s.width || y >= s.height)
         throw Error("pixel " + std::to_string(x) + "," + std::to_string(y) + ": outside the " +
                     std::to_string(s.width) + "x" + std::to_string(s.height) + " image");
+    const FrameSetup f(volume, tf, shell, camera, s);
     std::ostringstream os;
-    const CameraRays cam(camera, s.width, s.height);
-    const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(s.width) + x;
-    const int sx = int(std::ceil(std::sqrt(float(s.spp))));
-    const int sy = (s.spp + sx - 1) / sx;
-    float px = float(x) + 0.5f, py = float(y) + 0.5f;
-    if (s.spp > 1) {
-        px = float(x) + random01(s.seed, pixel, 0, 0) / sx;
-        py = float(y) + random01(s.seed, pixel, 0, 1) / sy;
-    }
+    os.precision(7);
     Ray ray;
-    cam.ray(px, py, ray.o, ray.d);
-    os << "pixel " << x << "," << y << " (sample 0 at " << px << ", " << py << ")\n";
+    float jitter;
+    f.sampleRay(x, y, 0, ray, jitter);
+    os << "pixel " << x << "," << y << " (sample 0 of " << s.spp << ")\n";
     os << "ray o=(" << ray.o.x << ", " << ray.o.y << ", " << ray.o.z << ") d=(" << ray.d.x << ", "
        << ray.d.y << ", " << ray.d.z << ")\n";
     RayIntervals ri;
-    if (shell)
-        shell->intervals(ray, ri);
-    else
-        gridIntervals(volume, ray, ri);
+    intervalsOf(f, &ray, 1, &ri);
     os << "intervals (" << (shell ? "shell" : "grid") << "): " << ri << "\n";
-    const Bounds3 box = volume.renderBounds();
     float tb0 = 0.f, tb1 = 0.f;
-    const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
+    const bool inBox = f.box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
     os << "grid box: "
        << (inBox ? "[" + std::to_string(tb0) + ", " + std::to_string(tb1) + ")"
                  : std::string("missed"))
        << "\n";
     detail::MarchRay mr;
     SurfaceHit hit;
-    prepareMarchRay(ray, ri, box, s, waterSurfaceColour(),
-                    s.jitter ? random01(s.seed, pixel, 0, 2) : 0.5f, mr, hit);
+    const bool wet = prepareMarchRay(ray, ri, f.box, s, f.waterColour, jitter, mr, hit);
     os << "spans:";
     for (int k = 0; k < mr.spanCount; ++k)
         os << " [" << mr.spans[k].t0 << ", " << mr.spans[k].t1 << ")";
-    const float dt = s.stepFactor * volume.smallestSpacing();
-    os << "\nstep dt=" << dt << " (refLength " << tf.refLength << "), jitter " << mr.jitter << "\n";
-    const detail::PreparedTf prepared(tf);
-    detail::SampleCursor cursor;
-    float t, ds, a = mr.a;
-    glm::vec3 c = mr.c;
-    int n = 0;
-    while (a < s.earlyExit && cursor.next(mr, dt, t, ds)) {
-        const glm::vec3 p = ray.o + t * ray.d;
-        const float v = volume.sample(p);
-        os << "  #" << n++ << " t=" << t << " ds=" << ds << " p=(" << p.x << ", " << p.y << ", "
-           << p.z << ")";
-        if (v != v) {
-            os << " blank\n";
-            continue;
-        }
-        float r, g, b, alpha;
-        const float depth = std::max(-p.z / volume.exaggeration(), 0.f);
-        detail::classify(prepared.view(), v, depth, r, g, b, alpha);
-        const float as = 1.f - std::exp(ds / tf.refLength * std::log(1.f - alpha));
-        c += (1.f - a) * as * glm::vec3(r, g, b);
-        a += (1.f - a) * as;
-        os << " value=" << v << " depth=" << depth << "m alpha=" << alpha << " alpha_s=" << as
-           << " A=" << a << "\n";
+    os << "\nstep dt=" << f.mp.dt << " (refLength " << tf.refLength << "), jitter " << mr.jitter
+       << (s.shading ? ", shading on" : "") << "\n";
+    PixelTrace trace;
+    const glm::vec4 bg = f.background(y);
+    trace.pixel = bg;
+    if (wet) {
+        // The scalar marcher itself, reporting every sample (shading included)
+        TraceWriter writer(os);
+        detail::MarchResult res;
+        marchRays(f, &mr, 1, &res, &writer);
+        trace.volumeColour = res.c;
+        trace.volumeAlpha = res.a;
+        trace.samples = res.samples;
+        trace.pixel = shadeSample(f, mr, hit, res, bg);
     }
     os << "surface behind: "
        << (hit.kind == Surface::Bed    ? "bed"
            : hit.kind == Surface::Wall ? "wall"
                                        : "none");
     if (hit.kind != Surface::None) os << " at t=" << hit.t;
-    os << "\nvolume colour (premultiplied, linear) = (" << c.r << ", " << c.g << ", " << c.b
-       << "), alpha = " << a << " (shading not traced)\n";
-    return os.str();
+    os << "\nvolume colour (premultiplied, linear) = (" << trace.volumeColour.r << ", "
+       << trace.volumeColour.g << ", " << trace.volumeColour.b << "), alpha = " << trace.volumeAlpha
+       << "\n";
+    os << "pixel (premultiplied, linear RGBA) = (" << trace.pixel.r << ", " << trace.pixel.g << ", "
+       << trace.pixel.b << ", " << trace.pixel.a << ")"
+       << (s.spp > 1 ? " (this sample; the pixel averages " + std::to_string(s.spp) + ")" : "")
+       << "\n";
+    trace.text = os.str();
+    return trace;
+}
+
+std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene *shell,
+                       const Camera &camera, const RenderSettings &s, int x, int y) {
+    return tracePixelDetailed(volume, tf, shell, camera, s, x, y).text;
 }
 
 }  // namespace lakecast

@@ -64,12 +64,33 @@ struct RenderStats {
 
 std::ostream &operator<<(std::ostream &os, const RenderStats &s);
 
-/// Camera-fixed work of a frame kept across frames (DESIGN 5): the camera rays, their water
-/// intervals and spans, and the surfaces behind them. Pass the same FrameCache to successive
-/// renderFrame calls of a movie whose camera, size, spp, seed and shell do not change; only
-/// the march and the compositing are redone. Any change of those (or of the volume's
-/// bounds or exaggeration) rebuilds it automatically. Holds only the rays that reach the
-/// water. Not thread-safe: one cache per concurrent renderFrame.
+/// The camera-fixed work of a frame, kept across frames (DESIGN 5).
+///
+/// renderFrame runs six stages: validate the settings; cull (the screen region that can see
+/// the grid box or the shell); generate each tile's camera rays; prepare (water intervals from
+/// the shell or the grid, march spans clipped to the grid box and the section, the water
+/// surface in front and the opaque surface behind); march; shade (surfaces, background,
+/// framebuffer). A FrameCache holds the output of *prepare* -- for every tile, the rays that
+/// reach the water or a surface, with their spans and surface hits -- so a frame rendered
+/// through a valid cache only marches and shades.
+///
+/// Typical use, a time-series movie with a fixed camera:
+///
+///     FrameCache cache;
+///     for (int t = 0; t < steps; ++t) {
+///         volume.setValues(valuesOf(t));   // new values, same grid
+///         Framebuffer fb = renderFrame(volume, tf, shell, camera, settings, &stats, &cache);
+///     }
+///
+/// The cache is keyed on everything the prepared rays depend on: the camera, width, height,
+/// spp, seed, jitter, tile size, the water surface (on/off, opacity), the section (clip box),
+/// the shell (ShellScene::id(), so a rebuilt shell at the same address is noticed) and the
+/// volume's geometry (Volume::geometryId(): grid, bathymetry, layers, exaggeration). Any
+/// change of those rebuilds it automatically on the next call. It holds no voxel values, so
+/// the same cache serves a Volume whose values change every frame (setValues), another Volume
+/// of the same grid, and any TF, step, shading or surface setting. Memory: about 200 bytes
+/// per ray that reaches the water (memoryBytes()). Not thread-safe: one cache per concurrent
+/// renderFrame.
 class FrameCache {
   public:
     FrameCache();
@@ -100,10 +121,27 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
                         const Camera &camera, const RenderSettings &settings,
                         RenderStats *stats = nullptr, FrameCache *cache = nullptr);
 
-/// Re-renders one pixel (its first sample ray) with the scalar marcher and returns a readable
-/// trace: the ray, its water intervals, the spans marched, every sample (t, ds, value, depth,
-/// alpha_s, accumulated alpha), the surface behind and the final colour (STYLE 2.5,
-/// `--pixel X,Y --trace`). Throws lakecast::Error for a pixel outside the image.
+/// One pixel re-rendered by the scalar marcher with an observer on every sample.
+struct PixelTrace {
+    /// The first sample ray's final premultiplied linear RGBA (volume, surface behind and
+    /// background): renderFrame's pixel for spp = 1 with the scalar marcher.
+    glm::vec4 pixel{0.f};
+    glm::vec3 volumeColour{0.f};  // the volume alone (premultiplied), before the surface
+    float volumeAlpha = 0.f;
+    std::uint32_t samples = 0;
+    /// A readable trace: the ray, its water intervals, the spans marched, every sample (t, ds,
+    /// value, depth, alpha, alpha_s, shaded colour, accumulated alpha), the surface behind and
+    /// the final colour.
+    std::string text;
+};
+
+/// Re-renders pixel (x, y) (its first sample ray) through the same stages as renderFrame,
+/// marching with the scalar marcher (shading included) and recording every sample (STYLE
+/// 2.5, `--trace-pixel X,Y`). Throws lakecast::Error for a pixel outside the image or bad
+/// settings.
+PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const ShellScene *shell,
+                              const Camera &camera, const RenderSettings &settings, int x, int y);
+/// tracePixelDetailed(...).text.
 std::string tracePixel(const Volume &volume, const TfTable &tf, const ShellScene *shell,
                        const Camera &camera, const RenderSettings &settings, int x, int y);
 

@@ -2,10 +2,10 @@
 // colour table plus the opacity model (DESIGN.md section 3).
 #pragma once
 
-#include <algorithm>
-#include <cmath>
 #include <glm/vec3.hpp>
 #include <vector>
+
+#include "render/detail/classify.h"
 
 namespace lakecast {
 
@@ -30,26 +30,23 @@ struct TfTable {
     float depthK = 0.f;     // k_d, per true metre
     float refLength = 1.f;  // render units
 
-    float normalise(float x) const {
-        if (!(hi > lo)) return 0.5f;
-        return std::clamp((x - lo) / (hi - lo), 0.f, 1.f);
-    }
+    // The formulas themselves live once in render/detail/classify-inl.h.
+    float normalise(float x) const { return detail::tfNormalise<detail::ScalarMath>(lo, hi, x); }
     int colourIndex(float v) const {
-        const float s = v * float(bins);
-        const int i = std::min(int(s), bins - 1);
-        const float t = s - float(i);
-        const int q = int(colBase[i] + t * colSlope[i]);
-        return std::min(q, int(coloursLinear.size()) - 1);
+        int i;
+        float t;
+        detail::tfBin<detail::ScalarMath>(bins, v, i, t);
+        return detail::tfColourIndex<detail::ScalarMath>(colBase.data(), colSlope.data(),
+                                                         int(coloursLinear.size()), i, t);
     }
     float weight(float v) const {
-        const float s = v * float(bins);
-        const int i = std::min(int(s), bins - 1);
-        const float t = s - float(i);
-        return std::clamp(wBase[i] + t * wSlope[i], 0.f, 1.f);
+        int i;
+        float t;
+        detail::tfBin<detail::ScalarMath>(bins, v, i, t);
+        return detail::tfWeight<detail::ScalarMath>(wBase.data(), wSlope.data(), i, t);
     }
     float valueAlpha(float v) const {
-        const float w = weight(v);
-        return alphaMin + (alphaMax - alphaMin) * (gamma == 1.f ? w : std::pow(w, gamma));
+        return detail::tfValueAlpha<detail::ScalarMath>(alphaMin, alphaMax, gamma, weight(v));
     }
 };
 

@@ -12,6 +12,26 @@ namespace {
 
 constexpr int kMinLevelLut = 64;
 
+/// FNV-1a over raw bytes.
+std::uint64_t fnv1a(std::uint64_t h, const void *data, std::size_t bytes) {
+    const auto *p = static_cast<const unsigned char *>(data);
+    for (std::size_t i = 0; i < bytes; ++i) {
+        h ^= p[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+std::uint64_t geometryFingerprint(const GridGeometry &g, float exaggeration) {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    const int dims[4] = {g.nx, g.ny, g.nk, int(g.vertical)};
+    const float spacing[5] = {g.dx, g.dy, g.x0, g.y0, exaggeration};
+    h = fnv1a(h, dims, sizeof dims);
+    h = fnv1a(h, spacing, sizeof spacing);
+    h = fnv1a(h, g.levels.data(), g.levels.size() * sizeof(float));
+    return fnv1a(h, g.depth.data(), g.depth.size() * sizeof(float));
+}
+
 }  // namespace
 
 Volume::Volume(const GridGeometry &grid, float exaggeration)
@@ -93,6 +113,7 @@ Volume::Volume(const GridGeometry &grid, float exaggeration)
         m_view.levelLutExtra = 0;
     }
     m_values.assign(grid.voxelCount(), detail::nanValue());
+    m_geometryId = geometryFingerprint(m_grid, m_exaggeration);
     rebuildView();
 }
 
@@ -131,6 +152,7 @@ Volume::Volume(const Volume &other)
       m_values(other.m_values),
       m_levelLut(other.m_levelLut),
       m_hasValues(other.m_hasValues),
+      m_geometryId(other.m_geometryId),
       m_view(other.m_view) {
     rebuildView();
 }
@@ -153,6 +175,7 @@ Volume::Volume(Volume &&other) noexcept
       m_values(std::move(other.m_values)),
       m_levelLut(std::move(other.m_levelLut)),
       m_hasValues(other.m_hasValues),
+      m_geometryId(other.m_geometryId),
       m_view(other.m_view) {
     rebuildView();
 }
@@ -167,6 +190,7 @@ Volume &Volume::operator=(Volume &&other) noexcept {
     m_values = std::move(other.m_values);
     m_levelLut = std::move(other.m_levelLut);
     m_hasValues = other.m_hasValues;
+    m_geometryId = other.m_geometryId;
     m_view = other.m_view;
     rebuildView();
     return *this;

@@ -1,6 +1,7 @@
 // volume.h -- one time step of a lake grid prepared for sampling in render space (DESIGN 2).
 #pragma once
 
+#include <cstdint>
 #include <glm/vec3.hpp>
 #include <ostream>
 #include <vector>
@@ -48,6 +49,9 @@ class Volume {
     /// (the cell holding the point has no depth) and outside the box.
     float depthAt(float x, float y) const;
     bool hasValues() const { return m_hasValues; }
+    /// A fingerprint of everything but the values (grid, column depths, layers, exaggeration):
+    /// equal ids sample at the same places. Fixed at construction (FrameCache's key).
+    std::uint64_t geometryId() const { return m_geometryId; }
 
     /// The flat view the marchers use; valid while this Volume lives and is not modified.
     const detail::VolumeView &view() const { return m_view; }
@@ -64,6 +68,7 @@ class Volume {
     std::vector<float> m_values;
     std::vector<int> m_levelLut;
     bool m_hasValues = false;
+    std::uint64_t m_geometryId = 0;
     detail::VolumeView m_view;
 
   public:

@@ -331,3 +331,122 @@ TEST_CASE("tile culling changes no pixel", "[render]") {
         CHECK(a.rgba == c.rgba);
     }
 }
+
+TEST_CASE("tracePixel's final colour is renderFrame's pixel (shading, bed, surface)", "[render]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 24;
+    s.height = 18;
+    s.shading = true;
+    s.drawWaterSurface = true;
+    s.contourInterval = 1.f;
+    s.bedTintLinear = {{0.6f, 0.55f, 0.4f}, {0.15f, 0.2f, 0.3f}};
+    s.marcher = RenderSettings::Marcher::Scalar;
+    for (const char *view : {"oblique", "top"}) {
+        const Camera cam = namedView(view, scene.volume.renderBounds(), 24.f / 18.f);
+        const Framebuffer scalar = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+        RenderSettings simdSettings = s;
+        simdSettings.marcher = RenderSettings::Marcher::Simd;
+        const Framebuffer simd = renderFrame(scene.volume, scene.tf, nullptr, cam, simdSettings);
+        int wet = 0, shaded = 0;
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                const PixelTrace tr =
+                    tracePixelDetailed(scene.volume, scene.tf, nullptr, cam, s, x, y);
+                CAPTURE(view, x, y);
+                wet += tr.samples > 0;
+                shaded += tr.samples > 0 && tr.text.find("colour=") != std::string::npos;
+                for (int c = 0; c < 4; ++c) {
+                    CHECK(tr.pixel[c] == Approx(scalar.at(x, y)[c]).margin(1e-6));
+                    CHECK(tr.pixel[c] == Approx(simd.at(x, y)[c]).margin(detail::kSimdTolerance));
+                }
+            }
+        CHECK(wet > 50);
+        CHECK(shaded > 50);
+    }
+    // The trace reports the shaded colour the marcher composited: without shading it differs
+    const Camera cam = namedView("oblique", scene.volume.renderBounds(), 24.f / 18.f);
+    RenderSettings flat = s;
+    flat.shading = false;
+    const PixelTrace a = tracePixelDetailed(scene.volume, scene.tf, nullptr, cam, s, 12, 9);
+    const PixelTrace b = tracePixelDetailed(scene.volume, scene.tf, nullptr, cam, flat, 12, 9);
+    REQUIRE(a.samples > 0);
+    CHECK(a.volumeColour != b.volumeColour);
+    CHECK(a.volumeAlpha == Approx(b.volumeAlpha).margin(1e-6));
+}
+
+TEST_CASE("tracePixel through a shell equals renderFrame's pixel", "[render][embree]") {
+    const GridGeometry g = test::boxLake(8, 8, 4, 50.f, 6.f);
+    Volume vol(g, 10.f);
+    vol.setValues(test::fillValues(g, [](int i, int j, int k) { return 0.1f * float(i + j + k); }));
+    const TfTable tf = test::rampTf(0.f, 2.f, vol.smallestSpacing(), 0.1f);
+    ShellMesh mesh = test::unitCube();
+    const glm::vec3 lo(110.f, 90.f, -60.f), hi(290.f, 330.f, 0.f);
+    for (glm::vec3 &v : mesh.vertices) v = lo + v * (hi - lo);
+    mesh.surface[0] = mesh.surface[1] = Surface::Bed;
+    mesh.surface[2] = mesh.surface[3] = Surface::WaterSurface;
+    mesh.exaggeration = 10.f;
+    const EmbreeDevice device;
+    const ShellScene shell(device, mesh);
+    const Camera cam = namedView("oblique", vol.renderBounds(), 1.f);
+    RenderSettings s;
+    s.width = s.height = 20;
+    s.marcher = RenderSettings::Marcher::Scalar;
+    const Framebuffer fb = renderFrame(vol, tf, &shell, cam, s);
+    int wet = 0;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            const PixelTrace tr = tracePixelDetailed(vol, tf, &shell, cam, s, x, y);
+            wet += tr.samples > 0;
+            CAPTURE(x, y);
+            for (int c = 0; c < 4; ++c) CHECK(tr.pixel[c] == Approx(fb.at(x, y)[c]).margin(1e-6));
+        }
+    CHECK(wet > 30);
+}
+
+TEST_CASE("a FrameCache is keyed on the volume's geometry and the shell, not its values",
+          "[render][embree]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 32;
+    s.height = 24;
+    const Camera cam = namedView("oblique", scene.volume.renderBounds(), 4.f / 3.f);
+    FrameCache cache;
+    RenderStats st;
+    renderFrame(scene.volume, scene.tf, nullptr, cam, s, &st, &cache);
+    CHECK(!st.cachedRays);
+    // A copy of the volume (same geometry) with other values reuses the rays
+    Volume other = scene.volume;
+    other.setValues(test::fillValues(scene.grid, [](int i, int, int) { return 0.02f * i; }));
+    renderFrame(other, scene.tf, nullptr, cam, s, &st, &cache);
+    CHECK(st.cachedRays);
+    // Same box, different bathymetry: the grid intervals change, so the cache must rebuild
+    GridGeometry shallower = scene.grid;
+    const float hMax = scene.grid.maxDepth();
+    for (float &h : shallower.depth)  // keep the deepest point, so the box stays the same
+        if (h == h && h < hMax) h = std::max(0.3f, 0.7f * h);
+    Volume reshaped(shallower, 40.f);
+    REQUIRE(reshaped.renderBounds().lo == scene.volume.renderBounds().lo);
+    reshaped.setValues(test::fillValues(shallower, [](int, int, int) { return 0.5f; }));
+    CHECK(reshaped.geometryId() != scene.volume.geometryId());
+    const Framebuffer viaCache = renderFrame(reshaped, scene.tf, nullptr, cam, s, &st, &cache);
+    CHECK(!st.cachedRays);
+    CHECK(viaCache.rgba == renderFrame(reshaped, scene.tf, nullptr, cam, s).rgba);
+    // A new shell scene (even at the same address) rebuilds it
+    ShellMesh mesh = test::unitCube();
+    const Bounds3 b = scene.volume.renderBounds();
+    for (glm::vec3 &v : mesh.vertices) v = b.lo + v * (b.hi - b.lo);
+    mesh.surface[0] = mesh.surface[1] = Surface::Bed;
+    mesh.surface[2] = mesh.surface[3] = Surface::WaterSurface;
+    const EmbreeDevice device;
+    auto shell = std::make_unique<ShellScene>(device, mesh);
+    renderFrame(scene.volume, scene.tf, shell.get(), cam, s, &st, &cache);
+    CHECK(!st.cachedRays);
+    renderFrame(scene.volume, scene.tf, shell.get(), cam, s, &st, &cache);
+    CHECK(st.cachedRays);
+    const std::uint64_t firstId = shell->id();
+    shell = std::make_unique<ShellScene>(device, mesh);
+    CHECK(shell->id() != firstId);
+    renderFrame(scene.volume, scene.tf, shell.get(), cam, s, &st, &cache);
+    CHECK(!st.cachedRays);
+}

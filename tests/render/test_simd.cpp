@@ -1,11 +1,14 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <random>
 
 #include "render/camera.h"
+#include "render/framebuffer.h"
 #include "render/grid_intervals.h"
 #include "render/marcher.h"
+#include "render/transfer_function.h"
 #include "render/volume.h"
 #include "tests/support/render_fixtures.h"
 
@@ -170,4 +173,124 @@ TEST_CASE("the SIMD targets are reported", "[render][simd]") {
     CHECK(!compiled.empty());
     const std::string chosen = simdTargetName();
     CHECK(std::find(compiled.begin(), compiled.end(), chosen) != compiled.end());
+}
+
+namespace {
+
+/// The expected linear colour of TF colour index q (the 8-bit sRGB LUT colour, linearised).
+glm::vec3 expectedColour(const TransferFunction &tf, int q) {
+    const glm::dvec3 srgb = tf.kind() == TfKind::Segment
+                                ? tf.palette().ramp((q + 0.5) / double(tf.bins()))
+                                : tf.band()[std::size_t(q)];
+    return glm::vec3(srgbToLinear(toByte(srgb.r) / 255.f), srgbToLinear(toByte(srgb.g) / 255.f),
+                     srgbToLinear(toByte(srgb.b) / 255.f));
+}
+
+/// Whether the exact colour position of v (v N for segment, v P for linear, S_i + t m_i for
+/// frequency) sits within float rounding of an integer, where float and double may pick
+/// neighbouring colours.
+bool nearColourEdge(const TransferFunction &tf, double v) {
+    const int n = tf.bins(), i = std::min(int(v * n), n - 1);
+    const double pos = tf.kind() == TfKind::Frequency
+                           ? tf.starts()[i] + (v * n - i) * tf.pixels()[i]
+                           : v * (tf.kind() == TfKind::Linear ? tf.levels() : n);
+    return std::abs(pos - std::round(pos)) < 1e-6 * tf.levels();
+}
+
+}  // namespace
+
+TEST_CASE("classify (scalar and every SIMD target) is the TransferFunction at depth",
+          "[render][simd][tf]") {
+    std::mt19937 rng(7);
+    const Histogram h = [] {
+        Histogram hh;
+        hh.lo = -1.5;
+        hh.hi = 31.0;
+        hh.counts = {2, 40, 900, 3000, 1200, 0, 15, 7, 0, 1};
+        return hh;
+    }();
+    const double depthK = 0.3, refLength = 2.0;
+    const std::vector<std::int64_t> targets = detail::supportedSimdTargets();
+    for (TfKind kind : {TfKind::Segment, TfKind::Linear, TfKind::Frequency}) {
+        for (double gamma : {1.0, 2.2}) {
+            const TransferFunction tf(kind, h, paperPalette(), 256, ValueOpacity{0.05, 0.7, gamma});
+            const TfTable table = bakeTfTable(tf, depthK, refLength);
+            const detail::PreparedTf prepared(table);
+            const detail::TfView &view = prepared.view();
+            CAPTURE(toString(kind), gamma);
+            // Values across and beyond the range (clamped), the bin edges, depths 0..6 m
+            std::uniform_real_distribution<float> U(-3.f, 33.f), D(0.f, 6.f);
+            const int n = 20000;
+            std::vector<float> xs(n), ds(n);
+            for (int k = 0; k < n; ++k) {
+                xs[k] = k < 11 ? float(h.binLo(k % 10)) : (k < 22 ? float(h.hi) : U(rng));
+                ds[k] = k % 7 == 0 ? 0.f : D(rng);
+            }
+            std::vector<float> r(n), g(n), b(n), a(n);
+            int edges = 0;
+            for (int k = 0; k < n; ++k) {
+                detail::classify(view, xs[k], ds[k], r[k], g[k], b[k], a[k]);
+                const double v = tf.normalise(double(xs[k]));
+                const float vf = table.normalise(xs[k]);
+                const double expectA =
+                    std::min(tf.valueAlpha(double(vf)) * std::exp(-depthK * ds[k]),
+                             double(detail::kMaxAlpha));
+                CHECK(a[k] == Approx(expectA).epsilon(2e-5).margin(1e-6));
+                const glm::vec3 want = expectedColour(tf, tf.colourIndex(double(vf)));
+                if (glm::vec3(r[k], g[k], b[k]) != want) {
+                    // Only where float and double round the colour position differently
+                    CHECK(nearColourEdge(tf, v));
+                    ++edges;
+                }
+            }
+            CHECK(edges < n / 1000);
+            // The vector instantiation of the same formulas, on every target
+            for (const std::int64_t target : targets) {
+                const detail::ScopedSimdTarget scoped(target);
+                CAPTURE(detail::simdTargetName(target));
+                std::vector<float> vr(n), vg(n), vb(n), va(n);
+                detail::classifySimd(view, xs.data(), ds.data(), n, vr.data(), vg.data(), vb.data(),
+                                     va.data());
+                int differ = 0;
+                float maxDa = 0.f;
+                for (int k = 0; k < n; ++k) {
+                    maxDa = std::max(maxDa, std::abs(va[k] - a[k]));
+                    if (vr[k] != r[k] || vg[k] != g[k] || vb[k] != b[k]) {
+                        CHECK(nearColourEdge(tf, tf.normalise(double(xs[k]))));
+                        ++differ;
+                    }
+                }
+                CHECK(maxDa <= 2e-6f);
+                CHECK(differ < n / 1000);
+            }
+        }
+    }
+}
+
+TEST_CASE("stepOpacity (scalar and every SIMD target) is 1 - (1 - alpha)^(ds / dref)",
+          "[render][simd][tf]") {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> A(0.f, 1.f), S(0.f, 3.f);
+    const float refLength = 1.7f;
+    const int n = 5000;
+    std::vector<float> alpha(n), ds(n), got(n);
+    for (int k = 0; k < n; ++k) {
+        alpha[k] = k == 0 ? 0.f : std::min(A(rng), detail::kMaxAlpha);
+        ds[k] = k == 1 ? 0.f : S(rng) * refLength;
+    }
+    for (int k = 0; k < n; ++k) {
+        const float as = detail::stepOpacity(alpha[k], ds[k], 1.f / refLength);
+        CAPTURE(alpha[k], ds[k]);
+        CHECK(as == Approx(stepAlpha(alpha[k], ds[k], refLength)).margin(2e-6));
+    }
+    CHECK(detail::stepOpacity(0.37f, refLength, 1.f / refLength) == Approx(0.37f));
+    for (const std::int64_t target : detail::supportedSimdTargets()) {
+        const detail::ScopedSimdTarget scoped(target);
+        CAPTURE(detail::simdTargetName(target));
+        detail::stepOpacitySimd(alpha.data(), ds.data(), 1.f / refLength, n, got.data());
+        float maxD = 0.f;
+        for (int k = 0; k < n; ++k)
+            maxD = std::max(maxD, std::abs(got[k] - float(stepAlpha(alpha[k], ds[k], refLength))));
+        CHECK(maxD <= 2e-6f);
+    }
 }

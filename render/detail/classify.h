@@ -1,0 +1,61 @@
+// classify.h -- the transfer function as the marchers see it (TfView) and the one definition
+// of classification and opacity correction (DESIGN 3), for plain floats. The formulas live in
+// classify-inl.h; the Highway marcher instantiates the same templates for vectors.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace lakecast::detail {
+
+/// A TfTable flattened for the marchers (colours split into r, g, b arrays).
+struct TfView {
+    float lo = 0.f, hi = 1.f;
+    int bins = 1;
+    const float *colBase = nullptr, *colSlope = nullptr, *wBase = nullptr, *wSlope = nullptr;
+    const float *r = nullptr, *g = nullptr, *b = nullptr;
+    int colours = 1;
+    float alphaMin = 0.f, alphaMax = 1.f, gamma = 1.f, depthK = 0.f;
+    float invRefLength = 1.f;
+};
+
+/// Largest opacity a sample may have (keeps log(1 - alpha) finite in both marchers).
+constexpr float kMaxAlpha = 0.999999f;
+
+/// The plain-float backend of classify-inl.h.
+struct ScalarMath {
+    using F = float;
+    using I = int;
+    using M = bool;
+    static F set(float x) { return x; }
+    static F min(F a, F b) { return std::min(a, b); }
+    static F max(F a, F b) { return std::max(a, b); }
+    static I toInt(F x) { return int(x); }
+    static F toFloat(I i) { return float(i); }
+    static I minI(I a, int b) { return std::min(a, b); }
+    static F gather(const float *table, I i) { return table[i]; }
+    static F exp(F x) { return std::exp(x); }
+    static F log(F x) { return std::log(x); }
+    static F select(M m, F a, F b) { return m ? a : b; }
+};
+
+#include "render/detail/classify-inl.h"
+
+/// Post-classification of a raw value x (not NaN) at true depth d (metres): linear colour
+/// and the opacity of a reference-length segment.
+inline void classify(const TfView &tf, float x, float depthM, float &r, float &g, float &b,
+                     float &alpha) {
+    classifyWith<ScalarMath>(tf, x, depthM, r, g, b, alpha);
+}
+
+/// Opacity of a sample of length ds: 1 - (1 - alpha)^(ds * invRefLength).
+inline float stepOpacity(float alpha, float ds, float invRefLength) {
+    return stepOpacityWith<ScalarMath>(alpha, ds, invRefLength);
+}
+
+/// True depth (metres, >= 0) of a render-space height z.
+inline float trueDepth(float z, float invExaggeration) {
+    return std::max(-z * invExaggeration, 0.f);
+}
+
+}  // namespace lakecast::detail
