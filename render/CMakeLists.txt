@@ -14,6 +14,7 @@ add_library(lakecast_render STATIC
     text.cpp
     chart.cpp
     colour_bar.cpp
+    overlay_layout.cpp
     # -- volume, camera, marchers, renderFrame (renderer work)
     volume.cpp
     camera.cpp

@@ -2,17 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "geometry/error.h"
+#include "geometry/math_constants.h"
 
 namespace lakecast {
 
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
-
-float radians(float deg) { return deg * kPi / 180.f; }
+float radians(float deg) { return deg * float(kPi) / 180.f; }
 
 /// Orthonormal basis for a camera; a view straight along `up` picks +y as up instead.
 void basis(const Camera &c, glm::vec3 &f, glm::vec3 &r, glm::vec3 &u) {
@@ -118,6 +119,61 @@ Camera namedView(const std::string &name, const Bounds3 &b, float aspect) {
     std::string list;
     for (const auto &n : namedViewNames()) list += (list.empty() ? "" : ", ") + n;
     throw Error("view '" + name + "': unknown view; available: " + list);
+}
+
+void reserveRightEdge(Camera &cam, float aspect, float fraction) {
+    if (!(fraction > 0.f)) return;
+    const float f = fraction;
+    const glm::vec3 fwd = glm::normalize(cam.target - cam.position);
+    const glm::vec3 right = glm::normalize(glm::cross(fwd, cam.up));
+    float shift = 0.f;
+    if (cam.orthographic) {
+        cam.orthoHeight /= (1.f - f);
+        shift = 0.5f * f * cam.orthoHeight * aspect;
+    } else {
+        const float dist = glm::length(cam.target - cam.position) / (1.f - f);
+        cam.position = cam.target - fwd * dist;
+        shift = 0.5f * f * 2.f * dist * std::tan(glm::radians(0.5f * cam.fovDegrees)) * aspect;
+    }
+    cam.position += right * shift;
+    cam.target += right * shift;
+}
+
+Camera frameCamera(const ViewRequest &request, const Bounds3 &gridBox, const Bounds3 &lakeBox,
+                   float aspect, float rightReserve) {
+    Camera cam;
+    if (request.explicitPose) {
+        cam.position = request.position;
+        cam.target = request.target;
+        if (request.explicitUp) cam.up = request.up;
+        cam.fovDegrees = request.fovDegrees;
+        cam.orthographic = request.orthographic;
+        if (cam.orthographic) cam.orthoHeight = (gridBox.hi.y - gridBox.lo.y) * 1.1f;
+        return cam;
+    }
+    cam = namedView(request.view, request.view == "reference" ? gridBox : lakeBox, aspect);
+    if (request.orthographic && !cam.orthographic) {
+        const Bounds3 &b = gridBox;
+        cam.orthographic = true;
+        cam.orthoHeight = std::max((b.hi.y - b.lo.y), (b.hi.x - b.lo.x) / aspect) * 1.1f;
+    }
+    reserveRightEdge(cam, aspect, rightReserve);
+    return cam;
+}
+
+Bounds3 lakeFramingBox(const Bounds3 &gridBox, const std::vector<glm::vec3> &shellVertices) {
+    Bounds3 box = gridBox;
+    if (shellVertices.empty()) return box;
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3 &v : shellVertices) {
+        lo = glm::min(lo, v);
+        hi = glm::max(hi, v);
+    }
+    box.lo.x = std::max(lo.x, box.lo.x);
+    box.lo.y = std::max(lo.y, box.lo.y);
+    box.hi.x = std::min(hi.x, box.hi.x);
+    box.hi.y = std::min(hi.y, box.hi.y);
+    return box;
 }
 
 CameraRays::CameraRays(const Camera &camera, int width, int height) {

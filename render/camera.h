@@ -34,6 +34,36 @@ const std::vector<std::string> &namedViewNames();
 /// the valid names for an unknown one.
 Camera namedView(const std::string &name, const Bounds3 &b, float aspect);
 
+/// Widens and shifts `cam` so that what it frames lands in the left (1 - fraction) of an
+/// image of the given aspect, leaving the right `fraction` of the width free (for the
+/// colour bar, see OverlayLayout::colourBarReserve). Perspective: the camera backs off by
+/// 1 / (1 - fraction); orthographic: the view height grows by 1 / (1 - fraction); then both
+/// move right by half the freed width. fraction 0 leaves the camera unchanged.
+void reserveRightEdge(Camera &cam, float aspect, float fraction);
+
+/// What a scene says about its camera.
+struct ViewRequest {
+    std::string view = "oblique";  // a namedViewNames() entry; used without an explicit pose
+    bool orthographic = false;     // force an orthographic projection
+    bool explicitPose = false;     // position and target given (render space)
+    glm::vec3 position{0.f}, target{0.f};
+    bool explicitUp = false;
+    glm::vec3 up{0.f, 0.f, 1.f};
+    float fovDegrees = 35.f;  // used with an explicit pose (named views bring their own)
+};
+
+/// The camera of a request for an image of the given aspect. An explicit pose is used as
+/// given (orthographic: the view height is 1.1 x the grid box's north-south extent). A named
+/// view frames `lakeBox` (the reference view: `gridBox`, as the reference scene defines it);
+/// forced orthographic, the view height fits the grid box with 10 % to spare; then
+/// reserveRightEdge(rightReserve) leaves the colour bar's strip free.
+Camera frameCamera(const ViewRequest &request, const Bounds3 &gridBox, const Bounds3 &lakeBox,
+                   float aspect, float rightReserve);
+
+/// The box named views frame: the lake shell's horizontal extent (its vertices) clipped to
+/// the grid box, with the grid box's depth. The grid box itself when there are no vertices.
+Bounds3 lakeFramingBox(const Bounds3 &gridBox, const std::vector<glm::vec3> &shellVertices);
+
 /// The camera basis and per-pixel ray generation, precomputed once per frame.
 class CameraRays {
   public:

@@ -2,17 +2,15 @@
 
 #include <cmath>
 #include <cstdio>
-#include <glm/common.hpp>
-#include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
 #include <iostream>
+#include <mutex>
 #include <ostream>
 #include <sstream>
 
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
-#include "render/colour_bar.h"
+#include "render/overlay_layout.h"
 #include "render/palette.h"
 #include "render/text.h"
 #include "render/volume.h"
@@ -32,12 +30,14 @@ struct ScenePipeline::Impl {
     float exaggeration = 1.f;
     LakeShell shell;
     std::unique_ptr<EmbreeDevice> device;
-    std::unique_ptr<ShellScene> shellScene;             // stops each ray at the first bed / wall
-    mutable std::unique_ptr<ShellScene> shellSceneAll;  // every interval (sections), on demand
+    std::unique_ptr<ShellScene> shellScene;  // stops each ray at the first bed / wall
+    // Every interval of a ray (sections), built on first use; call_once makes that safe
+    // from concurrent const calls.
+    mutable std::once_flag shellSceneAllOnce;
+    mutable std::unique_ptr<ShellScene> shellSceneAll;
     std::unique_ptr<Volume> volume;
     Bounds3 lakeBounds;  // the shell's horizontal extent x the grid box's depth (render space)
     int timeStep = 0;
-    std::unique_ptr<Font> font;
     std::vector<glm::vec3> bedTint;
 
     Impl(const SceneConfig &scene, std::string path)
@@ -55,22 +55,6 @@ std::string resolvedDataPath(const SceneConfig &scene) {
 glm::vec3 hexToLinear(const std::string &hex) {
     const glm::dvec3 c = parseHexColour(hex, "surfaces.background");
     return {srgbToLinear(float(c.r)), srgbToLinear(float(c.g)), srgbToLinear(float(c.b))};
-}
-
-double niceLength(double target) {
-    const double p = std::pow(10.0, std::floor(std::log10(target)));
-    for (double m : {5.0, 2.0, 1.0})
-        if (m * p <= target) return m * p;
-    return p;
-}
-
-std::string formatDistance(double metres) {
-    char buf[64];
-    if (metres >= 1000.0)
-        std::snprintf(buf, sizeof buf, "%g km", metres / 1000.0);
-    else
-        std::snprintf(buf, sizeof buf, "%g m", metres);
-    return buf;
 }
 
 }  // namespace
@@ -143,18 +127,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
     m.volume = std::make_unique<Volume>(grid, m.exaggeration);
     // Named views frame the water, not the grid's margins (the reference view keeps the
     // grid box, as DESIGN 5 defines it).
-    m.lakeBounds = m.volume->renderBounds();
-    if (!m.shell.mesh.vertices.empty()) {
-        glm::vec3 lo(1e30f), hi(-1e30f);
-        for (const glm::vec3 &v : m.shell.mesh.vertices) {
-            lo = glm::min(lo, v);
-            hi = glm::max(hi, v);
-        }
-        m.lakeBounds.lo.x = std::max(lo.x, m.lakeBounds.lo.x);
-        m.lakeBounds.lo.y = std::max(lo.y, m.lakeBounds.lo.y);
-        m.lakeBounds.hi.x = std::min(hi.x, m.lakeBounds.hi.x);
-        m.lakeBounds.hi.y = std::min(hi.y, m.lakeBounds.hi.y);
-    }
+    m.lakeBounds = lakeFramingBox(m.volume->renderBounds(), m.shell.mesh.vertices);
     setTimeStep(scene.timeStep);
 
     const Palette deep = builtinPalette("deep");
@@ -197,50 +170,23 @@ TransferFunction ScenePipeline::transferFunction(const SceneConfig &scene) const
 }
 
 Camera ScenePipeline::camera(const SceneConfig &scene) const {
-    const float aspect = float(scene.width) / float(scene.height);
-    Camera cam;
+    ViewRequest r;
+    r.view = scene.view;
+    r.orthographic = scene.projection == "orthographic";
     if (scene.position && scene.target) {
         const auto &p = *scene.position, &t = *scene.target;
-        cam.position = glm::vec3(float(p[0]), float(p[1]), float(p[2]));
-        cam.target = glm::vec3(float(t[0]), float(t[1]), float(t[2]));
-        if (scene.up)
-            cam.up = glm::vec3(float((*scene.up)[0]), float((*scene.up)[1]), float((*scene.up)[2]));
-        cam.fovDegrees = float(scene.fovDegrees);
-        cam.orthographic = scene.projection == "orthographic";
-        if (cam.orthographic) {
-            const Bounds3 b = m_impl->volume->renderBounds();
-            cam.orthoHeight = (b.hi.y - b.lo.y) * 1.1f;
+        r.explicitPose = true;
+        r.position = glm::vec3(float(p[0]), float(p[1]), float(p[2]));
+        r.target = glm::vec3(float(t[0]), float(t[1]), float(t[2]));
+        if (scene.up) {
+            r.explicitUp = true;
+            r.up = glm::vec3(float((*scene.up)[0]), float((*scene.up)[1]), float((*scene.up)[2]));
         }
-    } else {
-        cam = namedView(
-            scene.view,
-            scene.view == "reference" ? m_impl->volume->renderBounds() : m_impl->lakeBounds,
-            aspect);
-        if (scene.projection == "orthographic" && !cam.orthographic) {
-            const Bounds3 b = m_impl->volume->renderBounds();
-            cam.orthographic = true;
-            cam.orthoHeight = std::max((b.hi.y - b.lo.y), (b.hi.x - b.lo.x) / aspect) * 1.1f;
-        }
-        // Leave the right edge to the colour bar: frame the lake in the left (1 - f) of the image.
-        if (scene.colourBar) {
-            const float f = 0.12f;
-            const glm::vec3 fwd = glm::normalize(cam.target - cam.position);
-            const glm::vec3 right = glm::normalize(glm::cross(fwd, cam.up));
-            float shift = 0.f;
-            if (cam.orthographic) {
-                cam.orthoHeight /= (1.f - f);
-                shift = 0.5f * f * cam.orthoHeight * aspect;
-            } else {
-                const float dist = glm::length(cam.target - cam.position) / (1.f - f);
-                cam.position = cam.target - fwd * dist;
-                shift =
-                    0.5f * f * 2.f * dist * std::tan(glm::radians(0.5f * cam.fovDegrees)) * aspect;
-            }
-            cam.position += right * shift;
-            cam.target += right * shift;
-        }
+        r.fovDegrees = float(scene.fovDegrees);
     }
-    return cam;
+    const OverlayLayout layout(scene.width, scene.height, scene.colourBar);
+    return frameCamera(r, m_impl->volume->renderBounds(), m_impl->lakeBounds,
+                       float(scene.width) / float(scene.height), layout.colourBarReserve());
 }
 
 /// What renderVolume and tracePixel share: the baked TF, the settings, the scene to query.
@@ -277,8 +223,9 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
     // bed, so it needs every interval of the ray.
     p.shell = m.shellScene.get();
     if (p.settings.clip) {
-        if (!m.shellSceneAll)
+        std::call_once(m.shellSceneAllOnce, [&m] {
             m.shellSceneAll = std::make_unique<ShellScene>(*m.device, m.shell.mesh);
+        });
         p.shell = m.shellSceneAll.get();
     }
     p.camera = camera(scene);
@@ -296,80 +243,37 @@ std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) co
     return lakecast::tracePixel(*m_impl->volume, p.table, p.shell, p.camera, p.settings, x, y);
 }
 
+OverlayContent ScenePipeline::overlayContent(const SceneConfig &scene) const {
+    OverlayContent c;
+    c.colourBar = scene.colourBar;
+    c.colourBarTitle = variableTitle(m_impl->tf.variable);
+    c.title = scene.title;
+    if (scene.timestamp) c.timeLabel = m_impl->data.timeLabel(m_impl->timeStep);
+    c.scaleBar = scene.scaleBar;
+    return c;
+}
+
+void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
+                                 const TransferFunction &tf, const Camera &camera) const {
+    const OverlayContent content = overlayContent(scene);
+    if (!content.any()) return;
+    // A Font is not safe to share between threads; loading one per image keeps const
+    // calls independent (a few milliseconds).
+    const Font font(fontPath());
+    lakecast::drawOverlays(fb, OverlayLayout(fb.width, fb.height, scene.colourBar), content, tf,
+                           camera, font);
+}
+
 void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
                                  const TransferFunction &tf) const {
-    const Impl &m = *m_impl;
-    if (!scene.colourBar && scene.title.empty() && !scene.timestamp && !scene.scaleBar) return;
-    if (!m.font) m_impl->font = std::make_unique<Font>(fontPath());
-    const Font &font = *m.font;
-    const float scale = std::max(0.6f, fb.height / 720.f);
-    const glm::vec4 white(1.f), panel(0.f, 0.f, 0.f, 0.45f);
-    const int margin = int(16 * scale);
-
-    // Title and time stamp, top left on a translucent panel
-    std::vector<std::pair<std::string, float>> lines;
-    if (!scene.title.empty()) lines.emplace_back(scene.title, 22.f * scale);
-    if (scene.timestamp) lines.emplace_back(m.data.timeLabel(m.timeStep), 16.f * scale);
-    if (!lines.empty()) {
-        int w = 0, h = 0;
-        for (const auto &[text, px] : lines) {
-            const TextExtent e = measureText(font, text, px);
-            w = std::max(w, e.width);
-            h += e.height() + int(4 * scale);
-        }
-        const int pad = int(8 * scale);
-        fillRect(fb, margin, margin, w + 2 * pad, h + 2 * pad - int(4 * scale), panel);
-        int y = margin + pad;
-        for (const auto &[text, px] : lines) {
-            drawText(fb, font, margin + pad, y, text, px, white);
-            y += measureText(font, text, px).height() + int(4 * scale);
-        }
-    }
-
-    // Colour bar, right edge
-    if (scene.colourBar) {
-        ColourBarOptions o;
-        o.vertical = true;
-        o.length = int(fb.height * 0.55f);
-        o.thickness = int(22 * scale);
-        o.fontPx = 14.f * scale;
-        o.title = variableTitle(m.tf.variable);
-        const PixelRect r = colourBarExtent(tf, font, o);
-        o.x = fb.width - r.w - margin;
-        o.y = std::max(margin, (fb.height - r.h) / 2);
-        drawColourBar(fb, tf, font, o);
-    }
-
-    // Scale bar, bottom left: exact for orthographic views, at the view centre otherwise
-    if (scene.scaleBar) {
-        const Camera cam = camera(scene);
-        double metresPerPixel = 0.0;
-        if (cam.orthographic)
-            metresPerPixel = cam.orthoHeight / fb.height;
-        else
-            metresPerPixel = 2.0 * glm::length(cam.target - cam.position) *
-                             std::tan(glm::radians(double(cam.fovDegrees)) / 2.0) / fb.height;
-        if (metresPerPixel > 0) {
-            const double len = niceLength(metresPerPixel * fb.width * 0.18);
-            const int px = int(std::lround(len / metresPerPixel));
-            const std::string label =
-                formatDistance(len) + (cam.orthographic ? "" : " (at view centre)");
-            const float fontPx = 14.f * scale;
-            const TextExtent e = measureText(font, label, fontPx);
-            const int pad = int(8 * scale), barH = std::max(3, int(5 * scale));
-            const int boxW = std::max(px, e.width) + 2 * pad, boxH = e.height() + barH + 3 * pad;
-            const int x0 = margin, y0 = fb.height - margin - boxH;
-            fillRect(fb, x0, y0, boxW, boxH, panel);
-            fillRect(fb, x0 + pad, y0 + pad, px, barH, white);
-            drawText(fb, font, x0 + pad, y0 + 2 * pad + barH, label, fontPx, white);
-        }
-    }
+    drawOverlays(fb, scene, tf, camera(scene));
 }
 
 Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats) const {
     const TransferFunction tf = transferFunction(scene);
-    Framebuffer fb = renderVolume(scene, tf, stats);
-    drawOverlays(fb, scene, tf);
+    const Prepared p = prepare(scene, tf);
+    Framebuffer fb = renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats);
+    drawOverlays(fb, scene, tf, p.camera);
     return fb;
 }
 

@@ -9,6 +9,7 @@
 #include "render/camera.h"
 #include "render/framebuffer.h"
 #include "render/image_io.h"
+#include "render/overlay_layout.h"
 #include "render/render_frame.h"
 #include "render/transfer_function.h"
 #include "src/scene.h"
@@ -62,7 +63,13 @@ class ScenePipeline {
     /// Metadata that says how an image was made (scene TOML, data, TF, version).
     ImageMetadata metadata(const SceneConfig &scene, const RenderStats *stats = nullptr) const;
 
-    /// Draws the scene's overlays onto an image rendered from it.
+    /// What the scene's overlays say (colour-bar title, title, time stamp of the current step).
+    OverlayContent overlayContent(const SceneConfig &scene) const;
+    /// Draws the scene's overlays onto an image rendered from it with `camera`
+    /// (OverlayLayout of the image's size; loads the overlay font).
+    void drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf,
+                      const Camera &camera) const;
+    /// Same, with camera(scene).
     void drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf) const;
 
   private:

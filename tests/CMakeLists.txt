@@ -25,6 +25,7 @@ add_executable(lakecast_tests
     # -- renderer
     render/test_volume.cpp
     render/test_camera.cpp
+    render/test_overlay_layout.cpp
     render/test_marcher.cpp
     render/test_render_frame.cpp
     render/test_simd.cpp
