@@ -1,25 +1,39 @@
 // cmd_demo.cpp -- 'lakecast demo [-o DIR]': the paper's figure set from the embedded
 // demo lake, with metrics.json and an index.html that shows everything.
 //
-// Figures (after the paper's Fig. 2-5):
-//   fig2_histogram.png        frequency distribution of the chlorophyll-a voxels (Fig. 2)
+// The demo is one table (demoSections): each section of index.html lists its files, and
+// each file says its name, its caption and how it is made. The same entry writes the file
+// and links it. Facts about the data in the captions (grid, layers, time steps, the value
+// distribution, the plume's motion) are computed from the dataset. To add an output (a
+// montage, a movie), add a DemoFigure to the section it belongs to; .mp4 / .webm files
+// show as a video player, files that are not pictures as links.
+//
+// Files (after the paper's Fig. 2-5):
+//   fig2_histogram.png        frequency distribution of the voxels (Fig. 2)
 //   band_{tf}.png, tf_{tf}.json  the colour band and exported LUT of each TF
 //   fig3_{tf}.png             colour expression: plan view, value opacity only (Fig. 3)
 //   fig4_{tf}.png             perspective view of the lake cut open at mid-lake (the cut face
 //                             shows the layers); segment / linear map the value linearly to
 //                             opacity, the frequency TF adds the depth term exp(-k_d d) (Fig. 4)
-//   fig5_{tf}.png             the 8 time steps, plume spreading west to east (Fig. 5)
+//   fig5_{tf}.png             every time step (Fig. 5)
 //   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency side by side
 //   metrics.json              colour-discrimination metrics of the three TFs
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <glm/vec2.hpp>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <sstream>
 
 #include "geometry/error.h"
+#include "geometry/math_constants.h"
 #include "render/chart.h"
 #include "render/image_io.h"
 #include "render/text.h"
@@ -41,6 +55,23 @@ struct DemoOptions {
     int spp = 2;
     int timeStep = 3;
     bool quiet = false;
+};
+
+/// One file the demo writes: its name in the output folder, its caption in index.html and
+/// how it is made (`make` writes the file at the path it is given).
+struct DemoFigure {
+    std::string file;
+    std::string caption;
+    bool wide = false;  // spans the page width (montages)
+    std::function<void(const std::string &path)> make;
+};
+
+/// A section of index.html. Its figures are made and shown in this order.
+struct DemoSection {
+    std::string title;
+    std::string text;
+    std::vector<DemoFigure> figures;
+    std::string inlineFile;  // a file written before this section, shown as text (metrics.json)
 };
 
 /// Lays images side by side in `columns` columns, each with a caption below, on white.
@@ -76,13 +107,12 @@ Framebuffer montage(const std::vector<const Framebuffer *> &images,
 /// south, turned 20 degrees west, 22 degrees above the horizon, the box width filling
 /// ~90 % of the image.
 void sectionCamera(const Bounds3 &b, SceneConfig &s) {
-    const double pi = 3.14159265358979323846;
     const double width = b.hi.x - b.lo.x, depthMid = 0.5 * (b.lo.z + b.hi.z);
     const double cutY = 0.5 * (b.lo.y + b.hi.y);
-    const double elevation = 22.0 * pi / 180.0, azimuth = -20.0 * pi / 180.0;
+    const double elevation = 22.0 * kPi / 180.0, azimuth = -20.0 * kPi / 180.0;
     s.fovDegrees = 30.0;
     const double aspect = double(s.width) / double(s.height);
-    const double halfH = std::atan(std::tan(s.fovDegrees * pi / 360.0) * aspect);
+    const double halfH = std::atan(std::tan(s.fovDegrees * kPi / 360.0) * aspect);
     const double dist = 0.5 * width / 0.9 / std::tan(halfH);
     const double tx = 0.5 * (b.lo.x + b.hi.x), ty = cutY + 0.12 * (b.hi.y - b.lo.y), tz = depthMid;
     s.target = std::vector<double>{tx, ty, tz};
@@ -94,6 +124,354 @@ void sectionCamera(const Bounds3 &b, SceneConfig &s) {
 
 const char *kTfNames[] = {"segment", "linear", "frequency"};
 const char *kTfTitles[] = {"(a) Segment TF", "(b) Linear TF", "(c) Frequency TF (this method)"};
+const char *kTfCaptions[] = {"Segment TF", "Linear TF", "Frequency TF"};
+
+// ---------------------------------------------------------------------------------
+// Facts about the data, for the captions
+
+std::string fmt(double v, int precision = 3) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*g", precision, v);
+    return b;
+}
+
+/// "330 x 66 x 5 sigma grid" / "... z-level grid".
+std::string gridPhrase(const GridGeometry &g) {
+    return std::to_string(g.nx) + " x " + std::to_string(g.ny) + " x " + std::to_string(g.nk) +
+           (g.vertical == VerticalKind::Sigma ? " sigma grid" : " z-level grid");
+}
+
+/// "5 sigma layers" / "12 z levels" / "1 sigma layer".
+std::string layersPhrase(const GridGeometry &g) {
+    const bool one = g.nk == 1;
+    return std::to_string(g.nk) + (g.vertical == VerticalKind::Sigma
+                                       ? (one ? " sigma layer" : " sigma layers")
+                                       : (one ? " z level" : " z levels"));
+}
+
+/// "8 daily time steps" / "24 hourly time steps" / "5 time steps, every 6 h" /
+/// "3 time steps from A to B" (irregular) / "1 time step".
+std::string timeStepsPhrase(const Dataset &d) {
+    const int n = d.timeCount();
+    if (n == 1) return "1 time step (" + d.timeLabel(0) + ")";
+    const double step = d.timeSeconds(1) - d.timeSeconds(0);
+    bool regular = step > 0;
+    for (int t = 2; t < n && regular; ++t)
+        regular = std::abs(d.timeSeconds(t) - d.timeSeconds(t - 1) - step) < 1.0;
+    const std::string count = std::to_string(n);
+    if (!regular) return count + " time steps from " + d.timeLabel(0) + " to " + d.timeLabel(n - 1);
+    if (std::abs(step - 86400.0) < 1.0) return count + " daily time steps";
+    if (std::abs(step - 3600.0) < 1.0) return count + " hourly time steps";
+    if (step >= 86400.0) return count + " time steps, every " + fmt(step / 86400.0) + " d";
+    if (step >= 3600.0) return count + " time steps, every " + fmt(step / 3600.0) + " h";
+    return count + " time steps, every " + fmt(step) + " s";
+}
+
+/// Where the high values are at the first and the last time step: the centroid of the
+/// voxels above the middle of the TF range, and their share of the valid voxels.
+struct PlumeTrack {
+    double threshold = 0.0;
+    std::optional<glm::dvec2> first, last;  // lake-local metres; none without such voxels
+    double shareFirst = 0.0, shareLast = 0.0;
+};
+
+PlumeTrack trackPlume(const Dataset &d, const Histogram &h) {
+    PlumeTrack p;
+    p.threshold = 0.5 * (h.lo + h.hi);
+    const GridGeometry &g = d.grid();
+    auto at = [&](int t, double &share) -> std::optional<glm::dvec2> {
+        const std::vector<float> v = d.readStep(t);
+        glm::dvec2 sum(0.0);
+        std::size_t above = 0, valid = 0;
+        for (int k = 0; k < g.nk; ++k)
+            for (int j = 0; j < g.ny; ++j)
+                for (int i = 0; i < g.nx; ++i) {
+                    const float x = v[g.voxelIndex(i, j, k)];
+                    if (!std::isfinite(x)) continue;
+                    ++valid;
+                    if (x <= p.threshold) continue;
+                    ++above;
+                    sum += glm::dvec2(g.x0 + i * double(g.dx), g.y0 + j * double(g.dy));
+                }
+        share = valid ? double(above) / double(valid) : 0.0;
+        if (!above) return std::nullopt;
+        return sum / double(above);
+    };
+    p.first = at(0, p.shareFirst);
+    p.last = at(d.timeCount() - 1, p.shareLast);
+    return p;
+}
+
+/// "moves 12.3 km east and 1.2 km south" / "stays within 1 km".
+std::string motionPhrase(glm::dvec2 from, glm::dvec2 to) {
+    const glm::dvec2 m = (to - from) / 1000.0;
+    if (std::hypot(m.x, m.y) < 1.0) return "stays within 1 km";
+    std::string s = "moves";
+    if (std::abs(m.x) >= 0.5) s += " " + fmt(std::abs(m.x)) + " km " + (m.x > 0 ? "east" : "west");
+    if (std::abs(m.y) >= 0.5)
+        s += std::string(std::abs(m.x) >= 0.5 ? " and" : "") + " " + fmt(std::abs(m.y)) + " km " +
+             (m.y > 0 ? "north" : "south");
+    return s;
+}
+
+std::string percent(double share) { return fmt(100.0 * share) + " %"; }
+
+// ---------------------------------------------------------------------------------
+// The figure table
+
+/// What the figures share: the pipeline, the base scene, the font, the metrics, and the
+/// renders that appear both alone and in a montage (made once, on first use).
+struct DemoContext {
+    ScenePipeline &pipeline;
+    const SceneConfig &base;
+    const Font &font;
+    std::vector<ColourMetrics> metrics;
+
+    struct Render {
+        SceneConfig scene;
+        Framebuffer image;
+        ImageMetadata metadata;
+    };
+    std::map<std::string, Render> renders;
+
+    /// Fig. 3 (plan view, value opacity only) of TF k at the base time step.
+    SceneConfig fig3Scene(int k) const {
+        SceneConfig s = base;
+        s.tf = kTfNames[k];
+        s.title = std::string(kTfTitles[k]);
+        s.view = "top";
+        s.depthK = 0.0;
+        s.scaleBar = true;
+        return s;
+    }
+    /// Fig. 4: the lake cut open along an east-west section at mid-lake (the southern half
+    /// removed), from the south-south-west, so the cut face shows the layers at depth.
+    /// (a), (b) map the value linearly to opacity; (c) adds exp(-k_d d), k_d = ln 4 / H_max.
+    SceneConfig fig4Scene(int k) const {
+        SceneConfig s = fig3Scene(k);
+        sectionCamera(pipeline.volume().renderBounds(), s);
+        s.depthK = k == 2 ? -1.0 : 0.0;
+        return s;
+    }
+    const Render &render(const std::string &key, const SceneConfig &s) {
+        auto it = renders.find(key);
+        if (it != renders.end()) return it->second;
+        if (pipeline.timeStep() != base.timeStep) pipeline.setTimeStep(base.timeStep);
+        RenderStats stats;
+        Render r{s, pipeline.render(s, &stats), {}};
+        r.metadata = pipeline.metadata(s, &stats);
+        return renders.emplace(key, std::move(r)).first->second;
+    }
+    const Render &fig3(int k) { return render(std::string("fig3_") + kTfNames[k], fig3Scene(k)); }
+    const Render &fig4(int k) { return render(std::string("fig4_") + kTfNames[k], fig4Scene(k)); }
+};
+
+std::vector<DemoSection> demoSections(DemoContext &c) {
+    ScenePipeline &pipeline = c.pipeline;
+    const TfSetup &setup = pipeline.tfSetup();
+    const Dataset &data = pipeline.dataset();
+    const GridGeometry &grid = data.grid();
+    const Font &font = c.font;
+    const std::string varTitle = variableTitle(setup.variable);
+    const std::string varName = setup.variable.name;
+    const std::string units = setup.variable.units == "1" ? "" : " " + setup.variable.units;
+    const std::string baseTime = pipeline.timeLabel(c.base.timeStep);
+    const auto &m = c.metrics;
+    std::vector<DemoSection> sections;
+
+    // Fig. 2: the histogram
+    {
+        const Histogram &h = setup.histogram;
+        const int top = m[2].topBin;
+        const double total = double(setup.stats.valid);
+        const double w = (h.hi - h.lo) / h.bins();
+        const TransferFunction freq = setup.makeTf(TfKind::Frequency);
+        const int levelsTop = int(std::lround(
+            freq.levels() * (freq.boundaryPosition(top + 1) - freq.boundaryPosition(top))));
+        DemoSection s;
+        s.title = "Fig. 2 - frequency distribution";
+        s.text = "Histogram of the " + std::to_string(setup.stats.valid) + " valid " + varName +
+                 " voxels over " + setup.scopeLabel + ". The most populated bin, " +
+                 formatTickValue(h.lo + top * w, w) + " - " +
+                 formatTickValue(h.lo + (top + 1) * w, w) + units + ", holds " +
+                 percent(double(m[2].topBinCount) / total) +
+                 " of them, so the frequency TF gives that range " + std::to_string(levelsTop) +
+                 " of its " + std::to_string(freq.levels()) + " colour levels.";
+        s.figures.push_back(
+            {"fig2_histogram.png",
+             "Voxel counts per value range (" + std::to_string(h.bins()) + " bins)", true,
+             [&c, &setup, varTitle](const std::string &path) {
+                 HistogramChartOptions ho;
+                 ho.title = variableTitle(setup.variable, true) + ": frequency distribution";
+                 ho.subtitle = setup.scopeLabel + ", " + std::to_string(setup.stats.valid) +
+                               " valid voxels, " + std::to_string(setup.histogram.bins()) + " bins";
+                 ho.xLabel = varTitle;
+                 writeImage(path, drawHistogramChart(setup.histogram, c.font, ho));
+             }});
+        sections.push_back(std::move(s));
+    }
+
+    // Colour bands and the exported LUTs of the three TFs
+    {
+        DemoSection s;
+        s.title = "Colour bands";
+        s.text =
+            "The P-level colour band of each TF with the bin boundaries marked; for the "
+            "frequency TF a bin's share of the band equals its share of the voxels. Each TF's "
+            "lookup table is exported as JSON with its colour-discrimination metrics.";
+        const char *bandCaptions[] = {
+            "Segment TF: one colour per range",
+            "Linear TF: the palette stretched evenly over the range",
+            "Frequency TF: bins get pixels in proportion to their voxels"};
+        for (int k = 0; k < 3; ++k) {
+            auto tfOf = [&c, k] {
+                SceneConfig sc = c.base;
+                sc.tf = kTfNames[k];
+                return c.pipeline.transferFunction(sc);
+            };
+            s.figures.push_back({std::string("band_") + kTfNames[k] + ".png", bandCaptions[k], true,
+                                 [&c, tfOf, varTitle](const std::string &path) {
+                                     BandImageOptions bo;
+                                     bo.xLabel = varTitle;
+                                     writeImage(path, drawTfBandImage(tfOf(), c.font, bo));
+                                 }});
+        }
+        for (int k = 0; k < 3; ++k)
+            s.figures.push_back({std::string("tf_") + kTfNames[k] + ".json",
+                                 std::string(kTfCaptions[k]) + ": LUT and metrics (JSON)", false,
+                                 [&c, &setup, k](const std::string &path) {
+                                     SceneConfig sc = c.base;
+                                     sc.tf = kTfNames[k];
+                                     writeTextFileAtomic(
+                                         path, tfJsonWithContext(c.pipeline.transferFunction(sc),
+                                                                 setup, &c.metrics[k]));
+                                 }});
+        s.figures.push_back(
+            {"metrics.json", "The metrics of the three TFs (JSON, shown below)", false,
+             [&setup, &c](const std::string &path) { writeMetricsJson(path, setup, c.metrics); }});
+        sections.push_back(std::move(s));
+    }
+
+    // Fig. 3: plan view, colour expression
+    {
+        DemoSection s;
+        s.title = "Fig. 3 - colour expression";
+        s.text = "Plan view (orthographic, north up) at " + baseTime +
+                 ", opacity from the value only. Distinct colours given to the voxels of the "
+                 "most populated bin: segment " +
+                 std::to_string(m[0].distinctColoursTopBin) + ", linear " +
+                 std::to_string(m[1].distinctColoursTopBin) + ", frequency " +
+                 std::to_string(m[2].distinctColoursTopBin) + ".";
+        s.figures.push_back(
+            {"montage_fig3.png", "(a) segment, (b) linear, (c) frequency", true,
+             [&c, &font, baseTime](const std::string &path) {
+                 const std::vector<std::string> captions(std::begin(kTfTitles),
+                                                         std::end(kTfTitles));
+                 writeImage(path, montage({&c.fig3(0).image, &c.fig3(1).image, &c.fig3(2).image},
+                                          captions, 3, font, "Colour expression, " + baseTime));
+             }});
+        for (int k = 0; k < 3; ++k)
+            s.figures.push_back({std::string("fig3_") + kTfNames[k] + ".png", kTfCaptions[k], false,
+                                 [&c, k](const std::string &path) {
+                                     const auto &r = c.fig3(k);
+                                     writeImage(path, r.image, r.metadata);
+                                 }});
+        sections.push_back(std::move(s));
+    }
+
+    // Fig. 4: perspective, depth-based opacity
+    {
+        const double hMax = pipeline.volume().maxDepth();
+        DemoSection s;
+        s.title = "Fig. 4 - perspective expression";
+        s.text =
+            "Perspective view of the lake cut open along an east-west section at mid-lake "
+            "(southern half removed, --clip " +
+            c.fig4Scene(0).clip + "), so the cut face shows the " + layersPhrase(grid) +
+            ". (a) and (b) map the value linearly to opacity; (c) uses the frequency TF's "
+            "u(v) and the depth attenuation exp(-k_d d), k_d = ln 4 / H_max = " +
+            fmt(defaultDepthK(hMax)) + " per m (H_max = " + fmt(hMax) +
+            " m), so the layers below the surface show through.";
+        s.figures.push_back(
+            {"montage_fig4.png", "(a) segment, (b) linear, (c) frequency with depth-based opacity",
+             true, [&c, &font, baseTime](const std::string &path) {
+                 const std::vector<std::string> captions(std::begin(kTfTitles),
+                                                         std::end(kTfTitles));
+                 writeImage(path, montage({&c.fig4(0).image, &c.fig4(1).image, &c.fig4(2).image},
+                                          captions, 3, font,
+                                          "Perspective expression with depth-based "
+                                          "opacity, " +
+                                              baseTime));
+             }});
+        for (int k = 0; k < 3; ++k)
+            s.figures.push_back({std::string("fig4_") + kTfNames[k] + ".png", kTfCaptions[k], false,
+                                 [&c, k](const std::string &path) {
+                                     const auto &r = c.fig4(k);
+                                     writeImage(path, r.image, r.metadata);
+                                 }});
+        sections.push_back(std::move(s));
+    }
+
+    // Fig. 5: the time series, one montage per TF
+    {
+        const PlumeTrack plume = trackPlume(data, setup.histogram);
+        std::string motion;
+        if (plume.first && plume.last)
+            motion = " The voxels above " + fmt(plume.threshold) + units + " (" +
+                     percent(plume.shareFirst) + " of the valid voxels at t = 0, " +
+                     percent(plume.shareLast) + " at t = " + std::to_string(data.timeCount() - 1) +
+                     "): their centroid " + motionPhrase(*plume.first, *plume.last) + ".";
+        DemoSection s;
+        s.title = "Fig. 5 - time series";
+        s.text = "All " + timeStepsPhrase(data) + ", " + data.timeLabel(0) + " to " +
+                 data.timeLabel(data.timeCount() - 1) + ", from the oblique view." + motion;
+        for (int k = 0; k < 3; ++k)
+            s.figures.push_back({std::string("fig5_") + kTfNames[k] + ".png", kTfCaptions[k], true,
+                                 [&c, &font, k](const std::string &path) {
+                                     SceneConfig sc = c.base;
+                                     sc.width = std::max(64, c.base.width / 2);
+                                     sc.height = std::max(64, c.base.height / 2);
+                                     sc.view = "oblique";
+                                     sc.colourBar = false;
+                                     sc.scaleBar = false;
+                                     sc.tf = kTfNames[k];
+                                     sc.depthK = k == 2 ? -1.0 : 0.0;
+                                     std::vector<Framebuffer> frames;
+                                     std::vector<std::string> labels;
+                                     const int n = c.pipeline.timeCount();
+                                     for (int t = 0; t < n; ++t) {
+                                         c.pipeline.setTimeStep(t);
+                                         frames.push_back(c.pipeline.render(sc));
+                                         labels.push_back("t = " + std::to_string(t));
+                                     }
+                                     c.pipeline.setTimeStep(c.base.timeStep);
+                                     std::vector<const Framebuffer *> ptrs;
+                                     for (const auto &f : frames) ptrs.push_back(&f);
+                                     writeImage(path,
+                                                montage(ptrs, labels, 4, font,
+                                                        std::string(kTfTitles[k]) + ": " +
+                                                            std::to_string(n) + " time steps"));
+                                 }});
+        sections.push_back(std::move(s));
+    }
+
+    // Metrics
+    {
+        std::ostringstream text;
+        text << "Distinct 8-bit colours given to the voxels of the most populated bin: segment "
+             << m[0].distinctColoursTopBin << ", linear " << m[1].distinctColoursTopBin
+             << ", frequency " << m[2].distinctColoursTopBin
+             << ". Mean CIE76 colour difference between adjacent voxel percentiles: "
+             << "segment " << m[0].meanDeltaE << ", linear " << m[1].meanDeltaE << ", frequency "
+             << m[2].meanDeltaE << ".";
+        DemoSection s;
+        s.title = "Metrics";
+        s.text = text.str();
+        s.inlineFile = "metrics.json";
+        sections.push_back(std::move(s));
+    }
+    return sections;
+}
 
 void runDemo(const DemoOptions &o) {
     namespace fs = std::filesystem;
@@ -105,9 +483,6 @@ void runDemo(const DemoOptions &o) {
                     (ec ? ": " + ec.message() : ""));
     std::ostream *log = o.quiet ? nullptr : &std::cerr;
     auto path = [&](const std::string &name) { return (fs::path(o.outDir) / name).string(); };
-    auto wrote = [&](const std::string &name) {
-        if (log) *log << "wrote     " << path(name) << "\n";
-    };
 
     SceneConfig base;
     {
@@ -123,182 +498,51 @@ void runDemo(const DemoOptions &o) {
     base.spp = o.spp;
     base.timeStep = o.timeStep;
     ScenePipeline pipeline(base, log);
-    const TfSetup &setup = pipeline.tfSetup();
     const Font font(fontPath());
-    const std::string varTitle = variableTitle(setup.variable);
+    DemoContext context{pipeline, base, font, computeAllTfMetrics(pipeline.tfSetup()), {}};
 
-    // Fig. 2: the histogram
-    {
-        HistogramChartOptions ho;
-        ho.title = variableTitle(setup.variable, true) + ": frequency distribution";
-        ho.subtitle = setup.scopeLabel + ", " + std::to_string(setup.stats.valid) +
-                      " valid voxels, " + std::to_string(setup.histogram.bins()) + " bins";
-        ho.xLabel = varTitle;
-        writeImage(path("fig2_histogram.png"), drawHistogramChart(setup.histogram, font, ho));
-        wrote("fig2_histogram.png");
-    }
-
-    // Colour bands, LUT JSON and metrics of the three TFs
-    const std::vector<ColourMetrics> metrics = computeAllTfMetrics(setup);
-    for (int k = 0; k < 3; ++k) {
-        SceneConfig s = base;
-        s.tf = kTfNames[k];
-        const TransferFunction tf = pipeline.transferFunction(s);
-        BandImageOptions bo;
-        bo.xLabel = varTitle;
-        writeImage(path(std::string("band_") + kTfNames[k] + ".png"),
-                   drawTfBandImage(tf, font, bo));
-        writeTextFileAtomic(path(std::string("tf_") + kTfNames[k] + ".json"),
-                            tfJsonWithContext(tf, setup, &metrics[k]));
-        wrote(std::string("band_") + kTfNames[k] + ".png");
-    }
-    writeMetricsJson(path("metrics.json"), setup, metrics);
-    wrote("metrics.json");
-
-    // Fig. 3 (plan view, colour expression) and Fig. 4 (perspective, depth opacity)
-    std::vector<Framebuffer> fig3(3), fig4(3);
-    for (int k = 0; k < 3; ++k) {
-        SceneConfig s = base;
-        s.tf = kTfNames[k];
-        s.title = std::string(kTfTitles[k]);
-        s.view = "top";
-        s.depthK = 0.0;
-        s.scaleBar = true;
-        RenderStats stats;
-        fig3[k] = pipeline.render(s, &stats);
-        const std::string f3 = std::string("fig3_") + kTfNames[k] + ".png";
-        writeImage(path(f3), fig3[k], pipeline.metadata(s, &stats));
-        wrote(f3);
-
-        // Fig. 4: a perspective view of the lake cut open along an east-west section at
-        // mid-lake (the southern half removed), from the south-south-west, so the cut face
-        // shows the layers at depth. The paper's Fig. 4 (a), (b) map the value linearly to
-        // opacity; (c) adds the depth attenuation exp(-k_d d) with k_d = ln 4 / H_max.
-        sectionCamera(pipeline.volume().renderBounds(), s);
-        s.depthK = k == 2 ? -1.0 : 0.0;
-        fig4[k] = pipeline.render(s, &stats);
-        const std::string f4 = std::string("fig4_") + kTfNames[k] + ".png";
-        writeImage(path(f4), fig4[k], pipeline.metadata(s, &stats));
-        wrote(f4);
-    }
-    const std::vector<std::string> captions(std::begin(kTfTitles), std::end(kTfTitles));
-    writeImage(path("montage_fig3.png"),
-               montage({&fig3[0], &fig3[1], &fig3[2]}, captions, 3, font,
-                       "Colour expression, " + pipeline.timeLabel(pipeline.timeStep())));
-    wrote("montage_fig3.png");
-    writeImage(path("montage_fig4.png"),
-               montage({&fig4[0], &fig4[1], &fig4[2]}, captions, 3, font,
-                       "Perspective expression with depth-based opacity, " +
-                           pipeline.timeLabel(pipeline.timeStep())));
-    wrote("montage_fig4.png");
-
-    // Fig. 5: the time series, one montage per TF
-    {
-        SceneConfig s = base;
-        s.width = std::max(64, base.width / 2);
-        s.height = std::max(64, base.height / 2);
-        s.view = "oblique";
-        s.colourBar = false;
-        s.scaleBar = false;
-        for (int k = 0; k < 3; ++k) {
-            s.tf = kTfNames[k];
-            s.depthK = k == 2 ? -1.0 : 0.0;
-            std::vector<Framebuffer> frames;
-            std::vector<std::string> labels;
-            for (int t = 0; t < pipeline.timeCount(); ++t) {
-                pipeline.setTimeStep(t);
-                frames.push_back(pipeline.render(s));
-                labels.push_back("t = " + std::to_string(t));
-            }
-            std::vector<const Framebuffer *> ptrs;
-            for (const auto &f : frames) ptrs.push_back(&f);
-            const std::string f5 = std::string("fig5_") + kTfNames[k] + ".png";
-            writeImage(path(f5), montage(ptrs, labels, 4, font,
-                                         std::string(kTfTitles[k]) + ": 8 time steps"));
-            wrote(f5);
+    // Make every file of the table, in order, then the report that links the same files.
+    const std::vector<DemoSection> table = demoSections(context);
+    std::vector<ReportSection> report;
+    for (const DemoSection &section : table) {
+        ReportSection rs{section.title, section.text, {}, {}};
+        for (const DemoFigure &f : section.figures) {
+            f.make(path(f.file));
+            if (log) *log << "wrote     " << path(f.file) << "\n";
+            rs.figures.push_back({f.file, f.caption, f.wide});
         }
-        pipeline.setTimeStep(base.timeStep);
+        if (!section.inlineFile.empty()) {
+            std::ifstream in(path(section.inlineFile));
+            std::ostringstream text;
+            text << in.rdbuf();
+            rs.preformatted = text.str();
+        }
+        report.push_back(std::move(rs));
     }
 
-    // index.html
-    const auto &m = metrics;
-    std::ostringstream metricsText;
-    {
-        std::ifstream in(path("metrics.json"));
-        metricsText << in.rdbuf();
-    }
-    std::vector<ReportSection> sections;
-    sections.push_back(
-        {"Fig. 2 - frequency distribution",
-         "Histogram of the valid chlorophyll-a voxels over " + setup.scopeLabel +
-             ": most voxels fall in a narrow range, which is why the frequency TF gives that range "
-             "most of the colour levels.",
-         {{"fig2_histogram.png",
-           "Voxel counts per value range (" + std::to_string(setup.histogram.bins()) + " bins)",
-           true}},
-         {}});
-    sections.push_back(
-        {"Colour bands",
-         "The P-level colour band of each TF with the bin boundaries marked; for the frequency TF "
-         "a bin's share of the band equals its share of the voxels.",
-         {{"band_segment.png", "Segment TF: one colour per range", true},
-          {"band_linear.png", "Linear TF: the palette stretched evenly over the range", true},
-          {"band_frequency.png", "Frequency TF: bins get pixels in proportion to their voxels",
-           true}},
-         {}});
-    sections.push_back(
-        {"Fig. 3 - colour expression",
-         "Plan view (orthographic, north up) at " + pipeline.timeLabel(pipeline.timeStep()) +
-             ", opacity from the value only. The frequency TF grades the densely populated "
-             "background range finely, where the segment and linear TFs show one or two colours.",
-         {{"montage_fig3.png", "(a) segment, (b) linear, (c) frequency", true},
-          {"fig3_segment.png", "Segment TF", false},
-          {"fig3_linear.png", "Linear TF", false},
-          {"fig3_frequency.png", "Frequency TF", false}},
-         {}});
-    sections.push_back(
-        {"Fig. 4 - perspective expression",
-         "Perspective view of the lake cut open along an east-west section at mid-lake (southern "
-         "half removed, --clip y>0.5), so the cut face shows the five sigma layers. (a) and (b) "
-         "map "
-         "the value linearly to opacity; (c) uses the frequency TF's u(v) and the depth "
-         "attenuation "
-         "exp(-k_d d), k_d = ln 4 / H_max, so the layers below the surface show through.",
-         {{"montage_fig4.png", "(a) segment, (b) linear, (c) frequency with depth-based opacity",
-           true},
-          {"fig4_segment.png", "Segment TF", false},
-          {"fig4_linear.png", "Linear TF", false},
-          {"fig4_frequency.png", "Frequency TF", false}},
-         {}});
-    sections.push_back(
-        {"Fig. 5 - time series",
-         "The 8 daily time steps: the plume enters at the west shore and spreads east.",
-         {{"fig5_segment.png", "Segment TF", true},
-          {"fig5_linear.png", "Linear TF", true},
-          {"fig5_frequency.png", "Frequency TF", true}},
-         {}});
-    std::ostringstream mtext;
-    mtext << "Distinct 8-bit colours given to the voxels of the most populated bin: segment "
-          << m[0].distinctColoursTopBin << ", linear " << m[1].distinctColoursTopBin
-          << ", frequency " << m[2].distinctColoursTopBin
-          << ". Mean CIE76 colour difference between adjacent voxel percentiles: "
-          << "segment " << m[0].meanDeltaE << ", linear " << m[1].meanDeltaE << ", frequency "
-          << m[2].meanDeltaE << ".";
-    sections.push_back({"Metrics", mtext.str(), {}, metricsText.str()});
+    const Dataset &data = pipeline.dataset();
+    std::string fileTitle;
+    for (const AttributeSummary &a : data.globalAttributes())
+        if (a.name == "title") fileTitle = a.value;
+    const std::string dataName = fs::path(data.path()).filename().string();
     writeHtmlReport(
-        path("index.html"), "lakecast demo: Chao Hu chlorophyll-a",
-        "Synthetic chlorophyll-a on the real Chao Hu outline (330 x 66 x 5 sigma grid, 8 daily "
-        "steps), "
-        "rendered with the segment, linear and frequency transfer functions of 'Transfer functions "
-        "in "
-        "volume rendering of lake water quality considering frequency distribution'. Images are " +
+        path("index.html"),
+        "lakecast demo: " +
+            (pipeline.tfSetup().variable.longName.empty() ? pipeline.tfSetup().variable.name
+                                                          : pipeline.tfSetup().variable.longName) +
+            ", " + dataName,
+        dataName + (fileTitle.empty() ? "" : " (\"" + fileTitle + "\")") + ": " +
+            variableTitle(pipeline.tfSetup().variable, true) + " on a " + gridPhrase(data.grid()) +
+            " with " + timeStepsPhrase(data) +
+            ", rendered with the segment, linear and frequency transfer functions of 'Transfer "
+            "functions in volume rendering of lake water quality considering frequency "
+            "distribution'. Images are " +
             std::to_string(base.width) + " x " + std::to_string(base.height) + ", " +
             std::to_string(base.spp) +
-            " samples per pixel, inside the certified lake shell (vertical "
-            "exaggeration " +
+            " samples per pixel, inside the certified lake shell (vertical exaggeration " +
             std::to_string(int(pipeline.exaggeration() + 0.5f)) + ").",
-        sections);
-    wrote("index.html");
+        report);
+    if (log) *log << "wrote     " << path("index.html") << "\n";
     if (log)
         *log << "demo      done in "
              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()

@@ -1,5 +1,6 @@
 #include "src/html_report.h"
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -34,6 +35,16 @@ std::string htmlEscape(const std::string &text) {
     return out;
 }
 
+ReportMedia reportMediaKind(const std::string &file) {
+    std::string ext = std::filesystem::path(file).extension().string();
+    for (char &c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".gif" || ext == ".webp" ||
+        ext == ".svg")
+        return ReportMedia::Image;
+    if (ext == ".mp4" || ext == ".webm" || ext == ".ogv") return ReportMedia::Video;
+    return ReportMedia::Link;
+}
+
 void writeHtmlReport(const std::string &path, const std::string &title, const std::string &intro,
                      const std::vector<ReportSection> &sections) {
     std::ostringstream html;
@@ -45,7 +56,8 @@ void writeHtmlReport(const std::string &path, const std::string &title, const st
          << "h1{font-size:1.6em}h2{font-size:1.25em;margin-top:2em;border-bottom:1px solid #ccc}\n"
          << ".figs{display:flex;flex-wrap:wrap;gap:1em}\n"
          << "figure{margin:0;flex:1 1 380px;background:#fff;border:1px solid #ddd;padding:.5em}\n"
-         << "figure.wide{flex-basis:100%}\nfigure img{width:100%;height:auto;display:block}\n"
+         << "figure.wide{flex-basis:100%}\nfigure img,figure "
+            "video{width:100%;height:auto;display:block}\n"
          << "figcaption{font-size:.9em;color:#444;margin-top:.4em}\n"
          << "pre{background:#fff;border:1px solid "
             "#ddd;padding:.8em;overflow-x:auto;font-size:.85em}\n"
@@ -56,11 +68,24 @@ void writeHtmlReport(const std::string &path, const std::string &title, const st
         if (!s.text.empty()) html << "<p>" << htmlEscape(s.text) << "</p>\n";
         if (!s.figures.empty()) {
             html << "<div class=\"figs\">\n";
-            for (const auto &f : s.figures)
-                html << "<figure" << (f.wide ? " class=\"wide\"" : "") << "><a href=\""
-                     << htmlEscape(f.file) << "\"><img src=\"" << htmlEscape(f.file) << "\" alt=\""
-                     << htmlEscape(f.caption) << "\"></a><figcaption>" << htmlEscape(f.caption)
-                     << "</figcaption></figure>\n";
+            for (const auto &f : s.figures) {
+                const std::string file = htmlEscape(f.file), caption = htmlEscape(f.caption);
+                html << "<figure" << (f.wide ? " class=\"wide\"" : "") << ">";
+                switch (reportMediaKind(f.file)) {
+                    case ReportMedia::Image:
+                        html << "<a href=\"" << file << "\"><img src=\"" << file << "\" alt=\""
+                             << caption << "\"></a>";
+                        break;
+                    case ReportMedia::Video:
+                        html << "<video controls loop muted playsinline src=\"" << file
+                             << "\"></video>";
+                        break;
+                    case ReportMedia::Link:
+                        html << "<a href=\"" << file << "\">" << file << "</a>";
+                        break;
+                }
+                html << "<figcaption>" << caption << "</figcaption></figure>\n";
+            }
             html << "</div>\n";
         }
         if (!s.preformatted.empty()) html << "<pre>" << htmlEscape(s.preformatted) << "</pre>\n";

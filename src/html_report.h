@@ -6,8 +6,13 @@
 
 namespace lakecast {
 
+/// How the report shows a file, by its extension: .png/.jpg/.gif/.webp/.svg as an image,
+/// .mp4/.webm/.ogv as a video player, anything else (JSON, CSV, ...) as a link.
+enum class ReportMedia { Image, Video, Link };
+ReportMedia reportMediaKind(const std::string &file);
+
 struct ReportFigure {
-    std::string file;     // image path relative to the report folder
+    std::string file;     // path relative to the report folder (image, video or other file)
     std::string caption;  // plain text (escaped when written)
     bool wide = false;    // spans the page width (montages)
 };

@@ -29,6 +29,8 @@ add_executable(lakecast_tests
     render/test_marcher.cpp
     render/test_render_frame.cpp
     render/test_simd.cpp
+    # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
+    pipeline/test_pipeline.cpp
     # -- reliability (output writer, bad-input corpus)
     reliability/test_atomic_file.cpp
 )
