@@ -57,8 +57,21 @@ EmbreeDevice::EmbreeDevice(const std::string &config) : m_error(new ErrorState) 
     throwIfError("creating the Embree device");
 }
 
+namespace {
+
+/// Drops our reference to the device. Scenes built on it retain the device and may outlive
+/// this object, so first detach the callback from the error record about to be freed:
+/// errors raised later through such a scene go to Embree's own per-device error only.
+void releaseDevice(RTCDevice device) {
+    if (!device) return;
+    rtcSetDeviceErrorFunction(device, nullptr, nullptr);
+    rtcReleaseDevice(device);
+}
+
+}  // namespace
+
 EmbreeDevice::~EmbreeDevice() {
-    if (m_device) rtcReleaseDevice(m_device);
+    releaseDevice(m_device);
     delete m_error;
 }
 
@@ -68,7 +81,7 @@ EmbreeDevice::EmbreeDevice(EmbreeDevice &&other) noexcept
 
 EmbreeDevice &EmbreeDevice::operator=(EmbreeDevice &&other) noexcept {
     if (this != &other) {
-        if (m_device) rtcReleaseDevice(m_device);
+        releaseDevice(m_device);
         delete m_error;
         m_device = std::exchange(other.m_device, nullptr);
         m_error = std::exchange(other.m_error, nullptr);

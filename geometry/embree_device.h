@@ -8,7 +8,9 @@ struct RTCDeviceTy;
 namespace lakecast {
 
 /// Move-only owner of an Embree device. Embree's error callback only records the error;
-/// throwIfError() turns it into an exception at a point of our choosing.
+/// throwIfError() turns it into an exception at a point of our choosing. A ShellScene
+/// retains the device and may outlive this object: the destructor detaches the callback
+/// from the error record before freeing it, so the device never calls into freed memory.
 class EmbreeDevice {
   public:
     /// Creates the device and installs the error callback. Throws std::runtime_error.

@@ -267,8 +267,8 @@ ShellMesh buildLakeShell(const Shoreline &shorelineIn, const DepthFunction &dept
             if (r.closed && !r.selfIntersects && !r.boundsVolume)
                 broke += " does not bound a volume;";
             if (r.closed && !r.selfIntersects && !r.outward) broke += " not outward oriented;";
-            throw std::runtime_error("shell: the built lake shell failed certification:" + broke +
-                                     " (" + std::to_string(mesh.triangleCount()) + " triangles)");
+            throw Error("shell: the built lake shell failed certification:" + broke + " (" +
+                        std::to_string(mesh.triangleCount()) + " triangles)");
         }
     } else {
         r.triangles = mesh.triangleCount();

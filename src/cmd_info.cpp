@@ -9,6 +9,7 @@
 #include <string>
 
 #include "geometry/error.h"
+#include "render/transfer_function.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
 #include "src/io/dataset.h"
@@ -54,38 +55,6 @@ std::string num(double v, int prec = 6) {
     char b[64];
     std::snprintf(b, sizeof b, "%.*g", prec, v);
     return b;
-}
-
-std::string jsonString(const std::string &s) {
-    std::string r = "\"";
-    for (unsigned char c : s) {
-        switch (c) {
-            case '"':
-                r += "\\\"";
-                break;
-            case '\\':
-                r += "\\\\";
-                break;
-            case '\n':
-                r += "\\n";
-                break;
-            case '\r':
-                r += "\\r";
-                break;
-            case '\t':
-                r += "\\t";
-                break;
-            default:
-                if (c < 0x20) {
-                    char b[8];
-                    std::snprintf(b, sizeof b, "\\u%04x", c);
-                    r += b;
-                } else {
-                    r += char(c);
-                }
-        }
-    }
-    return r + "\"";
 }
 
 std::string jsonNum(double v) { return std::isfinite(v) ? num(v, 10) : "null"; }

@@ -6,6 +6,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "render/transfer_function.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
 #include "src/io/dataset.h"
@@ -21,19 +22,6 @@ struct ShellArgs {
     LakeShellOptions shell;
     bool json = false;
 };
-
-std::string jsonString(const std::string &s) {
-    std::string r = "\"";
-    for (unsigned char c : s) {
-        if (c == '"' || c == '\\')
-            r += '\\', r += char(c);
-        else if (c < 0x20)
-            r += ' ';
-        else
-            r += char(c);
-    }
-    return r + "\"";
-}
 
 }  // namespace
 

@@ -40,7 +40,11 @@ target_compile_definitions(lakecast_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LAKECAST_BINARY_PATH="$<TARGET_FILE:lakecast>")
 add_dependencies(lakecast_tests lakecast)
-catch_discover_tests(lakecast_tests)
+# Tests tagged [realdata] read real files from others; when those are absent they print
+# the skip marker (tests/support/realdata.h) and ctest reports them as skipped.
+catch_discover_tests(lakecast_tests TEST_SPEC "~[realdata]")
+catch_discover_tests(lakecast_tests TEST_SPEC "[realdata]"
+    PROPERTIES SKIP_REGULAR_EXPRESSION "lakecast-test-skipped:" LABELS realdata)
 
 # Architecture check: public headers must not include third-party APIs (DESIGN 1).
 add_test(NAME architecture_public_headers

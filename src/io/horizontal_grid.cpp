@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "geometry/error.h"
+#include "geometry/math_constants.h"
 #include "src/io/cf_roles.h"
 #include "src/io/grid_columns.h"
 
@@ -17,7 +18,6 @@ namespace lakecast {
 namespace {
 
 constexpr double kEarthRadius = 6371008.8;  // mean Earth radius (m), local equirectangular
-constexpr double kPi = 3.14159265358979323846;
 
 /// Mean spacing of a 1D coordinate (times scale, metres), checking that it is finite and
 /// strictly monotonic; flip = decreasing.

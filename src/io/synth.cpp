@@ -18,13 +18,13 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "geometry/math_constants.h"
 #include "src/app_paths.h"
 
 namespace lakecast {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 constexpr float kFill = -999.f;
 const char *kNaturalEarthLakes = "/work/shared/realdata/natural-earth-lakes/ne_10m_lakes.json";
 

@@ -15,6 +15,7 @@
 #include "src/io/gis.h"
 #include "src/io/lake_shell.h"
 #include "tests/support/cli.h"
+#include "tests/support/realdata.h"
 
 using namespace lakecast;
 
@@ -330,13 +331,8 @@ TEST_CASE("lakecast shell: writes a certified mesh; bad shorelines exit 2", "[io
 
 TEST_CASE("real island lake: Lake Erie from Natural Earth (needs realdata)",
           "[io][geometry][realdata]") {
-    const std::string path = "/work/shared/realdata/natural-earth-lakes/ne_10m_lakes.json";
-    if (!std::ifstream(path)) {
-        if (std::getenv("LAKECAST_REALDATA"))
-            FAIL("LAKECAST_REALDATA is set but " << path << " is absent");
-        WARN("skipped: " << path << " not present");
-        return;
-    }
+    const std::string path = lakecast::test::realDataPath("natural-earth-lakes/ne_10m_lakes.json");
+    if (!lakecast::test::haveRealData(path)) return;
     // A UTM 17N model box around the lake: 500 x 300 km of 500 m cells, 10 m deep.
     GridGeometry g;
     g.nx = 1000, g.ny = 600, g.nk = 2;

@@ -11,6 +11,7 @@
 #include "src/io/cf_time.h"
 #include "src/io/dataset.h"
 #include "tests/io/nc_fixture.h"
+#include "tests/support/realdata.h"
 
 using namespace lakecast;
 using lakecast::test::NcOut;
@@ -608,13 +609,8 @@ TEST_CASE("reader: bad inputs throw one clear lakecast::Error", "[io]") {
 }
 
 TEST_CASE("reader: the ROMS Nordic-4km file (needs realdata)", "[io][realdata]") {
-    const std::string path = "/work/shared/realdata/roms-nordic4km-sigma/Nordic_subset.nc";
-    if (!std::filesystem::exists(path)) {
-        if (std::getenv("LAKECAST_REALDATA"))
-            FAIL("LAKECAST_REALDATA is set but " << path << " is absent");
-        WARN("skipped: " << path << " not present");
-        return;
-    }
+    const std::string path = lakecast::test::realDataPath("roms-nordic4km-sigma/Nordic_subset.nc");
+    if (!lakecast::test::haveRealData(path)) return;
     const Dataset ds = Dataset::open(path);
     const auto &g = ds.grid();
     const auto &l = ds.layout();
