@@ -198,6 +198,8 @@ struct ShellScene::Impl {
     glm::vec3 lo{0.f}, hi{0.f};
     float extent = 1.f;
     std::uint64_t id = 0;
+    std::vector<glm::vec3> vertices;
+    std::vector<std::uint32_t> indices;
 
     ~Impl() {
         if (full.scene) rtcReleaseScene(full.scene);
@@ -566,6 +568,8 @@ ShellScene::ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
         m_impl->lake = lakeShape;
         m_impl->stopAtOpaque = options.stopAtOpaque;
         m_impl->plane = planeOk && m_impl->method == IntervalMethod::Walk;
+        m_impl->vertices = mesh.vertices;
+        m_impl->indices = mesh.indices;
         m_impl->full = buildScene(device, mesh, false);
         if (m_impl->plane) m_impl->walls = buildScene(device, mesh, true);
         m_scene = m_impl->full.scene;
@@ -594,6 +598,8 @@ ShellScene &ShellScene::operator=(ShellScene &&other) noexcept {
 IntervalMethod ShellScene::method() const { return m_impl->method; }
 bool ShellScene::analyticSurface() const { return m_impl->plane; }
 std::uint64_t ShellScene::id() const { return m_impl ? m_impl->id : 0; }
+const std::vector<glm::vec3> &ShellScene::vertices() const { return m_impl->vertices; }
+const std::vector<std::uint32_t> &ShellScene::indices() const { return m_impl->indices; }
 glm::vec3 ShellScene::boundsMin() const { return m_impl->lo; }
 glm::vec3 ShellScene::boundsMax() const { return m_impl->hi; }
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "geometry/ray_intervals.h"
 
@@ -77,6 +78,10 @@ class ShellScene {
     /// A number unique to this scene among all ShellScenes built by the process (kept when
     /// moved): lets a cache tell a rebuilt scene from the one it was filled with.
     std::uint64_t id() const;
+    /// The mesh's triangles in render space (3 indices per triangle into vertices()), every
+    /// surface included: for screen-space coverage (which pixels' rays can meet the shell).
+    const std::vector<glm::vec3> &vertices() const;
+    const std::vector<std::uint32_t> &indices() const;
     /// Bounds of the mesh in render space.
     glm::vec3 boundsMin() const;
     glm::vec3 boundsMax() const;

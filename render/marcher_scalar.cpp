@@ -1,4 +1,5 @@
 // marcher_scalar.cpp -- the scalar reference marcher (the specification of DESIGN 3-4).
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/error.h"
@@ -18,13 +19,15 @@ PreparedTf::PreparedTf(const TfTable &tf) {
                     " entries per bin array");
     if (colours < 1) throw Error("transfer function table: no colours");
     if (!(tf.refLength > 0.f)) throw Error("transfer function table: refLength must be > 0");
-    m_data.resize(std::size_t(4 * bins + 3 * colours));
+    // Bin arrays padded to kBinStride floats (zeros), so a vector backend may load each whole
+    const int stride = std::max(bins, kBinStride);
+    m_data.assign(std::size_t(4 * stride + 3 * colours), 0.f);
     float *p = m_data.data();
     std::copy(tf.colBase.begin(), tf.colBase.end(), p);
-    std::copy(tf.colSlope.begin(), tf.colSlope.end(), p + bins);
-    std::copy(tf.wBase.begin(), tf.wBase.end(), p + 2 * bins);
-    std::copy(tf.wSlope.begin(), tf.wSlope.end(), p + 3 * bins);
-    float *c = p + 4 * bins;
+    std::copy(tf.colSlope.begin(), tf.colSlope.end(), p + stride);
+    std::copy(tf.wBase.begin(), tf.wBase.end(), p + 2 * stride);
+    std::copy(tf.wSlope.begin(), tf.wSlope.end(), p + 3 * stride);
+    float *c = p + 4 * stride;
     for (int q = 0; q < colours; ++q) {
         c[q] = tf.coloursLinear[q].r;
         c[colours + q] = tf.coloursLinear[q].g;
@@ -34,9 +37,9 @@ PreparedTf::PreparedTf(const TfTable &tf) {
     m_view.hi = tf.hi;
     m_view.bins = bins;
     m_view.colBase = p;
-    m_view.colSlope = p + bins;
-    m_view.wBase = p + 2 * bins;
-    m_view.wSlope = p + 3 * bins;
+    m_view.colSlope = p + stride;
+    m_view.wBase = p + 2 * stride;
+    m_view.wSlope = p + 3 * stride;
     m_view.r = c;
     m_view.g = c + colours;
     m_view.b = c + 2 * colours;

@@ -49,6 +49,13 @@ struct SimdMath {
     static F toFloat(I i) { return hn::ConvertTo(DF(), i); }
     static I minI(I a, int b) { return hn::Min(a, hn::Set(DI(), b)); }
     static F gather(const float *table, I i) { return hn::GatherIndex(DF(), table, i); }
+    /// A per-bin table fits one vector when bins <= Lanes(): a lane permute, not a gather.
+    static F gatherBin(const float *table, int bins, I i) {
+        const DF df;
+        if (std::size_t(bins) <= hn::Lanes(df) && hn::Lanes(df) <= std::size_t(kBinStride))
+            return hn::TableLookupLanes(hn::LoadU(df, table), hn::IndicesFromVec(df, i));
+        return hn::GatherIndex(df, table, i);
+    }
     static F exp(F x) { return hn::Exp(DF(), x); }
     static F log(F x) { return hn::Log(DF(), x); }
     static F select(M m, F a, F b) { return hn::IfThenElse(m, a, b); }
@@ -58,13 +65,29 @@ struct SimdMath {
 #include "render/detail/classify-inl.h"
 // clang-format on
 
-/// invertLevels, vectorised: same table walk, fixed number of forward steps.
+/// invertLevels, vectorised. m, the segment holding s, is the number of inner levels
+/// levels[1..nk-2] at or below s -- what the scalar table walk finds. For up to kFewLevels
+/// layers it is counted with compares against broadcast levels (no gathers); otherwise the
+/// same table walk as the scalar code, with a fixed number of forward steps.
+constexpr int kFewLevels = 16;
+
 HWY_INLINE VF InvertLevels(const VolumeView &v, VF s) {
     const DF df;
     const DI di;
     if (v.nk <= 1) return hn::Zero(df);
     const VF first = hn::Set(df, v.levels[0]), last = hn::Set(df, v.levels[v.nk - 1]);
     s = hn::Min(hn::Max(s, first), last);
+    if (v.nk <= kFewLevels) {
+        VF m = hn::Zero(df), l0 = first, l1 = hn::Set(df, v.levels[1]);
+        const VF one = hn::Set(df, 1.f);
+        for (int q = 1; q <= v.nk - 2; ++q) {
+            const MF ge = s >= hn::Set(df, v.levels[q]);
+            m = hn::Add(m, hn::IfThenElseZero(ge, one));
+            l0 = hn::IfThenElse(ge, hn::Set(df, v.levels[q]), l0);
+            l1 = hn::IfThenElse(ge, hn::Set(df, v.levels[q + 1]), l1);
+        }
+        return hn::Add(m, hn::Div(hn::Sub(s, l0), hn::Sub(l1, l0)));
+    }
     VI b = hn::ConvertTo(di, hn::Mul(hn::Sub(s, first), hn::Set(df, v.levelLutScale)));
     b = hn::Min(hn::Max(b, hn::Zero(di)), hn::Set(di, v.levelLutSize - 1));
     VI m = hn::GatherIndex(di, v.levelLut, b);
@@ -97,10 +120,6 @@ HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
                 hn::Set(df, float(v.ny - 1)));
     const VI nx = hn::Set(di, v.nx);
     const VF half = hn::Set(df, 0.5f);
-    const VI ci = hn::ConvertTo(di, hn::Add(fi, half)), cj = hn::ConvertTo(di, hn::Add(fj, half));
-    const VF hNear = hn::GatherIndex(df, v.depth, hn::Add(hn::Mul(cj, nx), ci));
-    ok = hn::And(ok, hn::Not(hn::IsNaN(hNear)));
-    if (hn::AllFalse(df, ok)) return nan;
 
     // Corner indices and weights in i, j
     const VI one = hn::Set(di, 1);
@@ -114,13 +133,32 @@ HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
     const VI r0 = hn::Mul(j0, nx), r1 = hn::Mul(j1, nx);
     const VI col[4] = {hn::Add(r0, i0), hn::Add(r0, i1), hn::Add(r1, i0), hn::Add(r1, i1)};
 
+    // The land test uses the column nearest the point, (int(fi + 0.5), int(fj + 0.5)): one of
+    // the four corners (i1 exactly when fi + 0.5 >= i0 + 1), so sigma grids select it from the
+    // corner depths they gather anyway.
+    VF hc[4];
+    VF hNear;
+    if (v.sigma) {
+        for (int c = 0; c < 4; ++c) hc[c] = hn::GatherIndex(df, v.depth, col[c]);
+        const MF nearI = hn::Add(fi, half) >= hn::ConvertTo(df, hn::Add(i0, one));
+        const MF nearJ = hn::Add(fj, half) >= hn::ConvertTo(df, hn::Add(j0, one));
+        hNear = hn::IfThenElse(nearJ, hn::IfThenElse(nearI, hc[3], hc[2]),
+                               hn::IfThenElse(nearI, hc[1], hc[0]));
+    } else {
+        const VI ci = hn::ConvertTo(di, hn::Add(fi, half));
+        const VI cj = hn::ConvertTo(di, hn::Add(fj, half));
+        hNear = hn::GatherIndex(df, v.depth, hn::Add(hn::Mul(cj, nx), ci));
+    }
+    ok = hn::And(ok, hn::Not(hn::IsNaN(hNear)));
+    if (hn::AllFalse(df, ok)) return nan;
+
     // Layer coordinate: sigma = d / H(x, y) (bilinear over the water corners) or depth
     const VF d = hn::Max(hn::Mul(hn::Neg(z), hn::Set(df, v.invExaggeration)), zero);
     VF fk;
     if (v.sigma) {
         VF sum = zero, wsum = zero;
         for (int c = 0; c < 4; ++c) {
-            const VF h = hn::GatherIndex(df, v.depth, col[c]);
+            const VF h = hc[c];
             const MF valid = hn::Not(hn::IsNaN(h));
             const VF w = hn::IfThenElseZero(valid, hn::Mul(wi[c & 1], wj[c >> 1]));
             sum = hn::Add(sum, hn::Mul(w, hn::IfThenElseZero(valid, h)));

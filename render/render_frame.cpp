@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <sstream>
 
 #include "geometry/error.h"
@@ -44,10 +45,11 @@ float random01(std::uint32_t seed, std::uint32_t pixel, std::uint32_t sample, st
     return float(h >> 8) * (1.f / 16777216.f);
 }
 
-/// What the ray meets after its last span.
+/// What the ray meets after its last span: the opaque surface (drawn) and its shaded colour.
 struct SurfaceHit {
     Surface kind = Surface::None;
     float t = 0.f;
+    glm::vec3 colour{0.f};  // linear; valid when kind is Bed or Wall
 };
 
 // ---------------------------------------------------------------------------------
@@ -127,44 +129,113 @@ struct FrameSetup {
 };
 
 // ---------------------------------------------------------------------------------
-// Stage 2: cull -- the screen rectangle that can see anything: the projected corners of the
-// grid box and the shell's bounds, plus a margin. Tiles outside it are background only.
+// Stage 2: cull -- which pixels' rays can meet anything. The shell's triangles (without a
+// shell: the grid box's faces) are projected and rasterised conservatively into a mask of
+// kBlock x kBlock pixel blocks: a block is set when any triangle's projection, widened by
+// kMargin pixels, touches it. A ray that meets the shell crosses one of its triangles, and
+// the projection of a triangle in front of a pinhole or orthographic camera is the triangle
+// of the projected vertices, so every pixel outside the mask is background and needs no ray.
+// The margin absorbs rounding (Embree's robust intersection, sub-pixel sample positions).
+// If any vertex is behind the camera, the mask is off (every pixel is traced).
 
-struct ScreenCull {
+struct Coverage {
+    static constexpr int kBlock = 4;
+    static constexpr float kMargin = 2.f;
     bool active = false;
-    float x0 = 0.f, y0 = 0.f, x1 = 0.f, y1 = 0.f;
-    bool culled(int tx0, int ty0, int tx1, int ty1) const {
-        return active && (float(tx1) < x0 || float(tx0) > x1 || float(ty1) < y0 || float(ty0) > y1);
+    int bw = 0, bh = 0;
+    std::vector<std::uint8_t> blocks;
+    bool pixel(int x, int y) const {
+        return !active || blocks[std::size_t(y / kBlock) * bw + x / kBlock] != 0;
+    }
+    bool any(int x0, int y0, int x1, int y1) const {  // pixels [x0, x1) x [y0, y1)
+        if (!active) return true;
+        for (int by = y0 / kBlock; by <= (y1 - 1) / kBlock; ++by)
+            for (int bx = x0 / kBlock; bx <= (x1 - 1) / kBlock; ++bx)
+                if (blocks[std::size_t(by) * bw + bx]) return true;
+        return false;
+    }
+
+    /// Marks the blocks a screen triangle (pixels) widened by kMargin can touch.
+    void rasterise(const glm::vec2 &p0, const glm::vec2 &p1, const glm::vec2 &p2) {
+        const float lo[2] = {std::min({p0.x, p1.x, p2.x}) - kMargin,
+                             std::min({p0.y, p1.y, p2.y}) - kMargin};
+        const float hi[2] = {std::max({p0.x, p1.x, p2.x}) + kMargin,
+                             std::max({p0.y, p1.y, p2.y}) + kMargin};
+        const float B = float(kBlock);
+        if (!(hi[0] >= 0.f && hi[1] >= 0.f && lo[0] < B * bw && lo[1] < B * bh)) return;
+        const int bx0 = std::max(0, int(std::floor(lo[0] / B)));
+        const int by0 = std::max(0, int(std::floor(lo[1] / B)));
+        const int bx1 = std::min(bw - 1, int(std::floor(hi[0] / B)));
+        const int by1 = std::min(bh - 1, int(std::floor(hi[1] / B)));
+        // Edge lines with unit inward normals: distance n . (q - a) >= -kMargin inside
+        const glm::vec2 v[3] = {p0, p1, p2};
+        const float area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
+        float nx[3], ny[3], c[3];
+        int edges = 0;
+        for (int e = 0; e < 3; ++e) {
+            const glm::vec2 a = v[e], b = v[(e + 1) % 3];
+            const float ex = b.x - a.x, ey = b.y - a.y;
+            const float len = std::sqrt(ex * ex + ey * ey);
+            if (!(len > 1e-6f) || !(std::abs(area) > 1e-6f * len)) continue;  // degenerate
+            const float sgn = area > 0.f ? 1.f : -1.f;
+            nx[edges] = -ey * sgn / len;
+            ny[edges] = ex * sgn / len;
+            c[edges] = -(nx[edges] * a.x + ny[edges] * a.y);
+            ++edges;
+        }
+        if (edges < 3) edges = 0;  // a sliver seen edge-on: keep its (widened) box
+        const float half = 0.5f * B;
+        for (int by = by0; by <= by1; ++by)
+            for (int bx = bx0; bx <= bx1; ++bx) {
+                std::uint8_t &m = blocks[std::size_t(by) * bw + bx];
+                if (m) continue;
+                const float cx = (float(bx) + 0.5f) * B, cy = (float(by) + 0.5f) * B;
+                bool inside = true;
+                for (int e = 0; e < edges && inside; ++e) {
+                    const float dist =
+                        nx[e] * cx + ny[e] * cy + c[e] + half * (std::abs(nx[e]) + std::abs(ny[e]));
+                    inside = dist >= -kMargin;
+                }
+                if (inside) m = 1;
+            }
     }
 };
 
-ScreenCull cullRect(const FrameSetup &f) {
-    ScreenCull c;
-    if (!f.s.cullTiles) return c;
-    Bounds3 seen = f.box;
+Coverage coverageOf(const FrameSetup &f) {
+    Coverage cov;
+    if (!f.s.cullTiles) return cov;
+    const std::vector<glm::vec3> *verts = nullptr;
+    const std::vector<std::uint32_t> *idx = nullptr;
+    std::vector<glm::vec3> boxVerts;
+    std::vector<std::uint32_t> boxIdx;
     if (f.shell) {
-        seen.lo = glm::min(seen.lo, f.shell->boundsMin());
-        seen.hi = glm::max(seen.hi, f.shell->boundsMax());
+        verts = &f.shell->vertices();
+        idx = &f.shell->indices();
+    } else {
+        for (int k = 0; k < 8; ++k)
+            boxVerts.emplace_back((k & 1) ? f.box.hi.x : f.box.lo.x,
+                                  (k & 2) ? f.box.hi.y : f.box.lo.y,
+                                  (k & 4) ? f.box.hi.z : f.box.lo.z);
+        // Two triangles per face (orientation does not matter)
+        boxIdx = {0, 1, 3, 0, 3, 2, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                  2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 3, 7, 1, 7, 5};
+        verts = &boxVerts;
+        idx = &boxIdx;
     }
-    c.x0 = c.y0 = 1e30f;
-    c.x1 = c.y1 = -1e30f;
-    for (int k = 0; k < 8; ++k) {
-        const glm::vec3 p((k & 1) ? seen.hi.x : seen.lo.x, (k & 2) ? seen.hi.y : seen.lo.y,
-                          (k & 4) ? seen.hi.z : seen.lo.z);
+    std::vector<glm::vec2> screen(verts->size());
+    for (std::size_t v = 0; v < verts->size(); ++v) {
         float px, py;
-        if (!f.cam.project(p, px, py)) return ScreenCull{};  // a corner behind the camera
-        c.x0 = std::min(c.x0, px);
-        c.y0 = std::min(c.y0, py);
-        c.x1 = std::max(c.x1, px);
-        c.y1 = std::max(c.y1, py);
+        if (!f.cam.project((*verts)[v], px, py) || !std::isfinite(px) || !std::isfinite(py))
+            return cov;  // behind the camera: trace everything
+        screen[v] = glm::vec2(px, py);
     }
-    const float margin = 2.f;
-    c.x0 -= margin;
-    c.y0 -= margin;
-    c.x1 += margin;
-    c.y1 += margin;
-    c.active = true;
-    return c;
+    cov.bw = (f.s.width + Coverage::kBlock - 1) / Coverage::kBlock;
+    cov.bh = (f.s.height + Coverage::kBlock - 1) / Coverage::kBlock;
+    cov.blocks.assign(std::size_t(cov.bw) * cov.bh, 0);
+    for (std::size_t t = 0; t + 2 < idx->size(); t += 3)
+        cov.rasterise(screen[(*idx)[t]], screen[(*idx)[t + 1]], screen[(*idx)[t + 2]]);
+    cov.active = true;
+    return cov;
 }
 
 // ---------------------------------------------------------------------------------
@@ -196,7 +267,7 @@ struct TileScratch {
     std::uint64_t rays_ = 0, raysInWater = 0, samples = 0;
 };
 
-int generateTileRays(const FrameSetup &f, const TileRect &t, TileScratch &ts) {
+int generateTileRays(const FrameSetup &f, const TileRect &t, const Coverage &cov, TileScratch &ts) {
     const int count = t.count(f.s.spp);
     if (int(ts.rays.size()) < count) {
         ts.rays.resize(count);
@@ -206,11 +277,13 @@ int generateTileRays(const FrameSetup &f, const TileRect &t, TileScratch &ts) {
     }
     int r = 0;
     for (int y = t.y0; y < t.y1; ++y)
-        for (int x = t.x0; x < t.x1; ++x)
+        for (int x = t.x0; x < t.x1; ++x) {
+            if (!cov.pixel(x, y)) continue;
             for (int k = 0; k < f.s.spp; ++k, ++r) {
                 f.sampleRay(x, y, k, ts.rays[r], ts.jitter[r]);
                 ts.pixelOf[r] = (y - t.y0) * t.width() + (x - t.x0);
             }
+        }
     return r;
 }
 
@@ -277,9 +350,27 @@ void intervalsOf(const FrameSetup &f, const Ray *rays, int n, RayIntervals *out)
         for (int i = 0; i < n; ++i) gridIntervals(f.volume, rays[i], out[i]);
 }
 
-void prepareTile(const FrameSetup &f, const TileRect &t, TileScratch &ts, WetRays &wet) {
+/// The opaque surface behind the volume, shaded (camera-fixed, so part of prepare): the bed
+/// (Lambert, tint, contours) or a wall; a surface that is not drawn becomes None.
+void shadeSurface(const FrameSetup &f, const detail::MarchRay &ray, SurfaceHit &hit) {
+    if (hit.kind == Surface::Bed && f.s.drawBed) {
+        const glm::vec3 pBed = ray.o + hit.t * ray.d;
+        const float footprint =
+            f.camera.orthographic ? f.cam.pixelSize() : hit.t * f.cam.pixelAngle();
+        hit.colour = shadeBed(f.volume, f.s, pBed, footprint);
+    } else if (hit.kind == Surface::Wall && f.s.drawWalls) {
+        hit.colour = shadeWall(f.s, ray.d);
+    } else {
+        hit.kind = Surface::None;
+    }
+}
+
+void prepareTile(const FrameSetup &f, const TileRect &t, const Coverage &cov, TileScratch &ts,
+                 WetRays &wet) {
     wet.clear();
-    const int count = generateTileRays(f, t, ts);
+    const int count = generateTileRays(f, t, cov, ts);
+    ts.rays_ += std::uint64_t(count);
+    if (count == 0) return;
     const auto t0 = Clock::now();
     intervalsOf(f, ts.rays.data(), count, ts.intervals.data());
     ts.intervalMs += msSince(t0);
@@ -289,6 +380,7 @@ void prepareTile(const FrameSetup &f, const TileRect &t, TileScratch &ts, WetRay
         if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, f.waterColour, ts.jitter[i],
                              mr, hit))
             continue;
+        shadeSurface(f, mr, hit);
         wet.march.push_back(mr);
         wet.hits.push_back(hit);
         wet.pixel.push_back(ts.pixelOf[i]);
@@ -311,18 +403,11 @@ void marchRays(const FrameSetup &f, const detail::MarchRay *rays, int n, detail:
 // ---------------------------------------------------------------------------------
 // Stage 6: shade -- the opaque surface behind the volume, else the background.
 
-glm::vec4 shadeSample(const FrameSetup &f, const detail::MarchRay &ray, const SurfaceHit &hit,
-                      const detail::MarchResult &res, const glm::vec4 &bg) {
+glm::vec4 shadeSample(const SurfaceHit &hit, const detail::MarchResult &res, const glm::vec4 &bg) {
     glm::vec3 c = res.c;
     float a = res.a;
-    if (hit.kind == Surface::Bed && f.s.drawBed) {
-        const glm::vec3 pBed = ray.o + hit.t * ray.d;
-        const float footprint =
-            f.camera.orthographic ? f.cam.pixelSize() : hit.t * f.cam.pixelAngle();
-        c += (1.f - a) * shadeBed(f.volume, f.s, pBed, footprint);
-        a = 1.f;
-    } else if (hit.kind == Surface::Wall && f.s.drawWalls) {
-        c += (1.f - a) * shadeWall(f.s, ray.d);
+    if (hit.kind != Surface::None) {
+        c += (1.f - a) * hit.colour;
         a = 1.f;
     } else {
         c += (1.f - a) * glm::vec3(bg);
@@ -345,7 +430,7 @@ void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
         const int p = wet.pixel[i];
         const int px = t.x0 + p % tw, py = t.y0 + p / tw;
         const glm::vec4 bg = f.background(py);
-        fb.at(px, py) += invSpp * (shadeSample(f, wet.march[i], wet.hits[i], results[i], bg) - bg);
+        fb.at(px, py) += invSpp * (shadeSample(wet.hits[i], results[i], bg) - bg);
     }
 }
 
@@ -360,6 +445,11 @@ struct CacheKey {
     std::uint64_t shell = 0;
     bool clip = false;
     Bounds3 clipBox;
+    // The shaded surfaces are cached too
+    bool drawBed = false, drawWalls = false;
+    std::vector<glm::vec3> bedTint;
+    float contourInterval = 0.f;
+    glm::vec3 sun{0.f};
 };
 
 CacheKey cacheKey(const FrameSetup &f) {
@@ -377,6 +467,11 @@ CacheKey cacheKey(const FrameSetup &f) {
     key.shell = f.shell ? f.shell->id() : 0;
     key.clip = f.s.clip;
     key.clipBox = f.s.clipBox;
+    key.drawBed = f.s.drawBed;
+    key.drawWalls = f.s.drawWalls;
+    key.bedTint = f.s.bedTintLinear;
+    key.contourInterval = f.s.contourInterval;
+    key.sun = f.s.sunDirection;
     return key;
 }
 
@@ -388,7 +483,9 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
            a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&
            a.drawWaterSurface == b.drawWaterSurface && a.waterSurfaceAlpha == b.waterSurfaceAlpha &&
            a.volumeGeometry == b.volumeGeometry && a.shell == b.shell && a.clip == b.clip &&
-           (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi));
+           (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi)) &&
+           a.drawBed == b.drawBed && a.drawWalls == b.drawWalls && a.bedTint == b.bedTint &&
+           a.contourInterval == b.contourInterval && a.sun == b.sun;
 }
 
 }  // namespace
@@ -447,7 +544,7 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         cached->key = key;
         cached->tiles.assign(std::size_t(f.tilesX) * f.tilesY, WetRays{});
     }
-    const ScreenCull cull = cullRect(f);
+    const Coverage cov = reuse ? Coverage{} : coverageOf(f);
 
     Framebuffer fb(s.width, s.height);
     tbb::enumerable_thread_specific<TileScratch> scratch;
@@ -456,12 +553,12 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         TileScratch &ts = scratch.local();
         const TileRect t = tileRect(f, tileIndex);
         WetRays &wet = cached ? cached->tiles[tileIndex] : uncached.local();
-        const bool culled = cull.culled(t.x0, t.y0, t.x1, t.y1);
-        if (culled)
-            wet.clear();
-        else if (!reuse)
-            prepareTile(f, t, ts, wet);
-        ts.rays_ += std::uint64_t(t.count(s.spp));
+        if (!reuse) {
+            if (cov.any(t.x0, t.y0, t.x1, t.y1))
+                prepareTile(f, t, cov, ts, wet);
+            else
+                wet.clear();
+        }
         ts.raysInWater += wet.march.size();
 
         const int nWet = int(wet.march.size());
@@ -543,6 +640,8 @@ PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const She
     detail::MarchRay mr;
     SurfaceHit hit;
     const bool wet = prepareMarchRay(ray, ri, f.box, s, f.waterColour, jitter, mr, hit);
+    const Surface met = hit.kind;
+    if (wet) shadeSurface(f, mr, hit);
     os << "spans:";
     for (int k = 0; k < mr.spanCount; ++k)
         os << " [" << mr.spans[k].t0 << ", " << mr.spans[k].t1 << ")";
@@ -559,13 +658,17 @@ PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const She
         trace.volumeColour = res.c;
         trace.volumeAlpha = res.a;
         trace.samples = res.samples;
-        trace.pixel = shadeSample(f, mr, hit, res, bg);
+        trace.pixel = shadeSample(hit, res, bg);
     }
     os << "surface behind: "
-       << (hit.kind == Surface::Bed    ? "bed"
-           : hit.kind == Surface::Wall ? "wall"
-                                       : "none");
-    if (hit.kind != Surface::None) os << " at t=" << hit.t;
+       << (met == Surface::Bed    ? "bed"
+           : met == Surface::Wall ? "wall"
+                                  : "none");
+    if (met != Surface::None) os << " at t=" << hit.t;
+    if (hit.kind != Surface::None)
+        os << ", colour (" << hit.colour.r << ", " << hit.colour.g << ", " << hit.colour.b << ")";
+    else if (met != Surface::None)
+        os << " (not drawn)";
     os << "\nvolume colour (premultiplied, linear) = (" << trace.volumeColour.r << ", "
        << trace.volumeColour.g << ", " << trace.volumeColour.b << "), alpha = " << trace.volumeAlpha
        << "\n";

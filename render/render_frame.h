@@ -44,16 +44,19 @@ struct RenderSettings {
     /// cut faces show the vertical structure. Rays see through the removed part.
     bool clip = false;
     Bounds3 clipBox;
-    /// Skip the tiles whose pixels cannot see the grid box or the shell (their screen
-    /// rectangle, from the projected corners, plus a margin): they get the background
-    /// without rays. Changes no pixel; off only to test that.
+    /// Trace only the pixels whose rays can meet the shell (or, without one, the grid box):
+    /// its triangles rasterised conservatively at 4 x 4-pixel blocks with a 2-pixel margin;
+    /// the other pixels get the background without a ray. Changes no pixel; off only to test
+    /// that.
     bool cullTiles = true;
 };
 
 std::ostream &operator<<(std::ostream &os, const RenderSettings &s);
 
 /// Timings and counts of one renderFrame call. intervalMs and marchMs are summed over the
-/// worker threads (CPU time spent in each stage), totalMs is wall time.
+/// worker threads (time spent in each stage), totalMs is wall time. rays counts the camera
+/// rays traced (pixels x spp the culling let through; 0 for a frame from a FrameCache),
+/// raysInWater those that reached the water or a surface (marched).
 struct RenderStats {
     double totalMs = 0, intervalMs = 0, marchMs = 0;
     bool cachedRays = false;  // the rays and intervals came from a FrameCache
@@ -82,15 +85,16 @@ std::ostream &operator<<(std::ostream &os, const RenderStats &s);
 ///         Framebuffer fb = renderFrame(volume, tf, shell, camera, settings, &stats, &cache);
 ///     }
 ///
-/// The cache is keyed on everything the prepared rays depend on: the camera, width, height,
-/// spp, seed, jitter, tile size, the water surface (on/off, opacity), the section (clip box),
-/// the shell (ShellScene::id(), so a rebuilt shell at the same address is noticed) and the
-/// volume's geometry (Volume::geometryId(): grid, bathymetry, layers, exaggeration). Any
-/// change of those rebuilds it automatically on the next call. It holds no voxel values, so
-/// the same cache serves a Volume whose values change every frame (setValues), another Volume
-/// of the same grid, and any TF, step, shading or surface setting. Memory: about 200 bytes
-/// per ray that reaches the water (memoryBytes()). Not thread-safe: one cache per concurrent
-/// renderFrame.
+/// The prepared rays include the shaded bed / wall colour behind each one (camera-fixed too).
+/// The cache is keyed on everything they depend on: the camera, width, height, spp, seed,
+/// jitter, tile size, the water surface (on/off, opacity), the section (clip box), the bed
+/// and wall settings (drawn, tint, contours, sun), the shell (ShellScene::id(), so a rebuilt
+/// shell at the same address is noticed) and the volume's geometry (Volume::geometryId():
+/// grid, bathymetry, layers, exaggeration). Any change of those rebuilds it automatically on
+/// the next call. It holds no voxel values, so the same cache serves a Volume whose values
+/// change every frame (setValues), another Volume of the same grid, and any TF, step, volume
+/// shading, early exit, marcher or background. Memory: about 220 bytes per ray that reaches
+/// the water (memoryBytes()). Not thread-safe: one cache per concurrent renderFrame.
 class FrameCache {
   public:
     FrameCache();

@@ -36,14 +36,14 @@ struct TfTable {
         int i;
         float t;
         detail::tfBin<detail::ScalarMath>(bins, v, i, t);
-        return detail::tfColourIndex<detail::ScalarMath>(colBase.data(), colSlope.data(),
+        return detail::tfColourIndex<detail::ScalarMath>(colBase.data(), colSlope.data(), bins,
                                                          int(coloursLinear.size()), i, t);
     }
     float weight(float v) const {
         int i;
         float t;
         detail::tfBin<detail::ScalarMath>(bins, v, i, t);
-        return detail::tfWeight<detail::ScalarMath>(wBase.data(), wSlope.data(), i, t);
+        return detail::tfWeight<detail::ScalarMath>(wBase.data(), wSlope.data(), bins, i, t);
     }
     float valueAlpha(float v) const {
         return detail::tfValueAlpha<detail::ScalarMath>(alphaMin, alphaMax, gamma, weight(v));

@@ -9,12 +9,18 @@
 //              no shading (DESIGN 5)
 //   FILE.toml  any scene file (see 'lakecast render --help')
 // Only the volume is timed (no overlays, no image output). interval_ms and march_ms are
-// summed over the worker threads; ms_per_frame is wall time.
+// summed over the worker threads; ms_per_frame is wall time, cpu_ms_per_frame the process's
+// CPU time (less sensitive to other load on a shared machine). --cached renders a movie:
+// successive time steps through one FrameCache (fixed camera: rays and intervals reused).
+#include <tbb/global_control.h>
+#include <time.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "geometry/atomic_file.h"
@@ -36,8 +42,17 @@ struct BenchOptions {
     int warmup = 1;
     std::string marcher = "both";
     int width = 0, height = 0;
+    bool cached = false;
+    int threads = 0;
     std::string output;
 };
+
+/// CPU time of the whole process (all threads), ms.
+double processCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
+}
 
 SceneConfig referenceScene() {
     SceneConfig s;
@@ -78,6 +93,10 @@ void addBenchCommand(CLI::App &app) {
     cmd->add_option("--marcher", opt->marcher, "simd | scalar | both")->capture_default_str();
     cmd->add_option("--width", opt->width, "override the scene's width");
     cmd->add_option("--height", opt->height, "override the scene's height");
+    cmd->add_option("--threads", opt->threads, "worker threads (0 = all cores)");
+    cmd->add_flag("--cached", opt->cached,
+                  "movie mode: one FrameCache across the frames (fixed camera), each frame the "
+                  "next time step; the warm-up frames fill the cache");
     cmd->add_option("-o,--output", opt->output, "write the JSON here instead of stdout");
     cmd->callback([opt] {
         if (opt->frames < 1 || opt->frames > 1000)
@@ -102,6 +121,12 @@ void addBenchCommand(CLI::App &app) {
         if (opt->height > 0) scene.height = opt->height;
         validateScene(scene);
 
+        if (opt->threads < 0 || opt->threads > 256)
+            throw Error("--threads: expected 0..256, found " + std::to_string(opt->threads));
+        std::unique_ptr<tbb::global_control> threadLimit;
+        if (opt->threads > 0)
+            threadLimit = std::make_unique<tbb::global_control>(
+                tbb::global_control::max_allowed_parallelism, std::size_t(opt->threads));
         const auto t0 = std::chrono::steady_clock::now();
         ScenePipeline pipeline(scene, &std::cerr);
         const TransferFunction tf = pipeline.transferFunction(scene);
@@ -121,23 +146,40 @@ void addBenchCommand(CLI::App &app) {
         for (std::size_t m = 0; m < marchers.size(); ++m) {
             SceneConfig s = scene;
             s.marcher = marchers[m];
-            for (int w = 0; w < opt->warmup; ++w) pipeline.renderVolume(s, tf);
-            std::vector<double> total, interval, march;
+            FrameCache cache;
+            FrameCache *useCache = opt->cached ? &cache : nullptr;
+            const int steps = pipeline.timeCount();
+            int step = scene.timeStep;
+            auto nextStep = [&] {  // movie mode: every frame shows the next time step
+                if (!opt->cached || steps < 2) return;
+                step = (step + 1) % steps;
+                pipeline.setTimeStep(step);
+            };
+            for (int w = 0; w < std::max(opt->warmup, opt->cached ? 1 : 0); ++w)
+                pipeline.renderVolume(s, tf, nullptr, useCache);
+            std::vector<double> total, interval, march, cpu;
             RenderStats last;
             for (int f = 0; f < opt->frames; ++f) {
+                nextStep();
                 RenderStats st;
-                pipeline.renderVolume(s, tf, &st);
+                const double c0 = processCpuMs();
+                pipeline.renderVolume(s, tf, &st, useCache);
+                cpu.push_back(processCpuMs() - c0);
                 total.push_back(st.totalMs);
                 interval.push_back(st.intervalMs);
                 march.push_back(st.marchMs);
                 last = st;
             }
+            if (opt->cached && steps >= 2) pipeline.setTimeStep(scene.timeStep);
             const double ms = median(total), marchMs = median(march);
             js << (m ? "," : "") << "\n    {\"marcher\": \"" << marchers[m]
                << "\", \"simd_target\": \"" << last.simdTarget
                << "\", \"ms_per_frame_median\": " << num(ms)
                << ", \"ms_per_frame_min\": " << num(*std::min_element(total.begin(), total.end()))
                << ", \"ms_per_frame_max\": " << num(*std::max_element(total.begin(), total.end()))
+               << ", \"cpu_ms_per_frame_median\": " << num(median(cpu))
+               << ", \"cached\": " << (opt->cached ? "true" : "false")
+               << ", \"cache_hit\": " << (last.cachedRays ? "true" : "false")
                << ", \"samples_per_frame\": " << last.samples << ", \"rays\": " << last.rays
                << ", \"rays_in_water\": " << last.raysInWater
                << ", \"interval_ms\": " << num(median(interval))

@@ -286,9 +286,9 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
 }
 
 Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const TransferFunction &tf,
-                                        RenderStats *stats) const {
+                                        RenderStats *stats, FrameCache *cache) const {
     const Prepared p = prepare(scene, tf);
-    return renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats);
+    return renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats, cache);
 }
 
 std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) const {

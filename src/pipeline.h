@@ -52,8 +52,10 @@ class ScenePipeline {
     Camera camera(const SceneConfig &scene) const;
     /// Renders the volume (no overlays) with the scene's camera, render and surface
     /// settings; depthK < 0 takes the scene's (or the default ln 4 / H_max).
+    /// `cache` (optional) keeps the camera-fixed rays across calls (FrameCache, e.g. the
+    /// frames of a fixed-camera movie over time steps).
     Framebuffer renderVolume(const SceneConfig &scene, const TransferFunction &tf,
-                             RenderStats *stats = nullptr) const;
+                             RenderStats *stats = nullptr, FrameCache *cache = nullptr) const;
     /// The ray, intervals, samples and colour of pixel (x, y) of renderVolume's image,
     /// as text (`lakecast render --trace-pixel X,Y`).
     std::string tracePixel(const SceneConfig &scene, int x, int y) const;

@@ -8,6 +8,8 @@
 // M (bool or mask) and the static functions
 //   F set(float);  F min(F, F);  F max(F, F);  I toInt(F) (truncates);  F toFloat(I);
 //   I minI(I, int);  F gather(const float *, I);  F exp(F);  F log(F);  F select(M, F, F);
+//   F gatherBin(const float *table, int bins, I) (a lookup in a per-bin table, which holds at
+//   least kBinStride floats);
 // plus the arithmetic operators + - * / and the comparison > on F.
 
 /// v = clamp((x - lo) / (hi - lo), 0, 1); 0.5 when hi == lo. x must not be NaN.
@@ -29,16 +31,17 @@ inline void tfBin(int bins, typename B::F v, typename B::I &i, typename B::F &t)
 
 /// Colour table index q = min(floor(colBase[i] + t * colSlope[i]), colours - 1).
 template <class B>
-inline typename B::I tfColourIndex(const float *colBase, const float *colSlope, int colours,
-                                   typename B::I i, typename B::F t) {
-    return B::minI(B::toInt(B::gather(colBase, i) + t * B::gather(colSlope, i)), colours - 1);
+inline typename B::I tfColourIndex(const float *colBase, const float *colSlope, int bins,
+                                   int colours, typename B::I i, typename B::F t) {
+    return B::minI(B::toInt(B::gatherBin(colBase, bins, i) + t * B::gatherBin(colSlope, bins, i)),
+                   colours - 1);
 }
 
 /// Opacity weight w = clamp(wBase[i] + t * wSlope[i], 0, 1).
 template <class B>
-inline typename B::F tfWeight(const float *wBase, const float *wSlope, typename B::I i,
+inline typename B::F tfWeight(const float *wBase, const float *wSlope, int bins, typename B::I i,
                               typename B::F t) {
-    const typename B::F w = B::gather(wBase, i) + t * B::gather(wSlope, i);
+    const typename B::F w = B::gatherBin(wBase, bins, i) + t * B::gatherBin(wSlope, bins, i);
     return B::min(B::max(w, B::set(0.f)), B::set(1.f));
 }
 
@@ -72,11 +75,11 @@ inline void classifyWith(const TfView &tf, typename B::F x, typename B::F depthM
     typename B::I i;
     typename B::F t;
     tfBin<B>(tf.bins, tfNormalise<B>(tf.lo, tf.hi, x), i, t);
-    const typename B::I q = tfColourIndex<B>(tf.colBase, tf.colSlope, tf.colours, i, t);
+    const typename B::I q = tfColourIndex<B>(tf.colBase, tf.colSlope, tf.bins, tf.colours, i, t);
     r = B::gather(tf.r, q);
     g = B::gather(tf.g, q);
     b = B::gather(tf.b, q);
-    const typename B::F w = tfWeight<B>(tf.wBase, tf.wSlope, i, t);
+    const typename B::F w = tfWeight<B>(tf.wBase, tf.wSlope, tf.bins, i, t);
     alpha =
         tfDepthAlpha<B>(tf.depthK, tfValueAlpha<B>(tf.alphaMin, tf.alphaMax, tf.gamma, w), depthM);
 }

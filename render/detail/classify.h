@@ -8,6 +8,10 @@
 
 namespace lakecast::detail {
 
+/// The per-bin arrays of a TfView hold at least this many floats (zero padded), so a vector
+/// backend can load one whole (16 = the widest Highway vector of floats).
+constexpr int kBinStride = 16;
+
 /// A TfTable flattened for the marchers (colours split into r, g, b arrays).
 struct TfView {
     float lo = 0.f, hi = 1.f;
@@ -34,6 +38,7 @@ struct ScalarMath {
     static F toFloat(I i) { return float(i); }
     static I minI(I a, int b) { return std::min(a, b); }
     static F gather(const float *table, I i) { return table[i]; }
+    static F gatherBin(const float *table, int, I i) { return table[i]; }
     static F exp(F x) { return std::exp(x); }
     static F log(F x) { return std::log(x); }
     static F select(M m, F a, F b) { return m ? a : b; }

@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
+#include "render/framebuffer.h"
 #include "render/marcher.h"
 #include "render/render_frame.h"
 #include "render/volume.h"
@@ -277,5 +279,40 @@ TEST_CASE("the sample cursor covers each span exactly once", "[render]") {
         CAPTURE(trial);
         CHECK(total == Approx(expected).margin(1e-3));
         CHECK(k >= r.spanCount);
+    }
+}
+
+TEST_CASE("quality: the default step is within 40 dB PSNR of a 10x finer step", "[render]") {
+    // A bowl lake with an island and a plume, the bed drawn, both marchers' default settings
+    const GridGeometry g = test::islandLake(40, 28, 5, 40.f, 5.f);
+    Volume vol(g, 40.f);
+    vol.setValues(test::fillValues(g, [](int i, int j, int k) {
+        const float u = float(i) / 40.f, v = float(j) / 28.f;
+        return std::exp(-8.f * ((u - 0.3f) * (u - 0.3f) + (v - 0.5f) * (v - 0.5f))) *
+                   (1.f - 0.15f * k) +
+               0.1f * std::sin(9.f * u);
+    }));
+    const TfTable tf = test::rampTf(-0.1f, 1.1f, vol.smallestSpacing(), std::log(4.f) / 5.f);
+    for (const char *view : {"oblique", "top"}) {
+        const Camera cam = namedView(view, vol.renderBounds(), 4.f / 3.f);
+        RenderSettings s;
+        s.width = 96;
+        s.height = 72;
+        const float defaultStep = s.stepFactor;
+        const Framebuffer coarse = renderFrame(vol, tf, nullptr, cam, s);
+        s.stepFactor = defaultStep / 10.f;
+        const Framebuffer fine = renderFrame(vol, tf, nullptr, cam, s);
+        double se = 0.0;
+        for (std::size_t i = 0; i < coarse.rgba.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double d = linearToSrgb(std::clamp(coarse.rgba[i][c], 0.f, 1.f)) -
+                                 linearToSrgb(std::clamp(fine.rgba[i][c], 0.f, 1.f));
+                se += d * d;
+            }
+        const double mse = se / double(3 * coarse.rgba.size());
+        const double psnr = mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 99.0;
+        CAPTURE(view, psnr);
+        CHECK(psnr >= 40.0);
+        CHECK(psnr < 99.0);  // the steps do differ
     }
 }

@@ -8,6 +8,7 @@
 
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
+#include "geometry/shell_builder.h"
 #include "geometry/shell_scene.h"
 #include "render/image_io.h"
 #include "render/render_frame.h"
@@ -115,7 +116,8 @@ TEST_CASE("renderFrame is deterministic for a seed and the marchers agree", "[re
     const Framebuffer a = renderFrame(scene.volume, scene.tf, nullptr, cam, s, &st);
     const Framebuffer b = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
     CHECK(a.rgba == b.rgba);
-    CHECK(st.rays == std::uint64_t(48 * 32 * 3));
+    CHECK(st.rays <= std::uint64_t(48 * 32 * 3));  // the pixels that can see the box
+    CHECK(st.rays >= st.raysInWater);
     CHECK(st.raysInWater > 0u);
     CHECK(st.samples > st.raysInWater);
     s.seed = 43;
@@ -325,11 +327,73 @@ TEST_CASE("tile culling changes no pixel", "[render]") {
     for (const Camera &cam : cameras) {
         INFO(cam);
         s.cullTiles = true;
-        const Framebuffer a = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+        RenderStats culled, all;
+        const Framebuffer a = renderFrame(scene.volume, scene.tf, nullptr, cam, s, &culled);
         s.cullTiles = false;
-        const Framebuffer c = renderFrame(scene.volume, scene.tf, nullptr, cam, s);
+        const Framebuffer c = renderFrame(scene.volume, scene.tf, nullptr, cam, s, &all);
         CHECK(a.rgba == c.rgba);
+        CHECK(culled.raysInWater == all.raysInWater);
+        CHECK(culled.rays <= all.rays);
     }
+}
+
+TEST_CASE("pixel culling by the shell's coverage changes no pixel and skips most rays",
+          "[render][embree]") {
+    // A real lake shell (CGAL): a bowl 1 km across, with the grid box larger than the lake
+    const test::Bowl bowl;
+    ShellOptions opt;
+    opt.exaggeration = 20.f;
+    opt.maxEdge = 60.0;
+    const ShellMesh mesh = buildLakeShell(
+        bowl.shoreline(128), [&](double x, double y) { return bowl.depth(x, y); }, opt);
+    const GridGeometry g = test::makeGrid(30, 30, 4, 80.f, 80.f, [&](int i, int j) {
+        const float x = -1200.f + 80.f * (float(i) + 0.5f), y = -1200.f + 80.f * (float(j) + 0.5f);
+        const float h = bowl.depth(x, y);
+        return h > 0.f ? h : test::nan();
+    });
+    GridGeometry grid = g;
+    grid.x0 = -1200.f + 40.f;
+    grid.y0 = -1200.f + 40.f;
+    Volume vol(grid, 20.f);
+    vol.setValues(test::fillValues(grid, [](int i, int j, int k) {
+        return 0.5f + 0.4f * std::sin(0.3f * float(i)) * std::cos(0.2f * float(j)) - 0.05f * k;
+    }));
+    const TfTable tf = test::rampTf(0.f, 1.f, vol.smallestSpacing(), 0.1f);
+    const EmbreeDevice device;
+    ShellSceneOptions so;
+    so.stopAtOpaque = true;
+    const ShellScene shell(device, mesh, so);
+    RenderSettings s;
+    s.width = 120;
+    s.height = 80;
+    s.spp = 2;
+    const Bounds3 b = vol.renderBounds();
+    std::vector<Camera> cameras;
+    for (const char *view : {"oblique", "top", "reference", "south", "east"})
+        cameras.push_back(namedView(view, b, 1.5f));
+    Camera far = cameras[0];  // far away: the lake covers a small part of the frame
+    far.position = far.target + 5.f * (far.position - far.target);
+    cameras.push_back(far);
+    Camera low = cameras[0];  // grazing: walls and the far shore on edge
+    low.position.z = 15.f;
+    cameras.push_back(low);
+    for (const Camera &cam : cameras) {
+        INFO(cam);
+        s.cullTiles = true;
+        RenderStats culled, all;
+        const Framebuffer a = renderFrame(vol, tf, &shell, cam, s, &culled);
+        s.cullTiles = false;
+        const Framebuffer c = renderFrame(vol, tf, &shell, cam, s, &all);
+        CHECK(a.rgba == c.rgba);
+        CHECK(culled.raysInWater == all.raysInWater);
+        CHECK(all.raysInWater > 50u);
+        CHECK(culled.rays < all.rays);
+    }
+    // The far view: far fewer rays than pixels
+    RenderStats st;
+    s.cullTiles = true;
+    renderFrame(vol, tf, &shell, far, s, &st);
+    CHECK(st.rays < std::uint64_t(s.width * s.height * s.spp) / 4);
 }
 
 TEST_CASE("tracePixel's final colour is renderFrame's pixel (shading, bed, surface)", "[render]") {
@@ -420,6 +484,15 @@ TEST_CASE("a FrameCache is keyed on the volume's geometry and the shell, not its
     other.setValues(test::fillValues(scene.grid, [](int i, int, int) { return 0.02f * i; }));
     renderFrame(other, scene.tf, nullptr, cam, s, &st, &cache);
     CHECK(st.cachedRays);
+    // The shaded bed is cached with the rays: new contours rebuild, and match a direct render
+    RenderSettings contours = s;
+    contours.contourInterval = 0.5f;
+    const Framebuffer withContours =
+        renderFrame(other, scene.tf, nullptr, cam, contours, &st, &cache);
+    CHECK(!st.cachedRays);
+    CHECK(withContours.rgba == renderFrame(other, scene.tf, nullptr, cam, contours).rgba);
+    renderFrame(other, scene.tf, nullptr, cam, s, &st, &cache);
+    CHECK(!st.cachedRays);
     // Same box, different bathymetry: the grid intervals change, so the cache must rebuild
     GridGeometry shallower = scene.grid;
     const float hMax = scene.grid.maxDepth();
