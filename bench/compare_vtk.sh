@@ -20,6 +20,7 @@ HEIGHT=${HEIGHT:-1080}
 LAKECAST=${LAKECAST:-build/src/lakecast}
 DATA=data/demo/chaohu_chla.nc
 PY=/usr/bin/python3
+export LAKECAST_DATA=${LAKECAST_DATA:-$PWD/data}  # for a lakecast outside the build tree
 OUT=$(mktemp -d /tmp/compare_vtk.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
 
