@@ -29,6 +29,8 @@ add_executable(lakecast_tests
     render/test_simd.cpp
     # -- reliability (output writer, bad-input corpus)
     reliability/test_atomic_file.cpp
+    reliability/test_bad_inputs.cpp
+    reliability/test_render_threads.cpp
 )
 target_link_libraries(lakecast_tests PRIVATE lakecast_io lakecast_render lakecast_geometry
     Catch2::Catch2WithMain netCDF::netcdf OpenImageIO::OpenImageIO lakecast_warnings)

@@ -10,11 +10,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <iomanip>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <vector>
 
 #include "geometry/error.h"
+#include "render/volume_grid.h"
 
 namespace lakecast {
 
@@ -315,6 +318,78 @@ Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame) {
     if (!anyPositive)
         for (float &v : b.depth) v = -v;  // elevations (<= 0 under water) -> depths
     return b;
+}
+
+namespace {
+
+struct Box {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    void add(double x, double y) {
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+};
+
+bool isWaterColumn(const GridGeometry &g, std::size_t c, bool anyDepth) {
+    if (!anyDepth) return true;
+    const float h = c < g.depth.size() ? g.depth[c] : std::nanf("");
+    return std::isfinite(h) && h > 0.f;
+}
+
+/// Valid raster cell nearest to (x, y), lake-local; false outside the raster's cells.
+bool onValidCell(const Bathymetry &b, double x, double y) {
+    const double fi = (x - b.x0) / b.dx, fj = (y - b.y0) / b.dy;
+    if (!(fi >= -0.5 && fi <= b.nx - 0.5 && fj >= -0.5 && fj <= b.ny - 0.5)) return false;
+    const int i = std::clamp(int(std::lround(fi)), 0, b.nx - 1);
+    const int j = std::clamp(int(std::lround(fj)), 0, b.ny - 1);
+    return std::isfinite(b.at(i, j));
+}
+
+}  // namespace
+
+double rasterOverlapFraction(const Bathymetry &raster, const GridGeometry &grid) {
+    bool anyDepth = false;
+    for (float h : grid.depth) anyDepth = anyDepth || (std::isfinite(h) && h > 0.f);
+    std::size_t water = 0, inside = 0;
+    for (int j = 0; j < grid.ny; ++j)
+        for (int i = 0; i < grid.nx; ++i) {
+            if (!isWaterColumn(grid, grid.columnIndex(i, j), anyDepth)) continue;
+            ++water;
+            if (!raster.empty() && onValidCell(raster, double(grid.x0) + i * double(grid.dx),
+                                               double(grid.y0) + j * double(grid.dy)))
+                ++inside;
+        }
+    return water ? double(inside) / double(water) : 0.0;
+}
+
+void checkRasterOverlap(const Bathymetry &raster, const GridGeometry &grid, const std::string &path,
+                        double minFraction) {
+    const double f = rasterOverlapFraction(raster, grid);
+    if (f >= minFraction) return;
+    bool anyDepth = false;
+    for (float h : grid.depth) anyDepth = anyDepth || (std::isfinite(h) && h > 0.f);
+    Box wb;
+    std::size_t water = 0;
+    for (int j = 0; j < grid.ny; ++j)
+        for (int i = 0; i < grid.nx; ++i)
+            if (isWaterColumn(grid, grid.columnIndex(i, j), anyDepth)) {
+                ++water;
+                wb.add(double(grid.x0) + i * double(grid.dx),
+                       double(grid.y0) + j * double(grid.dy));
+            }
+    Box rb;
+    rb.add(raster.x0 - 0.5 * raster.dx, raster.y0 - 0.5 * raster.dy);
+    rb.add(raster.x0 + (raster.nx - 0.5) * raster.dx, raster.y0 + (raster.ny - 0.5) * raster.dy);
+    std::ostringstream m;
+    m.setf(std::ios::fixed);
+    m.precision(0);
+    m << path << ": the bathymetry raster covers " << std::setprecision(1) << 100.0 * f
+      << " % of the grid's " << water << " water columns; expected at least "
+      << std::setprecision(0) << 100.0 * minFraction << " %. Raster extent x " << rb.x0
+      << " .. " << rb.x1 << ", y " << rb.y0 << " .. " << rb.y1 << " m; grid water columns x "
+      << wb.x0 << " .. " << wb.x1 << ", y " << wb.y0 << " .. " << wb.y1 << " m (lake-local, origin "
+      << grid.originX << ", " << grid.originY
+      << " in the grid's CRS). Is it the right raster, and in the grid's CRS?";
+    throw Error(m.str());
 }
 
 }  // namespace lakecast

@@ -32,4 +32,19 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
 /// match frame.crsWkt (if both are known). Cell centres are moved to the lake frame.
 Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame);
 
+struct GridGeometry;
+
+/// The fraction of the grid's water columns (finite depth > 0; every column when the grid
+/// has no depth) whose centre falls on a valid (non-nodata) cell of the raster.
+double rasterOverlapFraction(const Bathymetry &raster, const GridGeometry &grid);
+
+/// A raster must cover at least this fraction of the water columns (else edge values
+/// would be clamped across the lake and a wrong bed "certified").
+constexpr double kMinRasterOverlap = 0.5;
+
+/// Throws lakecast::Error naming the raster, both extents and the overlap found when
+/// rasterOverlapFraction(raster, grid) < minFraction.
+void checkRasterOverlap(const Bathymetry &raster, const GridGeometry &grid, const std::string &path,
+                        double minFraction = kMinRasterOverlap);
+
 }  // namespace lakecast

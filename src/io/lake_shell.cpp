@@ -74,6 +74,7 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
     // Bathymetry: a raster, or the grid's own depth.
     if (!options.bathymetryPath.empty()) {
         out.bathymetry = readBathymetry(options.bathymetryPath, frame);
+        checkRasterOverlap(out.bathymetry, grid, options.bathymetryPath);
         out.bathymetrySource = options.bathymetryPath;
     } else {
         out.bathymetry = bathymetryFromGrid(grid);

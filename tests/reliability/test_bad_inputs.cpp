@@ -1,0 +1,515 @@
+// test_bad_inputs.cpp -- a corpus of bad inputs run through the real binary, table-driven.
+//
+// Every case runs `lakecast ...` in a fresh folder that already holds "earlier good
+// outputs" (out.png, h.csv, s.ply, ...). Each case checks the exit status, the message
+// fragments, that every earlier output is byte-identical afterwards and that no other file
+// (a new output, a temporary) is left in the folder. Inputs are made here (tiny NetCDF,
+// GeoJSON, ASCII grids, palettes, scenes) in a fixtures folder outside the run folder.
+// "Disk full" is a file-size limit (ulimit -f) on the child; concurrency is two writers.
+#include <netcdf.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "render/image_io.h"
+#include "tests/io/nc_fixture.h"
+
+namespace fs = std::filesystem;
+using lakecast::test::NcOut;
+
+namespace {
+
+struct Run {
+    int status = -1;  // exit status; 128 + signal when killed
+    std::string out;  // stdout + stderr
+};
+
+std::string quote(const std::string &s) { return "'" + s + "'"; }
+
+/// Runs `lakecast <args>` in `dir`; with fsizeBlocks > 0 under `ulimit -f` (sh: 512-byte
+/// blocks) -- the "disk full" of these tests.
+Run runIn(const fs::path &dir, const std::string &args, long fsizeBlocks = 0) {
+    std::string cmd = "cd " + quote(dir.string()) + " && ";
+    if (fsizeBlocks > 0) cmd += "ulimit -f " + std::to_string(fsizeBlocks) + " && ";
+    cmd += std::string("exec \"") + LAKECAST_BINARY_PATH + "\" " + args + " 2>&1";
+    Run r;
+    FILE *p = popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+    const int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -1;
+    // sh reports a child killed by a signal as exit status 128 + signal as well.
+    return r;
+}
+
+void writeText(const fs::path &p, const std::string &text) {
+    std::ofstream f(p, std::ios::binary);
+    f << text;
+    REQUIRE(f.good());
+}
+
+std::string slurp(const fs::path &p) {
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+// --- fixtures ---------------------------------------------------------------------------
+
+struct GridSpec {
+    int nt = 2, nk = 2, ny = 4, nx = 5;
+    std::vector<double> x;  // empty: 500000 + 10 i
+    bool depth = true;      // an h(y, x) variable
+    bool allFill = false;   // every value of the field is _FillValue
+    std::string timeUnits = "days since 2000-01-01 00:00:00";
+};
+
+void writeGrid(const std::string &path, const GridSpec &g) {
+    NcOut f(path);
+    const int dt = f.dim("time", std::size_t(g.nt)), dk = f.dim("sigma", std::size_t(g.nk));
+    const int dy = f.dim("y", std::size_t(g.ny)), dx = f.dim("x", std::size_t(g.nx));
+    const int vt = f.var("time", NC_DOUBLE, {dt});
+    f.text(vt, "units", g.timeUnits);
+    const int vk = f.var("sigma", NC_DOUBLE, {dk});
+    f.text(vk, "standard_name", "ocean_sigma_coordinate");
+    f.text(vk, "positive", "up");
+    const int vy = f.var("y", NC_DOUBLE, {dy});
+    f.text(vy, "standard_name", "projection_y_coordinate");
+    f.text(vy, "units", "m");
+    const int vx = f.var("x", NC_DOUBLE, {dx});
+    f.text(vx, "standard_name", "projection_x_coordinate");
+    f.text(vx, "units", "m");
+    int vh = -1;
+    if (g.depth) {
+        vh = f.var("h", NC_FLOAT, {dy, dx});
+        f.text(vh, "units", "m");
+    }
+    const int vf = f.var("temp", NC_FLOAT, {dt, dk, dy, dx});
+    f.text(vf, "units", "degC");
+    f.att(vf, "_FillValue", NC_FLOAT, {-999.0});
+    f.endDef();
+    std::vector<double> t(std::size_t(g.nt)), k(std::size_t(g.nk)), y(std::size_t(g.ny)), x = g.x;
+    for (int i = 0; i < g.nt; ++i) t[std::size_t(i)] = i;
+    for (int i = 0; i < g.nk; ++i) k[std::size_t(i)] = -(i + 0.5) / g.nk;
+    for (int i = 0; i < g.ny; ++i) y[std::size_t(i)] = 3000000.0 + 10.0 * i;
+    if (x.empty())
+        for (int i = 0; i < g.nx; ++i) x.push_back(500000.0 + 10.0 * i);
+    f.put(vt, t);
+    f.put(vk, k);
+    f.put(vy, y);
+    f.put(vx, x);
+    if (g.depth) f.put(vh, std::vector<double>(std::size_t(g.ny) * g.nx, 5.0));
+    std::vector<double> v(std::size_t(g.nt) * g.nk * g.ny * g.nx);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = g.allFill ? -999.0 : 10.0 + double(i % 7);
+    f.put(vf, v);
+    f.close();
+}
+
+std::string asc(int nx, int ny, double x0, double y0, double cell, const std::string &value,
+                bool nodata = false) {
+    std::ostringstream s;
+    s << "ncols " << nx << "\nnrows " << ny << "\nxllcorner " << x0 << "\nyllcorner " << y0
+      << "\ncellsize " << cell << "\n";
+    if (nodata) s << "NODATA_value -9999\n";
+    for (int j = 0; j < ny; ++j) {
+        for (int i = 0; i < nx; ++i) s << (i ? " " : "") << value;
+        s << "\n";
+    }
+    return s.str();
+}
+
+std::string geojson(const std::string &geometry, const std::string &props = "{}") {
+    return "{\"type\": \"FeatureCollection\", \"crs\": {\"type\": \"name\", \"properties\": "
+           "{\"name\": \"urn:ogc:def:crs:EPSG::32650\"}}, \"features\": [{\"type\": "
+           "\"Feature\", \"properties\": " +
+           props + ", \"geometry\": " + geometry + "}]}\n";
+}
+
+/// The fixtures folder (made once per process). The demo grid is UTM 50N, lake-local
+/// origin (559028, 3494114), water columns within x 526000..592000, y 3478000..3510000.
+const fs::path &fixtures() {
+    static const fs::path dir = [] {
+        const fs::path d = fs::temp_directory_path() /
+                           ("lakecast_badinput_fixtures_" + std::to_string(::getpid()));
+        fs::remove_all(d);
+        fs::create_directories(d / "adir");
+        // data files
+        writeText(d / "text.nc", "this is not NetCDF\n");
+        writeText(d / "empty.nc", "");
+        const std::string demo =
+            slurp(fs::path(LAKECAST_SOURCE_DIR) / "data" / "demo" / "chaohu_chla.nc");
+        writeText(d / "trunc.nc", demo.substr(0, 300));
+        writeText(d / "half.nc", demo.substr(0, demo.size() / 2));
+        GridSpec g;
+        writeGrid((d / "good.nc").string(), g);
+        GridSpec one = g;
+        one.nx = 1;
+        writeGrid((d / "one_column.nc").string(), one);
+        GridSpec fill = g;
+        fill.allFill = true;
+        writeGrid((d / "all_fill.nc").string(), fill);
+        GridSpec badtime = g;
+        badtime.timeUnits = "fortnights after the flood";
+        writeGrid((d / "bad_time.nc").string(), badtime);
+        // shorelines (UTM 50N, around the demo lake)
+        writeText(d / "garbage.geojson", "{ this is not json");
+        writeText(d / "no_features.geojson",
+                  "{\"type\": \"FeatureCollection\", \"features\": []}\n");
+        writeText(d / "point.geojson",
+                  geojson("{\"type\": \"Point\", \"coordinates\": [559000, 3494000]}"));
+        writeText(d / "bowtie.geojson",
+                  geojson("{\"type\": \"Polygon\", \"coordinates\": [[[550000, 3490000], "
+                          "[560000, 3500000], [560000, 3490000], [550000, 3500000], "
+                          "[550000, 3490000]]]}"));
+        writeText(d / "far.geojson",
+                  geojson("{\"type\": \"Polygon\", \"coordinates\": [[[1550000, 3490000], "
+                          "[1560000, 3490000], [1560000, 3500000], [1550000, 3490000]]]}"));
+        writeText(d / "lake.geojson",
+                  geojson("{\"type\": \"Polygon\", \"coordinates\": [[[550000, 3490000], "
+                          "[560000, 3490000], [560000, 3500000], [550000, 3490000]]]}",
+                          "{\"name\": \"Little Lake\"}"));
+        writeText(d / "two_vertices.geojson",
+                  geojson("{\"type\": \"Polygon\", \"coordinates\": [[[550000, 3490000], "
+                          "[560000, 3490000], [550000, 3490000]]]}"));
+        // bathymetry rasters (ESRI ASCII, no CRS: taken in the grid's CRS)
+        writeText(d / "far.asc", asc(40, 25, 1520000, 3470000, 2000, "3"));
+        writeText(d / "west_strip.asc", asc(8, 25, 520000, 3470000, 2000, "3"));
+        writeText(d / "all_nodata.asc", asc(40, 25, 520000, 3470000, 2000, "-9999", true));
+        writeText(d / "one_cell.asc", asc(1, 1, 520000, 3470000, 2000, "3"));
+        writeText(d / "garbage.asc", "ncols banana\n");
+        // palettes
+        writeText(d / "short_line.pal", "0 0 0\n0.5 0.5\n1 1 1\n");
+        writeText(d / "out_of_range.pal", "0 0 0\n2 0 0\n");
+        writeText(d / "one_colour.pal", "0.2 0.4 0.6\n");
+        writeText(d / "empty.pal", "# nothing here\n");
+        writeText(d / "bad_hex.pal", "#000000\n#12345g\n");
+        writeText(d / "words.pal", "red green blue\nblack white\n");
+        // scene files
+        writeText(d / "syntax.toml", "[render\nwidth = 64\n");
+        writeText(d / "unknown_key.toml", "[render]\nsize = 64\n");
+        writeText(d / "unknown_section.toml", "[colour]\nmap = \"x\"\n");
+        writeText(d / "wrong_type.toml", "[render]\nwidth = \"wide\"\n");
+        writeText(d / "bad_value.toml", "[render]\nspp = 0\n");
+        writeText(d / "missing_data.toml", "[data]\nfile = \"no_such_run.nc\"\n");
+        writeText(d / "bad_tf.toml", "[tf]\nkind = \"rainbow\"\n");
+        writeText(d / "bad_view.toml", "[camera]\nview = \"sideways\"\n");
+        writeText(d / "bad_output.toml", "[output]\nfile = \"frame.gif\"\n");
+        writeText(d / "binary.toml", std::string("\x00\x01\x02\xff\xfe", 5));
+        return d;
+    }();
+    return dir;
+}
+
+// --- the corpus -------------------------------------------------------------------------
+
+/// Earlier good outputs placed in every run folder (must stay byte-identical).
+const std::vector<std::string> kEarlier = {"out.png", "out.exr", "out.tif", "h.csv", "t.json",
+                                           "m.json",  "s.ply",   "s.obj",   "b.json"};
+
+struct BadCase {
+    const char *name;
+    std::string args;  // "{F}" is replaced by the fixtures folder
+    int status;
+    std::vector<std::string> fragments;  // each must appear in the output
+    long fsizeBlocks = 0;                // ulimit -f for the child (0: none)
+};
+
+std::string expand(std::string s) {
+    const std::string key = "{F}";
+    for (std::size_t p; (p = s.find(key)) != std::string::npos;)
+        s.replace(p, key.size(), fixtures().string());
+    return s;
+}
+
+void runCorpus(const std::string &group, const std::vector<BadCase> &cases) {
+    for (const BadCase &c : cases) {
+        const fs::path dir = fs::temp_directory_path() /
+                             ("lakecast_badinput_" + group + "_" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        for (const auto &e : kEarlier) writeText(dir / e, "earlier good " + e + "\n");
+        const Run r = runIn(dir, expand(c.args), c.fsizeBlocks);
+        INFO("case '" << c.name << "': lakecast " << expand(c.args) << "\n" << r.out);
+        CHECK(r.status == c.status);
+        if (c.status == 2) CHECK(r.out.find("lakecast: error: ") != std::string::npos);
+        for (const auto &f : c.fragments) CHECK_THAT(r.out, Catch::Contains(expand(f)));
+        // Earlier outputs untouched, nothing new (no output, no temporary) left behind.
+        std::set<std::string> names;
+        for (const auto &e : fs::directory_iterator(dir)) names.insert(e.path().filename());
+        for (const auto &e : kEarlier) {
+            CHECK(slurp(dir / e) == "earlier good " + e + "\n");
+            names.erase(e);
+        }
+        CHECK(names.empty());
+        if (!names.empty()) INFO("left behind: " << *names.begin());
+        fs::remove_all(dir);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("bad inputs: data files and variables", "[reliability][cli]") {
+    runCorpus(
+        "data",
+        {
+            {"missing data file", "info {F}/nope.nc", 2, {"nope.nc", "not found"}},
+            {"text file", "info {F}/text.nc", 2, {"text.nc", "not a NetCDF file"}},
+            {"empty file", "info {F}/empty.nc", 2, {"empty.nc", "not a NetCDF file"}},
+            {"truncated header", "info {F}/trunc.nc", 2, {"trunc.nc"}},
+            {"folder as data", "info {F}/adir", 2, {"adir", "directory"}},
+            {"render: text file", "render --data {F}/text.nc -o out.png", 2, {"text.nc"}},
+            {"histogram: missing file", "histogram {F}/nope.nc -o out.png", 2, {"nope.nc"}},
+            {"shell: empty file", "shell {F}/empty.nc -o s.ply", 2, {"empty.nc"}},
+            {"unknown variable", "info --var nope", 2, {"'nope'", "available", "chla"}},
+            {"render: unknown variable", "render --var nope -o out.png", 2, {"'nope'", "chla"}},
+            {"2-D variable", "info --var h", 2, {"'h'", "2 dimensions"}},
+            {"tf: unknown variable", "tf --var salinity -o out.png", 2, {"'salinity'"}},
+        });
+}
+
+TEST_CASE("bad inputs: grids and time", "[reliability][cli]") {
+    runCorpus(
+        "grid",
+        {
+            {"one column grid", "shell {F}/one_column.nc -o s.ply", 2, {"2 x 2", "1 x 4"}},
+            {"every value is fill", "histogram {F}/all_fill.nc -o out.png", 2, {"all_fill.nc"}},
+            {"bad time units", "info {F}/bad_time.nc", 2, {"bad_time.nc", "time"}},
+            {"time step beyond the series",
+             "render --time 99 -o out.png",
+             2,
+             {"99", "8 time steps"}},
+            {"negative time step", "render --time -1 -o out.png", 2, {"data.time", "-1"}},
+            {"histogram: frame beyond", "histogram --frame 8 -o out.png", 2, {"8"}},
+        });
+}
+
+TEST_CASE("bad inputs: shorelines and bathymetry", "[reliability][cli]") {
+    runCorpus(
+        "gis",
+        {
+            {"missing shoreline",
+             "shell --shoreline {F}/nope.geojson -o s.ply",
+             2,
+             {"nope.geojson"}},
+            {"not GeoJSON",
+             "shell --shoreline {F}/garbage.geojson -o s.ply",
+             2,
+             {"garbage.geojson"}},
+            {"no features",
+             "shell --shoreline {F}/no_features.geojson -o s.ply",
+             2,
+             {"no_features.geojson"}},
+            {"point, not polygon",
+             "shell --shoreline {F}/point.geojson -o s.ply",
+             2,
+             {"point.geojson"}},
+            {"self-intersecting",
+             "shell --shoreline {F}/bowtie.geojson -o s.ply",
+             2,
+             {"bowtie.geojson"}},
+            {"shoreline 1000 km away",
+             "shell --shoreline {F}/far.geojson -o s.ply",
+             2,
+             {"far.geojson", "outside the grid"}},
+            {"degenerate ring",
+             "shell --shoreline {F}/two_vertices.geojson -o s.ply",
+             2,
+             {"two_vertices.geojson"}},
+            {"feature filter matches nothing",
+             "shell --shoreline {F}/lake.geojson --feature name=Nope -o s.ply",
+             2,
+             {"Nope"}},
+            {"feature without shoreline",
+             "shell {F}/good.nc --feature name=x -o s.ply",
+             2,
+             {"--feature needs --shoreline"}},
+            {"render: shoreline far away",
+             "render --shoreline {F}/far.geojson -o out.png",
+             2,
+             {"far.geojson"}},
+            {"missing bathymetry", "shell --bathymetry {F}/nope.asc -o s.ply", 2, {"nope.asc"}},
+            {"not a raster", "shell --bathymetry {F}/garbage.asc -o s.ply", 2, {"garbage.asc"}},
+            {"raster 1000 km away (no CRS)",
+             "shell --bathymetry {F}/far.asc -o s.ply",
+             2,
+             {"far.asc", "covers 0.0 %", "8117 water columns", "at least 50 %"}},
+            {"raster covering a strip",
+             "shell --bathymetry {F}/west_strip.asc -o s.ply",
+             2,
+             {"west_strip.asc", "water columns", "Raster extent"}},
+            {"raster all nodata",
+             "shell --bathymetry {F}/all_nodata.asc -o s.ply",
+             2,
+             {"all_nodata.asc", "nodata"}},
+            {"raster of one cell",
+             "shell --bathymetry {F}/one_cell.asc -o s.ply",
+             2,
+             {"one_cell.asc"}},
+        });
+}
+
+TEST_CASE("bad inputs: palettes and transfer-function options", "[reliability][cli]") {
+    runCorpus(
+        "tf",
+        {
+            {"unknown palette", "tf --palette nope -o out.png", 2, {"nope", "available"}},
+            {"missing palette file", "tf --palette {F}/nope.pal -o out.png", 2, {"nope.pal"}},
+            {"palette: short line",
+             "tf --palette {F}/short_line.pal -o out.png",
+             2,
+             {"short_line.pal"}},
+            {"palette: value above 1",
+             "tf --palette {F}/out_of_range.pal -o out.png",
+             2,
+             {"out_of_range.pal"}},
+            {"palette: one colour",
+             "tf --palette {F}/one_colour.pal -o out.png",
+             2,
+             {"one_colour.pal"}},
+            {"palette: no colours", "tf --palette {F}/empty.pal -o out.png", 2, {"empty.pal"}},
+            {"palette: bad hex", "tf --palette {F}/bad_hex.pal -o out.png", 2, {"bad_hex.pal"}},
+            {"palette: words", "tf --palette {F}/words.pal -o out.png", 2, {"words.pal"}},
+            {"render: palette file",
+             "render --palette {F}/bad_hex.pal -o out.png",
+             2,
+             {"bad_hex.pal"}},
+            {"unknown TF", "tf --tf bogus -o out.png", 2, {"bogus", "segment, linear, frequency"}},
+            {"zero bins", "tf --bins 0 -o out.png", 2, {"--bins", "0"}},
+            {"zero levels", "tf --levels 0 -o out.png", 2, {"--levels"}},
+            {"reversed range", "tf --range 5:1 -o out.png", 2, {"5:1"}},
+            {"unparsable range", "tf --range abc -o out.png", 2, {"abc", "LO:HI"}},
+            {"histogram: unknown scope", "histogram --scope month -o out.png", 2, {"month"}},
+        });
+}
+
+TEST_CASE("bad inputs: scene files and options", "[reliability][cli]") {
+    runCorpus(
+        "scene",
+        {
+            {"missing scene file", "render {F}/nope.toml -o out.png", 2, {"nope.toml"}},
+            {"TOML syntax error", "render {F}/syntax.toml -o out.png", 2, {"syntax.toml"}},
+            {"unknown key",
+             "render {F}/unknown_key.toml -o out.png",
+             2,
+             {"render.size", "width, height"}},
+            {"unknown section", "render {F}/unknown_section.toml -o out.png", 2, {"colour"}},
+            {"wrong type", "render {F}/wrong_type.toml -o out.png", 2, {"render.width"}},
+            {"spp 0 in the scene", "render {F}/bad_value.toml -o out.png", 2, {"render.spp"}},
+            {"data file in the scene missing",
+             "render {F}/missing_data.toml -o out.png",
+             2,
+             {"no_such_run.nc"}},
+            {"unknown TF in the scene", "render {F}/bad_tf.toml -o out.png", 2, {"rainbow"}},
+            {"unknown view in the scene", "render {F}/bad_view.toml -o out.png", 2, {"sideways"}},
+            {"output extension in the scene", "render {F}/bad_output.toml", 2, {"frame.gif"}},
+            {"binary garbage as scene", "render {F}/binary.toml -o out.png", 2, {"binary.toml"}},
+            {"unknown option", "render --bogus", 2, {"--bogus"}},
+            {"size 0", "render --size 0x10 -o out.png", 2, {"render.width"}},
+            {"size not WxH", "render --size abc -o out.png", 2, {"--size", "abc"}},
+            {"spp 0", "render --spp 0 -o out.png", 2, {"render.spp"}},
+            {"unknown view", "render --view bogus -o out.png", 2, {"bogus", "oblique"}},
+            {"unknown marcher", "render --marcher bogus -o out.png", 2, {"render.marcher"}},
+            {"bad background", "render --background '#zzz' -o out.png", 2, {"#zzz"}},
+            {"bad clip", "render --clip bad -o out.png", 2, {"render.clip"}},
+            {"bad trace pixel", "render --trace-pixel 1", 2, {"--trace-pixel"}},
+            {"bench: zero frames", "bench --frames 0 -o b.json", 2, {"--frames"}},
+            {"bench: unknown marcher", "bench --marcher fast -o b.json", 2, {"fast"}},
+            {"no subcommand", "", 2, {}},
+            {"unknown subcommand", "paint", 2, {"subcommand"}},
+        });
+}
+
+TEST_CASE("bad outputs: paths and formats", "[reliability][cli]") {
+    runCorpus(
+        "out",
+        {
+            {"unsupported image type", "render -o out.bmp", 2, {"out.bmp", ".png, .exr"}},
+            {"output folder missing", "render -o nodir/out.png", 2, {"'nodir' does not exist"}},
+            {"output folder is a file", "render -o out.png/x.png", 2, {"is a file, not a folder"}},
+            {"output under a file", "render -o out.png/a/x.png", 2, {"is not a folder"}},
+            {"output is a folder", "render -o .", 2, {"."}},
+            {"shell: unsupported mesh type", "shell -o s.stl", 2, {"s.stl", ".ply or .obj"}},
+            {"shell: folder missing", "shell -o nodir/s.ply", 2, {"does not exist"}},
+            {"histogram: csv folder missing keeps -o",
+             "histogram -o out.png --csv nodir/h.csv",
+             2,
+             {"nodir/h.csv", "does not exist"}},
+            {"tf: json folder missing keeps -o",
+             "tf -o out.png --json nodir/t.json",
+             2,
+             {"nodir/t.json"}},
+            {"tf: metrics folder missing keeps -o",
+             "tf -o out.png --metrics out.png/m.json",
+             2,
+             {"m.json"}},
+            {"tf: same file twice", "tf -o out.png --json out.png", 2, {"same file"}},
+            {"histogram: same file twice", "histogram -o out.png --csv out.png", 2, {"same file"}},
+            {"demo into a file", "demo -o out.png", 2, {"out.png"}},
+            {"bench: folder missing", "bench --frames 1 -o nodir/b.json", 2, {"does not exist"}},
+        });
+}
+
+TEST_CASE("disk full (file-size limit): an error, the earlier output kept, no temporary",
+          "[reliability][cli]") {
+    // sh's ulimit -f counts 512-byte blocks: 8 blocks = 4 KiB, smaller than any output.
+    runCorpus(
+        "full",
+        {
+            {"render PNG", "render --size 160x90 -o out.png", 2, {"out.png", "File too large"}, 8},
+            {"render EXR", "render --size 160x90 -o out.exr", 2, {"out.exr", "File too large"}, 8},
+            {"render TIFF", "render --size 160x90 -o out.tif", 2, {"out.tif", "File too large"}, 8},
+            {"histogram PNG + CSV", "histogram -o out.png --csv h.csv", 2, {"File too large"}, 8},
+            {"tf PNG + JSON", "tf --no-metrics -o out.png --json t.json", 2, {"File too large"}, 8},
+            {"shell PLY", "shell -o s.ply", 2, {"s.ply", "File too large"}, 8},
+            {"shell OBJ", "shell -o s.obj", 2, {"s.obj", "File too large"}, 8},
+            {"demo", "demo -o .", 2, {"File too large"}, 8},
+        });
+}
+
+TEST_CASE("concurrent writers to one path leave one complete, valid file", "[reliability][cli]") {
+    const fs::path dir =
+        fs::temp_directory_path() / ("lakecast_badinput_concurrent_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    Run a, b;
+    std::thread ta([&] { a = runIn(dir, "render -q --size 200x120 --tf linear -o same.png"); });
+    std::thread tb([&] { b = runIn(dir, "render -q --size 200x120 --view top -o same.png"); });
+    ta.join();
+    tb.join();
+    INFO(a.out << b.out);
+    CHECK(a.status == 0);
+    CHECK(b.status == 0);
+    const lakecast::Framebuffer fb = lakecast::readImage((dir / "same.png").string());
+    CHECK(fb.width == 200);
+    CHECK(fb.height == 120);
+    Run c, d;
+    std::thread tc([&] { c = runIn(dir, "shell -o same.ply"); });
+    std::thread td([&] { d = runIn(dir, "shell -o same.ply"); });
+    tc.join();
+    td.join();
+    CHECK(c.status == 0);
+    CHECK(d.status == 0);
+    const std::string ply = slurp(dir / "same.ply");
+    CHECK(ply.rfind("ply\n", 0) == 0);
+    // Both runs write the same mesh: the result must equal one sequential run exactly.
+    REQUIRE(runIn(dir, "shell -o once.ply").status == 0);
+    CHECK(ply == slurp(dir / "once.ply"));
+    fs::remove(dir / "once.ply");
+    std::vector<std::string> names;
+    for (const auto &e : fs::directory_iterator(dir)) names.push_back(e.path().filename());
+    std::sort(names.begin(), names.end());
+    CHECK(names == std::vector<std::string>{"same.ply", "same.png"});
+    fs::remove_all(dir);
+}
