@@ -17,6 +17,7 @@ endif()
 
 option(LAKECAST_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(LAKECAST_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(LAKECAST_BUILD_FUZZ "Build the libFuzzer targets (clang; see scripts/fuzz.sh)" OFF)
 
 # --- Dependencies (all from Debian 12 packages) -------------------------------------
 find_package(embree 3.13 REQUIRED)
@@ -64,4 +65,7 @@ endif()
 if(LAKECAST_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(LAKECAST_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
