@@ -1,9 +1,24 @@
 # libFuzzer targets (clang only; built by scripts/fuzz.sh into build-fuzz/, not by the
-# normal build or ctest). The libraries are compiled with -fsanitize=fuzzer-no-link plus
-# ASan/UBSan by the script's CMAKE_CXX_FLAGS; only the targets link the fuzzer runtime.
+# normal build or ctest). Each target links only the sources its parser needs (so the
+# Highway marcher and the CGAL builder are not compiled under the fuzzer's sanitizers).
+# Everything here is compiled with -fsanitize=fuzzer-no-link plus ASan/UBSan by the
+# script's CMAKE_CXX_FLAGS; only the targets link the fuzzer runtime.
+set(_root ${PROJECT_SOURCE_DIR})
+set(_scene_src ${_root}/src/scene.cpp)
+set(_palette_src ${_root}/render/palette.cpp ${_root}/render/palette_data.cpp)
+set(_shoreline_src ${_root}/src/io/gis.cpp ${_root}/geometry/shoreline.cpp
+    ${_root}/geometry/bathymetry.cpp)
+set(_netcdf_src ${_root}/src/io/dataset.cpp ${_root}/src/io/cf_roles.cpp
+    ${_root}/src/io/cf_time.cpp ${_root}/src/io/grid_columns.cpp
+    ${_root}/src/io/horizontal_grid.cpp ${_root}/src/io/netcdf_file.cpp
+    ${_root}/src/io/time_coord.cpp ${_root}/src/io/vertical_coord.cpp
+    ${_root}/src/io/water_columns.cpp ${_root}/render/volume_grid.cpp)
 foreach(_t scene palette shoreline netcdf)
-  add_executable(fuzz_${_t} fuzz_${_t}.cpp)
-  target_include_directories(fuzz_${_t} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_${_t} PRIVATE lakecast_io lakecast_render lakecast_geometry)
+  add_executable(fuzz_${_t} fuzz_${_t}.cpp ${_${_t}_src})
+  target_include_directories(fuzz_${_t} PRIVATE ${_root})
+  target_link_libraries(fuzz_${_t} PRIVATE glm::glm)
   target_link_options(fuzz_${_t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+target_link_libraries(fuzz_scene PRIVATE toml11::toml11)
+target_link_libraries(fuzz_shoreline PRIVATE GDAL::GDAL)
+target_link_libraries(fuzz_netcdf PRIVATE netCDF::netcdf GDAL::GDAL TBB::tbb)
