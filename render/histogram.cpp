@@ -21,7 +21,7 @@ ValueSource memorySource(std::vector<float> values) {
 
 ValueStats scanValues(const ValueSource &source) {
     ValueStats s;
-    double mn = INFINITY, mx = -INFINITY;
+    double mn = INFINITY, mx = -INFINITY, mnPos = INFINITY;
     for (int t = 0; t < source.steps; ++t) {
         const std::vector<float> values = source.read(t);
         for (float x : values) {
@@ -32,11 +32,16 @@ ValueStats scanValues(const ValueSource &source) {
             ++s.valid;
             mn = std::min(mn, double(x));
             mx = std::max(mx, double(x));
+            if (x > 0.f)
+                mnPos = std::min(mnPos, double(x));
+            else
+                ++s.nonPositive;
         }
     }
     if (s.valid > 0) {
         s.min = mn;
         s.max = mx;
+        if (std::isfinite(mnPos)) s.minPositive = mnPos;
     }
     return s;
 }
@@ -47,12 +52,29 @@ std::uint64_t Histogram::total() const {
     return n;
 }
 
+std::string toString(ValueScale s) { return s == ValueScale::Log ? "log" : "linear"; }
+
+ValueScale parseValueScale(const std::string &text) {
+    if (text == "linear") return ValueScale::Linear;
+    if (text == "log") return ValueScale::Log;
+    throw Error("--scale '" + text + "': unknown value scale; available: linear, log");
+}
+
+double Histogram::valueAt(double v) const {
+    if (scale == ValueScale::Log && lo > 0.0 && hi > 0.0) return lo * std::pow(hi / lo, v);
+    return lo + (hi - lo) * v;
+}
+
 double Histogram::binLo(int i) const {
-    return i <= 0 ? lo : lo + (hi - lo) * double(i) / double(bins());
+    if (i <= 0) return lo;
+    if (scale == ValueScale::Log) return valueAt(double(i) / double(bins()));
+    return lo + (hi - lo) * double(i) / double(bins());
 }
 
 double Histogram::binHi(int i) const {
-    return i >= bins() - 1 ? hi : lo + (hi - lo) * double(i + 1) / double(bins());
+    if (i >= bins() - 1) return hi;
+    if (scale == ValueScale::Log) return valueAt(double(i + 1) / double(bins()));
+    return lo + (hi - lo) * double(i + 1) / double(bins());
 }
 
 int Histogram::mostPopulatedBin() const {
@@ -68,15 +90,21 @@ std::ostream &operator<<(std::ostream &os, const Histogram &h) {
     return os << ", blank " << h.blank << ", below " << h.below << ", above " << h.above << "}";
 }
 
-HistogramAccumulator::HistogramAccumulator(double lo, double hi, int bins) {
+HistogramAccumulator::HistogramAccumulator(double lo, double hi, int bins, ValueScale scale) {
     if (bins < 1) throw Error("--bins: expected at least 1 bin, found " + std::to_string(bins));
     if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi)) {
         std::ostringstream ss;
         ss << "histogram range: expected finite lo <= hi, found [" << lo << ", " << hi << "]";
         throw Error(ss.str());
     }
+    if (scale == ValueScale::Log && !(lo > 0.0)) {
+        std::ostringstream ss;
+        ss << "--scale log: the range's lo must be > 0, found " << lo;
+        throw Error(ss.str());
+    }
     m_hist.lo = lo;
     m_hist.hi = hi;
+    m_hist.scale = scale;
     m_hist.counts.assign(std::size_t(bins), 0);
 }
 
@@ -91,12 +119,18 @@ void HistogramAccumulator::add(const float *values, std::size_t count) {
         }
         if (x < lo) ++m_hist.below;
         if (x > hi) ++m_hist.above;
-        ++m_hist.counts[std::size_t(binOf(normaliseValue(x, lo, hi), n))];
+        if (m_hist.scale == ValueScale::Log) {
+            if (!(x > 0.f)) ++m_hist.nonPositive;
+            ++m_hist.counts[std::size_t(binOf(normaliseValue(x, lo, hi, ValueScale::Log), n))];
+        } else {
+            ++m_hist.counts[std::size_t(binOf(normaliseValue(x, lo, hi), n))];
+        }
     }
 }
 
-Histogram buildHistogram(const ValueSource &source, double lo, double hi, int bins) {
-    HistogramAccumulator acc(lo, hi, bins);
+Histogram buildHistogram(const ValueSource &source, double lo, double hi, int bins,
+                         ValueScale scale) {
+    HistogramAccumulator acc(lo, hi, bins, scale);
     for (int t = 0; t < source.steps; ++t) {
         const std::vector<float> values = source.read(t);
         acc.add(values.data(), values.size());
@@ -220,7 +254,7 @@ RangeSpec RangeSpec::parse(const std::string &text, const std::string &optionNam
 }
 
 ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
-                           const ValueStats &stats) {
+                           const ValueStats &stats, ValueScale scale) {
     if (stats.valid == 0) throw Error("range: the data has no valid (finite) value");
     std::vector<double> ps;
     if (spec.loKind == RangeSpec::End::Percentile) ps.push_back(spec.loValue);
@@ -239,9 +273,20 @@ ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
         }
         return automatic;
     };
+    const bool log = scale == ValueScale::Log;
+    if (log && !(stats.minPositive > 0.0))
+        throw Error("--scale log: the data has no positive value (min " +
+                    std::to_string(stats.min) + ", max " + std::to_string(stats.max) + ")");
     ResolvedRange r;
-    r.lo = resolve(spec.loKind, spec.loValue, stats.min);
+    r.lo = resolve(spec.loKind, spec.loValue, log ? stats.minPositive : stats.min);
     r.hi = resolve(spec.hiKind, spec.hiValue, stats.max);
+    if (log && !(r.lo > 0.0)) {
+        std::ostringstream ss;
+        ss << "--range: lo = " << r.lo << " with --scale log; the log scale needs lo > 0 (give a "
+           << "positive lo, or leave it automatic: the smallest positive value, "
+           << stats.minPositive << ")";
+        throw Error(ss.str());
+    }
     if (r.lo > r.hi) {
         std::ostringstream ss;
         ss << "--range: resolves to lo = " << r.lo << " > hi = " << r.hi << " (data min "

@@ -2,6 +2,7 @@
 // a series of time steps streamed one at a time.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <ostream>
@@ -25,6 +26,8 @@ ValueSource memorySource(std::vector<float> values);
 struct ValueStats {
     double min = 0.0, max = 0.0;
     std::uint64_t valid = 0, blank = 0;
+    double minPositive = 0.0;       // the smallest valid value > 0 (0 if there is none)
+    std::uint64_t nonPositive = 0;  // valid values <= 0
 };
 ValueStats scanValues(const ValueSource &source);
 
@@ -34,6 +37,22 @@ inline double normaliseValue(double x, double lo, double hi) {
     const double v = (x - lo) / (hi - lo);
     return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v);
 }
+/// The value scale of docs/method.md §3: linear (the default), or log (`--scale log`):
+/// v = (ln x - ln lo)/(ln hi - ln lo), clamped to [0, 1]; x <= 0 maps to v = 0.
+enum class ValueScale { Linear, Log };
+std::string toString(ValueScale s);
+/// "linear" | "log"; throws lakecast::Error naming --scale.
+ValueScale parseValueScale(const std::string &text);
+
+/// normaliseValue on the given scale (lo > 0 for the log scale).
+inline double normaliseValue(double x, double lo, double hi, ValueScale scale) {
+    if (scale == ValueScale::Linear) return normaliseValue(x, lo, hi);
+    if (!(x > 0.0)) return 0.0;
+    if (!(hi > lo)) return 0.5;
+    const double v = (std::log(x) - std::log(lo)) / (std::log(hi) - std::log(lo));
+    return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v);
+}
+
 /// DESIGN 3: bin(v) = min(floor(v*N), N-1) for v in [0, 1].
 inline int binOf(double v, int bins) {
     const int i = int(v * double(bins));
@@ -48,10 +67,17 @@ struct Histogram {
     std::vector<std::uint64_t> counts;   // N entries
     std::uint64_t blank = 0;             // blank voxels met (not in counts)
     std::uint64_t below = 0, above = 0;  // valid voxels outside [lo, hi] (in counts)
+    ValueScale scale = ValueScale::Linear;
+    std::uint64_t nonPositive = 0;  // log scale: valid voxels <= 0 (in counts, bin 0)
 
     int bins() const { return int(counts.size()); }
     std::uint64_t total() const;
-    /// Bin edges in data units: lo + i*(hi - lo)/N (binHi(N-1) = hi).
+    /// v of a raw value on this histogram's range and scale.
+    double normalise(double x) const { return normaliseValue(x, lo, hi, scale); }
+    /// The raw value at normalised v: lo + v (hi - lo), or lo (hi/lo)^v on the log scale.
+    double valueAt(double v) const;
+    /// Bin edges in data units: lo + i*(hi - lo)/N (binHi(N-1) = hi); on the log scale
+    /// lo (hi/lo)^(i/N).
     double binLo(int i) const;
     double binHi(int i) const;
     /// The bin with the largest count (the lowest such i on ties).
@@ -63,7 +89,8 @@ std::ostream &operator<<(std::ostream &os, const Histogram &h);
 /// Streaming accumulation, one step at a time.
 class HistogramAccumulator {
   public:
-    HistogramAccumulator(double lo, double hi, int bins);
+    /// The log scale needs lo > 0 (lakecast::Error otherwise).
+    HistogramAccumulator(double lo, double hi, int bins, ValueScale scale = ValueScale::Linear);
     void add(const float *values, std::size_t count);
     const Histogram &histogram() const { return m_hist; }
 
@@ -72,7 +99,8 @@ class HistogramAccumulator {
 };
 
 /// Histogram of a whole scope. Throws lakecast::Error if bins < 1 or lo > hi.
-Histogram buildHistogram(const ValueSource &source, double lo, double hi, int bins);
+Histogram buildHistogram(const ValueSource &source, double lo, double hi, int bins,
+                         ValueScale scale = ValueScale::Linear);
 
 /// Exact percentiles of the valid values of a scope (p in [0, 100]), with linear
 /// interpolation between order statistics: with n values sorted x_0..x_{n-1},
@@ -101,7 +129,9 @@ struct RangeSpec {
 struct ResolvedRange {
     double lo = 0.0, hi = 0.0;
 };
+/// On the log scale the automatic lo is stats.minPositive, and a lo <= 0 (explicit or a
+/// percentile) is an error naming the option.
 ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
-                           const ValueStats &stats);
+                           const ValueStats &stats, ValueScale scale = ValueScale::Linear);
 
 }  // namespace lakecast

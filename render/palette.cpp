@@ -97,23 +97,63 @@ std::vector<std::string> builtinPaletteNames() {
     return names;
 }
 
-Palette builtinPalette(const std::string &name) {
-    if (name == "paper") return paperPalette();
+Palette reversedPalette(Palette p) {
+    std::reverse(p.stops.begin(), p.stops.end());
+    p.name += "_r";
+    return p;
+}
+
+namespace {
+
+std::string lowerAscii(std::string s) {
+    for (char &c : s) c = char(std::tolower((unsigned char)c));
+    return s;
+}
+
+/// The built-in palette called `lower` (already lower case, no "_r"), if there is one.
+bool findBuiltin(const std::string &lower, Palette &out) {
+    if (lower == "paper") {
+        out = paperPalette();
+        return true;
+    }
     for (int i = 0; i < detail::kEmbeddedTableCount; ++i) {
         const auto &t = detail::kEmbeddedTables[i];
-        if (name == t.name) {
-            Palette p;
-            p.name = name;
-            p.stops.reserve(256);
-            for (int k = 0; k < 256; ++k)
-                p.stops.emplace_back(t.rgb[k][0], t.rgb[k][1], t.rgb[k][2]);
-            return p;
-        }
+        if (lower != t.name) continue;
+        out.name = t.name;
+        out.stops.clear();
+        out.stops.reserve(256);
+        for (int k = 0; k < 256; ++k) out.stops.emplace_back(t.rgb[k][0], t.rgb[k][1], t.rgb[k][2]);
+        return true;
     }
+    return false;
+}
+
+bool endsWithR(const std::string &s) {
+    return s.size() > 2 &&
+           (s.compare(s.size() - 2, 2, "_r") == 0 || s.compare(s.size() - 2, 2, "_R") == 0);
+}
+
+/// Case-insensitive built-in lookup with the "_r" suffix; false if not a built-in name.
+bool lookupBuiltin(const std::string &name, Palette &out) {
+    const std::string lower = lowerAscii(name);
+    if (findBuiltin(lower, out)) return true;
+    if (endsWithR(lower) && findBuiltin(lower.substr(0, lower.size() - 2), out)) {
+        out = reversedPalette(std::move(out));
+        return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+Palette builtinPalette(const std::string &name) {
+    Palette p;
+    if (lookupBuiltin(name, p)) return p;
     std::string list;
     for (const auto &n : builtinPaletteNames()) list += (list.empty() ? "" : ", ") + n;
     throw Error("palette '" + name + "': unknown palette; available: " + list +
-                " (or the path of a palette file)");
+                " (names are case-insensitive; append _r to reverse any palette, e.g. "
+                "thermal_r), or the path of a palette file");
 }
 
 Palette parsePalette(const std::string &text, const std::string &sourceName) {
@@ -200,10 +240,14 @@ Palette loadPaletteFile(const std::string &path) {
 }
 
 Palette resolvePalette(const std::string &nameOrPath) {
-    const auto names = builtinPaletteNames();
-    if (std::find(names.begin(), names.end(), nameOrPath) != names.end())
-        return builtinPalette(nameOrPath);
+    Palette p;
+    if (lookupBuiltin(nameOrPath, p)) return p;
     if (std::ifstream(nameOrPath).good()) return loadPaletteFile(nameOrPath);
+    // FILE_r: the palette file FILE, reversed
+    if (endsWithR(nameOrPath)) {
+        const std::string file = nameOrPath.substr(0, nameOrPath.size() - 2);
+        if (std::ifstream(file).good()) return reversedPalette(loadPaletteFile(file));
+    }
     return builtinPalette(nameOrPath);  // throws, listing the names
 }
 

@@ -35,8 +35,12 @@ Palette paperPalette();
 /// Names accepted by builtinPalette(): "paper", then the embedded tables.
 std::vector<std::string> builtinPaletteNames();
 
-/// A built-in palette by name (case-sensitive); throws lakecast::Error listing the names.
+/// A built-in palette by name, case-insensitive; a "_r" suffix reverses it (stops in the
+/// opposite order, name "<name>_r"). Throws lakecast::Error listing the names.
 Palette builtinPalette(const std::string &name);
+
+/// The same palette with its stops in the opposite order and "_r" appended to its name.
+Palette reversedPalette(Palette p);
 
 /// Parses a palette file: one colour per line, either "r g b" with values in [0, 1]
 /// (separated by spaces, tabs or commas) or "#rrggbb". Blank lines are skipped.
@@ -47,7 +51,8 @@ Palette builtinPalette(const std::string &name);
 Palette parsePalette(const std::string &text, const std::string &sourceName);
 Palette loadPaletteFile(const std::string &path);
 
-/// A built-in name, else an existing file; else lakecast::Error listing the names.
+/// A built-in name (case-insensitive, optional "_r"), else an existing file, else
+/// "FILE_r" for an existing FILE (reversed); else lakecast::Error listing the names.
 Palette resolvePalette(const std::string &nameOrPath);
 
 /// "#rrggbb" -> sRGB in [0, 1]; throws lakecast::Error (naming `what`) if malformed.

@@ -59,6 +59,34 @@ std::vector<int> allocatePixels(const std::vector<std::uint64_t> &counts, int le
     return m;
 }
 
+std::vector<int> allocatePixelsWithFloor(const std::vector<std::uint64_t> &counts, int levels,
+                                         int minLevels) {
+    if (minLevels == 0) return allocatePixels(counts, levels);
+    std::int64_t n = 0;
+    for (auto c : counts) n += c > 0 ? 1 : 0;
+    if (minLevels < 0 || std::int64_t(minLevels) * n > std::int64_t(levels))
+        throw Error(
+            "--min-levels " + std::to_string(minLevels) + ": " +
+            (minLevels < 0
+                 ? std::string("expected K >= 0")
+                 : "K = " + std::to_string(minLevels) +
+                       " levels for each of the n = " + std::to_string(n) +
+                       " non-empty bins need K*n = " + std::to_string(std::int64_t(minLevels) * n) +
+                       " pixels, more than the P = " + std::to_string(levels) + " colour levels"));
+    std::vector<int> m = allocatePixels(counts, levels - int(std::int64_t(minLevels) * n));
+    for (std::size_t i = 0; i < counts.size(); ++i)
+        if (counts[i] > 0) m[i] += minLevels;
+    return m;
+}
+
+void toLogValues(std::vector<float> &values, double lo) {
+    const float floorValue = float(std::log(lo));
+    for (float &x : values) {
+        if (!std::isfinite(x)) continue;
+        x = x > 0.f ? std::log(x) : floorValue;
+    }
+}
+
 int toByte(double c) {
     c = std::clamp(c, 0.0, 1.0);
     return int(std::lround(255.0 * c));
@@ -74,11 +102,12 @@ double stepAlpha(double alpha, double ds, double refLength) {
 }
 
 TransferFunction::TransferFunction(TfKind kind, Histogram histogram, Palette palette, int levels,
-                                   ValueOpacity opacity)
+                                   ValueOpacity opacity, int minLevels)
     : m_kind(kind),
       m_hist(std::move(histogram)),
       m_palette(std::move(palette)),
-      m_opacity(opacity) {
+      m_opacity(opacity),
+      m_minLevels(minLevels) {
     if (levels < 1 || levels > kMaxLevels)
         throw Error("--levels: expected 1.." + std::to_string(kMaxLevels) + " levels, found " +
                     std::to_string(levels));
@@ -100,7 +129,7 @@ TransferFunction::TransferFunction(TfKind kind, Histogram histogram, Palette pal
     const int n = bins();
     m_starts.assign(std::size_t(n) + 1, 0);
     if (m_kind == TfKind::Frequency) {
-        m_pixels = allocatePixels(m_hist.counts, levels);
+        m_pixels = allocatePixelsWithFloor(m_hist.counts, levels, m_minLevels);
         for (int i = 0; i < n; ++i) m_starts[i + 1] = m_starts[i] + m_pixels[i];
     } else {
         m_pixels.assign(std::size_t(n), 0);
@@ -152,8 +181,7 @@ double TransferFunction::boundaryPosition(int i) const {
 
 double TransferFunction::boundaryValue(int i) const {
     i = std::clamp(i, 0, bins());
-    return i == bins() ? m_hist.hi
-                       : m_hist.lo + (m_hist.hi - m_hist.lo) * double(i) / double(bins());
+    return i == bins() ? m_hist.hi : m_hist.binLo(i);
 }
 
 std::vector<TransferFunction::LutEntry> TransferFunction::lut() const {
@@ -177,8 +205,9 @@ std::ostream &operator<<(std::ostream &os, const TransferFunction &tf) {
 TfTable bakeTfTable(const TransferFunction &tf, double depthK, double refLength) {
     TfTable t;
     const int n = tf.bins(), p = tf.levels();
-    t.lo = float(tf.lo());
-    t.hi = float(tf.hi());
+    const bool log = tf.scale() == ValueScale::Log && tf.lo() > 0.0 && tf.hi() > 0.0;
+    t.lo = float(log ? std::log(tf.lo()) : tf.lo());
+    t.hi = float(log ? std::log(tf.hi()) : tf.hi());
     t.bins = n;
     t.colBase.resize(n);
     t.colSlope.resize(n);
@@ -299,6 +328,10 @@ std::string tfToJson(const TransferFunction &tf, const JsonMembers &extra) {
     os << "  \"opacity\": {\"alpha_min\": " << jsonNumber(tf.opacity().alphaMin)
        << ", \"alpha_max\": " << jsonNumber(tf.opacity().alphaMax)
        << ", \"gamma\": " << jsonNumber(tf.opacity().gamma) << "},\n";
+    if (tf.scale() != ValueScale::Linear)
+        os << "  \"scale\": " << jsonString(toString(tf.scale()))
+           << ", \"non_positive_voxels\": " << h.nonPositive << ",\n";
+    if (tf.minLevels() > 0) os << "  \"min_levels\": " << tf.minLevels() << ",\n";
     os << "  \"blank_voxels\": " << h.blank << ", \"below_range\": " << h.below
        << ", \"above_range\": " << h.above;
     for (const auto &[k, v] : extra) os << ",\n  " << jsonString(k) << ": " << v;

@@ -43,8 +43,11 @@ struct ValueOpacity {
 class TransferFunction {
   public:
     /// Throws lakecast::Error if levels < 1 or the histogram has no voxel (all blank).
+    /// minLevels (docs/method.md §3, `--min-levels K`, frequency TF only): every
+    /// non-empty bin first gets K pixels, the rest is shared by the largest-remainder
+    /// rule (allocatePixelsWithFloor); 0 = the paper's allocation exactly.
     TransferFunction(TfKind kind, Histogram histogram, Palette palette, int levels = 256,
-                     ValueOpacity opacity = {});
+                     ValueOpacity opacity = {}, int minLevels = 0);
 
     TfKind kind() const { return m_kind; }
     const Histogram &histogram() const { return m_hist; }
@@ -57,7 +60,9 @@ class TransferFunction {
     /// True when hi == lo: every value normalises to 0.5 (callers warn).
     bool constantField() const { return m_hist.constant(); }
 
-    double normalise(double x) const { return normaliseValue(x, m_hist.lo, m_hist.hi); }
+    double normalise(double x) const { return m_hist.normalise(x); }
+    ValueScale scale() const { return m_hist.scale; }
+    int minLevels() const { return m_minLevels; }
     int bin(double v) const { return binOf(v, bins()); }
     /// The frequency TF's u(v); v itself for segment and linear.
     double u(double v) const;
@@ -78,7 +83,7 @@ class TransferFunction {
     /// Where the boundary between bins i-1 and i (i = 0..N) sits along the colour band,
     /// as a fraction in [0, 1]: S_i / P for frequency, i / N for the others.
     double boundaryPosition(int i) const;
-    /// The raw value of boundary i: lo + i (hi - lo)/N.
+    /// The raw value of boundary i: lo + i (hi - lo)/N (log scale: lo (hi/lo)^(i/N)).
     double boundaryValue(int i) const;
 
     /// The exported LUT (DESIGN 3): P entries, entry q = TF at v_q = (q + 0.5)/P;
@@ -94,6 +99,7 @@ class TransferFunction {
     Histogram m_hist;
     Palette m_palette;
     ValueOpacity m_opacity;
+    int m_minLevels = 0;
     std::vector<glm::dvec3> m_band;
     std::vector<int> m_pixels, m_starts;
 };
@@ -104,6 +110,18 @@ std::ostream &operator<<(std::ostream &os, const TransferFunction &tf);
 /// floor(P F_i / sum F) each, then one more pixel to each of the largest remainders,
 /// ties to the lower i; sum = P. Exact integer arithmetic. All counts 0 -> all 0.
 std::vector<int> allocatePixels(const std::vector<std::uint64_t> &counts, int levels);
+
+/// The level floor of docs/method.md §3 (`--min-levels K`): with n the number of bins
+/// with F_i > 0, m_i = K + LR_i(P - K n) for F_i > 0 and 0 otherwise, LR the
+/// largest-remainder allocation above over the same F_i. K = 0 is allocatePixels.
+/// Throws lakecast::Error naming K, n and P if K n > P (or K < 0).
+std::vector<int> allocatePixelsWithFloor(const std::vector<std::uint64_t> &counts, int levels,
+                                         int minLevels);
+
+/// The log scale's value transform for the marcher: a Volume holding ln x renders a
+/// log-scale TF (bakeTfTable sets the table's lo/hi to ln lo / ln hi). Valid x > 0 ->
+/// ln x; valid x <= 0 -> ln lo (v = 0); blanks (non-finite) stay blank.
+void toLogValues(std::vector<float> &values, double lo);
 
 /// round(255 x c) as an 8-bit value (c clamped to [0, 1]): std::lround of the double,
 /// i.e. exact .5 ties away from zero. The Ramp is evaluated in double exactly as DESIGN 3
@@ -124,7 +142,8 @@ double stepAlpha(double alpha, double ds, double refLength);
 /// frequency: the band, colBase = S_i, colSlope = m_i. Weights: wBase/wSlope so that
 /// w = v (segment, linear) or u(v) (frequency). coloursLinear = the 8-bit sRGB colours
 /// (rounded as in the LUT) converted to linear once. depthK per true metre; refLength
-/// the reference segment in render units.
+/// the reference segment in render units. On the log scale the table's lo/hi are
+/// ln lo / ln hi and the volume must hold ln x (toLogValues).
 TfTable bakeTfTable(const TransferFunction &tf, double depthK, double refLength);
 
 /// Extra top-level members for the JSON: key and an already-serialised JSON value.

@@ -45,8 +45,17 @@ void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind) {
         ->capture_default_str();
     cmd.add_option(
            "--palette", s.palette,
-           "palette: paper, algae, deep, thermal, haline, turbid, oxy, matter, dense, viridis, "
-           "cividis, magma, or a palette file")
+           "palette: paper, the cmocean set (thermal haline solar ice gray oxy deep dense algae "
+           "matter turbid speed amp tempo rain phase balance delta curl diff tarn topo), viridis, "
+           "cividis, magma, or a palette file; case-insensitive; NAME_r reverses it")
+        ->capture_default_str();
+    cmd.add_option("--scale", s.scale,
+                   "value scale: linear | log (v = (ln x - ln lo)/(ln hi - ln lo); automatic lo "
+                   "= the smallest positive value)")
+        ->capture_default_str();
+    cmd.add_option("--min-levels", s.minLevels,
+                   "frequency TF: every non-empty bin gets at least K colour levels (0 = the "
+                   "paper's allocation)")
         ->capture_default_str();
     if (withKind)
         cmd.add_option("--tf", s.kind, "transfer function: segment | linear | frequency")
@@ -80,7 +89,7 @@ std::string variableTitle(const VariableSummary &v, bool preferLongName) {
 }
 
 TransferFunction TfSetup::makeTf(TfKind k) const {
-    return TransferFunction(k, histogram, palette, levels, opacity);
+    return TransferFunction(k, histogram, palette, levels, opacity, minLevels);
 }
 
 TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
@@ -92,6 +101,9 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
         throw Error("--levels: expected 1.." + std::to_string(kMaxLevels) + ", found " +
                     std::to_string(s.levels));
     const RangeSpec spec = RangeSpec::parse(s.range);
+    const ValueScale scale = parseValueScale(s.scale);
+    if (s.minLevels < 0)
+        throw Error("--min-levels: expected K >= 0, found " + std::to_string(s.minLevels));
     ValueOpacity op{s.alphaMin, s.alphaMax, s.gamma};
     if (!(op.alphaMin >= 0 && op.alphaMin <= 1))
         throw Error("--alpha-min: expected a value in [0, 1]");
@@ -107,6 +119,7 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
     out.variable = data.variable();
     out.kind = kind;
     out.levels = s.levels;
+    out.minLevels = s.minLevels;
     out.opacity = op;
     out.source = datasetSource(data, s.scope, s.frame);
     if (s.scope == "frame") {
@@ -125,8 +138,14 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
                     "' has no valid voxel in " + out.scopeLabel + " (all " +
                     std::to_string(out.stats.blank) +
                     " are blank: fill value, missing value, mask or NaN)");
-    const ResolvedRange r = resolveRange(spec, out.source, out.stats);
-    out.histogram = buildHistogram(out.source, r.lo, r.hi, s.bins);
+    const ResolvedRange r = resolveRange(spec, out.source, out.stats, scale);
+    out.histogram = buildHistogram(out.source, r.lo, r.hi, s.bins, scale);
+    if (scale == ValueScale::Log && out.histogram.nonPositive > 0)
+        out.warnings.push_back("--scale log: " + std::to_string(out.histogram.nonPositive) +
+                               " valid voxel(s) of '" + data.variable().name + "' in " +
+                               out.scopeLabel + " are <= 0 and map to v = 0 (the lowest colour)");
+    // The level floor must fit: K per non-empty bin (the error names K, n and P)
+    if (s.minLevels > 0) allocatePixelsWithFloor(out.histogram.counts, s.levels, s.minLevels);
     if (out.histogram.constant()) {
         std::ostringstream w;
         if (out.stats.min == out.stats.max)

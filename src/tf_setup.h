@@ -30,13 +30,15 @@ struct TfSettings {
     std::string kind = "frequency";  // --tf segment | linear | frequency
     double alphaMin = 0.02, alphaMax = 0.6, gamma = 1.0;  // --alpha-min --alpha-max --gamma
     double depthK = -1.0;                                 // --kd per metre; < 0 = ln 4 / H_max
+    std::string scale = "linear";  // --scale linear | log (docs/method.md §3)
+    int minLevels = 0;             // --min-levels K (frequency TF level floor; 0 = the paper's)
 };
 
 /// The TF settings of a scene ([tf] keys, data.variable; frame = data.time_step).
 TfSettings tfSettingsFromScene(const SceneConfig &scene);
 
 /// Registers --var --range --scope --bins --levels --palette --alpha-min --alpha-max
-/// --gamma --kd (and --tf when withKind) on a subcommand, storing into `s`.
+/// --gamma --kd --scale --min-levels (and --tf when withKind) on a subcommand.
 void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind = true);
 
 /// The values of a Dataset over a scope: every step ("series") or one step ("frame").
@@ -54,6 +56,7 @@ struct TfSetup {
     ValueOpacity opacity;
     TfKind kind = TfKind::Frequency;
     int levels = 256;
+    int minLevels = 0;                  // the frequency TF's level floor K
     double depthK = 0.0;                // resolved (default ln 4 / H_max)
     std::vector<std::string> warnings;  // e.g. the constant-field warning
 

@@ -19,6 +19,7 @@ add_executable(lakecast_tests
     render/test_palette.cpp
     render/test_tf.cpp
     render/test_tf_json.cpp
+    render/test_tf_extensions.cpp
     render/test_text.cpp
     render/test_tf_cli.cpp
     # -- renderer
