@@ -30,6 +30,7 @@ find_package(GDAL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(Freetype REQUIRED)
+find_package(Fontconfig REQUIRED)
 
 # Debian's OIIO config names /usr/include/opencv4 as an include directory even when
 # OpenCV is not installed; drop it so a machine without libopencv-core-dev configures.

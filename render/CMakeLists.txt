@@ -27,4 +27,5 @@ add_library(lakecast::render ALIAS lakecast_render)
 target_include_directories(lakecast_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lakecast_render
     PUBLIC  lakecast_geometry glm::glm
-    PRIVATE OpenImageIO::OpenImageIO TBB::tbb hwy::hwy Freetype::Freetype lakecast_warnings)
+    PRIVATE OpenImageIO::OpenImageIO TBB::tbb hwy::hwy Freetype::Freetype Fontconfig::Fontconfig
+            lakecast_warnings)

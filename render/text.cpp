@@ -1,11 +1,17 @@
-// text.cpp -- FreeType rasterisation of UTF-8 lines into a Framebuffer.
+// text.cpp -- FreeType rasterisation of UTF-8 lines into a Framebuffer, with a
+// per-glyph font fallback through fontconfig: a character the main font lacks (CJK,
+// say) is drawn from an installed font that has it; if none has it, a warning names it.
 #include "render/text.h"
 
+#include <fontconfig/fontconfig.h>
 #include <ft2build.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <map>
+#include <set>
 #include <vector>
 #include FT_FREETYPE_H
 
@@ -15,9 +21,15 @@ namespace lakecast {
 
 struct Font::Impl {
     FT_Library library = nullptr;
-    FT_Face face = nullptr;
+    FT_Face face = nullptr;  // the main face
     std::string path;
+    std::vector<FT_Face> fallbacks;  // loaded on demand, in the order found
+    std::vector<std::string> fallbackPaths;
+    std::map<char32_t, int> faceOf;  // -1 main, k = fallbacks[k], -2 no font has it
+    std::set<char32_t> missing;      // warned about
+    std::map<FT_Face, long> sizeOf;  // the size each face was last set to (26.6)
     ~Impl() {
+        for (FT_Face f : fallbacks) FT_Done_Face(f);
         if (face) FT_Done_Face(face);
         if (library) FT_Done_FreeType(library);
     }
@@ -60,28 +72,148 @@ std::vector<char32_t> decodeUtf8(const std::string &s) {
     return out;
 }
 
+/// A face from fontconfig that has a glyph for cp (not the main face's file), or null.
+FT_Face findFallback(Font::Impl &m, char32_t cp) {
+    if (!FcInit()) return nullptr;
+    FcPattern *pat = FcPatternCreate();
+    FcCharSet *cs = FcCharSetCreate();
+    FcCharSetAddChar(cs, FcChar32(cp));
+    FcPatternAddCharSet(pat, FC_CHARSET, cs);
+    FcPatternAddString(pat, FC_FAMILY, reinterpret_cast<const FcChar8 *>("sans-serif"));
+    FcConfigSubstitute(nullptr, pat, FcMatchPattern);
+    FcDefaultSubstitute(pat);
+    FcResult result = FcResultNoMatch;
+    FcFontSet *set = FcFontSort(nullptr, pat, FcFalse, nullptr, &result);
+    FT_Face found = nullptr;
+    for (int k = 0; set && k < set->nfont && !found; ++k) {
+        FcCharSet *fcs = nullptr;
+        if (FcPatternGetCharSet(set->fonts[k], FC_CHARSET, 0, &fcs) != FcResultMatch ||
+            !FcCharSetHasChar(fcs, FcChar32(cp)))
+            continue;
+        FcChar8 *file = nullptr;
+        int index = 0;
+        if (FcPatternGetString(set->fonts[k], FC_FILE, 0, &file) != FcResultMatch) continue;
+        FcPatternGetInteger(set->fonts[k], FC_INDEX, 0, &index);
+        const std::string path = reinterpret_cast<const char *>(file);
+        FT_Face f = nullptr;
+        if (FT_New_Face(m.library, path.c_str(), index, &f) != 0) continue;
+        if (FT_Get_Char_Index(f, FT_ULong(cp)) == 0) {
+            FT_Done_Face(f);
+            continue;
+        }
+        m.fallbacks.push_back(f);
+        m.fallbackPaths.push_back(path);
+        found = f;
+    }
+    if (set) FcFontSetDestroy(set);
+    FcCharSetDestroy(cs);
+    FcPatternDestroy(pat);
+    return found;
+}
+
+/// The face that draws cp: the main face if it has the glyph, else a fallback (searched
+/// once per character); the main face (its empty box) if no installed font has it.
+FT_Face faceFor(Font::Impl &m, char32_t cp) {
+    if (cp < 0x20 || FT_Get_Char_Index(m.face, FT_ULong(cp)) != 0) return m.face;
+    const auto it = m.faceOf.find(cp);
+    if (it != m.faceOf.end())
+        return it->second >= 0 ? m.fallbacks[std::size_t(it->second)] : m.face;
+    for (std::size_t k = 0; k < m.fallbacks.size(); ++k)
+        if (FT_Get_Char_Index(m.fallbacks[k], FT_ULong(cp)) != 0) {
+            m.faceOf[cp] = int(k);
+            return m.fallbacks[k];
+        }
+    if (FT_Face f = findFallback(m, cp)) {
+        m.faceOf[cp] = int(m.fallbacks.size()) - 1;
+        return f;
+    }
+    m.faceOf[cp] = -2;
+    return m.face;
+}
+
+std::string utf8Of(char32_t cp) {
+    std::string s;
+    if (cp < 0x80) {
+        s += char(cp);
+    } else if (cp < 0x800) {
+        s += char(0xC0 | (cp >> 6));
+        s += char(0x80 | (cp & 0x3F));
+    } else if (cp < 0x10000) {
+        s += char(0xE0 | (cp >> 12));
+        s += char(0x80 | ((cp >> 6) & 0x3F));
+        s += char(0x80 | (cp & 0x3F));
+    } else {
+        s += char(0xF0 | (cp >> 18));
+        s += char(0x80 | ((cp >> 12) & 0x3F));
+        s += char(0x80 | ((cp >> 6) & 0x3F));
+        s += char(0x80 | (cp & 0x3F));
+    }
+    return s;
+}
+
+/// Warns (once per character and font) about characters no installed font can draw.
+void warnMissing(Font::Impl &m, const std::vector<char32_t> &text, const std::string &utf8) {
+    std::string list;
+    int count = 0;
+    for (char32_t cp : text) {
+        const auto it = m.faceOf.find(cp);
+        if (it == m.faceOf.end() || it->second != -2 || m.missing.count(cp)) continue;
+        m.missing.insert(cp);
+        char code[16];
+        std::snprintf(code, sizeof code, "U+%04X", unsigned(cp));
+        list += (count++ ? ", " : "") + std::string("'") + utf8Of(cp) + "' (" + code + ")";
+    }
+    if (count > 0)
+        std::fprintf(stderr,
+                     "lakecast: warning: no installed font has a glyph for %s in the text "
+                     "\"%s\" (font %s and the fontconfig fallbacks); drawn as empty boxes\n",
+                     list.c_str(), utf8.c_str(), m.path.c_str());
+}
+
 /// One line rasterised into a coverage mask with the text box's metrics.
 struct Coverage {
     int width = 0, height = 0, ascent = 0;
     std::vector<float> a;  // width x height, row 0 at the top of the box
 };
 
-void setSize(FT_Face face, float sizePx) {
-    FT_Set_Char_Size(face, 0, FT_F26Dot6(std::lround(std::max(sizePx, 1.f) * 64.f)), 72, 72);
+void setSize(Font::Impl &m, FT_Face face, float sizePx) {
+    const long size = std::lround(std::max(sizePx, 1.f) * 64.f);
+    auto it = m.sizeOf.find(face);
+    if (it != m.sizeOf.end() && it->second == size) return;
+    FT_Set_Char_Size(face, 0, FT_F26Dot6(size), 72, 72);
+    m.sizeOf[face] = size;
 }
 
 int lineAscent(FT_Face face) { return int(std::ceil(face->size->metrics.ascender / 64.0)); }
 int lineDescent(FT_Face face) { return int(std::ceil(-face->size->metrics.descender / 64.0)); }
 
-/// Walks the glyphs; calls f(glyph slot, pen x in 26.6) for each, returns the advance.
+/// The line metrics of a text: the main face's, grown by the fallback faces it uses.
+void lineMetrics(Font::Impl &m, const std::vector<char32_t> &text, float sizePx, int &ascent,
+                 int &descent) {
+    setSize(m, m.face, sizePx);
+    ascent = lineAscent(m.face);
+    descent = lineDescent(m.face);
+    for (char32_t cp : text) {
+        FT_Face f = faceFor(m, cp);
+        if (f == m.face) continue;
+        setSize(m, f, sizePx);
+        ascent = std::max(ascent, lineAscent(f));
+        descent = std::max(descent, lineDescent(f));
+    }
+}
+
+/// Walks the glyphs, each from the face that has it; calls f(glyph slot, pen x in 26.6)
+/// for each, returns the advance.
 template <class F>
-long layout(FT_Face face, const std::vector<char32_t> &text, bool render, F &&f) {
+long layout(Font::Impl &m, const std::vector<char32_t> &text, float sizePx, bool render, F &&f) {
     long pen = 0;
     FT_UInt prev = 0;
-    const bool kerning = FT_HAS_KERNING(face);
+    FT_Face prevFace = nullptr;
     for (char32_t cp : text) {
+        FT_Face face = faceFor(m, cp);
+        setSize(m, face, sizePx);
         const FT_UInt gi = FT_Get_Char_Index(face, FT_ULong(cp));
-        if (kerning && prev && gi) {
+        if (face == prevFace && FT_HAS_KERNING(face) && prev && gi) {
             FT_Vector k;
             if (FT_Get_Kerning(face, prev, gi, FT_KERNING_DEFAULT, &k) == 0) pen += k.x;
         }
@@ -89,23 +221,25 @@ long layout(FT_Face face, const std::vector<char32_t> &text, bool render, F &&f)
         if (render) f(face->glyph, pen);
         pen += face->glyph->advance.x;
         prev = gi;
+        prevFace = face;
     }
     return pen;
 }
 
 Coverage rasterise(const Font &font, const std::string &utf8, float sizePx) {
-    FT_Face face = font.impl().face;
-    setSize(face, sizePx);
+    Font::Impl &m = font.impl();
     const auto text = decodeUtf8(utf8);
     Coverage cov;
-    cov.ascent = lineAscent(face);
-    cov.height = cov.ascent + lineDescent(face);
-    const long advance = layout(face, text, false, [](FT_GlyphSlot, long) {});
+    int descent = 0;
+    lineMetrics(m, text, sizePx, cov.ascent, descent);
+    warnMissing(m, text, utf8);
+    cov.height = cov.ascent + descent;
+    const long advance = layout(m, text, sizePx, false, [](FT_GlyphSlot, long) {});
     // Glyph ink may overhang the advance box slightly: pad by a few pixels
     const int pad = int(std::ceil(sizePx * 0.25f)) + 1;
     cov.width = int(std::ceil(advance / 64.0)) + 2 * pad;
     cov.a.assign(std::size_t(cov.width) * std::size_t(cov.height), 0.f);
-    layout(face, text, true, [&](FT_GlyphSlot g, long pen) {
+    layout(m, text, sizePx, true, [&](FT_GlyphSlot g, long pen) {
         const FT_Bitmap &bm = g->bitmap;
         const int ox = pad + int(std::lround(pen / 64.0)) + g->bitmap_left;
         const int oy = cov.ascent - g->bitmap_top;
@@ -149,15 +283,28 @@ void fillRect(Framebuffer &fb, int x, int y, int w, int h, const glm::vec4 &colo
 }
 
 TextExtent measureText(const Font &font, const std::string &utf8, float sizePx) {
-    FT_Face face = font.impl().face;
-    setSize(face, sizePx);
+    Font::Impl &m = font.impl();
+    const auto text = decodeUtf8(utf8);
     TextExtent e;
-    e.width =
-        int(std::ceil(layout(face, decodeUtf8(utf8), false, [](FT_GlyphSlot, long) {}) / 64.0));
-    e.ascent = lineAscent(face);
-    e.descent = lineDescent(face);
+    lineMetrics(m, text, sizePx, e.ascent, e.descent);
+    e.width = int(std::ceil(layout(m, text, sizePx, false, [](FT_GlyphSlot, long) {}) / 64.0));
     return e;
 }
+
+std::vector<char32_t> missingGlyphs(const Font &font, const std::string &utf8) {
+    Font::Impl &m = font.impl();
+    std::vector<char32_t> out;
+    for (char32_t cp : decodeUtf8(utf8)) {
+        faceFor(m, cp);
+        const auto it = m.faceOf.find(cp);
+        if (it != m.faceOf.end() && it->second == -2 &&
+            std::find(out.begin(), out.end(), cp) == out.end())
+            out.push_back(cp);
+    }
+    return out;
+}
+
+std::vector<std::string> fallbackFontPaths(const Font &font) { return font.impl().fallbackPaths; }
 
 void drawText(Framebuffer &fb, const Font &font, int x, int y, const std::string &utf8,
               float sizePx, const glm::vec4 &colourSrgb, TextAlign align) {

@@ -1,10 +1,14 @@
 // text.h -- TrueType text (FreeType inside) drawn into a Framebuffer: titles, tick
-// labels, time stamps.
+// labels, time stamps. Characters the font lacks are drawn from an installed font that
+// has them (fontconfig fallback, per glyph), so "巢湖 叶绿素a" works with a Latin font;
+// characters no installed font has are drawn as the font's empty box and a warning
+// naming them goes to stderr (once per character).
 #pragma once
 
 #include <glm/vec4.hpp>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/framebuffer.h"
 
@@ -38,8 +42,14 @@ struct TextExtent {
     int height() const { return ascent + descent; }
 };
 
-/// Measures UTF-8 text (one line; kerning applied).
+/// Measures UTF-8 text (one line; kerning applied). With fallback glyphs the ascent and
+/// descent grow to the fallback faces' line metrics.
 TextExtent measureText(const Font &font, const std::string &utf8, float sizePx);
+
+/// The characters of utf8 that neither the font nor any installed fallback can draw.
+std::vector<char32_t> missingGlyphs(const Font &font, const std::string &utf8);
+/// The fallback font files loaded so far (in the order they were needed).
+std::vector<std::string> fallbackFontPaths(const Font &font);
 
 /// Where (x, y) sits on the text's box: align = 0 left/top, 0.5 centre, 1 right/bottom.
 /// The box is measureText's width x (ascent + descent).

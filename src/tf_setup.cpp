@@ -12,6 +12,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "render/colour_bar.h"
 #include "src/scene.h"
 
 namespace lakecast {
@@ -85,7 +86,8 @@ ValueSource datasetSource(const Dataset &data, const std::string &scope, int fra
 
 std::string variableTitle(const VariableSummary &v, bool preferLongName) {
     std::string name = preferLongName && !v.longName.empty() ? v.longName : v.name;
-    if (!v.units.empty() && v.units != "1") name += " (" + v.units + ")";
+    const std::string units = prettyUnits(v.units);  // CF "degC" -> "°C", "mg m-3" -> "µg/L"
+    if (!units.empty()) name += " (" + units + ")";
     return name;
 }
 

@@ -86,7 +86,8 @@ std::string metricsJson(const TfSetup &setup, const std::vector<ColourMetrics> &
 std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
                               const ColourMetrics *metrics);
 
-/// "chla (ug/L)" from the variable's long name / name and units.
+/// "chla (µg/L)" from the variable's long name / name and units (pretty-printed by
+/// prettyUnits: "degC" -> "°C", "mg m-3" -> "µg/L", ...).
 std::string variableTitle(const VariableSummary &v, bool preferLongName = false);
 
 /// Writes text to path atomically (writeFileAtomically); lakecast::Error on failure.

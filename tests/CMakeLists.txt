@@ -22,6 +22,7 @@ add_executable(lakecast_tests
     render/test_tf_json.cpp
     render/test_tf_extensions.cpp
     render/test_text.cpp
+    render/test_colour_bar.cpp
     render/test_tf_cli.cpp
     # -- renderer
     render/test_volume.cpp

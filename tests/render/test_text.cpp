@@ -1,6 +1,9 @@
 // test_text.cpp -- FreeType text, charts and the colour-bar overlay.
+#include <sys/wait.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "geometry/error.h"
@@ -166,4 +169,69 @@ TEST_CASE("colour bar overlay puts frequency ticks at S_i / P", "[tf][render]") 
     const PixelRect rh = drawColourBar(fb2, tf, font, h);
     CHECK(rh.w >= 200);
     writeImage(outPath("lakecast_test_colour_bar_h.png"), fb2);
+}
+
+TEST_CASE("text in any script: CJK glyphs come from a fallback font, or a warning names them",
+          "[render][text]") {
+    const Font font(fontPath());  // DejaVu Sans: no CJK glyphs of its own
+    const std::string title =
+        "\xE5\xB7\xA2\xE6\xB9\x96 \xE5\x8F\xB6\xE7\xBB\xBF\xE7\xB4\xA0"
+        "a";  // 巢湖 叶绿素a
+    const glm::vec4 bg(0.f, 0.f, 0.f, 1.f);
+    auto inkCount = [&](const std::string &text, Framebuffer &fb) {
+        drawText(fb, font, 10, 10, text, 32.f, glm::vec4(1.f));
+        int n = 0;
+        for (int y = 0; y < fb.height; ++y)
+            for (int x = 0; x < fb.width; ++x) n += fb.at(x, y).r > 0.2f ? 1 : 0;
+        return n;
+    };
+    const auto missing = missingGlyphs(font, title);
+    if (missing.empty()) {
+        // A font with these characters is installed (Debian: fonts-noto-cjk): each character
+        // is drawn from it, with ink that is not the empty box of a character no font has
+        REQUIRE(!fallbackFontPaths(font).empty());
+        for (const char *ch : {"\xE5\xB7\xA2", "\xE6\xB9\x96", "\xE7\xBB\xBF"}) {
+            Framebuffer glyph(80, 70, bg), box(80, 70, bg);
+            const int inkGlyph = inkCount(ch, glyph);
+            const int inkBox = inkCount("\xF4\x8F\xBF\xBD", box);  // U+10FFFD: nobody has it
+            CAPTURE(ch, inkGlyph, inkBox);
+            CHECK(inkGlyph > 40);
+            int differ = 0;
+            for (int y = 0; y < 70; ++y)
+                for (int x = 0; x < 80; ++x)
+                    differ += std::abs(glyph.at(x, y).r - box.at(x, y).r) > 0.3f ? 1 : 0;
+            CHECK(differ > 40);
+        }
+        // The whole title: wider than the Latin 'a' alone by six CJK advances
+        const TextExtent e = measureText(font, title, 32.f);
+        CHECK(e.width > 5 * 32);
+        Framebuffer fb(420, 80, bg);
+        CHECK(inkCount(title, fb) > 300);
+        writeImage(outPath("lakecast_test_cjk_title.png"), fb);
+    } else {
+        // No such font: the characters are reported (the warning names them), never silent
+        CHECK(missing.size() == 5);
+    }
+    // A character no font has is always reported
+    CHECK(missingGlyphs(font, "x\xF4\x8F\xBF\xBD") == std::vector<char32_t>{0x10FFFD});
+}
+
+TEST_CASE("a title no font can draw warns through the binary", "[render][text][cli]") {
+    const std::string out =
+        (std::filesystem::temp_directory_path() / "lakecast_test_missing_glyph.png").string();
+    const std::string cmd = std::string("\"") + LAKECAST_BINARY_PATH +
+                            "\" render --size 320x180 --title 'lake \xF4\x8F\xBF\xBD' -o " + out +
+                            " 2>&1";
+    FILE *p = popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    std::string text;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, p)) text += buf;
+    const int st = pclose(p);
+    INFO(text);
+    CHECK(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 0);
+    CHECK(text.find("warning: no installed font has a glyph for") != std::string::npos);
+    CHECK(text.find("U+10FFFD") != std::string::npos);
+    std::filesystem::remove(out);
 }
