@@ -60,7 +60,7 @@ set(LAKECAST_BUILD_TREE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 # and the overlay font.
 set(LAKECAST_DEB_DEPENDS
     libc6 libgcc-s1 libstdc++6 libembree3-3 libopenimageio2.4 libnetcdf19 libgdal32
-    libtbb12 libhwy1 libfreetype6 libgmp10 fonts-dejavu-core)
+    libtbb12 libhwy1 libfreetype6 libfontconfig1 libgmp10 fonts-dejavu-core)
 
 # The version, in one place: project(VERSION) -> src/version.h (generated).
 configure_file(${PROJECT_SOURCE_DIR}/src/version.h.in
