@@ -329,17 +329,17 @@ void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
         }
     }
 
-    // Colour bar, right edge
+    // Colour bar, right edge (vertical) or bottom right (horizontal)
     if (scene.colourBar) {
         ColourBarOptions o;
-        o.vertical = true;
-        o.length = int(fb.height * 0.55f);
+        o.vertical = scene.barOrientation != "horizontal";
+        o.length = o.vertical ? int(fb.height * 0.55f) : int(fb.width * 0.4f);
         o.thickness = int(22 * scale);
         o.fontPx = 14.f * scale;
-        o.title = variableTitle(m.tf.variable);
+        o.title = colourBarLabel(m.tf.variable, scene.barLabel, scene.units);
         const PixelRect r = colourBarExtent(tf, font, o);
         o.x = fb.width - r.w - margin;
-        o.y = std::max(margin, (fb.height - r.h) / 2);
+        o.y = o.vertical ? std::max(margin, (fb.height - r.h) / 2) : fb.height - r.h - margin;
         drawColourBar(fb, tf, font, o);
     }
 

@@ -216,6 +216,9 @@ const std::vector<Field> &fields() {
         makeField("tf", "alpha_max", &SceneConfig::alphaMax, "opacity at the highest value"),
         makeField("tf", "gamma", &SceneConfig::gamma, "opacity exponent"),
         makeField("tf", "kd", &SceneConfig::depthK, "depth attenuation per metre (<0 = ln4/Hmax)"),
+        makeField("tf", "scale", &SceneConfig::scale, "value scale: linear or log"),
+        makeField("tf", "min_levels", &SceneConfig::minLevels,
+                  "frequency TF: at least K levels per non-empty bin (0 = the paper's)"),
         makeField("camera", "view", &SceneConfig::view,
                   "oblique, top, north, south, east, west, reference"),
         makeField("camera", "position", &SceneConfig::position, "camera position (render space)"),
@@ -244,6 +247,12 @@ const std::vector<Field> &fields() {
         makeField("surfaces", "background", &SceneConfig::background,
                   "gradient, transparent or #rrggbb"),
         makeField("overlays", "colour_bar", &SceneConfig::colourBar, "colour bar"),
+        makeField("overlays", "bar_label", &SceneConfig::barLabel,
+                  "colour bar label (empty = the variable's name)"),
+        makeField("overlays", "units", &SceneConfig::units,
+                  "colour bar units (empty = the file's, pretty-printed)"),
+        makeField("overlays", "bar_orientation", &SceneConfig::barOrientation,
+                  "colour bar: vertical or horizontal"),
         makeField("overlays", "title", &SceneConfig::title, "title text"),
         makeField("overlays", "timestamp", &SceneConfig::timestamp, "time stamp"),
         makeField("overlays", "scale_bar", &SceneConfig::scaleBar, "scale bar"),
@@ -339,6 +348,10 @@ void validateScene(const SceneConfig &s) {
     need(s.alphaMin >= 0 && s.alphaMin <= 1, "tf.alpha_min", "a value in [0, 1]", fmt(s.alphaMin));
     need(s.alphaMax >= 0 && s.alphaMax <= 1, "tf.alpha_max", "a value in [0, 1]", fmt(s.alphaMax));
     need(s.gamma > 0, "tf.gamma", "a positive number", fmt(s.gamma));
+    need(s.scale == "linear" || s.scale == "log", "tf.scale", "linear or log", "'" + s.scale + "'");
+    need(s.minLevels >= 0, "tf.min_levels", "an integer K >= 0", std::to_string(s.minLevels));
+    need(s.barOrientation == "vertical" || s.barOrientation == "horizontal",
+         "overlays.bar_orientation", "vertical or horizontal", "'" + s.barOrientation + "'");
     need(s.timeStep >= 0, "data.time", "a non-negative step index", std::to_string(s.timeStep));
     need(s.projection == "perspective" || s.projection == "orthographic", "camera.projection",
          "perspective or orthographic", "'" + s.projection + "'");

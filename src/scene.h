@@ -27,7 +27,9 @@ struct SceneConfig {
     std::string range = "minmax";   // minmax | LO:HI | pA:pB
     std::string scope = "series";   // series | frame
     double alphaMin = 0.02, alphaMax = 0.6, gamma = 1.0;
-    double depthK = -1.0;  // k_d per metre; < 0 = ln 4 / H_max
+    double depthK = -1.0;          // k_d per metre; < 0 = ln 4 / H_max
+    std::string scale = "linear";  // linear | log (docs/method.md §3)
+    int minLevels = 0;             // frequency TF level floor K (0 = the paper's)
     // [camera]
     std::string view = "oblique";  // named view; ignored when position is given
     std::optional<std::vector<double>> position, target,
@@ -53,7 +55,10 @@ struct SceneConfig {
     std::string background = "gradient";  // gradient | transparent | #rrggbb
     // [overlays]
     bool colourBar = true;
-    std::string title;  // empty = none
+    std::string barLabel;  // colour bar label; empty = the variable's name
+    std::string units;     // colour bar units; empty = the file's (pretty-printed)
+    std::string barOrientation = "vertical";  // vertical | horizontal
+    std::string title;                        // empty = none
     bool timestamp = true;
     bool scaleBar = true;
     // [output]

@@ -75,6 +75,8 @@ void SceneFlags::addTo(CLI::App &cmd, bool withSceneFile) {
     LAKECAST_FLAG("--alpha-max", alphaMax, "opacity at the highest value");
     LAKECAST_FLAG("--gamma", gamma, "opacity exponent");
     LAKECAST_FLAG("--kd", depthK, "depth attenuation per metre (default ln4/Hmax)");
+    LAKECAST_FLAG("--scale", scale, "value scale: linear | log");
+    LAKECAST_FLAG("--min-levels", minLevels, "frequency TF: at least K levels per non-empty bin");
     LAKECAST_FLAG("--view", view, "named view: oblique, top, north, south, east, west, reference");
     bind(cmd.add_option("--position", s.position, "camera position X,Y,Z (render space)"),
          [](SceneConfig &c, const Impl &i) { c.position = parseVec3("position", i.position); });
@@ -117,6 +119,9 @@ void SceneFlags::addTo(CLI::App &cmd, bool withSceneFile) {
     bind(cmd.add_flag("--no-colour-bar", s.noColourBar, "no colour bar"),
          [](SceneConfig &c, const Impl &) { c.colourBar = false; });
     LAKECAST_FLAG("--title", title, "title text");
+    LAKECAST_FLAG("--bar-label", barLabel, "colour bar label (default: the variable's name)");
+    LAKECAST_FLAG("--units", units, "colour bar units (default: the file's, pretty-printed)");
+    LAKECAST_FLAG("--bar-orientation", barOrientation, "colour bar: vertical | horizontal");
     bind(cmd.add_flag("--no-timestamp", s.noTimestamp, "no time stamp"),
          [](SceneConfig &c, const Impl &) { c.timestamp = false; });
     bind(cmd.add_flag("--no-scale-bar", s.noScaleBar, "no scale bar"),

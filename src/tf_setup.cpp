@@ -31,6 +31,8 @@ TfSettings tfSettingsFromScene(const SceneConfig &scene) {
     s.alphaMax = scene.alphaMax;
     s.gamma = scene.gamma;
     s.depthK = scene.depthK;
+    s.scale = scene.scale;
+    s.minLevels = scene.minLevels;
     return s;
 }
 
@@ -89,6 +91,14 @@ std::string variableTitle(const VariableSummary &v, bool preferLongName) {
     const std::string units = prettyUnits(v.units);  // CF "degC" -> "°C", "mg m-3" -> "µg/L"
     if (!units.empty()) name += " (" + units + ")";
     return name;
+}
+
+std::string colourBarLabel(const VariableSummary &v, const std::string &label,
+                           const std::string &units) {
+    std::string out = label.empty() ? v.name : label;
+    const std::string u = units == "none" ? "" : prettyUnits(units.empty() ? v.units : units);
+    if (!u.empty()) out += " (" + u + ")";
+    return out;
 }
 
 TransferFunction TfSetup::makeTf(TfKind k) const {

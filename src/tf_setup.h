@@ -90,6 +90,11 @@ std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
 /// prettyUnits: "degC" -> "°C", "mg m-3" -> "µg/L", ...).
 std::string variableTitle(const VariableSummary &v, bool preferLongName = false);
 
+/// The colour bar's label: `label` (default: the variable's name) and the units in
+/// parentheses, `units` if given (pretty-printed too; "none" = no units) else the file's.
+std::string colourBarLabel(const VariableSummary &v, const std::string &label,
+                           const std::string &units);
+
 /// Writes text to path atomically (writeFileAtomically); lakecast::Error on failure.
 void writeTextFileAtomic(const std::string &path, const std::string &text);
 

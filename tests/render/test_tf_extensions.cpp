@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -267,5 +268,40 @@ TEST_CASE("TF extensions through the binary: errors exit 2, warnings count voxel
         INFO(r.out);
         CHECK(r.status == 0);
         CHECK(r.out.find("warning: --scale log: 5 valid voxel(s)") != std::string::npos);
+    }
+}
+
+TEST_CASE("render takes --scale, --min-levels and the colour bar options; bad values exit 2",
+          "[tf][cli][log][colour-bar]") {
+    using lakecast::test::runLakecast;
+    lakecast::test::TempDir dir("render_ext");
+    const std::string img = dir.file("r.png");
+    {
+        const auto r = runLakecast(
+            "render --size 320x180 --scale log --min-levels 4 "
+            "--bar-orientation horizontal --bar-label Chl --units 'mg m-3' "
+            "--palette ALGAE_r -o " +
+            img);
+        INFO(r.out);
+        CHECK(r.status == 0);
+        CHECK(std::filesystem::exists(img));
+    }
+    {
+        const auto r = runLakecast("render --size 320x180 --bar-orientation diagonal -o " + img);
+        INFO(r.out);
+        CHECK(r.status == 2);
+        CHECK(r.out.find("overlays.bar_orientation") != std::string::npos);
+    }
+    {
+        const auto r = runLakecast("render --size 320x180 --scale log --range=-1:30 -o " + img);
+        INFO(r.out);
+        CHECK(r.status == 2);
+        CHECK(r.out.find("--scale log") != std::string::npos);
+    }
+    {
+        const auto r = runLakecast("render --size 320x180 --min-levels 100 -o " + img);
+        INFO(r.out);
+        CHECK(r.status == 2);
+        CHECK(r.out.find("--min-levels 100") != std::string::npos);
     }
 }
