@@ -145,7 +145,10 @@ void ScenePipeline::setTimeStep(int t) {
     if (t < 0 || t >= m.data.timeCount())
         throw Error("data.time: step " + std::to_string(t) + " out of range 0.." +
                     std::to_string(m.data.timeCount() - 1) + " of " + m.dataPath);
-    m.volume->setValues(m.data.readStep(t));
+    std::vector<float> values = m.data.readStep(t);
+    // The log scale renders ln x against a table over [ln lo, ln hi] (docs/method.md §3)
+    if (m.tf.histogram.scale == ValueScale::Log) toLogValues(values, m.tf.histogram.lo);
+    m.volume->setValues(values);
     m.timeStep = t;
 }
 
@@ -166,7 +169,7 @@ TransferFunction ScenePipeline::transferFunction(const SceneConfig &scene) const
             "ScenePipeline: bins, range and scope are fixed when the pipeline is built");
     ValueOpacity opacity{scene.alphaMin, scene.alphaMax, scene.gamma};
     return TransferFunction(parseTfKind(scene.tf), setup.histogram, resolvePalette(scene.palette),
-                            scene.levels, opacity);
+                            scene.levels, opacity, setup.minLevels);
 }
 
 Camera ScenePipeline::camera(const SceneConfig &scene) const {
