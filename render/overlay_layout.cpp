@@ -80,8 +80,17 @@ void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayCon
     }
 
     // Colour bar, right edge
-    if (content.colourBar)
-        drawColourBar(fb, tf, font, layout.colourBar(tf, font, content.colourBarTitle));
+    if (content.colourBar) {
+        ColourBarOptions o = layout.colourBar(tf, font, content.colourBarTitle);
+        if (content.colourBarHorizontal) {  // bottom right, 40 % of the width
+            o.vertical = false;
+            o.length = int(fb.width * 0.4f);
+            const PixelRect r = colourBarExtent(tf, font, o);
+            o.x = fb.width - r.w - layout.margin();
+            o.y = fb.height - r.h - layout.margin();
+        }
+        drawColourBar(fb, tf, font, o);
+    }
 
     // Scale bar, bottom left: exact for orthographic views, at the view centre otherwise
     if (content.scaleBar) {

@@ -16,9 +16,10 @@ namespace lakecast {
 /// Which overlays an image carries (each optional) and what they say.
 struct OverlayContent {
     bool colourBar = true;
-    std::string colourBarTitle;  // the variable's name and units, e.g. "chla (µg/L)"
-    std::string title;           // top left; empty = none
-    std::string timeLabel;       // under the title; empty = no time stamp
+    std::string colourBarTitle;        // the variable's name and units, e.g. "chla (µg/L)"
+    bool colourBarHorizontal = false;  // a horizontal bar at the bottom right instead
+    std::string title;                 // top left; empty = none
+    std::string timeLabel;             // under the title; empty = no time stamp
     bool scaleBar = true;
 
     bool any() const { return colourBar || !title.empty() || !timeLabel.empty() || scaleBar; }

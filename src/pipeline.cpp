@@ -145,7 +145,10 @@ void ScenePipeline::setTimeStep(int t) {
     if (t < 0 || t >= m.data.timeCount())
         throw Error("data.time: step " + std::to_string(t) + " out of range 0.." +
                     std::to_string(m.data.timeCount() - 1) + " of " + m.dataPath);
-    m.volume->setValues(m.data.readStep(t));
+    std::vector<float> values = m.data.readStep(t);
+    // The log scale renders ln x against a table over [ln lo, ln hi] (docs/method.md §3)
+    if (m.tf.histogram.scale == ValueScale::Log) toLogValues(values, m.tf.histogram.lo);
+    m.volume->setValues(values);
     m.timeStep = t;
 }
 
@@ -166,7 +169,7 @@ TransferFunction ScenePipeline::transferFunction(const SceneConfig &scene) const
             "ScenePipeline: bins, range and scope are fixed when the pipeline is built");
     ValueOpacity opacity{scene.alphaMin, scene.alphaMax, scene.gamma};
     return TransferFunction(parseTfKind(scene.tf), setup.histogram, resolvePalette(scene.palette),
-                            scene.levels, opacity);
+                            scene.levels, opacity, setup.minLevels);
 }
 
 Camera ScenePipeline::camera(const SceneConfig &scene) const {
@@ -246,7 +249,8 @@ std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) co
 OverlayContent ScenePipeline::overlayContent(const SceneConfig &scene) const {
     OverlayContent c;
     c.colourBar = scene.colourBar;
-    c.colourBarTitle = variableTitle(m_impl->tf.variable);
+    c.colourBarTitle = colourBarLabel(m_impl->tf.variable, scene.barLabel, scene.units);
+    c.colourBarHorizontal = scene.barOrientation == "horizontal";
     c.title = scene.title;
     if (scene.timestamp) c.timeLabel = m_impl->data.timeLabel(m_impl->timeStep);
     c.scaleBar = scene.scaleBar;

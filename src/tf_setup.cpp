@@ -12,6 +12,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "render/colour_bar.h"
 #include "src/scene.h"
 
 namespace lakecast {
@@ -30,6 +31,8 @@ TfSettings tfSettingsFromScene(const SceneConfig &scene) {
     s.alphaMax = scene.alphaMax;
     s.gamma = scene.gamma;
     s.depthK = scene.depthK;
+    s.scale = scene.scale;
+    s.minLevels = scene.minLevels;
     return s;
 }
 
@@ -46,8 +49,17 @@ void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind) {
         ->capture_default_str();
     cmd.add_option(
            "--palette", s.palette,
-           "palette: paper, algae, deep, thermal, haline, turbid, oxy, matter, dense, viridis, "
-           "cividis, magma, or a palette file")
+           "palette: paper, the cmocean set (thermal haline solar ice gray oxy deep dense algae "
+           "matter turbid speed amp tempo rain phase balance delta curl diff tarn topo), viridis, "
+           "cividis, magma, or a palette file; case-insensitive; NAME_r reverses it")
+        ->capture_default_str();
+    cmd.add_option("--scale", s.scale,
+                   "value scale: linear | log (v = (ln x - ln lo)/(ln hi - ln lo); automatic lo "
+                   "= the smallest positive value)")
+        ->capture_default_str();
+    cmd.add_option("--min-levels", s.minLevels,
+                   "frequency TF: every non-empty bin gets at least K colour levels (0 = the "
+                   "paper's allocation)")
         ->capture_default_str();
     if (withKind)
         cmd.add_option("--tf", s.kind, "transfer function: segment | linear | frequency")
@@ -76,12 +88,21 @@ ValueSource datasetSource(const Dataset &data, const std::string &scope, int fra
 
 std::string variableTitle(const VariableSummary &v, bool preferLongName) {
     std::string name = preferLongName && !v.longName.empty() ? v.longName : v.name;
-    if (!v.units.empty() && v.units != "1") name += " (" + v.units + ")";
+    const std::string units = prettyUnits(v.units);  // CF "degC" -> "°C", "mg m-3" -> "µg/L"
+    if (!units.empty()) name += " (" + units + ")";
     return name;
 }
 
+std::string colourBarLabel(const VariableSummary &v, const std::string &label,
+                           const std::string &units) {
+    std::string out = label.empty() ? v.name : label;
+    const std::string u = units == "none" ? "" : prettyUnits(units.empty() ? v.units : units);
+    if (!u.empty()) out += " (" + u + ")";
+    return out;
+}
+
 TransferFunction TfSetup::makeTf(TfKind k) const {
-    return TransferFunction(k, histogram, palette, levels, opacity);
+    return TransferFunction(k, histogram, palette, levels, opacity, minLevels);
 }
 
 TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
@@ -93,6 +114,9 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
         throw Error("--levels: expected 1.." + std::to_string(kMaxLevels) + ", found " +
                     std::to_string(s.levels));
     const RangeSpec spec = RangeSpec::parse(s.range);
+    const ValueScale scale = parseValueScale(s.scale);
+    if (s.minLevels < 0)
+        throw Error("--min-levels: expected K >= 0, found " + std::to_string(s.minLevels));
     ValueOpacity op{s.alphaMin, s.alphaMax, s.gamma};
     if (!(op.alphaMin >= 0 && op.alphaMin <= 1))
         throw Error("--alpha-min: expected a value in [0, 1]");
@@ -108,6 +132,7 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
     out.variable = data.variable();
     out.kind = kind;
     out.levels = s.levels;
+    out.minLevels = s.minLevels;
     out.opacity = op;
     out.source = datasetSource(data, s.scope, s.frame);
     if (s.scope == "frame") {
@@ -126,8 +151,14 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
                     "' has no valid voxel in " + out.scopeLabel + " (all " +
                     std::to_string(out.stats.blank) +
                     " are blank: fill value, missing value, mask or NaN)");
-    const ResolvedRange r = resolveRange(spec, out.source, out.stats);
-    out.histogram = buildHistogram(out.source, r.lo, r.hi, s.bins);
+    const ResolvedRange r = resolveRange(spec, out.source, out.stats, scale);
+    out.histogram = buildHistogram(out.source, r.lo, r.hi, s.bins, scale);
+    if (scale == ValueScale::Log && out.histogram.nonPositive > 0)
+        out.warnings.push_back("--scale log: " + std::to_string(out.histogram.nonPositive) +
+                               " valid voxel(s) of '" + data.variable().name + "' in " +
+                               out.scopeLabel + " are <= 0 and map to v = 0 (the lowest colour)");
+    // The level floor must fit: K per non-empty bin (the error names K, n and P)
+    if (s.minLevels > 0) allocatePixelsWithFloor(out.histogram.counts, s.levels, s.minLevels);
     if (out.histogram.constant()) {
         std::ostringstream w;
         if (out.stats.min == out.stats.max)

@@ -30,13 +30,15 @@ struct TfSettings {
     std::string kind = "frequency";  // --tf segment | linear | frequency
     double alphaMin = 0.02, alphaMax = 0.6, gamma = 1.0;  // --alpha-min --alpha-max --gamma
     double depthK = -1.0;                                 // --kd per metre; < 0 = ln 4 / H_max
+    std::string scale = "linear";  // --scale linear | log (docs/method.md §3)
+    int minLevels = 0;             // --min-levels K (frequency TF level floor; 0 = the paper's)
 };
 
 /// The TF settings of a scene ([tf] keys, data.variable; frame = data.time_step).
 TfSettings tfSettingsFromScene(const SceneConfig &scene);
 
 /// Registers --var --range --scope --bins --levels --palette --alpha-min --alpha-max
-/// --gamma --kd (and --tf when withKind) on a subcommand, storing into `s`.
+/// --gamma --kd --scale --min-levels (and --tf when withKind) on a subcommand.
 void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind = true);
 
 /// The values of a Dataset over a scope: every step ("series") or one step ("frame").
@@ -54,6 +56,7 @@ struct TfSetup {
     ValueOpacity opacity;
     TfKind kind = TfKind::Frequency;
     int levels = 256;
+    int minLevels = 0;                  // the frequency TF's level floor K
     double depthK = 0.0;                // resolved (default ln 4 / H_max)
     std::vector<std::string> warnings;  // e.g. the constant-field warning
 
@@ -83,8 +86,14 @@ std::string metricsJson(const TfSetup &setup, const std::vector<ColourMetrics> &
 std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
                               const ColourMetrics *metrics);
 
-/// "chla (ug/L)" from the variable's long name / name and units.
+/// "chla (µg/L)" from the variable's long name / name and units (pretty-printed by
+/// prettyUnits: "degC" -> "°C", "mg m-3" -> "µg/L", ...).
 std::string variableTitle(const VariableSummary &v, bool preferLongName = false);
+
+/// The colour bar's label: `label` (default: the variable's name) and the units in
+/// parentheses, `units` if given (pretty-printed too; "none" = no units) else the file's.
+std::string colourBarLabel(const VariableSummary &v, const std::string &label,
+                           const std::string &units);
 
 /// Writes text to path atomically (writeFileAtomically); lakecast::Error on failure.
 void writeTextFileAtomic(const std::string &path, const std::string &text);
