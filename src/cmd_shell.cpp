@@ -20,6 +20,8 @@ struct ShellArgs {
     std::string depthVariable;
     LakeShellOptions shell;
     bool json = false;
+    std::string bathymetrySign = "auto", landValue, georef;
+    double datumOffset = 0.0;
 };
 
 std::string jsonString(const std::string &s) {
@@ -51,8 +53,20 @@ void addShellCommand(CLI::App &app) {
                     "pick the shoreline feature by attribute, KEY=VALUE (e.g. name=\"Chao Hu\"); "
                     "default: the only / largest polygon");
     cmd->add_option("--bathymetry", a->shell.bathymetryPath,
-                    "depth raster (GeoTIFF, ESRI ASCII grid; positive down, nodata honoured). "
-                    "Default: the dataset's depth variable");
+                    "depth raster (GeoTIFF, ESRI ASCII grid, any GDAL raster in any CRS -- "
+                    "reprojected to the grid's --, or a Si3D bathymetry file). Default: the "
+                    "dataset's depth variable");
+    cmd->add_option("--bathymetry-sign", a->bathymetrySign,
+                    "raster values: depth (positive down), elevation (negative below the "
+                    "datum) or auto (the sign of most values inside the lake)")
+        ->capture_default_str();
+    cmd->add_option("--land-value", a->landValue,
+                    "raster value that marks land besides nodata (e.g. 0)");
+    cmd->add_option("--datum-offset", a->datumOffset,
+                    "height of the water surface above the raster's datum, m (added to depths)");
+    cmd->add_option("--georef", a->georef,
+                    "georeference for a raster without one: [CRS,]XMIN,YMIN,CELL (south-west "
+                    "corner and cell size; CRS default: the grid's)");
     cmd->add_option("--depth", a->depthVariable, "bathymetry variable of DATA (default: auto)");
     cmd->add_option("--exaggeration", a->shell.exaggeration,
                     "vertical exaggeration (0 = automatic: deepest point at 4 % of the extent)");
@@ -63,6 +77,8 @@ void addShellCommand(CLI::App &app) {
         const bool demo = a->data.empty();
         const std::string path = demo ? demoDatasetPath() : a->data;
         LakeShellOptions opt = a->shell;
+        opt.conventions =
+            makeBathymetryConventions(a->bathymetrySign, a->landValue, a->datumOffset, a->georef);
         if (demo && opt.shorelinePath.empty()) opt.shorelinePath = demoShorelinePath();
         std::string ext = a->output.size() >= 4 ? a->output.substr(a->output.size() - 4) : "";
         for (auto &c : ext) c = char(std::tolower((unsigned char)c));
@@ -72,13 +88,20 @@ void addShellCommand(CLI::App &app) {
         const Dataset ds = Dataset::open(path, DatasetOptions{{}, {}, a->depthVariable});
         const LakeShell shell = buildLakeShellForGrid(ds.grid(), opt);
         writeShellMesh(a->output, shell.mesh);
+        for (const auto &note : shell.bathymetryNotes)
+            std::cerr << "lakecast: bathymetry " << shell.bathymetrySource << ": " << note << "\n";
         if (a->json) {
+            std::string notes = "[";
+            for (const auto &note : shell.bathymetryNotes)
+                notes += (notes.size() > 1 ? ", " : "") + jsonString(note);
+            notes += "]";
             std::string j = toJson(shell.report);
             j.pop_back();
             std::cout << j << ", \"output\": " << jsonString(a->output)
                       << ", \"data\": " << jsonString(path)
                       << ", \"shoreline\": " << jsonString(shell.shorelineSource)
                       << ", \"bathymetry\": " << jsonString(shell.bathymetrySource)
+                      << ", \"bathymetry_conventions\": " << notes
                       << ", \"polygons\": " << shell.shoreline.polygons.size()
                       << ", \"rings\": " << shell.shoreline.ringCount() << "}\n";
         } else {
@@ -87,8 +110,9 @@ void addShellCommand(CLI::App &app) {
                       << shell.shoreline.polygons.size() << " polygons, "
                       << shell.shoreline.ringCount() - shell.shoreline.polygons.size()
                       << " islands, " << shell.shoreline.vertexCount() << " vertices)\n"
-                      << "bathymetry:  " << shell.bathymetrySource << "\n"
-                      << shell.report << "wrote " << a->output << "\n";
+                      << "bathymetry:  " << shell.bathymetrySource << "\n";
+            for (const auto &note : shell.bathymetryNotes) std::cout << "  " << note << "\n";
+            std::cout << shell.report << "wrote " << a->output << "\n";
         }
         std::cout.flush();
     });

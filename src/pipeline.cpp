@@ -122,8 +122,15 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
         shellOptions.shorelinePath = demoShorelinePath();
     shellOptions.feature = scene.feature;
     shellOptions.bathymetryPath = scene.bathymetryPath;
+    shellOptions.conventions = makeBathymetryConventions(scene.bathymetrySign, scene.landValue,
+                                                         scene.datumOffset, scene.georef);
     shellOptions.exaggeration = m.exaggeration;
     m.shell = buildLakeShellForGrid(grid, shellOptions);
+    for (const auto &note : m.shell.bathymetryNotes)
+        std::fprintf(stderr, "lakecast: bathymetry %s: %s\n", m.shell.bathymetrySource.c_str(),
+                     note.c_str());
+    if (!scene.bathymetryPath.empty() && scene.shorelinePath.empty())
+        std::fprintf(stderr, "lakecast: shoreline: %s\n", m.shell.shorelineSource.c_str());
     m.device = std::make_unique<EmbreeDevice>();
     // The renderer treats the bed and walls as opaque, so the scene may stop each ray
     // there (measured ~30 % faster interval queries); sections use a second scene.

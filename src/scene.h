@@ -19,6 +19,10 @@ struct SceneConfig {
     std::string shorelinePath;   // empty = demo shoreline for the demo data, else the grid mask
     std::string feature;         // KEY=VALUE attribute filter for the shoreline layer
     std::string bathymetryPath;  // empty = the dataset's depth variable
+    std::string bathymetrySign = "auto";  // depth | elevation | auto (raster values' sign)
+    std::string landValue;                // "" = none; a number marks land in the raster
+    double datumOffset = 0.0;             // water surface above the raster's datum, m
+    std::string georef;                   // [CRS,]XMIN,YMIN,CELL for an ungeoreferenced raster
     // [tf]
     std::string tf = "frequency";  // segment | linear | frequency
     int bins = 10;

@@ -65,6 +65,10 @@ void SceneFlags::addTo(CLI::App &cmd, bool withSceneFile) {
     LAKECAST_FLAG("--shoreline", shorelinePath, "shoreline (GeoJSON / shapefile / GeoPackage)");
     LAKECAST_FLAG("--feature", feature, "shoreline feature filter KEY=VALUE");
     LAKECAST_FLAG("--bathymetry", bathymetryPath, "bathymetry raster (GeoTIFF / ESRI ASCII)");
+    LAKECAST_FLAG("--bathymetry-sign", bathymetrySign, "raster values: depth | elevation | auto");
+    LAKECAST_FLAG("--land-value", landValue, "raster value that marks land (e.g. 0)");
+    LAKECAST_FLAG("--datum-offset", datumOffset, "water surface above the raster's datum, m");
+    LAKECAST_FLAG("--georef", georef, "raster georeference [CRS,]XMIN,YMIN,CELL");
     LAKECAST_FLAG("--tf", tf, "transfer function: segment | linear | frequency");
     LAKECAST_FLAG("--bins", bins, "histogram bins N");
     LAKECAST_FLAG("--levels", levels, "colour levels P");

@@ -8,6 +8,7 @@ add_executable(lakecast_tests
     io/test_dataset.cpp
     io/test_synth.cpp
     io/test_cli_io.cpp
+    io/test_gis.cpp
     # -- geometry (shoreline, shell, intervals, Embree)
     geometry/test_shoreline.cpp
     geometry/test_shell_builder.cpp
@@ -31,7 +32,7 @@ add_executable(lakecast_tests
     reliability/test_atomic_file.cpp
 )
 target_link_libraries(lakecast_tests PRIVATE lakecast_io lakecast_render lakecast_geometry
-    Catch2::Catch2WithMain netCDF::netcdf OpenImageIO::OpenImageIO lakecast_warnings)
+    Catch2::Catch2WithMain netCDF::netcdf GDAL::GDAL OpenImageIO::OpenImageIO lakecast_warnings)
 target_compile_definitions(lakecast_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LAKECAST_BINARY_PATH="$<TARGET_FILE:lakecast>")

@@ -2,16 +2,21 @@
 #include "src/io/gis.h"
 
 #include <cpl_error.h>
+#include <cpl_string.h>
 #include <cpl_vsi.h>
 #include <gdal_priv.h>
+#include <gdalwarper.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <vector>
 
 #include "geometry/error.h"
@@ -249,72 +254,376 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
     return s;
 }
 
-Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame) {
+namespace {
+
+std::string num(double v) {
+    std::ostringstream o;
+    o.precision(10);
+    o << v;
+    return o.str();
+}
+
+struct Georef {
+    std::string crs;  // "" = the grid's
+    double xmin = 0, ymin = 0, cell = 0;
+};
+
+Georef parseGeoref(const std::string &text) {
+    std::vector<std::string> f;
+    std::size_t a = 0;
+    for (;;) {
+        const auto b = text.find(',', a);
+        f.push_back(trimQuotes(text.substr(a, b == std::string::npos ? b : b - a)));
+        if (b == std::string::npos) break;
+        a = b + 1;
+    }
+    const std::string expected =
+        "--georef '" + text +
+        "': expected [CRS,]XMIN,YMIN,CELL (south-west corner and cell size "
+        "in CRS units), e.g. EPSG:32610,745750,4314940,100";
+    if (f.size() != 3 && f.size() != 4) throw Error(expected);
+    Georef g;
+    if (f.size() == 4) g.crs = f[0];
+    double *dst[3] = {&g.xmin, &g.ymin, &g.cell};
+    for (int i = 0; i < 3; ++i) {
+        const std::string &t = f[f.size() - 3 + i];
+        char *endp = nullptr;
+        *dst[i] = std::strtod(t.c_str(), &endp);
+        if (t.empty() || *endp || !std::isfinite(*dst[i])) throw Error(expected);
+    }
+    if (g.cell <= 0) throw Error(expected + " (CELL must be positive)");
+    return g;
+}
+
+/// Si3D ASCII bathymetry: a title line naming imx/jmx, an "HV" line, a line of column
+/// indices, then one row per line (north first): row index, then ncols integers.
+bool looksLikeSi3d(const std::string &path) {
+    std::ifstream in(path);
+    std::string l1, l2;
+    if (!std::getline(in, l1) || !std::getline(in, l2)) return false;
+    const std::string t = lower(l1);
+    return t.find("imx") != std::string::npos && t.find("jmx") != std::string::npos &&
+           l2.compare(0, 2, "HV") == 0;
+}
+
+DatasetPtr memRaster(int nx, int ny, const std::vector<float> &rows, const std::string &path) {
+    GDALDriver *mem = GetGDALDriverManager()->GetDriverByName("MEM");
+    if (!mem) throw Error(path + ": GDAL has no MEM driver" + QuietGdal::lastError());
+    DatasetPtr d(mem->Create("", nx, ny, 1, GDT_Float32, nullptr));
+    if (!d) throw Error(path + ": cannot allocate the raster in memory" + QuietGdal::lastError());
+    GDALRasterBand *b = d->GetRasterBand(1);
+    b->SetNoDataValue(std::nan(""));
+    if (b->RasterIO(GF_Write, 0, 0, nx, ny, const_cast<float *>(rows.data()), nx, ny, GDT_Float32,
+                    0, 0) != CE_None)
+        throw Error(path + ": cannot copy the raster in memory" + QuietGdal::lastError());
+    return d;
+}
+
+/// The Si3D values in metres (row 0 = north), -99 = NaN.
+std::vector<float> readSi3d(const std::string &path, int &nx, int &ny) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    const std::string title = lower(line);
+    int jmx = -1;
+    const auto jp = title.find("jmx");
+    if (jp != std::string::npos) {
+        const auto eq = title.find('=', jp);
+        if (eq != std::string::npos) jmx = std::atoi(title.c_str() + eq + 1);
+    }
+    std::getline(in, line);  // HV V V ...
+    std::getline(in, line);  // column indices
+    {
+        std::istringstream cols(line);
+        std::string t;
+        nx = 0;
+        while (cols >> t) ++nx;
+    }
+    if (nx < 2) throw Error(path + ": Si3D bathymetry: line 3 should list the column indices");
+    std::vector<float> rows;
+    ny = 0;
+    int lineNo = 3;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        std::istringstream r(line);
+        long rowIndex;
+        if (!(r >> rowIndex)) continue;  // blank line
+        int count = 0;
+        long v;
+        while (r >> v) {
+            rows.push_back(v == -99 ? std::nanf("") : float(v) / 10.f);
+            ++count;
+        }
+        if (!r.eof() || count != nx)
+            throw Error(path + ": Si3D bathymetry line " + std::to_string(lineNo) + ": expected " +
+                        std::to_string(nx) + " integer depths (dm) after the row index, found " +
+                        std::to_string(count) + (r.eof() ? "" : " and a non-integer"));
+        ++ny;
+    }
+    if (ny < 2) throw Error(path + ": Si3D bathymetry: fewer than 2 rows");
+    if (jmx > 0 && jmx != ny)
+        throw Error(path + ": Si3D bathymetry: the title says jmx = " + std::to_string(jmx) +
+                    " rows, the file has " + std::to_string(ny));
+    return rows;
+}
+
+}  // namespace
+
+BathymetrySign parseBathymetrySign(const std::string &text) {
+    const std::string t = lower(trimQuotes(text));
+    if (t.empty() || t == "auto") return BathymetrySign::Auto;
+    if (t == "depth") return BathymetrySign::Depth;
+    if (t == "elevation") return BathymetrySign::Elevation;
+    throw Error("--bathymetry-sign '" + text + "': expected depth, elevation or auto");
+}
+
+const char *bathymetrySignName(BathymetrySign s) {
+    switch (s) {
+        case BathymetrySign::Depth:
+            return "depth";
+        case BathymetrySign::Elevation:
+            return "elevation";
+        default:
+            return "auto";
+    }
+}
+
+BathymetryConventions makeBathymetryConventions(const std::string &sign,
+                                                const std::string &landValue, double datumOffset,
+                                                const std::string &georef) {
+    BathymetryConventions c;
+    c.sign = parseBathymetrySign(sign);
+    const std::string lv = trimQuotes(landValue);
+    if (!lv.empty()) {
+        char *endp = nullptr;
+        c.landValue = std::strtod(lv.c_str(), &endp);
+        if (*endp || !std::isfinite(c.landValue))
+            throw Error("--land-value '" + landValue + "': expected a number, e.g. 0");
+        c.hasLandValue = true;
+    }
+    if (!std::isfinite(datumOffset))
+        throw Error("--datum-offset: expected a finite number of metres");
+    c.datumOffset = datumOffset;
+    if (!georef.empty()) parseGeoref(georef);  // fail early, naming the option
+    c.georef = georef;
+    return c;
+}
+
+BathymetryRaster readBathymetryRaster(const std::string &path, const LakeFrame &frame,
+                                      const BathymetryConventions &conv) {
     registerGdal();
     QuietGdal quiet;
+    BathymetryRaster out;
     VSIStatBufL st;
     if (VSIStatL(path.c_str(), &st) != 0) throw Error(path + ": bathymetry file not found");
-    DatasetPtr ds(static_cast<GDALDataset *>(
-        GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
-    if (!ds)
-        throw Error(path +
-                    ": cannot open as a bathymetry raster (expected a GeoTIFF or "
-                    "ESRI ASCII grid)" +
-                    QuietGdal::lastError());
-    if (ds->GetRasterCount() < 1) throw Error(path + ": the raster has no band");
-    double gt[6];
-    if (ds->GetGeoTransform(gt) != CE_None)
-        throw Error(path + ": the raster has no georeferencing (geotransform)");
-    if (gt[2] != 0.0 || gt[4] != 0.0)
-        throw Error(path +
-                    ": rotated rasters are not supported; warp it north-up first "
-                    "(gdalwarp)");
-    const OGRSpatialReference *rs = ds->GetSpatialRef();
-    auto dst = frameCrs(frame, path);
-    if (rs && dst && !rs->IsSame(dst.get()))
-        throw Error(path + ": the raster's CRS (" + crsName(*rs) + ") differs from the grid's (" +
-                    crsName(*dst) + "); reproject it first, e.g. gdalwarp -t_srs EPSG:<grid>");
-    GDALRasterBand *band = ds->GetRasterBand(1);
-    const int nx = ds->GetRasterXSize(), ny = ds->GetRasterYSize();
-    if (nx < 2 || ny < 2) throw Error(path + ": the raster needs at least 2 x 2 cells");
-    std::vector<float> rows(std::size_t(nx) * ny);
-    if (band->RasterIO(GF_Read, 0, 0, nx, ny, rows.data(), nx, ny, GDT_Float32, 0, 0) != CE_None)
-        throw Error(path + ": reading band 1 failed" + QuietGdal::lastError());
-    int hasNoData = 0;
-    const double noData = band->GetNoDataValue(&hasNoData);
+    const bool hasGeoref = !conv.georef.empty();
+    const Georef georef = hasGeoref ? parseGeoref(conv.georef) : Georef{};
 
-    Bathymetry b;
+    // 1. Values as stored, north row first, with the source's geotransform and CRS.
+    int nx = 0, ny = 0;
+    std::vector<float> rows;
+    double gt[6] = {0, 1, 0, 0, 0, 1};
+    bool haveGt = false;
+    std::unique_ptr<OGRSpatialReference> src;
+    int hasNoData = 0;
+    double noData = 0.0;
+    if (looksLikeSi3d(path)) {
+        rows = readSi3d(path, nx, ny);
+        out.notes.push_back("Si3D ASCII bathymetry: " + std::to_string(nx) + " x " +
+                            std::to_string(ny) + " cells, decimetres -> metres, -99 = land");
+    } else {
+        DatasetPtr ds(static_cast<GDALDataset *>(GDALOpenEx(
+            path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+        if (!ds)
+            throw Error(path +
+                        ": cannot open as a bathymetry raster (expected a GeoTIFF, ESRI ASCII "
+                        "grid, any GDAL raster, or a Si3D bathymetry file)" +
+                        QuietGdal::lastError());
+        if (ds->GetRasterCount() < 1) throw Error(path + ": the raster has no band");
+        nx = ds->GetRasterXSize();
+        ny = ds->GetRasterYSize();
+        if (nx < 2 || ny < 2) throw Error(path + ": the raster needs at least 2 x 2 cells");
+        haveGt = ds->GetGeoTransform(gt) == CE_None;
+        if (const OGRSpatialReference *rs = ds->GetSpatialRef()) src.reset(rs->Clone());
+        GDALRasterBand *band = ds->GetRasterBand(1);
+        rows.resize(std::size_t(nx) * ny);
+        if (band->RasterIO(GF_Read, 0, 0, nx, ny, rows.data(), nx, ny, GDT_Float32, 0, 0) !=
+            CE_None)
+            throw Error(path + ": reading band 1 failed" + QuietGdal::lastError());
+        noData = band->GetNoDataValue(&hasNoData);
+    }
+    if (nx < 2 || ny < 2) throw Error(path + ": the raster needs at least 2 x 2 cells");
+    if (hasGeoref) {
+        gt[0] = georef.xmin;
+        gt[1] = georef.cell;
+        gt[2] = 0;
+        gt[3] = georef.ymin + ny * georef.cell;
+        gt[4] = 0;
+        gt[5] = -georef.cell;
+        haveGt = true;
+        src.reset();
+        if (!georef.crs.empty()) {
+            src = std::make_unique<OGRSpatialReference>();
+            if (src->SetFromUserInput(georef.crs.c_str()) != OGRERR_NONE)
+                throw Error("--georef: cannot parse the CRS '" + georef.crs + "'" +
+                            QuietGdal::lastError());
+        }
+        out.notes.push_back("georeference from --georef: south-west corner (" + num(georef.xmin) +
+                            ", " + num(georef.ymin) + "), cells of " + num(georef.cell) +
+                            (georef.crs.empty() ? ", the grid's CRS" : ", " + georef.crs));
+    }
+    if (!haveGt)
+        throw Error(path +
+                    ": the raster has no georeferencing (geotransform); give it with --georef "
+                    "[CRS,]XMIN,YMIN,CELL (south-west corner and cell size)");
+    if (src) src->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+
+    // 2. Nodata and the land value -> NaN.
+    std::size_t land = 0, valid = 0;
+    for (float &v : rows) {
+        if (!std::isfinite(v) ||
+            (hasNoData &&
+             (double(v) == noData || std::abs(double(v) - noData) <= 1e-6 * std::abs(noData)))) {
+            v = std::nanf("");
+        } else if (conv.hasLandValue && std::abs(double(v) - conv.landValue) <=
+                                            1e-6 * std::max(1.0, std::abs(conv.landValue))) {
+            v = std::nanf("");
+            ++land;
+        } else {
+            ++valid;
+        }
+    }
+    if (conv.hasLandValue)
+        out.notes.push_back("land value " + num(conv.landValue) + ": " + std::to_string(land) +
+                            " cells taken as land");
+    if (valid == 0) throw Error(path + ": every cell of band 1 is nodata or land");
+
+    // 3. Into the grid's CRS: reproject (GDAL warper) when the CRSs differ or the raster
+    // is rotated.
+    auto dst = frameCrs(frame, path);
+    if (src && !dst && src->IsGeographic())
+        throw Error(path + ": the raster is in geographic coordinates (" + crsName(*src) +
+                    ") but the grid has no CRS to project it to; give the grid a CRS or the "
+                    "raster in the grid's coordinates");
+    const bool reproject = src && dst && !src->IsSame(dst.get());
+    const bool rotated = gt[2] != 0.0 || gt[4] != 0.0;
+    DatasetPtr work = memRaster(nx, ny, rows, path);
+    work->SetGeoTransform(gt);
+    if (src) work->SetSpatialRef(src.get());
+    DatasetPtr warped;
+    if (reproject || rotated) {
+        char *srcWkt = nullptr, *dstWkt = nullptr;
+        if (src) src->exportToWkt(&srcWkt);
+        if (reproject) dst->exportToWkt(&dstWkt);
+        GDALWarpOptions *wo = GDALCreateWarpOptions();
+        wo->nBandCount = 1;
+        wo->panSrcBands = static_cast<int *>(CPLMalloc(sizeof(int)));
+        wo->panDstBands = static_cast<int *>(CPLMalloc(sizeof(int)));
+        wo->panSrcBands[0] = wo->panDstBands[0] = 1;
+        wo->padfSrcNoDataReal = static_cast<double *>(CPLMalloc(sizeof(double)));
+        wo->padfDstNoDataReal = static_cast<double *>(CPLMalloc(sizeof(double)));
+        wo->padfSrcNoDataReal[0] = wo->padfDstNoDataReal[0] = std::nan("");
+        wo->papszWarpOptions = CSLSetNameValue(wo->papszWarpOptions, "INIT_DEST", "NO_DATA");
+        GDALDatasetH v = GDALAutoCreateWarpedVRT(GDALDataset::ToHandle(work.get()), srcWkt,
+                                                 dstWkt ? dstWkt : srcWkt, GRA_Bilinear, 0.125, wo);
+        GDALDestroyWarpOptions(wo);
+        CPLFree(srcWkt);
+        CPLFree(dstWkt);
+        if (!v)
+            throw Error(path + ": cannot reproject the raster from " +
+                        (src ? crsName(*src) : std::string("its CRS")) + " to the grid's CRS " +
+                        (dst ? crsName(*dst) : std::string("(none)")) + QuietGdal::lastError());
+        warped.reset(GDALDataset::FromHandle(v));
+        nx = warped->GetRasterXSize();
+        ny = warped->GetRasterYSize();
+        warped->GetGeoTransform(gt);
+        rows.assign(std::size_t(nx) * ny, 0.f);
+        if (warped->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, nx, ny, rows.data(), nx, ny,
+                                               GDT_Float32, 0, 0) != CE_None)
+            throw Error(path + ": reprojecting the raster failed" + QuietGdal::lastError());
+        if (nx < 2 || ny < 2)
+            throw Error(path + ": the reprojected raster has fewer than 2 x 2 cells");
+        out.notes.push_back(std::string(reproject ? "reprojected from " + crsName(*src) +
+                                                        " to the grid's CRS " + crsName(*dst)
+                                                  : "rotated raster warped north-up") +
+                            " (GDAL warper, bilinear): " + std::to_string(nx) + " x " +
+                            std::to_string(ny) + " cells of " + num(std::abs(gt[1])) + " x " +
+                            num(std::abs(gt[5])));
+    }
+
+    // 4. Cell centres in the lake frame; rows flipped so that j grows northward.
+    Bathymetry &b = out.values;
     b.nx = nx;
     b.ny = ny;
     b.dx = std::abs(gt[1]);
     b.dy = std::abs(gt[5]);
-    // Cell centres; rows are flipped so that j grows northward.
     const double xc0 = gt[0] + 0.5 * gt[1];
     const double yTop = gt[3] + 0.5 * gt[5], yBottom = gt[3] + (ny - 0.5) * gt[5];
     const bool northUp = gt[5] < 0.0;
     b.x0 = (gt[1] > 0 ? xc0 : gt[0] + (nx - 0.5) * gt[1]) - frame.originX;
     b.y0 = (northUp ? yBottom : yTop) - frame.originY;
     b.depth.resize(rows.size());
-    bool anyPositive = false, anyValid = false;
+    bool anyValid = false;
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
             const int srcRow = northUp ? ny - 1 - j : j;
             const int srcCol = gt[1] > 0 ? i : nx - 1 - i;
             float v = rows[std::size_t(srcRow) * nx + srcCol];
-            if (!std::isfinite(v) ||
-                (hasNoData &&
-                 (double(v) == noData || std::abs(double(v) - noData) <= 1e-6 * std::abs(noData))))
-                v = std::nanf("");
-            if (std::isfinite(v)) {
-                anyValid = true;
-                anyPositive = anyPositive || v > 0.f;
-            }
+            if (!std::isfinite(v)) v = std::nanf("");
+            anyValid = anyValid || std::isfinite(v);
             b.depth[std::size_t(j) * nx + i] = v;
         }
     if (!anyValid) throw Error(path + ": every cell of band 1 is nodata");
-    if (!anyPositive)
-        for (float &v : b.depth) v = -v;  // elevations (<= 0 under water) -> depths
-    return b;
+    return out;
+}
+
+void applyBathymetryConventions(Bathymetry &b, const BathymetryConventions &conv,
+                                const Shoreline *lake, std::vector<std::string> &notes,
+                                const std::string &path) {
+    if (!std::isfinite(conv.datumOffset))
+        throw Error("--datum-offset: expected a number of metres, found " +
+                    std::to_string(conv.datumOffset));
+    bool negate = conv.sign == BathymetrySign::Elevation;
+    if (conv.sign == BathymetrySign::Auto) {
+        std::size_t pos = 0, neg = 0;
+        for (int j = 0; j < b.ny; ++j)
+            for (int i = 0; i < b.nx; ++i) {
+                const float v = b.at(i, j);
+                if (!std::isfinite(v) || v == 0.f) continue;
+                if (lake && !containsPoint(*lake, {b.x0 + i * b.dx, b.y0 + j * b.dy})) continue;
+                (v > 0 ? pos : neg) += 1;
+            }
+        if (pos + neg == 0 && lake)  // no raster cell centre inside the lake: use them all
+            for (float v : b.depth)
+                if (std::isfinite(v) && v != 0.f) (v > 0 ? pos : neg) += 1;
+        if (pos + neg == 0)
+            throw Error(path +
+                        ": --bathymetry-sign auto: no non-zero value to tell depths from "
+                        "elevations; give --bathymetry-sign depth|elevation");
+        negate = neg > pos;
+        notes.push_back(std::string("sign: ") + (negate ? "elevation" : "depth") + " (auto: " +
+                        std::to_string(negate ? neg : pos) + " of " + std::to_string(pos + neg) +
+                        " non-zero values " + (lake ? "inside the lake" : "of the raster") +
+                        " are " + (negate ? "negative" : "positive") + ")");
+    } else {
+        notes.push_back(std::string("sign: ") + bathymetrySignName(conv.sign) +
+                        (negate ? " (negated to depths)" : " (positive down, as given)"));
+    }
+    const float offset = float(conv.datumOffset);
+    for (float &v : b.depth)
+        if (std::isfinite(v)) v = (negate ? -v : v) + offset;
+    if (conv.datumOffset != 0.0)
+        notes.push_back("datum offset " + num(conv.datumOffset) +
+                        " m added (water surface above the raster's datum)");
+}
+
+Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame,
+                          const BathymetryConventions &conventions,
+                          std::vector<std::string> *notes) {
+    BathymetryRaster r = readBathymetryRaster(path, frame, conventions);
+    applyBathymetryConventions(r.values, conventions, nullptr, r.notes, path);
+    if (notes) *notes = r.notes;
+    return std::move(r.values);
 }
 
 }  // namespace lakecast

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "geometry/bathymetry.h"
 #include "geometry/shoreline.h"
@@ -26,10 +27,60 @@ struct LakeFrame {
 Shoreline readShoreline(const std::string &path, const std::string &feature,
                         const LakeFrame &frame);
 
-/// Reads a depth raster (GeoTIFF, ESRI ASCII grid, anything GDAL reads), band 1, nodata
-/// honoured (NaN). Positive down; a raster whose valid values are all <= 0 is taken as
-/// elevation below the water surface and negated. North-up rasters only; its CRS must
-/// match frame.crsWkt (if both are known). Cell centres are moved to the lake frame.
-Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame);
+/// How the values of a bathymetry raster are to be read (products differ).
+enum class BathymetrySign {
+    Auto,       // from the sign of the majority of valid values inside the lake
+    Depth,      // positive down (depth below the datum)
+    Elevation,  // positive up (negative below the datum): negated
+};
+
+struct BathymetryConventions {
+    BathymetrySign sign = BathymetrySign::Auto;
+    bool hasLandValue = false;  // landValue marks land (e.g. 0) besides any nodata tag
+    double landValue = 0.0;
+    /// Height of the water surface above the raster's vertical datum, metres: added to the
+    /// depth below the datum (e.g. 1897 for a lake surface 1897 m above sea level and a
+    /// raster of elevations above sea level).
+    double datumOffset = 0.0;
+    /// Georeference for a raster that has none (or overrides the one it has):
+    /// "[CRS,]XMIN,YMIN,CELL" -- the south-west corner of the raster's extent and the
+    /// (square) cell size in CRS units; without CRS the grid's CRS is assumed.
+    std::string georef;
+};
+
+/// Parses --bathymetry-sign: "auto", "depth" or "elevation"; throws lakecast::Error.
+BathymetrySign parseBathymetrySign(const std::string &text);
+const char *bathymetrySignName(BathymetrySign sign);
+/// Conventions from the option texts (--bathymetry-sign, --land-value "" = none,
+/// --datum-offset, --georef); throws lakecast::Error naming the option.
+BathymetryConventions makeBathymetryConventions(const std::string &sign,
+                                                const std::string &landValue, double datumOffset,
+                                                const std::string &georef);
+
+/// A raster read into the lake frame, its values as stored (no sign or datum applied).
+struct BathymetryRaster {
+    Bathymetry values;               // land / nodata = NaN
+    std::vector<std::string> notes;  // what was done: format, units, land value, reprojection
+};
+
+/// Reads band 1 of a depth raster (GeoTIFF, ESRI ASCII grid, anything GDAL reads, or a Si3D
+/// ASCII bathymetry file, decimetres with -99 = land), nodata and conventions.landValue
+/// honoured (NaN), and moves it to the lake frame: a raster in another CRS than the grid's
+/// is reprojected in-process (GDAL warper, bilinear, about the source's resolution); a
+/// raster without CRS is taken to be in the grid's. Rotated rasters are warped north-up.
+BathymetryRaster readBathymetryRaster(const std::string &path, const LakeFrame &frame,
+                                      const BathymetryConventions &conventions = {});
+
+/// Turns stored values into depths below the water surface, positive down: sign (auto:
+/// majority of the finite values inside `lake`, or of all values when lake is null), then
+/// + datumOffset. Appends what was applied to notes.
+void applyBathymetryConventions(Bathymetry &b, const BathymetryConventions &conventions,
+                                const Shoreline *lake, std::vector<std::string> &notes,
+                                const std::string &path);
+
+/// readBathymetryRaster + applyBathymetryConventions over the whole raster.
+Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame,
+                          const BathymetryConventions &conventions = {},
+                          std::vector<std::string> *notes = nullptr);
 
 }  // namespace lakecast

@@ -37,6 +37,20 @@ Shoreline shorelineFromGrid(const GridGeometry &g, int smoothing) {
     return outlineMask(m, smoothing);
 }
 
+Shoreline shorelineFromBathymetry(const Bathymetry &b, int smoothing) {
+    CellMask m;
+    m.nx = b.nx;
+    m.ny = b.ny;
+    m.x0 = b.x0;
+    m.y0 = b.y0;
+    m.dx = b.dx;
+    m.dy = b.dy;
+    m.water.assign(std::size_t(b.nx) * b.ny, 0);
+    for (std::size_t c = 0; c < m.water.size() && c < b.depth.size(); ++c)
+        m.water[c] = std::isfinite(b.depth[c]) ? 1 : 0;
+    return outlineMask(m, smoothing);
+}
+
 namespace {
 
 /// Every shoreline vertex must lie on the grid (with one cell of slack): a shoreline from
@@ -71,9 +85,19 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
     LakeShell out;
     const LakeFrame frame{grid.crsWkt, grid.originX, grid.originY};
 
-    // Bathymetry: a raster, or the grid's own depth.
+    const BathymetryConventions &conv = options.conventions;
+    const bool conventionsGiven = conv.sign != BathymetrySign::Auto || conv.hasLandValue ||
+                                  conv.datumOffset != 0.0 || !conv.georef.empty();
+    if (options.bathymetryPath.empty() && conventionsGiven)
+        throw Error(
+            "--bathymetry-sign / --land-value / --datum-offset / --georef describe a raster: "
+            "they need --bathymetry FILE");
+
+    // Bathymetry: a raster (values as stored for now), or the grid's own depth.
     if (!options.bathymetryPath.empty()) {
-        out.bathymetry = readBathymetry(options.bathymetryPath, frame);
+        BathymetryRaster r = readBathymetryRaster(options.bathymetryPath, frame, conv);
+        out.bathymetry = std::move(r.values);
+        out.bathymetryNotes = std::move(r.notes);
         out.bathymetrySource = options.bathymetryPath;
     } else {
         out.bathymetry = bathymetryFromGrid(grid);
@@ -86,16 +110,32 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
                 "--bathymetry FILE");
     }
 
-    // Shoreline: a file, or the outline of the water columns.
+    // Shoreline: a file, the outline of the grid's water columns, or -- when the grid has
+    // no land at all -- the outline of the raster's valid cells.
+    bool gridHasLand = false;
+    for (std::size_t c = 0; c < grid.columnCount(); ++c)
+        gridHasLand = gridHasLand || c >= grid.depth.size() || !std::isfinite(grid.depth[c]);
     if (!options.shorelinePath.empty()) {
         out.shoreline = readShoreline(options.shorelinePath, options.feature, frame);
         out.shorelineSource = options.shorelinePath;
         checkInsideGrid(out.shoreline, grid, options.shorelinePath);
     } else {
         if (!options.feature.empty()) throw Error("--feature needs --shoreline FILE");
-        out.shoreline = shorelineFromGrid(grid, options.smoothing);
-        out.shorelineSource = "water mask of the grid";
+        if (!options.bathymetryPath.empty() && !gridHasLand) {
+            out.shoreline = shorelineFromBathymetry(out.bathymetry, options.smoothing);
+            out.shorelineSource = "valid cells of " + options.bathymetryPath;
+            if (out.shoreline.polygons.empty())
+                throw Error(options.bathymetryPath +
+                            ": the raster's valid cells form no lake outline; give --shoreline");
+            checkInsideGrid(out.shoreline, grid, out.shorelineSource);
+        } else {
+            out.shoreline = shorelineFromGrid(grid, options.smoothing);
+            out.shorelineSource = "water mask of the grid";
+        }
     }
+    if (!options.bathymetryPath.empty())
+        applyBathymetryConventions(out.bathymetry, conv, &out.shoreline, out.bathymetryNotes,
+                                   options.bathymetryPath);
 
     ShellOptions so;
     so.exaggeration =

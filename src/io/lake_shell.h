@@ -2,22 +2,25 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "geometry/bathymetry.h"
 #include "geometry/shell_builder.h"
 #include "geometry/shell_mesh.h"
 #include "geometry/shoreline.h"
 #include "render/volume_grid.h"
+#include "src/io/gis.h"
 
 namespace lakecast {
 
 struct LakeShellOptions {
-    std::string shorelinePath;   // empty: outline of the grid's water mask
-    std::string feature;         // "key=value" attribute filter for the shoreline file
-    std::string bathymetryPath;  // empty: the grid's depth (GridGeometry::depth)
-    float exaggeration = 0.f;    // 0 = automaticExaggeration(grid)
-    double maxEdge = 0.0;        // metres; 0 = one cell's size, sqrt(dx * dy)
-    int smoothing = 3;           // Chaikin rounds for the water-mask outline
+    std::string shorelinePath;          // empty: outline of the grid's water mask
+    std::string feature;                // "key=value" attribute filter for the shoreline file
+    std::string bathymetryPath;         // empty: the grid's depth (GridGeometry::depth)
+    BathymetryConventions conventions;  // how the raster's values are read (sign, land, datum)
+    float exaggeration = 0.f;           // 0 = automaticExaggeration(grid)
+    double maxEdge = 0.0;               // metres; 0 = one cell's size, sqrt(dx * dy)
+    int smoothing = 3;                  // Chaikin rounds for the water-mask outline
 };
 
 struct LakeShell {
@@ -27,6 +30,9 @@ struct LakeShell {
     ShellReport report;
     std::string shorelineSource;  // the file, or "water mask of the grid"
     std::string bathymetrySource;
+    /// What was applied to the raster (format, georeference, land value, reprojection,
+    /// sign, datum offset) and where the shoreline came from, for the report.
+    std::vector<std::string> bathymetryNotes;
 };
 
 /// The grid's depth as a Bathymetry raster (same cell centres, NaN on land).
@@ -34,8 +40,13 @@ Bathymetry bathymetryFromGrid(const GridGeometry &grid);
 /// The outline of the grid's water columns (finite depth), smoothed; islands as holes.
 Shoreline shorelineFromGrid(const GridGeometry &grid, int smoothing = 3);
 
-/// Reads / derives the shoreline and bathymetry, builds and certifies the shell with the
-/// edge length tied to the grid spacing. Throws lakecast::Error for bad input (a shoreline
+/// The outline of a raster's valid (finite) samples, smoothed; islands as holes.
+Shoreline shorelineFromBathymetry(const Bathymetry &b, int smoothing = 3);
+
+/// Reads / derives the shoreline and bathymetry (without a shoreline file, a grid whose
+/// every column is water takes the outline of the raster's valid cells), applies the
+/// raster's conventions (auto sign judged inside the shoreline), builds and certifies the shell
+/// with the edge length tied to the grid spacing. Throws lakecast::Error for bad input (a shoreline
 /// outside the grid, a CRS that cannot be transformed, ...).
 LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions &options);
 
