@@ -359,3 +359,141 @@ TEST_CASE("lakecast shell reports the applied conventions (stderr and JSON)", "[
     CHECK(bad.status == 2);
     CHECK_THAT(bad.out, Catch::Contains("--bathymetry-sign 'up': expected depth, elevation"));
 }
+
+namespace {
+
+/// Skips (WARN + return) a realdata test whose folder is absent; fails instead when
+/// LAKECAST_REALDATA is set (CI with the data must not skip silently).
+#define LAKECAST_NEED_REALDATA(dir, sub)                                            \
+    const std::string dir = realdataDir().empty() ? "" : realdataDir() + "/" + sub; \
+    if (dir.empty() || !std::filesystem::is_directory(dir)) {                       \
+        if (std::getenv("LAKECAST_REALDATA"))                                       \
+            FAIL("LAKECAST_REALDATA is set but realdata/" << sub << " is absent");  \
+        WARN("skipped: realdata/" << sub << " not present");                        \
+        return;                                                                     \
+    }
+
+/// Georeference of the Si3D Lake Tahoe grid, matched to the Natural Earth outline (the
+/// centres of the two outlines' bounding boxes agree); the README gives the same.
+constexpr const char *kTahoeGeoref = "EPSG:32610,745750,4314940,100";
+
+/// A coarse UTM 10N box grid over Lake Tahoe (1 km cells, no depth: all water).
+std::string writeTahoeGrid(const TempDir &dir) {
+    const std::string nc = dir.file("tahoe_box.nc");
+    NcOut f(nc);
+    const int nx = 22, ny = 37;
+    const int dt = f.dim("time", 1), dk = f.dim("z", 3), dy = f.dim("y", ny), dx = f.dim("x", nx);
+    const int vt = f.var("time", NC_DOUBLE, {dt});
+    f.text(vt, "units", "days since 2020-07-01 00:00:00");
+    const int vk = f.var("z", NC_DOUBLE, {dk});
+    f.text(vk, "standard_name", "depth");
+    f.text(vk, "positive", "down");
+    f.text(vk, "units", "m");
+    const int vy = f.var("y", NC_DOUBLE, {dy});
+    f.text(vy, "standard_name", "projection_y_coordinate");
+    f.text(vy, "units", "m");
+    const int vx = f.var("x", NC_DOUBLE, {dx});
+    f.text(vx, "standard_name", "projection_x_coordinate");
+    f.text(vx, "units", "m");
+    const int vcrs = f.var("crs", NC_INT, {});
+    f.text(vcrs, "epsg_code", "EPSG:32610");
+    const int vf = f.var("temp", NC_FLOAT, {dt, dk, dy, dx});
+    f.text(vf, "units", "degC");
+    f.text(vf, "grid_mapping", "crs");
+    f.endDef();
+    f.put(vt, {0.0});
+    f.put(vk, {10.0, 100.0, 400.0});
+    std::vector<double> ys(ny), xs(nx), data(std::size_t(3) * nx * ny);
+    for (int j = 0; j < ny; ++j) ys[j] = 4314500.0 + 1000.0 * j;
+    for (int i = 0; i < nx; ++i) xs[i] = 745500.0 + 1000.0 * i;
+    for (std::size_t n = 0; n < data.size(); ++n)
+        data[n] = 5.0 + 12.0 * std::exp(-double(n / (nx * ny)) * 2.0) + double(n % nx) / nx;
+    f.put(vy, ys);
+    f.put(vx, xs);
+    f.put(vf, data);
+    f.close();
+    return nc;
+}
+
+}  // namespace
+
+TEST_CASE("Lake Tahoe: the Si3D grid becomes a lake, paired with Natural Earth (needs realdata)",
+          "[io][gis][realdata]") {
+    LAKECAST_NEED_REALDATA(tahoeDir, "lake-tahoe-bathymetry");
+    TempDir dir("gis_tahoe");
+    const Dataset ds = Dataset::open(writeTahoeGrid(dir));
+    LakeShellOptions o;
+    o.bathymetryPath = tahoeDir + "/h";
+    o.conventions = makeBathymetryConventions("auto", "", 0.0, kTahoeGeoref);
+    // Without the georeference: one message naming the option.
+    {
+        LakeShellOptions bare;
+        bare.bathymetryPath = o.bathymetryPath;
+        CHECK_THROWS_WITH(buildLakeShellForGrid(ds.grid(), bare),
+                          Catch::Contains("no georeferencing") && Catch::Contains("--georef"));
+    }
+    const LakeShell mask = buildLakeShellForGrid(ds.grid(), o);
+    INFO(joined(mask.bathymetryNotes));
+    CHECK(mask.report.certified);
+    CHECK(mask.shorelineSource.find("valid cells of") == 0);
+    CHECK(hasNote(mask.bathymetryNotes, "Si3D ASCII bathymetry: 203 x 348 cells"));
+    CHECK(hasNote(mask.bathymetryNotes, "sign: depth (auto"));
+    CHECK(mask.bathymetry.maxDepth() == Approx(502.4).margin(0.01));  // 5024 dm
+    // 49 717 water cells of 1 ha: ~497 km2 (the outline is smoothed, so a little less).
+    CHECK(waterArea(mask.shoreline) == Approx(497e6).epsilon(0.03));
+
+    LAKECAST_NEED_REALDATA(neDir, "natural-earth-lakes");
+    o.shorelinePath = neDir + "/ne_10m_lakes.json";
+    o.feature = "name=Lake Tahoe";
+    const LakeShell ne = buildLakeShellForGrid(ds.grid(), o);
+    CHECK(ne.report.certified);
+    // The two outlines describe the same lake: similar area, the same centre (< 1 km).
+    CHECK(waterArea(ne.shoreline) == Approx(waterArea(mask.shoreline)).epsilon(0.12));
+    glm::dvec2 lo1, hi1, lo2, hi2;
+    mask.shoreline.bounds(lo1, hi1);
+    ne.shoreline.bounds(lo2, hi2);
+    CHECK(glm::length(0.5 * (lo1 + hi1) - 0.5 * (lo2 + hi2)) < 1000.0);
+    // Inside the Natural Earth outline the Si3D bed is deep water almost everywhere.
+    CHECK(ne.bathymetry.sample(0.5 * (lo2.x + hi2.x), 0.5 * (lo2.y + hi2.y)) > 300.f);
+}
+
+TEST_CASE("every realdata file renders or fails naming what is unsupported (needs realdata)",
+          "[io][gis][realdata][cli]") {
+    LAKECAST_NEED_REALDATA(root, "");
+    TempDir dir("gis_realdata");
+    const std::string png = dir.file("r.png");
+    const std::string small = " --width 96 --height 72 -o " + png;
+    SECTION("ROMS Nordic-4km: curvilinear lon/lat, packed shorts, mask_rho") {
+        const std::string nc = root + "/roms-nordic4km-sigma/Nordic_subset.nc";
+        if (!std::filesystem::exists(nc)) return;
+        const auto r = test::runLakecast("render --data " + nc + small);
+        INFO(r.out);
+        CHECK(r.status == 0);
+        CHECK_THAT(r.out, Catch::Contains("certified closed"));
+        CHECK(std::filesystem::file_size(png) > 1000);
+    }
+    SECTION("Lake Tahoe Si3D + Natural Earth") {
+        const std::string h = root + "/lake-tahoe-bathymetry/h";
+        const std::string ne = root + "/natural-earth-lakes/ne_10m_lakes.json";
+        if (!std::filesystem::exists(h) || !std::filesystem::exists(ne)) return;
+        const auto r = test::runLakecast("render --data " + writeTahoeGrid(dir) + " --bathymetry " +
+                                         h + " --georef " + kTahoeGeoref + " --shoreline " + ne +
+                                         " --feature 'name=Lake Tahoe'" + small);
+        INFO(r.out);
+        CHECK(r.status == 0);
+        CHECK_THAT(r.out, Catch::Contains("Si3D ASCII bathymetry"));
+        CHECK_THAT(r.out, Catch::Contains("certified closed"));
+    }
+    SECTION("FVCOM and SCHISM unstructured meshes: refused, naming the mesh") {
+        for (const char *f : {"/fvcom-leofs-lake-erie/test_leofs_fvcom.nc",
+                              "/schism-baydelta-carquinez/salinity_1.nc"}) {
+            const std::string nc = root + f;
+            if (!std::filesystem::exists(nc)) continue;
+            const auto r = test::runLakecast("render --data " + nc + small);
+            INFO(r.out);
+            CHECK(r.status == 2);
+            CHECK_THAT(r.out, Catch::Contains(nc) && Catch::Contains("unstructured"));
+            CHECK(!std::filesystem::exists(png));
+        }
+    }
+}
