@@ -3,11 +3,13 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <glm/geometric.hpp>
 #include <string>
 #include <vector>
 
@@ -364,13 +366,13 @@ namespace {
 
 /// Skips (WARN + return) a realdata test whose folder is absent; fails instead when
 /// LAKECAST_REALDATA is set (CI with the data must not skip silently).
-#define LAKECAST_NEED_REALDATA(dir, sub)                                            \
-    const std::string dir = realdataDir().empty() ? "" : realdataDir() + "/" + sub; \
-    if (dir.empty() || !std::filesystem::is_directory(dir)) {                       \
-        if (std::getenv("LAKECAST_REALDATA"))                                       \
-            FAIL("LAKECAST_REALDATA is set but realdata/" << sub << " is absent");  \
-        WARN("skipped: realdata/" << sub << " not present");                        \
-        return;                                                                     \
+#define LAKECAST_NEED_REALDATA(dir, sub)                                           \
+    const std::string dir = !*sub ? realdataDir() : realdataDir() + "/" + sub;     \
+    if (realdataDir().empty() || !std::filesystem::is_directory(dir)) {            \
+        if (std::getenv("LAKECAST_REALDATA"))                                      \
+            FAIL("LAKECAST_REALDATA is set but realdata/" << sub << " is absent"); \
+        WARN("skipped: realdata/" << sub << " not present");                       \
+        return;                                                                    \
     }
 
 /// Georeference of the Si3D Lake Tahoe grid, matched to the Natural Earth outline (the
@@ -492,7 +494,10 @@ TEST_CASE("every realdata file renders or fails naming what is unsupported (need
             const auto r = test::runLakecast("render --data " + nc + small);
             INFO(r.out);
             CHECK(r.status == 2);
-            CHECK_THAT(r.out, Catch::Contains(nc) && Catch::Contains("unstructured"));
+            // One message naming the file and why: no (time, layer, y, x) field, or the mesh.
+            CHECK_THAT(r.out, Catch::Contains(nc) && (Catch::Contains("unstructured") ||
+                                                      Catch::Contains("no 3D or 4D field")));
+            CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
             CHECK(!std::filesystem::exists(png));
         }
     }
