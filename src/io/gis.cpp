@@ -586,11 +586,19 @@ void applyBathymetryConventions(Bathymetry &b, const BathymetryConventions &conv
     bool negate = conv.sign == BathymetrySign::Elevation;
     if (conv.sign == BathymetrySign::Auto) {
         std::size_t pos = 0, neg = 0;
-        for (int j = 0; j < b.ny; ++j)
-            for (int i = 0; i < b.nx; ++i) {
+        // A vote, so a regular subsample of at most ~250 000 cells is enough for big rasters.
+        const int stride =
+            std::max(1, int(std::ceil(std::sqrt(double(b.nx) * double(b.ny) / 250000.0))));
+        glm::dvec2 lo(0.0), hi(0.0);
+        if (lake) lake->bounds(lo, hi);
+        for (int j = 0; j < b.ny; j += stride)
+            for (int i = 0; i < b.nx; i += stride) {
                 const float v = b.at(i, j);
                 if (!std::isfinite(v) || v == 0.f) continue;
-                if (lake && !containsPoint(*lake, {b.x0 + i * b.dx, b.y0 + j * b.dy})) continue;
+                const glm::dvec2 q(b.x0 + i * b.dx, b.y0 + j * b.dy);
+                if (lake && (q.x < lo.x || q.x > hi.x || q.y < lo.y || q.y > hi.y ||
+                             !containsPoint(*lake, q)))
+                    continue;
                 (v > 0 ? pos : neg) += 1;
             }
         if (pos + neg == 0 && lake)  // no raster cell centre inside the lake: use them all
