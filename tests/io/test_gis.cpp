@@ -19,6 +19,7 @@
 #include "src/io/lake_shell.h"
 #include "tests/io/nc_fixture.h"
 #include "tests/support/cli.h"
+#include "tests/support/realdata.h"
 
 using namespace lakecast;
 using lakecast::test::NcOut;
@@ -371,7 +372,7 @@ namespace {
     if (realdataDir().empty() || !std::filesystem::is_directory(dir)) {            \
         if (std::getenv("LAKECAST_REALDATA"))                                      \
             FAIL("LAKECAST_REALDATA is set but realdata/" << sub << " is absent"); \
-        WARN("skipped: realdata/" << sub << " not present");                       \
+        WARN(test::kSkipMarker << " realdata/" << sub << " not present");          \
         return;                                                                    \
     }
 
