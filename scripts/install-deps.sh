@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs lakecast's build and run-time dependencies from Debian 12 packages.
 # Idempotent: does nothing when every package is already installed. Run as root.
+#   --slurm  also the packages of scripts/slurm/selftest.sh and the single-machine
+#            alternative (slurm-wlm, munge, GNU parallel); ctest does not need them.
 set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
@@ -10,6 +12,9 @@ PACKAGES=(
   libcli11-dev libtoml11-dev libfreetype-dev fonts-dejavu-core
   catch2 libbenchmark-dev ffmpeg
 )
+if [ "${1:-}" = "--slurm" ]; then
+  PACKAGES+=(slurm-wlm munge parallel)
+fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -18,6 +18,9 @@ target_link_libraries(lakecast_io
     PUBLIC  lakecast_render lakecast_geometry
     PRIVATE netCDF::netcdf GDAL::GDAL toml11::toml11 TBB::tbb CLI11::CLI11 lakecast_warnings)
 
+# lakecast_movie: time-series movies (frame times, camera paths, ffmpeg encoder, frame folders).
+add_subdirectory(movie)
+
 # The executable: one .cpp per subcommand.
 add_executable(lakecast
     main.cpp
@@ -29,6 +32,7 @@ add_executable(lakecast
     cmd_render.cpp
     cmd_demo.cpp
     cmd_bench.cpp
+    cmd_movie.cpp
 )
-target_link_libraries(lakecast PRIVATE lakecast_io lakecast_render lakecast_geometry
+target_link_libraries(lakecast PRIVATE lakecast_movie lakecast_io lakecast_render lakecast_geometry
     CLI11::CLI11 TBB::tbb lakecast_warnings)

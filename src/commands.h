@@ -15,5 +15,6 @@ void addTfCommand(CLI::App &app);         // cmd_tf.cpp
 void addRenderCommand(CLI::App &app);     // cmd_render.cpp
 void addDemoCommand(CLI::App &app);       // cmd_demo.cpp
 void addBenchCommand(CLI::App &app);      // cmd_bench.cpp
+void addMovieCommand(CLI::App &app);      // cmd_movie.cpp
 
 }  // namespace lakecast

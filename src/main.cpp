@@ -16,6 +16,7 @@ int main(int argc, char **argv) {
     lakecast::addHistogramCommand(app);
     lakecast::addTfCommand(app);
     lakecast::addRenderCommand(app);
+    lakecast::addMovieCommand(app);
     lakecast::addDemoCommand(app);
     lakecast::addBenchCommand(app);
     try {

@@ -35,6 +35,7 @@ struct ScenePipeline::Impl {
     std::unique_ptr<Volume> volume;
     Bounds3 lakeBounds;  // the shell's horizontal extent x the grid box's depth (render space)
     int timeStep = 0;
+    std::string frameLabel;  // set by setFrameValues; empty = the step's label
     std::unique_ptr<Font> font;
     std::vector<glm::vec3> bedTint;
 
@@ -171,6 +172,20 @@ void ScenePipeline::setTimeStep(int t) {
                     std::to_string(m.data.timeCount() - 1) + " of " + m.dataPath);
     m.volume->setValues(m.data.readStep(t));
     m.timeStep = t;
+    m.frameLabel.clear();
+}
+
+void ScenePipeline::setFrameValues(const std::vector<float> &values, const std::string &timeLabel) {
+    Impl &m = *m_impl;
+    if (values.size() != m.data.grid().voxelCount())
+        throw std::logic_error("ScenePipeline::setFrameValues: wrong number of values");
+    m.volume->setValues(values);
+    m.frameLabel = timeLabel;
+}
+
+std::string ScenePipeline::currentTimeLabel() const {
+    const Impl &m = *m_impl;
+    return m.frameLabel.empty() ? m.data.timeLabel(m.timeStep) : m.frameLabel;
 }
 
 int ScenePipeline::timeStep() const { return m_impl->timeStep; }
@@ -283,9 +298,9 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
 }
 
 Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const TransferFunction &tf,
-                                        RenderStats *stats) const {
+                                        RenderStats *stats, FrameCache *cache) const {
     const Prepared p = prepare(scene, tf);
-    return renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats);
+    return renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats, cache);
 }
 
 std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) const {
@@ -306,7 +321,7 @@ void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
     // Title and time stamp, top left on a translucent panel
     std::vector<std::pair<std::string, float>> lines;
     if (!scene.title.empty()) lines.emplace_back(scene.title, 22.f * scale);
-    if (scene.timestamp) lines.emplace_back(m.data.timeLabel(m.timeStep), 16.f * scale);
+    if (scene.timestamp) lines.emplace_back(currentTimeLabel(), 16.f * scale);
     if (!lines.empty()) {
         int w = 0, h = 0;
         for (const auto &[text, px] : lines) {
@@ -363,9 +378,10 @@ void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
     }
 }
 
-Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats) const {
+Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
+                                  FrameCache *cache) const {
     const TransferFunction tf = transferFunction(scene);
-    Framebuffer fb = renderVolume(scene, tf, stats);
+    Framebuffer fb = renderVolume(scene, tf, stats, cache);
     drawOverlays(fb, scene, tf);
     return fb;
 }
@@ -376,13 +392,13 @@ ImageMetadata ScenePipeline::metadata(const SceneConfig &scene, const RenderStat
     md.emplace_back("Software", "lakecast 0.1.0");
     std::ostringstream desc;
     desc << "lakecast " << scene.tf << " TF volume rendering of " << m.data.variable().name
-         << " from " << m.dataPath << ", time step " << m.timeStep << " ("
-         << m.data.timeLabel(m.timeStep) << ")";
+         << " from " << m.dataPath << ", time step " << m.timeStep << " (" << currentTimeLabel()
+         << ")";
     md.emplace_back("ImageDescription", desc.str());
     md.emplace_back("lakecast:scene", sceneToToml(scene));
     md.emplace_back("lakecast:data", m.dataPath);
     md.emplace_back("lakecast:variable", m.data.variable().name);
-    md.emplace_back("lakecast:time", m.data.timeLabel(m.timeStep));
+    md.emplace_back("lakecast:time", currentTimeLabel());
     md.emplace_back("lakecast:range",
                     std::to_string(m.tf.histogram.lo) + ":" + std::to_string(m.tf.histogram.hi));
     md.emplace_back("lakecast:exaggeration", std::to_string(m.exaggeration));

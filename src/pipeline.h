@@ -35,6 +35,12 @@ class ScenePipeline {
 
     /// Loads another time step (memory: one step). Throws lakecast::Error if out of range.
     void setTimeStep(int t);
+    /// Installs a field that is not one of the file's steps (a movie frame interpolated
+    /// between two steps: grid().voxelCount() floats, NaN blank) and the time stamp the
+    /// overlays and metadata show for it. timeStep() keeps the step last loaded.
+    void setFrameValues(const std::vector<float> &values, const std::string &timeLabel);
+    /// The time stamp of the installed field (the step's, or setFrameValues' label).
+    std::string currentTimeLabel() const;
     int timeStep() const;
     int timeCount() const;
     std::string timeLabel(int t) const;
@@ -52,13 +58,15 @@ class ScenePipeline {
     Camera camera(const SceneConfig &scene) const;
     /// Renders the volume (no overlays) with the scene's camera, render and surface
     /// settings; depthK < 0 takes the scene's (or the default ln 4 / H_max).
+    /// `cache` keeps the camera-fixed work across calls (see FrameCache; pixels unchanged).
     Framebuffer renderVolume(const SceneConfig &scene, const TransferFunction &tf,
-                             RenderStats *stats = nullptr) const;
+                             RenderStats *stats = nullptr, FrameCache *cache = nullptr) const;
     /// The ray, intervals, samples and colour of pixel (x, y) of renderVolume's image,
     /// as text (`lakecast render --trace-pixel X,Y`).
     std::string tracePixel(const SceneConfig &scene, int x, int y) const;
     /// renderVolume + overlays (colour bar, title, time stamp, scale bar).
-    Framebuffer render(const SceneConfig &scene, RenderStats *stats = nullptr) const;
+    Framebuffer render(const SceneConfig &scene, RenderStats *stats = nullptr,
+                       FrameCache *cache = nullptr) const;
     /// Metadata that says how an image was made (scene TOML, data, TF, version).
     ImageMetadata metadata(const SceneConfig &scene, const RenderStats *stats = nullptr) const;
 

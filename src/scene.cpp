@@ -303,6 +303,7 @@ SceneConfig loadSceneFile(const std::string &path, SceneConfig base) {
     }
     if (!root.is_table()) throw Error(path + ": expected a TOML table at the top level");
     for (const auto &[section, table] : root.as_table()) {
+        if (section == "movie") continue;  // read by 'lakecast movie' (src/movie/movie_settings.h)
         if (!table.is_table())
             throw Error(path + ": '" + section +
                         "' must be a [section]; valid sections: " + validSections());
@@ -311,6 +312,7 @@ SceneConfig loadSceneFile(const std::string &path, SceneConfig base) {
             throw Error(path + ": unknown section [" + section +
                         "]; valid sections: " + validSections());
         for (const auto &[key, value] : table.as_table()) {
+            if (section == "camera" && key == "keyframe") continue;  // movie camera path
             const Field *field = nullptr;
             for (const auto &f : fields())
                 if (f.section == section && f.key == key) field = &f;

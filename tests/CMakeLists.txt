@@ -27,8 +27,11 @@ add_executable(lakecast_tests
     render/test_marcher.cpp
     render/test_render_frame.cpp
     render/test_simd.cpp
+    # -- movies
+    movie/test_movie_units.cpp
+    movie/test_movie_cli.cpp
 )
-target_link_libraries(lakecast_tests PRIVATE lakecast_io lakecast_render lakecast_geometry
+target_link_libraries(lakecast_tests PRIVATE lakecast_movie lakecast_io lakecast_render lakecast_geometry
     Catch2::Catch2WithMain netCDF::netcdf OpenImageIO::OpenImageIO lakecast_warnings)
 target_compile_definitions(lakecast_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "geometry/error.h"
@@ -300,7 +301,9 @@ struct Dataset::Impl {
     int nt = 1;
     std::vector<double> times;
     std::vector<std::string> labels;
-    std::vector<unsigned char> water;  // per column, grid order
+    std::vector<double> timeValues;      // the time coordinate as stored (unpacked)
+    std::optional<CfTimeAxis> timeAxis;  // empty without a time coordinate
+    std::vector<unsigned char> water;    // per column, grid order
     bool blankBelowBed = false;
 
     ~Impl() {
@@ -1075,10 +1078,30 @@ struct Dataset::Impl {
         }
     }
 
+    /// Steps are read one at a time and never again, so the HDF5 chunk cache only needs the
+    /// chunk being read: cap it at one chunk (at least 1 MiB). Otherwise it fills towards the
+    /// library default (16 MiB per variable) over a long series and memory grows with it.
+    void limitChunkCache() {
+        int storage = 0;
+        std::vector<std::size_t> chunk(field->shape.size(), 0);
+        if (chunk.empty() ||
+            nc_inq_var_chunking(nc, field->id, &storage, chunk.data()) != NC_NOERR ||
+            storage != NC_CHUNKED)
+            return;  // classic files and contiguous variables have no chunk cache
+        std::size_t typeSize = 0;
+        if (nc_inq_type(nc, field->type, nullptr, &typeSize) != NC_NOERR) return;
+        std::size_t bytes = typeSize;
+        for (std::size_t c : chunk) bytes *= std::max<std::size_t>(c, 1);
+        const std::size_t cache = std::max<std::size_t>(std::size_t(1) << 20, bytes + bytes / 8);
+        nc_set_var_chunk_cache(nc, field->id, cache, 101, 0.75f);
+    }
+
     void setupTime() {
         nt = int(lenOf(Role::Time));
         times.assign(nt, 0.0);
         labels.assign(nt, std::string());
+        timeValues.resize(nt);
+        for (int t = 0; t < nt; ++t) timeValues[t] = t;
         if (layout.timeDim.empty()) return;
         const NcVar *c = coordinateOf(layout.timeDim);
         if (!c) {
@@ -1102,7 +1125,9 @@ struct Dataset::Impl {
                 throw Error(where(c->name) + ": time value " + std::to_string(t) + " is fill/NaN");
             times[t] = axis.secondsSince1970(val);
             labels[t] = axis.isoLabel(val);
+            timeValues[t] = val;
         }
+        timeAxis = axis;
         if (layout.calendar.empty()) layout.calendar = "standard (default)";
     }
 
@@ -1254,6 +1279,7 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     m.setupCrs();
     m.setupVertical(options);
     m.setupTime();
+    m.limitChunkCache();
     return ds;
 }
 
@@ -1275,6 +1301,18 @@ double Dataset::timeSeconds(int t) const {
 std::string Dataset::timeLabel(int t) const {
     timeSeconds(t);
     return m_impl->labels[t];
+}
+
+double Dataset::timeValue(int t) const {
+    timeSeconds(t);  // range check
+    return m_impl->timeValues[t];
+}
+
+std::string Dataset::timeLabelAt(double value) const {
+    if (m_impl->timeAxis) return m_impl->timeAxis->isoLabel(value);
+    std::ostringstream os;
+    os << "step " << value;
+    return os.str();
 }
 
 std::vector<float> Dataset::readStep(int t) const {

@@ -81,6 +81,11 @@ class Dataset {
     int timeCount() const;
     double timeSeconds(int t) const;     // seconds since 1970-01-01T00:00:00Z
     std::string timeLabel(int t) const;  // ISO 8601
+    /// Step t's time coordinate as stored (unpacked, file units); t itself without one.
+    double timeValue(int t) const;
+    /// The label of any time coordinate value in the file's calendar (ISO 8601; "step 2.5"
+    /// without a time coordinate): an interpolated movie frame's time stamp.
+    std::string timeLabelAt(double value) const;
     /// Time step t as grid().voxelCount() floats in voxelIndex() order, NaN blank.
     std::vector<float> readStep(int t) const;
     VolumeGrid readVolume(int t) const;
