@@ -8,6 +8,7 @@ add_executable(lakecast_tests
     io/test_dataset.cpp
     io/test_synth.cpp
     io/test_cli_io.cpp
+    io/test_bad_files.cpp
     # -- geometry (shoreline, shell, intervals, Embree)
     geometry/test_shoreline.cpp
     geometry/test_shell_builder.cpp
@@ -27,6 +28,8 @@ add_executable(lakecast_tests
     render/test_marcher.cpp
     render/test_render_frame.cpp
     render/test_simd.cpp
+    # -- reliability (output writer, bad-input corpus)
+    reliability/test_atomic_file.cpp
     # -- movies
     movie/test_movie_units.cpp
     movie/test_movie_cli.cpp

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 
 extern char **environ;
@@ -24,39 +25,22 @@ namespace {
 
 std::uint8_t quantise(float v) { return std::uint8_t(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f); }
 
-// -- Signal handling while an encoder lives (one at a time) --
-// SIGPIPE is ignored so a write to a dead ffmpeg returns EPIPE; SIGINT / SIGTERM remove the
-// temporary file before the default action ends the process.
-char g_tmpPath[4096] = {0};
-struct sigaction g_oldPipe, g_oldInt, g_oldTerm;
+// SIGPIPE is ignored while an encoder lives (one or more), so a write to a dead ffmpeg
+// returns EPIPE and is reported; SIGINT / SIGTERM are AtomicFile's (the temporary goes).
+struct sigaction g_oldPipe;
 int g_installed = 0;
 
-extern "C" void onTerminate(int sig) {
-    if (g_tmpPath[0]) ::unlink(g_tmpPath);
-    ::signal(sig, SIG_DFL);
-    ::raise(sig);
-}
-
-void installSignals(const std::string &tmp) {
-    std::snprintf(g_tmpPath, sizeof g_tmpPath, "%s", tmp.c_str());
+void ignoreSigpipe() {
     if (g_installed++) return;
     struct sigaction ign {};
     ign.sa_handler = SIG_IGN;
     sigemptyset(&ign.sa_mask);
     ::sigaction(SIGPIPE, &ign, &g_oldPipe);
-    struct sigaction term {};
-    term.sa_handler = onTerminate;
-    sigemptyset(&term.sa_mask);
-    ::sigaction(SIGINT, &term, &g_oldInt);
-    ::sigaction(SIGTERM, &term, &g_oldTerm);
 }
 
-void restoreSignals() {
+void restoreSigpipe() {
     if (g_installed == 0 || --g_installed) return;
     ::sigaction(SIGPIPE, &g_oldPipe, nullptr);
-    ::sigaction(SIGINT, &g_oldInt, nullptr);
-    ::sigaction(SIGTERM, &g_oldTerm, nullptr);
-    g_tmpPath[0] = 0;
 }
 
 std::string fmtFps(double fps) {
@@ -89,13 +73,9 @@ FfmpegEncoder::FfmpegEncoder(const std::string &outputPath, const EncoderOptions
     if (w < 2 || h < 2)
         throw Error(outputPath + ": an H.264 movie needs at least 2x2 pixels, found " +
                     std::to_string(options.width) + "x" + std::to_string(options.height));
-    const fs::path target(outputPath);
-    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    if (!fs::is_directory(folder))
-        throw Error(outputPath + ": output folder '" + folder.string() + "' does not exist");
-    m_tmp = (folder /
-             ("." + target.filename().string() + "." + std::to_string(::getpid()) + ".tmp.mp4"))
-                .string();
+    // ffmpeg writes to a unique temporary beside the target (removed on failure or a signal)
+    m_file = std::make_unique<AtomicFile>(outputPath);
+    m_tmp = m_file->tempPath();
 
     // ffmpeg's stderr goes to a file (a pipe could fill up and block it while we write)
     std::string errTemplate = (fs::temp_directory_path() / "lakecast-ffmpeg-XXXXXX").string();
@@ -136,7 +116,7 @@ FfmpegEncoder::FfmpegEncoder(const std::string &outputPath, const EncoderOptions
     posix_spawn_file_actions_adddup2(&actions, fds[0], 0);
     posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_adddup2(&actions, m_errFd, 2);
-    installSignals(m_tmp);
+    ignoreSigpipe();
     const int rc =
         ::posix_spawnp(&m_pid, options.program.c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
@@ -146,7 +126,8 @@ FfmpegEncoder::FfmpegEncoder(const std::string &outputPath, const EncoderOptions
         ::close(m_errFd);
         ::unlink(m_errPath.c_str());
         m_pid = -1;
-        restoreSignals();
+        restoreSigpipe();
+        m_file.reset();
         throw Error("movie: cannot run '" + options.program + "' (" + std::strerror(rc) +
                     "): MP4 movies are encoded by the ffmpeg program; install it (Debian: "
                     "apt-get install ffmpeg) or write a frame folder instead (-o DIR/)");
@@ -171,14 +152,14 @@ void FfmpegEncoder::abort() {
         }
         m_pid = -1;
     }
-    if (!m_tmp.empty()) ::unlink(m_tmp.c_str());
+    m_file.reset();  // removes the temporary
     if (m_errFd >= 0) {
         ::close(m_errFd);
         m_errFd = -1;
         ::unlink(m_errPath.c_str());
     }
     m_finished = true;
-    restoreSignals();
+    restoreSigpipe();
 }
 
 int FfmpegEncoder::waitChild() {
@@ -280,19 +261,18 @@ void FfmpegEncoder::finish() {
                     (tail.empty() ? std::string(" (it printed nothing)")
                                   : ":\n" + tail + "\n(command: " + m_commandLine + ")"));
     }
-    std::error_code ec;
-    std::filesystem::rename(m_tmp, m_output, ec);
-    if (ec) {
-        const std::string why = ec.message();
+    try {
+        m_file->commit(1);  // fsync and rename over the target; an empty file is an error
+    } catch (...) {
         abort();
-        throw Error(m_output + ": cannot move the finished movie into place: " + why);
+        throw;
     }
     m_tmp.clear();
     ::close(m_errFd);
     m_errFd = -1;
     ::unlink(m_errPath.c_str());
     m_finished = true;
-    restoreSignals();
+    restoreSigpipe();
 }
 
 }  // namespace lakecast

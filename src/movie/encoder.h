@@ -4,6 +4,7 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct EncoderOptions {
 /// writes to a temporary name in the target's folder; finish() renames it into place, so a
 /// failure or a kill never leaves a partial target. SIGPIPE is ignored while an encoder
 /// lives, so a dying ffmpeg shows as an error with its stderr, not a silent exit.
+class AtomicFile;
+
 class FfmpegEncoder {
   public:
     /// Starts ffmpeg. Throws lakecast::Error if it cannot be started (not installed, not on
@@ -59,6 +62,7 @@ class FfmpegEncoder {
     int m_frames = 0;
     bool m_finished = false;
     std::vector<std::uint8_t> m_rgb;
+    std::unique_ptr<AtomicFile> m_file;
 };
 
 /// The 8-bit sRGB colour of a pixel as a PNG frame stores it (straight colour s, alpha a)

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <toml.hpp>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "src/movie/encoder.h"
 
@@ -144,23 +145,8 @@ void FrameFolder::writeManifest(const FrameManifest &m) const {
     os << "width = " << m.width << "\nheight = " << m.height << "\n";
     os << "format = " << quote(m.format) << "\nkey = " << quote(m.key) << "\n";
     os << "description = " << quote(m.description) << "\n";
-    const std::string target = (fs::path(m_path) / "movie.toml").string();
-    const std::string tmp =
-        (fs::path(m_path) / (".movie.toml." + std::to_string(::getpid()) + ".tmp")).string();
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        out << os.str();
-        if (!out.flush()) {
-            std::remove(tmp.c_str());
-            throw Error(target + ": cannot write the frame folder's manifest");
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw Error(target + ": cannot move the manifest into place: " + ec.message());
-    }
+    // Unique temporary + rename: concurrent shards each write the same content
+    writeFileAtomically((fs::path(m_path) / "movie.toml").string(), os.str());
 }
 
 }  // namespace lakecast
