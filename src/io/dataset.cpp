@@ -12,6 +12,7 @@
 #include <mutex>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 #include "geometry/error.h"
 #include "src/io/cf_roles.h"
