@@ -38,6 +38,7 @@ struct ScenePipeline::Impl {
     std::unique_ptr<Volume> volume;
     Bounds3 lakeBounds;  // the shell's horizontal extent x the grid box's depth (render space)
     int timeStep = 0;
+    std::string frameLabel;  // set by setFrameValues; empty = the step's label
     std::vector<glm::vec3> bedTint;
 
     Impl(const SceneConfig &scene, std::string path)
@@ -157,6 +158,20 @@ void ScenePipeline::setTimeStep(int t) {
     if (m.tf.histogram.scale == ValueScale::Log) toLogValues(values, m.tf.histogram.lo);
     m.volume->setValues(values);
     m.timeStep = t;
+    m.frameLabel.clear();
+}
+
+void ScenePipeline::setFrameValues(const std::vector<float> &values, const std::string &timeLabel) {
+    Impl &m = *m_impl;
+    if (values.size() != m.data.grid().voxelCount())
+        throw std::logic_error("ScenePipeline::setFrameValues: wrong number of values");
+    m.volume->setValues(values);
+    m.frameLabel = timeLabel;
+}
+
+std::string ScenePipeline::currentTimeLabel() const {
+    const Impl &m = *m_impl;
+    return m.frameLabel.empty() ? m.data.timeLabel(m.timeStep) : m.frameLabel;
 }
 
 int ScenePipeline::timeStep() const { return m_impl->timeStep; }
@@ -259,7 +274,7 @@ OverlayContent ScenePipeline::overlayContent(const SceneConfig &scene) const {
     c.colourBarTitle = colourBarLabel(m_impl->tf.variable, scene.barLabel, scene.units);
     c.colourBarHorizontal = scene.barOrientation == "horizontal";
     c.title = scene.title;
-    if (scene.timestamp) c.timeLabel = m_impl->data.timeLabel(m_impl->timeStep);
+    if (scene.timestamp) c.timeLabel = currentTimeLabel();
     c.scaleBar = scene.scaleBar;
     return c;
 }
@@ -280,10 +295,12 @@ void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
     drawOverlays(fb, scene, tf, camera(scene));
 }
 
-Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats) const {
+Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
+                                  FrameCache *cache) const {
     const TransferFunction tf = transferFunction(scene);
     const Prepared p = prepare(scene, tf);
-    Framebuffer fb = renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats);
+    Framebuffer fb =
+        renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats, cache);
     drawOverlays(fb, scene, tf, p.camera);
     return fb;
 }
@@ -294,13 +311,13 @@ ImageMetadata ScenePipeline::metadata(const SceneConfig &scene, const RenderStat
     md.emplace_back("Software", std::string("lakecast ") + kVersion);
     std::ostringstream desc;
     desc << "lakecast " << scene.tf << " TF volume rendering of " << m.data.variable().name
-         << " from " << m.dataPath << ", time step " << m.timeStep << " ("
-         << m.data.timeLabel(m.timeStep) << ")";
+         << " from " << m.dataPath << ", time step " << m.timeStep << " (" << currentTimeLabel()
+         << ")";
     md.emplace_back("ImageDescription", desc.str());
     md.emplace_back("lakecast:scene", sceneToToml(scene));
     md.emplace_back("lakecast:data", m.dataPath);
     md.emplace_back("lakecast:variable", m.data.variable().name);
-    md.emplace_back("lakecast:time", m.data.timeLabel(m.timeStep));
+    md.emplace_back("lakecast:time", currentTimeLabel());
     md.emplace_back("lakecast:range",
                     std::to_string(m.tf.histogram.lo) + ":" + std::to_string(m.tf.histogram.hi));
     md.emplace_back("lakecast:exaggeration", std::to_string(m.exaggeration));

@@ -39,8 +39,11 @@ add_executable(lakecast_tests
     reliability/test_atomic_file.cpp
     reliability/test_bad_inputs.cpp
     reliability/test_render_threads.cpp
+    # -- movies
+    movie/test_movie_units.cpp
+    movie/test_movie_cli.cpp
 )
-target_link_libraries(lakecast_tests PRIVATE lakecast_io lakecast_render lakecast_geometry
+target_link_libraries(lakecast_tests PRIVATE lakecast_movie lakecast_io lakecast_render lakecast_geometry
     Catch2::Catch2WithMain netCDF::netcdf GDAL::GDAL OpenImageIO::OpenImageIO lakecast_warnings)
 target_compile_definitions(lakecast_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

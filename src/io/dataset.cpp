@@ -12,6 +12,7 @@
 #include <mutex>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 #include "geometry/error.h"
 #include "src/io/cf_roles.h"
@@ -303,6 +304,7 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     m.warn(m.time.notes);
 
     m.setUpStepIndex();
+    f.limitChunkCache(v);  // steps are streamed: memory must not grow with the series
     return ds;
 }
 
@@ -325,6 +327,18 @@ double Dataset::timeSeconds(int t) const {
 std::string Dataset::timeLabel(int t) const {
     timeSeconds(t);
     return m_impl->time.labels[t];
+}
+
+double Dataset::timeValue(int t) const {
+    timeSeconds(t);  // range check
+    return m_impl->time.values[t];
+}
+
+std::string Dataset::timeLabelAt(double value) const {
+    if (m_impl->time.axis) return m_impl->time.axis->isoLabel(value);
+    std::ostringstream os;
+    os << "step " << value;
+    return os.str();
 }
 
 std::size_t Dataset::stepBytes() const { return m_impl->grid.voxelCount() * sizeof(float); }

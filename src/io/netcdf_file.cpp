@@ -530,6 +530,20 @@ Packing NcFile::packing(const NcVar &var) const {
     return p;
 }
 
+void NcFile::limitChunkCache(const NcVar &v) const {
+    int storage = 0;
+    std::vector<std::size_t> chunk(v.shape.size(), 0);
+    if (chunk.empty() || nc_inq_var_chunking(m_nc, v.id, &storage, chunk.data()) != NC_NOERR ||
+        storage != NC_CHUNKED)
+        return;
+    std::size_t typeSize = 0;
+    if (nc_inq_type(m_nc, v.type, nullptr, &typeSize) != NC_NOERR) return;
+    std::size_t bytes = typeSize;
+    for (std::size_t c : chunk) bytes *= std::max<std::size_t>(c, 1);
+    const std::size_t cache = std::max<std::size_t>(std::size_t(1) << 20, bytes + bytes / 8);
+    nc_set_var_chunk_cache(m_nc, v.id, cache, 101, 0.75f);
+}
+
 void NcFile::readRaw(const NcVar &v, const std::vector<std::size_t> &start,
                      const std::vector<std::size_t> &count, double *out,
                      const std::string &what) const {

@@ -108,6 +108,10 @@ class NcFile {
     std::vector<float> readAllFloat(const NcVar &v) const;
     /// The first value unpacked (NaN if none).
     double readScalar(const NcVar &v) const;
+    /// For a variable read one step at a time and never again: caps its HDF5 chunk cache
+    /// at one chunk (at least 1 MiB), so memory does not grow over a long series towards the
+    /// library default (16 MiB per variable). No-op for classic files / contiguous storage.
+    void limitChunkCache(const NcVar &v) const;
 
   private:
     void validateSize() const;

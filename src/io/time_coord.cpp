@@ -12,6 +12,8 @@ TimeCoord timeCoord(const NcFile &f, const std::string &timeDim, int nt) {
     TimeCoord tc;
     tc.seconds.assign(std::size_t(nt), 0.0);
     tc.labels.assign(std::size_t(nt), std::string());
+    tc.values.resize(std::size_t(nt));
+    for (int t = 0; t < nt; ++t) tc.values[t] = t;
     if (timeDim.empty()) return tc;
     const NcVar *c = f.coordinateOf(timeDim);
     if (!c) {
@@ -34,7 +36,9 @@ TimeCoord timeCoord(const NcFile &f, const std::string &timeDim, int nt) {
             throw Error(f.where(c->name) + ": time value " + std::to_string(t) + " is fill/NaN");
         tc.seconds[t] = axis.secondsSince1970(val);
         tc.labels[t] = axis.isoLabel(val);
+        tc.values[t] = val;
     }
+    tc.axis = axis;
     if (tc.calendar.empty()) tc.calendar = "standard (default)";
     return tc;
 }

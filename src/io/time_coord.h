@@ -1,9 +1,11 @@
 // time_coord.h -- the field's time dimension as instants (CF units + calendar).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "src/io/cf_time.h"
 #include "src/io/netcdf_file.h"
 
 namespace lakecast {
@@ -11,7 +13,9 @@ namespace lakecast {
 struct TimeCoord {
     std::vector<double> seconds;      // since 1970-01-01T00:00:00Z, one per step
     std::vector<std::string> labels;  // ISO 8601, or "step n" without a coordinate
+    std::vector<double> values;       // the coordinate as stored (unpacked); n without one
     std::string units, calendar;
+    std::optional<CfTimeAxis> axis;  // empty without a time coordinate
     std::vector<std::string> notes;
 };
 
