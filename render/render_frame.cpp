@@ -15,6 +15,7 @@
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
 #include "render/grid_intervals.h"
+#include "render/render_limits.h"
 #include "render/surface_shading.h"
 #include "render/tf_table.h"
 
@@ -185,11 +186,13 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
                         FrameCache *cache) {
     const auto tStart = Clock::now();
     // Validate the settings
-    if (s.width < 1 || s.height < 1 || s.width > 32768 || s.height > 32768)
-        throw Error("render: image size must be 1..32768 pixels each way, found " +
-                    std::to_string(s.width) + "x" + std::to_string(s.height));
-    if (s.spp < 1 || s.spp > 4096)
-        throw Error("render: spp must be 1..4096, found " + std::to_string(s.spp));
+    if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide)
+        throw Error("render: image size must be 1.." + std::to_string(kMaxImageSide) +
+                    " pixels each way, found " + std::to_string(s.width) + "x" +
+                    std::to_string(s.height));
+    if (s.spp < 1 || s.spp > kMaxSpp)
+        throw Error("render: spp must be 1.." + std::to_string(kMaxSpp) + ", found " +
+                    std::to_string(s.spp));
     if (!(s.stepFactor > 0.f) || !std::isfinite(s.stepFactor))
         throw Error("render: step factor must be positive, found " + std::to_string(s.stepFactor));
     if (s.tileSize < 1 || s.tileSize > 256)

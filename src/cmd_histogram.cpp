@@ -2,6 +2,7 @@
 // Fig. 2) as a chart, a CSV and a table on stdout.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <iostream>
 #include <memory>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include "render/image_io.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
+#include "src/scene_cli.h"
 #include "src/tf_setup.h"
 
 namespace lakecast {
@@ -17,26 +19,14 @@ namespace lakecast {
 namespace {
 
 struct HistogramArgs {
-    std::string data, output, csv;
-    int frame = -1;
-    TfSettings tf;
+    std::string output, csv;
+    SceneFlags flags;
 };
 
-/// --frame T selects the one-frame scope (unless --scope says otherwise, which is an error).
-void applyFrame(TfSettings &tf, int frame, bool scopeGiven) {
-    if (frame < 0) return;
-    if (scopeGiven && tf.scope == "series")
-        throw Error("--frame " + std::to_string(frame) + " with --scope series: choose one scope");
-    tf.scope = "frame";
-    tf.frame = frame;
-}
-
-void runHistogram(const HistogramArgs &a, bool scopeGiven) {
-    TfSettings tf = a.tf;
-    applyFrame(tf, a.frame, scopeGiven);
-    const std::string path = a.data.empty() ? demoDatasetPath() : a.data;
-    const Dataset data = Dataset::open(path, DatasetOptions{tf.variable, {}, {}});
-    const TfSetup setup = buildTfSetup(data, tf);
+void runHistogram(const HistogramArgs &a) {
+    const TfCommandInput in = openTfCommand(a.flags, &std::cerr);
+    const std::string &path = in.path;
+    const TfSetup setup = buildTfSetup(in.data, in.tf);
     for (const auto &w : setup.warnings) std::fprintf(stderr, "lakecast: warning: %s\n", w.c_str());
     const Histogram &h = setup.histogram;
     const VariableSummary &v = setup.variable;
@@ -86,12 +76,10 @@ void addHistogramCommand(CLI::App &app) {
     auto args = std::make_shared<HistogramArgs>();
     auto *cmd = app.add_subcommand(
         "histogram", "frequency distribution of a variable (chart, CSV): the paper's Fig. 2");
-    cmd->add_option("data", args->data, "CF NetCDF model output (default: the demo lake)");
     cmd->add_option("-o,--output", args->output, "chart image (.png, .tif, .exr)")->required();
     cmd->add_option("--csv", args->csv, "also write the bins as CSV");
-    cmd->add_option("--frame", args->frame, "histogram of this time step only (scope frame)");
-    addTfOptions(*cmd, args->tf, false);
-    cmd->callback([args, cmd] { runHistogram(*args, cmd->count("--scope") > 0); });
+    addTfFlags(*cmd, args->flags, false);
+    cmd->callback([args] { runHistogram(*args); });
 }
 
 }  // namespace lakecast

@@ -12,11 +12,13 @@
 #include "src/app_paths.h"
 #include "src/commands.h"
 #include "src/io/dataset.h"
+#include "src/scene_cli.h"
 
 namespace lakecast {
 namespace {
 
 struct InfoOptions {
+    DataArgument data;
     std::string path;
     DatasetOptions dataset;
     bool json = false;
@@ -405,7 +407,7 @@ void addInfoCommand(CLI::App &app) {
     auto opts = std::make_shared<InfoOptions>();
     auto *cmd = app.add_subcommand(
         "info", "Describe a NetCDF model output: dimensions, the field, grid, vertical, time, CRS");
-    cmd->add_option("DATA", opts->path, "NetCDF file (default: the embedded demo dataset)");
+    opts->data.addTo(*cmd, "NetCDF file (default: the embedded demo dataset)");
     cmd->add_option("--var", opts->dataset.variable,
                     "field to describe, by name or standard_name (default: first 3D/4D field)");
     cmd->add_option("--mask", opts->dataset.maskVariable,
@@ -415,6 +417,7 @@ void addInfoCommand(CLI::App &app) {
     cmd->add_flag("--json", opts->json, "print JSON instead of text");
     cmd->add_flag("--no-ranges", opts->noRanges, "skip reading the data for value ranges (fast)");
     cmd->callback([opts] {
+        opts->path = opts->data.path();
         const std::string path = opts->path.empty() ? demoDatasetPath() : opts->path;
         std::optional<Dataset> opened;
         try {

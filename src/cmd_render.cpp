@@ -1,4 +1,5 @@
-// cmd_render.cpp -- 'lakecast render [SCENE.toml] [flags] -o out.png|.exr|.tif'.
+// cmd_render.cpp -- 'lakecast render [SCENE.toml|DATA.nc] [flags] -o out.png|.exr|.tif',
+// and the hidden 'lakecast scene-keys' (the scene-key table for the README).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
@@ -25,8 +26,17 @@ void addRenderCommand(CLI::App &app) {
                     "re-render pixel X,Y alone and print its ray, intervals, samples and colour "
                     "(no image is written)");
     cmd->add_flag("--dump-scene", *dump, "print the resolved scene as TOML and exit");
+    cmd->add_flag_callback(
+        "--help-scene",
+        [] {
+            std::cout << sceneFileHelp();
+            throw CLI::Success();
+        },
+        "print every scene key (type, default, allowed values, flag) and exit");
     cmd->add_flag("-q,--quiet", *quiet, "print nothing but errors");
-    cmd->footer("\n" + sceneFileHelp());
+    cmd->footer(
+        "\nA scene file (TOML) can hold every flag's value; flags override it. 'lakecast render "
+        "--help-scene' lists the keys.");
     cmd->callback([flags, dump, quiet, trace] {
         const SceneConfig scene = flags->resolve();
         if (*dump) {
@@ -35,28 +45,37 @@ void addRenderCommand(CLI::App &app) {
         }
         const auto t0 = std::chrono::steady_clock::now();
         ScenePipeline pipeline(scene, *quiet ? nullptr : &std::cerr);
+        const SceneConfig &resolved = pipeline.scene();
         if (!trace->empty()) {
             int x = -1, y = -1;
             char comma = 0, extra = 0;
             std::istringstream is(*trace);
             if (!(is >> x >> comma >> y) || comma != ',' || (is >> extra))
-                throw Error("--trace-pixel: expected X,Y (pixel column and row), found '" + *trace +
-                            "'");
-            std::cout << pipeline.tracePixel(scene, x, y);
+                throw UsageError("--trace-pixel: expected X,Y (pixel column and row), found '" +
+                                 *trace + "'");
+            std::cout << pipeline.tracePixel(resolved, x, y);
             return;
         }
         RenderStats stats;
-        const Framebuffer fb = pipeline.render(scene, &stats);
-        writeImage(scene.output, fb, pipeline.metadata(scene, &stats));
+        const Framebuffer fb = pipeline.render(resolved, &stats);
+        writeImage(resolved.output, fb, pipeline.metadata(resolved, &stats));
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count();
         if (!*quiet)
-            std::cerr << "render    " << scene.width << " x " << scene.height << ", " << scene.tf
-                      << " TF, " << stats.totalMs << " ms (" << stats.samples << " samples, "
-                      << stats.simdTarget << ")\nwrote     " << scene.output << " (" << ms
-                      << " ms in all)\n";
+            std::cerr << "render    " << resolved.width << " x " << resolved.height << ", "
+                      << resolved.tf << " TF, " << stats.totalMs << " ms (" << stats.samples
+                      << " samples, " << stats.simdTarget << ")\nwrote     " << resolved.output
+                      << " (" << ms << " ms in all)\n";
     });
+}
+
+void addSceneKeysCommand(CLI::App &app) {
+    auto *cmd = app.add_subcommand("scene-keys", "print the scene-key table");
+    cmd->group("");  // hidden: for the README and its test
+    auto markdown = std::make_shared<bool>(false);
+    cmd->add_flag("--markdown", *markdown, "as the README's Markdown table");
+    cmd->callback([markdown] { std::cout << (*markdown ? sceneKeysMarkdown() : sceneFileHelp()); });
 }
 
 }  // namespace lakecast

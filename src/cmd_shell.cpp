@@ -9,11 +9,13 @@
 #include "src/commands.h"
 #include "src/io/dataset.h"
 #include "src/io/lake_shell.h"
+#include "src/scene_cli.h"
 
 namespace lakecast {
 namespace {
 
 struct ShellArgs {
+    DataArgument dataArg;
     std::string data;
     std::string output;
     std::string depthVariable;
@@ -40,7 +42,7 @@ void addShellCommand(CLI::App &app) {
     auto a = std::make_shared<ShellArgs>();
     auto *cmd = app.add_subcommand(
         "shell", "Build the certified lake shell (CGAL) and write it as PLY or OBJ");
-    cmd->add_option("DATA", a->data, "NetCDF model output (default: the embedded demo dataset)");
+    a->dataArg.addTo(*cmd, "NetCDF model output (default: the embedded demo dataset)");
     cmd->add_option("-o,--output", a->output, "output mesh: *.ply or *.obj")->required();
     cmd->add_option("--shoreline", a->shell.shorelinePath,
                     "shoreline polygons (GeoJSON, shapefile, GeoPackage; any CRS). Default: "
@@ -59,6 +61,7 @@ void addShellCommand(CLI::App &app) {
                     "largest triangle edge in metres (default: one grid cell, sqrt(dx*dy))");
     cmd->add_flag("--json", a->json, "print the report as JSON");
     cmd->callback([a] {
+        a->data = a->dataArg.path();
         const bool demo = a->data.empty();
         const std::string path = demo ? demoDatasetPath() : a->data;
         LakeShellOptions opt = a->shell;

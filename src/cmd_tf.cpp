@@ -2,6 +2,7 @@
 // paper's "global colour band") and its JSON (DESIGN 3) with colour metrics.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <iostream>
 #include <memory>
 
 #include "geometry/error.h"
@@ -9,6 +10,7 @@
 #include "render/image_io.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
+#include "src/scene_cli.h"
 #include "src/tf_setup.h"
 
 namespace lakecast {
@@ -16,24 +18,15 @@ namespace lakecast {
 namespace {
 
 struct TfArgs {
-    std::string data, output, json, metrics;
-    int frame = -1;
+    std::string output, json, metrics;
     bool noMetrics = false;
-    TfSettings tf;
+    SceneFlags flags;
 };
 
-void runTf(const TfArgs &a, bool scopeGiven) {
-    TfSettings tf = a.tf;
-    if (a.frame >= 0) {
-        if (scopeGiven && tf.scope == "series")
-            throw Error("--frame " + std::to_string(a.frame) +
-                        " with --scope series: choose one scope");
-        tf.scope = "frame";
-        tf.frame = a.frame;
-    }
-    const std::string path = a.data.empty() ? demoDatasetPath() : a.data;
-    const Dataset data = Dataset::open(path, DatasetOptions{tf.variable, {}, {}});
-    const TfSetup setup = buildTfSetup(data, tf);
+void runTf(const TfArgs &a) {
+    const TfCommandInput in = openTfCommand(a.flags, &std::cerr);
+    const std::string &path = in.path;
+    const TfSetup setup = buildTfSetup(in.data, in.tf);
     for (const auto &w : setup.warnings) std::fprintf(stderr, "lakecast: warning: %s\n", w.c_str());
     const TransferFunction t = setup.makeTf();
 
@@ -77,16 +70,14 @@ void addTfCommand(CLI::App &app) {
     auto args = std::make_shared<TfArgs>();
     auto *cmd =
         app.add_subcommand("tf", "a transfer function's colour band (image) and LUT (JSON)");
-    cmd->add_option("data", args->data, "CF NetCDF model output (default: the demo lake)");
     cmd->add_option("-o,--output", args->output, "colour band image (.png, .tif, .exr)")
         ->required();
     cmd->add_option("--json", args->json, "write the TF as JSON (range, bins, LUT, metrics)");
     cmd->add_option("--metrics", args->metrics, "write the metrics of all three TFs as JSON");
     cmd->add_flag("--no-metrics", args->noMetrics,
                   "skip the colour metrics (3 more passes over the data)");
-    cmd->add_option("--frame", args->frame, "TF of this time step only (scope frame)");
-    addTfOptions(*cmd, args->tf, true);
-    cmd->callback([args, cmd] { runTf(*args, cmd->count("--scope") > 0); });
+    addTfFlags(*cmd, args->flags, true);
+    cmd->callback([args] { runTf(*args); });
 }
 
 }  // namespace lakecast

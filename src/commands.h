@@ -13,6 +13,7 @@ void addShellCommand(CLI::App &app);      // cmd_shell.cpp
 void addHistogramCommand(CLI::App &app);  // cmd_histogram.cpp
 void addTfCommand(CLI::App &app);         // cmd_tf.cpp
 void addRenderCommand(CLI::App &app);     // cmd_render.cpp
+void addSceneKeysCommand(CLI::App &app);  // cmd_render.cpp (hidden)
 void addDemoCommand(CLI::App &app);       // cmd_demo.cpp
 void addBenchCommand(CLI::App &app);      // cmd_bench.cpp
 

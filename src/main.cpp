@@ -2,9 +2,31 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "geometry/error.h"
 #include "src/commands.h"
+#include "src/scene.h"
+
+namespace {
+
+/// "lakecast render --help" for the subcommand on the command line, else "lakecast --help".
+std::string helpCommand(const CLI::App &app, int argc, char **argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a.empty() || a[0] == '-') continue;
+        for (const CLI::App *sub : app.get_subcommands([](const CLI::App *) { return true; }))
+            if (sub->get_name() == a) {
+                std::string help = "lakecast " + a + " --help";
+                if (a == "render") help += "' or 'lakecast render --help-scene";
+                return help;
+            }
+        break;
+    }
+    return "lakecast --help";
+}
+
+}  // namespace
 
 int main(int argc, char **argv) {
     CLI::App app{"lakecast -- volume rendering of 3D lake water-quality model output"};
@@ -18,6 +40,7 @@ int main(int argc, char **argv) {
     lakecast::addRenderCommand(app);
     lakecast::addDemoCommand(app);
     lakecast::addBenchCommand(app);
+    lakecast::addSceneKeysCommand(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp &e) {
@@ -26,9 +49,16 @@ int main(int argc, char **argv) {
         return app.exit(e);
     } catch (const CLI::CallForVersion &e) {
         return app.exit(e);
+    } catch (const CLI::Success &) {
+        return 0;  // e.g. render --help-scene, which printed what was asked
     } catch (const CLI::ParseError &e) {
         // Usage errors: one message, exit status 2.
-        std::fprintf(stderr, "lakecast: error: %s\nRun 'lakecast --help' for usage.\n", e.what());
+        std::fprintf(stderr, "lakecast: error: %s\nRun '%s' for usage.\n", e.what(),
+                     helpCommand(app, argc, argv).c_str());
+        return 2;
+    } catch (const lakecast::UsageError &e) {
+        std::fprintf(stderr, "lakecast: error: %s\nRun '%s' for usage.\n", e.what(),
+                     helpCommand(app, argc, argv).c_str());
         return 2;
     } catch (const lakecast::Error &e) {
         std::fprintf(stderr, "lakecast: error: %s\n", e.what());

@@ -96,14 +96,16 @@ RenderSettings renderSettingsFromScene(const SceneConfig &scene) {
     return s;
 }
 
-ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
-    : m_impl(std::make_unique<Impl>(scene, resolvedDataPath(scene))) {
+ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
+    : m_impl(std::make_unique<Impl>(sceneIn, resolvedDataPath(sceneIn))) {
     Impl &m = *m_impl;
     const GridGeometry &grid = m.data.grid();
     if (log)
         *log << "data      " << m.dataPath << ": " << m.data.variable().name << " on " << grid.nx
              << " x " << grid.ny << " x " << grid.nk << ", " << m.data.timeCount()
              << " time steps\n";
+    m.base = resolveSceneForDataset(sceneIn, m.data, log);  // cheap checks before building
+    const SceneConfig &scene = m.base;
     if (scene.timeStep >= m.data.timeCount())
         throw Error("data.time: step " + std::to_string(scene.timeStep) + " requested, but " +
                     m.dataPath + " has " + std::to_string(m.data.timeCount()) + " time steps (0.." +
@@ -176,6 +178,7 @@ void ScenePipeline::setTimeStep(int t) {
 int ScenePipeline::timeStep() const { return m_impl->timeStep; }
 int ScenePipeline::timeCount() const { return m_impl->data.timeCount(); }
 std::string ScenePipeline::timeLabel(int t) const { return m_impl->data.timeLabel(t); }
+const SceneConfig &ScenePipeline::scene() const { return m_impl->base; }
 const Dataset &ScenePipeline::dataset() const { return m_impl->data; }
 const TfSetup &ScenePipeline::tfSetup() const { return m_impl->tf; }
 const Volume &ScenePipeline::volume() const { return *m_impl->volume; }

@@ -28,6 +28,7 @@ class ScenePipeline {
     /// Opens scene.dataPath (or the demo lake), builds the histogram over the TF scope,
     /// the lake shell (shoreline, bathymetry, exaggeration) and loads scene.timeStep.
     /// Throws lakecast::Error for bad input. `log` gets progress lines (may be null).
+    /// The scene's time spec is resolved and its grid checks done first (resolveSceneForDataset).
     explicit ScenePipeline(const SceneConfig &scene, std::ostream *log = nullptr);
     ~ScenePipeline();
     ScenePipeline(const ScenePipeline &) = delete;
@@ -39,6 +40,8 @@ class ScenePipeline {
     int timeCount() const;
     std::string timeLabel(int t) const;
 
+    /// The scene as built: time spec resolved into timeStep (render this one).
+    const SceneConfig &scene() const;
     const Dataset &dataset() const;
     const TfSetup &tfSetup() const;
     const Volume &volume() const;

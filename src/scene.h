@@ -2,12 +2,18 @@
 // settings, surfaces, overlays. Read from a TOML scene file; command-line flags override.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "geometry/error.h"
+
 namespace lakecast {
+
+struct GridGeometry;
+class Dataset;
 
 /// One scene. Defaults render the embedded demo lake. Field names mirror the TOML keys
 /// (section.key) documented in src/scene.cpp and in README.md.
@@ -15,7 +21,9 @@ struct SceneConfig {
     // [data]
     std::string dataPath;        // empty = the embedded demo dataset
     std::string variable;        // name or standard_name; empty = the file's main field
-    int timeStep = 0;            // index into the time axis
+    int timeStep = 0;            // index into the time axis (what timeSpec resolved to)
+    std::string timeSpec;        // "" = timeStep; else "-1" (from the end), "last", "2020-07-04"
+    bool timeNearest = false;    // a date picks the nearest step instead of an exact match
     std::string shorelinePath;   // empty = demo shoreline for the demo data, else the grid mask
     std::string feature;         // KEY=VALUE attribute filter for the shoreline layer
     std::string bathymetryPath;  // empty = the dataset's depth variable
@@ -60,6 +68,30 @@ struct SceneConfig {
     std::string output = "lakecast.png";
 };
 
+/// A bad option or scene key (a usage error): main() adds "Run 'lakecast CMD --help'".
+class UsageError : public Error {
+  public:
+    using Error::Error;
+};
+
+/// One scene key as documented: `render --help-scene`, `scene-keys --markdown` and the
+/// README table are generated from the table in scene.cpp, as are the TOML parser, the
+/// command-line flags and the validation.
+struct SceneKeyInfo {
+    std::string section, key;  // "render", "width"
+    std::string flag;          // "--width"; "" = no flag
+    std::string type;          // int, float, string, bool, "[x, y, z]", "int or string"
+    std::string defaultText;   // "1280", "(demo lake)"
+    std::string expected;      // "an integer in 1..16384", "one of: simd, scalar"
+    std::string help;          // what it means
+    std::string name() const { return section + "." + key; }
+};
+const std::vector<SceneKeyInfo> &sceneKeys();
+
+/// Where keys got their values: "section.key" -> the scene file that set it (flags and
+/// defaults are absent). Validation messages start with the file for those keys.
+using SceneOrigins = std::map<std::string, std::string>;
+
 /// A section through the grid box: keep the part where coordinate `axis` (0 = x east,
 /// 1 = y north) is below (keepBelow) or above `fraction` of the box's extent.
 struct ClipSpec {
@@ -71,17 +103,47 @@ struct ClipSpec {
 std::optional<ClipSpec> parseClip(const std::string &text);
 
 /// Parses a TOML scene file into `base` (keys absent from the file keep base's values).
-/// Unknown sections/keys, wrong types and bad values throw lakecast::Error naming the
-/// file, the key and (for syntax errors) the line.
+/// Unknown sections/keys, wrong types and values out of range throw UsageError naming
+/// the file, the key and (for syntax errors) the line. Cross-key checks are left to
+/// validateScene. `origins` (may be null) records the keys the file set.
+SceneConfig parseSceneFile(const std::string &path, SceneConfig base = {},
+                           SceneOrigins *origins = nullptr);
+/// parseSceneFile + validateScene.
 SceneConfig loadSceneFile(const std::string &path, SceneConfig base = {});
 
-/// Checks value ranges and choices; throws lakecast::Error naming the key.
-void validateScene(const SceneConfig &scene);
+/// Sets one key from its command-line text (as a flag gives it), checked like a file value.
+/// Throws UsageError naming the flag and the key.
+void setSceneKeyFromText(SceneConfig &scene, const std::string &name, const std::string &text);
+
+/// Checks every key's range / choices and the cross-key rules (levels >= bins, position
+/// and target together, a camera that can look: finite, position != target, up not along
+/// the view). Cheap: no data is read. Throws UsageError naming the key and its flag.
+void validateScene(const SceneConfig &scene, const SceneOrigins *origins = nullptr);
+
+/// The checks that need the grid (read from the dataset header, before anything is built):
+/// the step gives at most kMaxSamplesPerRay samples along the grid box's diagonal.
+void validateSceneForGrid(const SceneConfig &scene, const GridGeometry &grid,
+                          const std::string &dataPath);
+
+/// Resolves a time spec against the dataset's time axis: an index (negative counts from
+/// the end, -1 = the last step), "first", "last", or an ISO date / date-time
+/// ("2020-07-04", "2020-07-04T06:00", "2020-07-04T06:00:00Z") matched exactly (to the
+/// second) or, with `nearest`, the nearest step. `what` names the option in messages.
+int resolveTimeSpec(const std::string &spec, bool nearest, const Dataset &data,
+                    const std::string &what = "data.time (--time)");
+/// Syntax check of a time spec without data; "" if fine, else what is wrong.
+std::string checkTimeSpec(const std::string &spec);
+/// The scene with timeSpec resolved into timeStep (timeSpec cleared) and the grid checks
+/// done; logs "time step 3 = 2020-07-04T00:00:00Z" to `log` (may be null).
+SceneConfig resolveSceneForDataset(SceneConfig scene, const Dataset &data,
+                                   std::ostream *log = nullptr);
 
 /// The scene as TOML text (what an image's metadata stores, and what --dump-scene prints).
 std::string sceneToToml(const SceneConfig &scene);
 
-/// The parameter table (key, type, default, meaning) for --help and the README.
+/// The key table as aligned text (`lakecast render --help-scene`).
 std::string sceneFileHelp();
+/// The key table as a Markdown table (the README's scene-key table).
+std::string sceneKeysMarkdown();
 
 }  // namespace lakecast

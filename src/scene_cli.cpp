@@ -1,148 +1,151 @@
 #include "src/scene_cli.h"
 
 #include <CLI/CLI.hpp>
-#include <sstream>
+#include <deque>
+#include <filesystem>
+#include <fstream>
 
 #include "geometry/error.h"
 
 namespace lakecast {
 
 struct SceneFlags::Impl {
-    std::string scenePath;
-    SceneConfig values;  // flag storage
-    std::string position, target, up, size;
-    bool noBed = false, noBedTint = false, noWalls = false, noColourBar = false,
-         noTimestamp = false, noScaleBar = false;
+    SceneFlagOptions options;
+    std::string positional;
+    CLI::Option *positionalOption = nullptr;
     struct Bound {
-        CLI::Option *option;
-        std::function<void(SceneConfig &, const Impl &)> apply;
+        CLI::Option *option = nullptr;
+        std::string key;   // the scene key it sets ("" for --size)
+        std::string text;  // the value as given
+        bool isSwitch = false, value = false, stored = false;
+        bool size = false;
     };
-    std::vector<Bound> bound;
+    std::deque<Bound> bound;  // stable addresses: CLI11 stores into them
 };
 
 SceneFlags::SceneFlags() : m_impl(std::make_unique<Impl>()) {}
 SceneFlags::~SceneFlags() = default;
 
-namespace {
-
-std::vector<double> parseVec3(const std::string &flag, const std::string &text) {
-    std::vector<double> out;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        try {
-            std::size_t used = 0;
-            out.push_back(std::stod(item, &used));
-            if (used != item.size()) throw std::invalid_argument(item);
-        } catch (const std::exception &) {
-            throw Error("--" + flag + ": expected X,Y,Z numbers, found '" + text + "'");
-        }
-    }
-    if (out.size() != 3)
-        throw Error("--" + flag + ": expected X,Y,Z (3 numbers), found '" + text + "'");
-    return out;
+bool looksLikeNetcdf(const std::string &path) {
+    std::ifstream f(path, std::ios::binary);
+    char b[4] = {0, 0, 0, 0};
+    if (!f.read(b, 4)) return false;
+    if (b[0] == 'C' && b[1] == 'D' && b[2] == 'F' && (b[3] == 1 || b[3] == 2 || b[3] == 5))
+        return true;
+    return static_cast<unsigned char>(b[0]) == 0x89 && b[1] == 'H' && b[2] == 'D' && b[3] == 'F';
 }
 
-}  // namespace
+void DataArgument::addTo(CLI::App &cmd, const std::string &help) {
+    cmd.add_option("DATA", positional, help + " (the same as --data)");
+    cmd.add_option("--data", flag, help);
+}
+
+std::string DataArgument::path() const {
+    if (!positional.empty() && !flag.empty() && positional != flag)
+        throw UsageError("--data " + flag + " and the positional " + positional +
+                         ": give the data once");
+    return flag.empty() ? positional : flag;
+}
 
 void SceneFlags::addTo(CLI::App &cmd, bool withSceneFile) {
-    Impl &s = *m_impl;
-    auto bind = [&](CLI::Option *opt, std::function<void(SceneConfig &, const Impl &)> apply) {
-        s.bound.push_back({opt, std::move(apply)});
-    };
-#define LAKECAST_FLAG(name, member, help)             \
-    bind(cmd.add_option(name, s.values.member, help), \
-         [](SceneConfig &c, const Impl &i) { c.member = i.values.member; })
-#define LAKECAST_SWITCH(name, member, help)         \
-    bind(cmd.add_flag(name, s.values.member, help), \
-         [](SceneConfig &c, const Impl &i) { c.member = i.values.member; })
-    if (withSceneFile)
-        cmd.add_option("scene", s.scenePath, "TOML scene file (see --help-scene)")
-            ->check(CLI::ExistingFile);
-    LAKECAST_FLAG("--data", dataPath, "CF NetCDF model output (default: the demo lake)");
-    LAKECAST_FLAG("--var", variable, "variable name or standard_name");
-    LAKECAST_FLAG("--time", timeStep, "time step index");
-    LAKECAST_FLAG("--shoreline", shorelinePath, "shoreline (GeoJSON / shapefile / GeoPackage)");
-    LAKECAST_FLAG("--feature", feature, "shoreline feature filter KEY=VALUE");
-    LAKECAST_FLAG("--bathymetry", bathymetryPath, "bathymetry raster (GeoTIFF / ESRI ASCII)");
-    LAKECAST_FLAG("--tf", tf, "transfer function: segment | linear | frequency");
-    LAKECAST_FLAG("--bins", bins, "histogram bins N");
-    LAKECAST_FLAG("--levels", levels, "colour levels P");
-    LAKECAST_FLAG("--palette", palette, "palette name or file");
-    LAKECAST_FLAG("--range", range, "minmax | LO:HI | pA:pB");
-    LAKECAST_FLAG("--scope", scope, "histogram/range scope: series | frame");
-    LAKECAST_FLAG("--alpha-min", alphaMin, "opacity at the lowest value");
-    LAKECAST_FLAG("--alpha-max", alphaMax, "opacity at the highest value");
-    LAKECAST_FLAG("--gamma", gamma, "opacity exponent");
-    LAKECAST_FLAG("--kd", depthK, "depth attenuation per metre (default ln4/Hmax)");
-    LAKECAST_FLAG("--view", view, "named view: oblique, top, north, south, east, west, reference");
-    bind(cmd.add_option("--position", s.position, "camera position X,Y,Z (render space)"),
-         [](SceneConfig &c, const Impl &i) { c.position = parseVec3("position", i.position); });
-    bind(cmd.add_option("--target", s.target, "camera target X,Y,Z (render space)"),
-         [](SceneConfig &c, const Impl &i) { c.target = parseVec3("target", i.target); });
-    bind(cmd.add_option("--up", s.up, "camera up vector X,Y,Z"),
-         [](SceneConfig &c, const Impl &i) { c.up = parseVec3("up", i.up); });
-    LAKECAST_FLAG("--fov", fovDegrees, "vertical field of view, degrees");
-    LAKECAST_FLAG("--projection", projection, "perspective | orthographic");
-    LAKECAST_FLAG("--width", width, "image width, px");
-    LAKECAST_FLAG("--height", height, "image height, px");
-    bind(cmd.add_option("--size", s.size, "image size WxH, e.g. 1920x1080"),
-         [](SceneConfig &c, const Impl &i) {
-             int w = 0, h = 0;
-             char x = 0, extra = 0;
-             std::istringstream is(i.size);
-             if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> extra))
-                 throw Error("--size: expected WxH, e.g. 1920x1080, found '" + i.size + "'");
-             c.width = w;
-             c.height = h;
-         });
-    LAKECAST_FLAG("--spp", spp, "samples per pixel (stratified jitter)");
-    LAKECAST_FLAG("--seed", seed, "jitter seed");
-    LAKECAST_FLAG("--step", step, "step, fraction of the smallest exaggerated voxel spacing");
-    LAKECAST_FLAG("--exaggeration", exaggeration, "vertical exaggeration (0 = automatic)");
-    LAKECAST_SWITCH("--shading", shading, "gradient (Blinn-Phong) shading of the volume");
-    LAKECAST_FLAG("--early-exit", earlyExit, "stop a ray at this opacity");
-    LAKECAST_FLAG("--marcher", marcher, "simd | scalar");
-    LAKECAST_FLAG("--clip", clip,
-                  "section: keep x<F, x>F, y<F or y>F of the grid box (e.g. y>0.5)");
-    bind(cmd.add_flag("--no-bed", s.noBed, "do not draw the lakebed"),
-         [](SceneConfig &c, const Impl &) { c.bed = false; });
-    bind(cmd.add_flag("--no-bed-tint", s.noBedTint, "plain (untinted) lakebed"),
-         [](SceneConfig &c, const Impl &) { c.bedTint = false; });
-    LAKECAST_FLAG("--contours", contours, "bed contour interval in m (0 = none)");
-    bind(cmd.add_flag("--no-walls", s.noWalls, "do not draw the shore walls"),
-         [](SceneConfig &c, const Impl &) { c.walls = false; });
-    LAKECAST_SWITCH("--water-surface", waterSurface, "draw a translucent water surface");
-    LAKECAST_FLAG("--background", background, "gradient | transparent | #rrggbb");
-    bind(cmd.add_flag("--no-colour-bar", s.noColourBar, "no colour bar"),
-         [](SceneConfig &c, const Impl &) { c.colourBar = false; });
-    LAKECAST_FLAG("--title", title, "title text");
-    bind(cmd.add_flag("--no-timestamp", s.noTimestamp, "no time stamp"),
-         [](SceneConfig &c, const Impl &) { c.timestamp = false; });
-    bind(cmd.add_flag("--no-scale-bar", s.noScaleBar, "no scale bar"),
-         [](SceneConfig &c, const Impl &) { c.scaleBar = false; });
-    LAKECAST_FLAG("-o,--output", output, "output image: .png | .exr | .tif");
-#undef LAKECAST_FLAG
-#undef LAKECAST_SWITCH
+    SceneFlagOptions o;
+    o.positional = withSceneFile ? SceneFlagOptions::Positional::SceneOrData
+                                 : SceneFlagOptions::Positional::None;
+    addTo(cmd, o);
 }
 
-bool SceneFlags::given(const std::string &name) const {
+void SceneFlags::addTo(CLI::App &cmd, const SceneFlagOptions &options) {
+    Impl &m = *m_impl;
+    m.options = options;
+    using P = SceneFlagOptions::Positional;
+    if (options.positional == P::SceneOrData)
+        m.positionalOption = cmd.add_option(
+            "SCENE_OR_DATA", m.positional,
+            "a TOML scene file (see --help-scene) or a NetCDF model output (= --data)");
+    else if (options.positional == P::Data)
+        m.positionalOption = cmd.add_option(
+            "DATA", m.positional, "CF NetCDF model output (= --data; default: the demo lake)");
+    for (const SceneKeyInfo &k : sceneKeys()) {
+        if (k.flag.empty() || (options.keys && !options.keys(k.name()))) continue;
+        m.bound.emplace_back();
+        Impl::Bound &b = m.bound.back();
+        b.key = k.name();
+        std::string help = k.help + (k.expected.empty() ? "" : " [" + k.expected + "]") +
+                           " (scene key " + k.name() + ")";
+        if (k.type == "bool") {
+            b.isSwitch = true;
+            b.value = k.flag.rfind("--no-", 0) != 0;
+            b.option = cmd.add_flag(k.flag, b.stored, help);
+        } else {
+            b.option = cmd.add_option(k.flag, b.text, help);
+            if (!k.defaultText.empty()) b.option->default_str(k.defaultText);
+        }
+        if (k.name() == "render.height" && options.sizeFlag) {
+            m.bound.emplace_back();
+            Impl::Bound &s = m.bound.back();
+            s.size = true;
+            s.option = cmd.add_option("--size", s.text,
+                                      "image size WxH, e.g. 1920x1080 (render.width and "
+                                      "render.height)");
+        }
+        if (k.name() == "data.time" && options.frameAlias) {
+            m.bound.emplace_back();
+            Impl::Bound &f = m.bound.back();
+            f.key = k.name();
+            f.option = cmd.add_option("--frame", f.text, "the old name of --time")->group("");
+        }
+    }
+}
+
+bool SceneFlags::given(const std::string &key) const {
     for (const auto &b : m_impl->bound)
-        if (b.option->check_lname(name) && b.option->count() > 0) return true;
+        if (b.option->count() > 0 &&
+            (b.key == key || (b.size && (key == "render.width" || key == "render.height"))))
+            return true;
     return false;
 }
 
 SceneConfig SceneFlags::resolve(SceneConfig defaults) const {
-    SceneConfig scene =
-        m_impl->scenePath.empty() ? defaults : loadSceneFile(m_impl->scenePath, defaults);
-    for (const auto &b : m_impl->bound)
-        if (b.option->count() > 0) b.apply(scene, *m_impl);
+    const Impl &m = *m_impl;
+    SceneConfig scene = std::move(defaults);
+    SceneOrigins origins;
+    std::string positionalData;
+    if (!m.positional.empty()) {
+        namespace fs = std::filesystem;
+        if (!fs::exists(m.positional)) throw UsageError(m.positional + ": file not found");
+        if (m.options.positional == SceneFlagOptions::Positional::Data ||
+            looksLikeNetcdf(m.positional))
+            positionalData = m.positional;
+        else
+            scene = parseSceneFile(m.positional, scene, &origins);
+        if (!positionalData.empty()) scene.dataPath = positionalData;
+    }
+    for (const auto &b : m.bound) {
+        if (b.option->count() == 0) continue;
+        if (b.size) {
+            const auto x = b.text.find_first_of("xX");
+            const std::string w = x == std::string::npos ? "" : b.text.substr(0, x);
+            const std::string h = x == std::string::npos ? "" : b.text.substr(x + 1);
+            if (w.empty() || h.empty() || h.find_first_of("xX") != std::string::npos)
+                throw UsageError("--size: expected WxH, e.g. 1920x1080, found '" + b.text + "'");
+            setSceneKeyFromText(scene, "render.width", w);
+            setSceneKeyFromText(scene, "render.height", h);
+            origins.erase("render.width");
+            origins.erase("render.height");
+            continue;
+        }
+        if (b.key == "data.file" && !positionalData.empty() && b.text != positionalData)
+            throw UsageError("--data " + b.text + " and the positional " + positionalData +
+                             ": give the data once");
+        setSceneKeyFromText(scene, b.key, b.isSwitch ? (b.value ? "true" : "false") : b.text);
+        origins.erase(b.key);
+    }
     // Flags that set the camera explicitly replace a named view from the file, and vice versa.
-    if (given("view") && !given("position")) {
+    if (given("camera.view") && !given("camera.position")) {
         scene.position.reset();
         scene.target.reset();
     }
-    validateScene(scene);
+    validateScene(scene, &origins);
     return scene;
 }
 

@@ -3,7 +3,6 @@
 
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,7 +10,9 @@
 #include <sstream>
 
 #include "geometry/error.h"
+#include "src/app_paths.h"
 #include "src/scene.h"
+#include "src/scene_cli.h"
 
 namespace lakecast {
 
@@ -32,31 +33,54 @@ TfSettings tfSettingsFromScene(const SceneConfig &scene) {
     return s;
 }
 
-void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind) {
-    cmd.add_option("--var", s.variable, "variable name or standard_name (default: the main field)");
-    cmd.add_option(
-           "--range", s.range,
-           "value range: minmax | LO:HI | pA:pB percentiles (e.g. p1:p99) | mixed (min:p95)")
-        ->capture_default_str();
-    cmd.add_option("--scope", s.scope, "range/histogram scope: series (all time steps) | frame")
-        ->capture_default_str();
-    cmd.add_option("--bins", s.bins, "histogram bins N")->capture_default_str();
-    cmd.add_option("--levels", s.levels, "colour levels P (pixels of the colour band)")
-        ->capture_default_str();
-    cmd.add_option(
-           "--palette", s.palette,
-           "palette: paper, algae, deep, thermal, haline, turbid, oxy, matter, dense, viridis, "
-           "cividis, magma, or a palette file")
-        ->capture_default_str();
-    if (withKind)
-        cmd.add_option("--tf", s.kind, "transfer function: segment | linear | frequency")
-            ->capture_default_str();
-    cmd.add_option("--alpha-min", s.alphaMin, "opacity at the lowest value")->capture_default_str();
-    cmd.add_option("--alpha-max", s.alphaMax, "opacity at the highest value")
-        ->capture_default_str();
-    cmd.add_option("--gamma", s.gamma, "opacity exponent")->capture_default_str();
-    cmd.add_option("--kd", s.depthK, "depth attenuation per metre (negative: ln 4 / H_max)")
-        ->capture_default_str();
+SceneConfig sceneFromTfSettings(const TfSettings &t) {
+    SceneConfig s;
+    s.variable = t.variable;
+    s.range = t.range;
+    s.scope = t.scope;
+    s.timeStep = t.frame;
+    s.bins = t.bins;
+    s.levels = t.levels;
+    s.palette = t.palette;
+    s.tf = t.kind;
+    s.alphaMin = t.alphaMin;
+    s.alphaMax = t.alphaMax;
+    s.gamma = t.gamma;
+    s.depthK = t.depthK;
+    return s;
+}
+
+void addTfFlags(CLI::App &cmd, SceneFlags &flags, bool withKind) {
+    SceneFlagOptions o;
+    o.positional = SceneFlagOptions::Positional::Data;
+    o.sizeFlag = false;
+    o.frameAlias = true;
+    o.keys = [withKind](const std::string &k) {
+        return k == "data.file" || k == "data.variable" || k == "data.time" ||
+               k == "data.time_nearest" || (k.rfind("tf.", 0) == 0 && (withKind || k != "tf.kind"));
+    };
+    flags.addTo(cmd, o);
+}
+
+TfCommandInput openTfCommand(const SceneFlags &flags, std::ostream *log) {
+    const SceneConfig scene = flags.resolve();
+    TfSettings tf = tfSettingsFromScene(scene);
+    const bool timeGiven = flags.given("data.time");
+    if (timeGiven) {
+        if (flags.given("tf.scope") && tf.scope == "series")
+            throw UsageError("--time with --scope series: choose one scope (--time implies frame)");
+        tf.scope = "frame";
+    }
+    const std::string path = scene.dataPath.empty() ? demoDatasetPath() : scene.dataPath;
+    TfCommandInput in{path, Dataset::open(path, DatasetOptions{tf.variable, {}, {}}), tf};
+    if (in.tf.scope == "frame") {
+        const std::string spec =
+            scene.timeSpec.empty() ? std::to_string(scene.timeStep) : scene.timeSpec;
+        in.tf.frame = resolveTimeSpec(spec, scene.timeNearest, in.data);
+        if (log)
+            *log << "time step " << in.tf.frame << " = " << in.data.timeLabel(in.tf.frame) << "\n";
+    }
+    return in;
 }
 
 ValueSource datasetSource(const Dataset &data, const std::string &scope, int frame) {
@@ -84,22 +108,11 @@ TransferFunction TfSetup::makeTf(TfKind k) const {
 }
 
 TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
-    // Validate the settings first: cheap, and before any data is read
+    // Validate the settings first (the scene keys' checks): cheap, before any data is read
+    validateScene(sceneFromTfSettings(s));
     const TfKind kind = parseTfKind(s.kind);
-    if (s.bins < 1 || s.bins > 1000)
-        throw Error("--bins: expected 1..1000, found " + std::to_string(s.bins));
-    if (s.levels < 1 || s.levels > kMaxLevels)
-        throw Error("--levels: expected 1.." + std::to_string(kMaxLevels) + ", found " +
-                    std::to_string(s.levels));
     const RangeSpec spec = RangeSpec::parse(s.range);
-    ValueOpacity op{s.alphaMin, s.alphaMax, s.gamma};
-    if (!(op.alphaMin >= 0 && op.alphaMin <= 1))
-        throw Error("--alpha-min: expected a value in [0, 1]");
-    if (!(op.alphaMax >= 0 && op.alphaMax <= 1))
-        throw Error("--alpha-max: expected a value in [0, 1]");
-    if (!(op.gamma > 0) || !std::isfinite(op.gamma))
-        throw Error("--gamma: expected a positive number");
-    if (!std::isfinite(s.depthK)) throw Error("--kd: expected a number");
+    const ValueOpacity op{s.alphaMin, s.alphaMax, s.gamma};
 
     TfSetup out;
     out.palette = resolvePalette(s.palette);

@@ -2,6 +2,7 @@
 // scope of a Dataset -> TransferFunction, shared by histogram, tf, render and demo.
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,9 @@ class App;
 namespace lakecast {
 
 struct SceneConfig;
+class SceneFlags;
 
-/// Everything that chooses a TF. Flag names (addTfOptions) and scene keys ([tf]) agree.
+/// Everything that chooses a TF: the [tf] scene keys, data.variable and data.time.
 struct TfSettings {
     std::string variable;            // --var; empty = the file's main field
     std::string range = "minmax";    // --range: minmax | LO:HI | pA:pB | mixed (min:p95)
@@ -35,9 +37,21 @@ struct TfSettings {
 /// The TF settings of a scene ([tf] keys, data.variable; frame = data.time_step).
 TfSettings tfSettingsFromScene(const SceneConfig &scene);
 
-/// Registers --var --range --scope --bins --levels --palette --alpha-min --alpha-max
-/// --gamma --kd (and --tf when withKind) on a subcommand, storing into `s`.
-void addTfOptions(CLI::App &cmd, TfSettings &s, bool withKind = true);
+/// The inverse: a default scene with the TF settings (for validateScene).
+SceneConfig sceneFromTfSettings(const TfSettings &settings);
+
+/// Registers the flags the TF commands (histogram, tf) share: DATA / --data, --var, --time
+/// (hidden alias --frame), --time-nearest and the [tf] keys (--tf only when withKind).
+void addTfFlags(CLI::App &cmd, SceneFlags &flags, bool withKind);
+
+/// The validated settings of a TF command and its open dataset. A --time selects the
+/// one-frame scope (with --scope series it is an error); the step chosen is logged.
+struct TfCommandInput {
+    std::string path;
+    Dataset data;
+    TfSettings tf;
+};
+TfCommandInput openTfCommand(const SceneFlags &flags, std::ostream *log);
 
 /// The values of a Dataset over a scope: every step ("series") or one step ("frame").
 ValueSource datasetSource(const Dataset &data, const std::string &scope, int frame);

@@ -3,6 +3,7 @@ add_executable(lakecast_tests
     # -- core
     render/test_image_io.cpp
     test_scene.cpp
+    test_scene_cli.cpp
     # -- io (dataset reader, synth, info)
     io/test_cf_time.cpp
     io/test_dataset.cpp

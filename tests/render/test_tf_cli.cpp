@@ -98,10 +98,12 @@ TEST_CASE("tf and histogram commands on a small field", "[tf][cli]") {
         CHECK(t.out.find("range [2, 48]") != std::string::npos);
     }
     SECTION("bad options name themselves") {
-        checkError(run("tf " + good + " --tf freq -o " + dir.file("x.png")), "--tf 'freq'");
-        checkError(run("tf " + good + " --range 5 -o " + dir.file("x.png")), "--range '5'");
+        checkError(run("tf " + good + " --tf freq -o " + dir.file("x.png")),
+                   "tf.kind (--tf): expected one of segment, linear, frequency, found 'freq'");
+        checkError(run("tf " + good + " --range 5 -o " + dir.file("x.png")),
+                   "tf.range (--range): expected minmax, LO:HI");
         checkError(run("tf " + good + " --palette nosuch -o " + dir.file("x.png")),
-                   "available: paper");
+                   "tf.palette (--palette): expected one of paper, ");
         checkError(run("tf " + good + " --bins 0 -o " + dir.file("x.png")), "--bins");
         std::ofstream(dir.file("bad.pal")) << "0 0 0\n1 1 1\n0.5 0.5\n";
         checkError(
