@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "render/chart.h"
 #include "render/image_io.h"
@@ -24,6 +25,12 @@ struct HistogramArgs {
 };
 
 void runHistogram(const HistogramArgs &a) {
+    // Every output is checked before the work and written together at the end, so a bad
+    // --csv never leaves -o replaced.
+    checkImagePath(a.output);
+    if (!a.csv.empty()) checkOutputPath(a.csv);
+    if (!a.csv.empty() && a.csv == a.output)
+        throw Error("--csv " + a.csv + ": the same file as -o; choose two names");
     const TfCommandInput in = openTfCommand(a.flags, &std::cerr);
     const std::string &path = in.path;
     const TfSetup setup = buildTfSetup(in.data, in.tf);
@@ -46,10 +53,10 @@ void runHistogram(const HistogramArgs &a) {
     o.yLabel = "Voxels (frequency F_i)";
     const Palette pal = setup.palette;
     o.barPalette = &pal;
-    writeImage(a.output, drawHistogramChart(h, font, o),
-               {{"lakecast:command", "histogram"},
-                {"lakecast:data", path},
-                {"lakecast:variable", v.name}});
+    const std::vector<unsigned char> png = encodeImage(a.output, drawHistogramChart(h, font, o),
+                                                       {{"lakecast:command", "histogram"},
+                                                        {"lakecast:data", path},
+                                                        {"lakecast:variable", v.name}});
 
     // CSV and table
     std::ostringstream csv;
@@ -66,7 +73,10 @@ void runHistogram(const HistogramArgs &a) {
         std::printf("%4d %14.6g %14.6g %12llu %7.2f%%\n", i, h.binLo(i), h.binHi(i),
                     (unsigned long long)h.counts[i], 100.0 * frac);
     }
-    if (!a.csv.empty()) writeTextFileAtomic(a.csv, csv.str());
+    std::vector<std::pair<std::string, std::string>> files{
+        {a.output, std::string(png.begin(), png.end())}};
+    if (!a.csv.empty()) files.emplace_back(a.csv, csv.str());
+    writeFilesAtomically(files);
     std::printf("wrote %s%s%s\n", a.output.c_str(), a.csv.empty() ? "" : " and ", a.csv.c_str());
 }
 

@@ -7,6 +7,7 @@
 #include "geometry/error.h"
 #include "src/commands.h"
 #include "src/scene.h"
+#include "src/version.h"
 
 namespace {
 
@@ -31,7 +32,7 @@ std::string helpCommand(const CLI::App &app, int argc, char **argv) {
 int main(int argc, char **argv) {
     CLI::App app{"lakecast -- volume rendering of 3D lake water-quality model output"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "lakecast 0.1.0");
+    app.set_version_flag("--version", std::string("lakecast ") + lakecast::kVersion);
     lakecast::addInfoCommand(app);
     lakecast::addSynthCommand(app);
     lakecast::addShellCommand(app);

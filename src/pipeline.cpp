@@ -5,6 +5,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <iostream>
 #include <ostream>
 #include <sstream>
 
@@ -19,6 +20,7 @@
 #include "src/io/dataset.h"
 #include "src/io/lake_shell.h"
 #include "src/tf_setup.h"
+#include "src/version.h"
 
 namespace lakecast {
 
@@ -104,6 +106,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
         *log << "data      " << m.dataPath << ": " << m.data.variable().name << " on " << grid.nx
              << " x " << grid.ny << " x " << grid.nk << ", " << m.data.timeCount()
              << " time steps\n";
+    printDatasetWarnings(m.data, std::cerr);  // approximations: always, even when quiet
     m.base = resolveSceneForDataset(sceneIn, m.data, log);  // cheap checks before building
     const SceneConfig &scene = m.base;
     if (scene.timeStep >= m.data.timeCount())
@@ -376,7 +379,7 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats) 
 ImageMetadata ScenePipeline::metadata(const SceneConfig &scene, const RenderStats *stats) const {
     const Impl &m = *m_impl;
     ImageMetadata md;
-    md.emplace_back("Software", "lakecast 0.1.0");
+    md.emplace_back("Software", std::string("lakecast ") + kVersion);
     std::ostringstream desc;
     desc << "lakecast " << scene.tf << " TF volume rendering of " << m.data.variable().name
          << " from " << m.dataPath << ", time step " << m.timeStep << " ("
