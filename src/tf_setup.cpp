@@ -127,6 +127,7 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
     validateScene(sceneFromTfSettings(s));
     const TfKind kind = parseTfKind(s.kind);
     const RangeSpec spec = RangeSpec::parse(s.range);
+    const ValueScale scale = parseValueScale(s.scale);
     const ValueOpacity op{s.alphaMin, s.alphaMax, s.gamma};
 
     TfSetup out;
