@@ -670,8 +670,13 @@ double rasterOverlapFraction(const Bathymetry &raster, const GridGeometry &grid)
         for (int i = 0; i < grid.nx; ++i) {
             if (!isWaterColumn(grid, grid.columnIndex(i, j), anyDepth)) continue;
             ++water;
-            if (!raster.empty() && onValidCell(raster, double(grid.x0) + i * double(grid.dx),
-                                               double(grid.y0) + j * double(grid.dy)))
+            // Inside the raster's extent (its valid cells may be just the lake: land and
+            // the area outside a reprojected raster are blank there by design)
+            const double x = double(grid.x0) + i * double(grid.dx);
+            const double y = double(grid.y0) + j * double(grid.dy);
+            const double fx = (x - raster.x0) / raster.dx, fy = (y - raster.y0) / raster.dy;
+            if (!raster.empty() && fx >= -0.5 && fx <= raster.nx - 0.5 && fy >= -0.5 &&
+                fy <= raster.ny - 0.5)
                 ++inside;
         }
     return water ? double(inside) / double(water) : 0.0;
