@@ -186,10 +186,12 @@ bool isHugeIntegerText(const std::string &s) {
 }
 
 std::string checkPalette(const std::string &s) {
-    const auto names = builtinPaletteNames();
-    if (std::find(names.begin(), names.end(), s) != names.end()) return "";
-    if (!std::ifstream(s).good()) return "not a palette name, and no such file";
-    loadPaletteFile(s);  // throws naming the file and the line
+    // The palette resolver itself: case-insensitive names, NAME_r, or a palette file
+    try {
+        (void)resolvePalette(s);
+    } catch (const Error &e) {
+        return e.what();
+    }
     return "";
 }
 
