@@ -4,8 +4,10 @@
 # with halt_on_error=1. The tests run the sanitized lakecast binary too. Called by .ci/run
 # after ./scripts/run-tests.sh.
 #
-# Excluded from this run (by ctest name, -E): none at present. Any benchmark-like or very
-# slow test added later goes into LAKECAST_ASAN_EXCLUDE below, with the reason.
+# Excluded from this run (by ctest name, -E): debian_package -- it checks that every
+# library the binary links is in the .deb's Depends, and a sanitized binary links libasan
+# (a correct failure for this build, not a defect). Any benchmark-like or very slow test
+# added later goes into LAKECAST_ASAN_EXCLUDE below, with the reason.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=build-asan
@@ -22,7 +24,7 @@ cmake --build "$B" -j "$(nproc)"
 # what this run is for.
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-LAKECAST_ASAN_EXCLUDE="${LAKECAST_ASAN_EXCLUDE:-}"
+LAKECAST_ASAN_EXCLUDE="${LAKECAST_ASAN_EXCLUDE:-^debian_package$}"
 args=(--test-dir "$B" --output-on-failure -j "$(nproc)" --timeout 1500)
 [ -n "$LAKECAST_ASAN_EXCLUDE" ] && args+=(-E "$LAKECAST_ASAN_EXCLUDE")
 ctest "${args[@]}"
