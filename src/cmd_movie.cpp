@@ -224,6 +224,12 @@ void runMovie(const SceneFlags &flags, const MovieFlags &f) {
         }
         todo.push_back(i);
     }
+    if (folder && f.resume) {
+        const int stale = folder->removeStaleTemporaries(todo, ms.format);
+        if (log && stale > 0)
+            *log << "lakecast: removed " << stale << " partial frame" << (stale == 1 ? "" : "s")
+                 << " a killed run left in " << folder->path() << "/\n";
+    }
 
     std::unique_ptr<FfmpegEncoder> enc;
     if (!folderOut) {

@@ -50,6 +50,36 @@ bool FrameFolder::hasFrame(int frame, const std::string &format) const {
            fs::file_size(framePath(frame, format), ec) > 0;
 }
 
+int FrameFolder::removeStaleTemporaries(const std::vector<int> &frames,
+                                        const std::string &format) const {
+    std::vector<char> mine;
+    for (int f : frames)
+        if (f >= 0) {
+            if (std::size_t(f) >= mine.size()) mine.resize(std::size_t(f) + 1, 0);
+            mine[std::size_t(f)] = 1;
+        }
+    const std::string ext = "." + format;
+    int removed = 0;
+    std::error_code ec;
+    for (fs::directory_iterator it(m_path, ec), end; !ec && it != end; it.increment(ec)) {
+        // ".frame_" + 6 digits + "." + 6 characters + ext
+        const std::string n = it->path().filename().string();
+        if (n.size() != 7 + 6 + 1 + 6 + ext.size() || n.compare(0, 7, ".frame_") != 0 ||
+            n[13] != '.' || n.compare(20, std::string::npos, ext) != 0)
+            continue;
+        int frame = 0;
+        bool digits = true;
+        for (int i = 7; i < 13; ++i) {
+            digits = digits && n[std::size_t(i)] >= '0' && n[std::size_t(i)] <= '9';
+            frame = frame * 10 + (n[std::size_t(i)] - '0');
+        }
+        if (!digits || std::size_t(frame) >= mine.size() || !mine[std::size_t(frame)]) continue;
+        std::error_code rm;
+        if (fs::remove(it->path(), rm)) ++removed;
+    }
+    return removed;
+}
+
 void FrameFolder::writeFrame(int frame, const std::string &format, const Framebuffer &fb,
                              const ImageMetadata &metadata) const {
     // writeImage writes to a temporary name in the folder and renames it into place

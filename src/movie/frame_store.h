@@ -33,6 +33,10 @@ class FrameFolder {
     /// "frame_000042.png" inside the folder.
     std::string framePath(int frame, const std::string &format) const;
     bool hasFrame(int frame, const std::string &format) const;
+    /// Deletes the temporaries a killed run left for these frames (".frame_000042.XXXXXX.png":
+    /// SIGKILL leaves no chance to clean up). Only the frames this run renders, so another
+    /// shard's live temporaries are never touched. Returns how many were removed.
+    int removeStaleTemporaries(const std::vector<int> &frames, const std::string &format) const;
     /// Writes a frame atomically (temporary name, rename).
     void writeFrame(int frame, const std::string &format, const Framebuffer &fb,
                     const ImageMetadata &metadata) const;

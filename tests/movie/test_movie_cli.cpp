@@ -52,10 +52,13 @@ bool haveProgram(const std::string &name) {
     return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
 }
 
+/// The complete frames, "frame_NNNNNN.png" (not the hidden temporaries a killed run leaves).
 std::vector<std::string> frameNames(const fs::path &dir) {
+    static const std::regex kFrame(R"(frame_[0-9]{6}\.png)");
     std::vector<std::string> out;
     for (const auto &e : fs::directory_iterator(dir))
-        if (e.path().extension() == ".png") out.push_back(e.path().filename().string());
+        if (std::regex_match(e.path().filename().string(), kFrame))
+            out.push_back(e.path().filename().string());
     std::sort(out.begin(), out.end());
     return out;
 }
@@ -142,10 +145,23 @@ TEST_CASE("movie: a run killed mid-way resumes to the frames of an uninterrupted
     for (const auto &n : frameNames(killed))
         REQUIRE(slurp(killed / n) == slurp(dir.file("whole/" + n)));
 
+    // A temporary the SIGKILL may have left, made certain: one for the first missing frame
+    int missing = 0;
+    while (fs::exists(killed / ("frame_" + std::string(6 - std::to_string(missing).size(), '0') +
+                                std::to_string(missing) + ".png")))
+        ++missing;
+    {
+        char stale[64];
+        std::snprintf(stale, sizeof stale, ".frame_%06d.Ab12Cd.png", missing);
+        std::ofstream(killed / stale) << "half a PNG";
+    }
     const CliRun resumed = runLakecast(args + "--resume -o " + killed.string() + "/");
     INFO(resumed.out);
     REQUIRE(resumed.status == 0);
     requireSameFrames(dir.file("whole"), killed, frames);
+    // ...and no partial frame (a temporary the SIGKILL left) remains in the folder
+    for (const auto &e : fs::directory_iterator(killed))
+        CHECK(e.path().filename().string().rfind(".frame_", 0) != 0);
 
     // A second --resume has nothing left to do; a different movie cannot resume here
     const CliRun again =
