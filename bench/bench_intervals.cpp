@@ -1,6 +1,6 @@
 // bench_intervals.cpp -- water-interval queries on the demo shell for the reference camera.
 //
-// DESIGN 5 reference view: the demo lake, 1920x1080, camera from the south turned 15 deg
+// docs/method.md §5 reference view: the demo lake, 1920x1080, camera from the south turned 15 deg
 // east, 40 deg up, the grid box filling ~90 % of the width, exaggeration 100. Rays are
 // generated per 16x16 tile (as renderFrame does) and queried per tile. Counters:
 // rays/s over all pixels; "water_rays" = rays with at least one interval. Variants:

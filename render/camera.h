@@ -29,7 +29,7 @@ const std::vector<std::string> &namedViewNames();
 
 /// A camera that frames box `b` for an image of the given aspect (width / height):
 /// oblique (south-west, 35 deg up), top (orthographic, north up), north / south / east /
-/// west (from that side, 30 deg up), reference (DESIGN 5: from the south turned 15 deg to
+/// west (from that side, 30 deg up), reference (docs/method.md §5: from the south turned 15 deg to
 /// the east, 40 deg up, the box filling ~90 % of the width). Throws lakecast::Error listing
 /// the valid names for an unknown one.
 Camera namedView(const std::string &name, const Bounds3 &b, float aspect);

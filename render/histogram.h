@@ -1,4 +1,4 @@
-// histogram.h -- value ranges, percentiles and the bin histogram F_i of DESIGN 3, over
+// histogram.h -- value ranges, percentiles and the bin histogram F_i of docs/method.md §3, over
 // a series of time steps streamed one at a time.
 #pragma once
 
@@ -31,7 +31,7 @@ struct ValueStats {
 };
 ValueStats scanValues(const ValueSource &source);
 
-/// DESIGN 3: v = clamp((x - lo)/(hi - lo), 0, 1), or 0.5 when hi == lo.
+/// docs/method.md §3: v = clamp((x - lo)/(hi - lo), 0, 1), or 0.5 when hi == lo.
 inline double normaliseValue(double x, double lo, double hi) {
     if (!(hi > lo)) return 0.5;
     const double v = (x - lo) / (hi - lo);
@@ -53,7 +53,7 @@ inline double normaliseValue(double x, double lo, double hi, ValueScale scale) {
     return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v);
 }
 
-/// DESIGN 3: bin(v) = min(floor(v*N), N-1) for v in [0, 1].
+/// docs/method.md §3: bin(v) = min(floor(v*N), N-1) for v in [0, 1].
 inline int binOf(double v, int bins) {
     const int i = int(v * double(bins));
     return i < bins - 1 ? (i < 0 ? 0 : i) : bins - 1;

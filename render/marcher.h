@@ -130,7 +130,7 @@ class SampleObserver {
 };
 
 /// Scalar reference marcher: front-to-back, premultiplied, opacity-corrected compositing
-/// (DESIGN 4) of n rays. With an observer, every sample is reported as it is composited
+/// (docs/method.md §4) of n rays. With an observer, every sample is reported as it is composited
 /// (the same code path; without one the reports compile away).
 void marchScalar(const VolumeView &vol, const TfView &tf, const MarchParams &p,
                  const MarchRay *rays, int n, MarchResult *out, SampleObserver *observer = nullptr);

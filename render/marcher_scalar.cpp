@@ -1,4 +1,4 @@
-// marcher_scalar.cpp -- the scalar reference marcher (the specification of DESIGN 3-4).
+// marcher_scalar.cpp -- the scalar reference marcher (the specification of docs/method.md §3-4).
 #include <algorithm>
 #include <cmath>
 

@@ -10,10 +10,10 @@
 namespace lakecast {
 
 /// An ordered list of M+1 >= 2 colour stops C_0..C_M, sRGB values in [0, 1] (for the
-/// paper's palette these are 8-bit values / 255). The Ramp (DESIGN 3) interpolates
+/// paper's palette these are 8-bit values / 255). The Ramp (docs/method.md §3) interpolates
 /// them linearly on these sRGB values: u*M = k + f, Ramp = (1-f) C_k + f C_{k+1}.
 ///
-/// DESIGN 3 writes the Ramp with N+1 stops for N bins; with the paper's palette (11
+/// docs/method.md §3 writes the Ramp with N+1 stops for N bins; with the paper's palette (11
 /// stops) and the default N = 10 that is exactly this. The Ramp only needs the stops,
 /// not the bin count, so a palette keeps its own M: a 256-entry table (cmocean,
 /// viridis, ...) is used whole (M = 255), i.e. the Ramp is the published colour map
@@ -22,7 +22,7 @@ struct Palette {
     std::string name;               // "paper", "algae", ... or the file path
     std::vector<glm::dvec3> stops;  // sRGB in [0, 1] (double: 8-bit / 255 exactly)
 
-    /// Ramp(u) of DESIGN 3 (u clamped to [0, 1]), sRGB in [0, 1].
+    /// Ramp(u) of docs/method.md §3 (u clamped to [0, 1]), sRGB in [0, 1].
     glm::dvec3 ramp(double u) const;
 };
 

@@ -1,5 +1,5 @@
 // render_frame.cpp -- TBB tiles of camera rays: intervals (shell packets or the grid), the
-// march, the hybrid surfaces and the background (DESIGN 4).
+// march, the hybrid surfaces and the background (docs/method.md §4).
 #include "render/render_frame.h"
 #include "render/render_limits.h"
 

@@ -67,7 +67,7 @@ struct RenderStats {
 
 std::ostream &operator<<(std::ostream &os, const RenderStats &s);
 
-/// The camera-fixed work of a frame, kept across frames (DESIGN 5).
+/// The camera-fixed work of a frame, kept across frames (docs/method.md §5).
 ///
 /// renderFrame runs six stages: validate the settings; cull (the screen region that can see
 /// the grid box or the shell); generate each tile's camera rays; prepare (water intervals from

@@ -1,5 +1,5 @@
 // tf_table.h -- a transfer function baked for the marcher: per-bin affine maps into a
-// colour table plus the opacity model (DESIGN.md section 3).
+// colour table plus the opacity model (docs/method.md §3).
 #pragma once
 
 #include <glm/vec3.hpp>

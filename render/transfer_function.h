@@ -1,5 +1,5 @@
 // transfer_function.h -- the paper's three transfer functions (segment, linear,
-// frequency) and the opacity model, exactly as DESIGN.md section 3 defines them.
+// frequency) and the opacity model, exactly as docs/method.md §3 defines them.
 #pragma once
 
 #include <array>
@@ -26,12 +26,12 @@ TfKind parseTfKind(const std::string &text);
 
 /// The value term of the opacity: alpha_v = alphaMin + (alphaMax - alphaMin) * w^gamma,
 /// w = u(v) for the frequency TF and w = v for the others. alpha_v is the opacity of a
-/// segment of the reference length (DESIGN 3), before the depth term.
+/// segment of the reference length (docs/method.md §3), before the depth term.
 struct ValueOpacity {
     double alphaMin = 0.02, alphaMax = 0.6, gamma = 1.0;
 };
 
-/// A transfer function over normalised values v in [0, 1] (DESIGN 3):
+/// A transfer function over normalised values v in [0, 1] (docs/method.md §3):
 /// - band(): the P-pixel colour band, pixel p = Ramp((p + 0.5)/P), sRGB in [0, 1].
 /// - Segment:   colour(v) = Ramp((bin(v) + 0.5)/N).
 /// - Linear:    colour(v) = band[min(floor(v P), P - 1)].
@@ -86,7 +86,7 @@ class TransferFunction {
     /// The raw value of boundary i: lo + i (hi - lo)/N (log scale: lo (hi/lo)^(i/N)).
     double boundaryValue(int i) const;
 
-    /// The exported LUT (DESIGN 3): P entries, entry q = TF at v_q = (q + 0.5)/P;
+    /// The exported LUT (docs/method.md §3): P entries, entry q = TF at v_q = (q + 0.5)/P;
     /// rgb = round(255 x colour(v_q)), a = alpha_v(v_q).
     struct LutEntry {
         int r, g, b;
@@ -124,13 +124,13 @@ std::vector<int> allocatePixelsWithFloor(const std::vector<std::uint64_t> &count
 void toLogValues(std::vector<float> &values, double lo);
 
 /// round(255 x c) as an 8-bit value (c clamped to [0, 1]): std::lround of the double,
-/// i.e. exact .5 ties away from zero. The Ramp is evaluated in double exactly as DESIGN 3
+/// i.e. exact .5 ties away from zero. The Ramp is evaluated in double exactly as docs/method.md §3
 /// writes it, (1 - f) C_k + f C_{k+1} with C = byte / 255, so a recomputation in IEEE
 /// double with the same formula gets the same bytes (Python's round() differs on exact
 /// ties only: it rounds them to even).
 int toByte(double c);
 
-/// DESIGN 3 default depth coefficient: ln 4 / H_max (a voxel at the deepest point keeps
+/// docs/method.md §3 default depth coefficient: ln 4 / H_max (a voxel at the deepest point keeps
 /// a quarter of its surface opacity); 0 when H_max <= 0.
 double defaultDepthK(double maxDepthMetres);
 /// Opacity of a sample of length ds given alpha for the reference length:
@@ -149,7 +149,7 @@ TfTable bakeTfTable(const TransferFunction &tf, double depthK, double refLength)
 /// Extra top-level members for the JSON: key and an already-serialised JSON value.
 using JsonMembers = std::vector<std::pair<std::string, std::string>>;
 
-/// The tf JSON of DESIGN 3: {"tf", "range", "bins": [{"lo","hi","count","pixels"}],
+/// The tf JSON of docs/method.md §3: {"tf", "range", "bins": [{"lo","hi","count","pixels"}],
 /// "lut": [[r, g, b, a], ...]}, then "levels", "palette", "opacity", then `extra`.
 std::string tfToJson(const TransferFunction &tf, const JsonMembers &extra = {});
 

@@ -1,4 +1,4 @@
-// volume.h -- one time step of a lake grid prepared for sampling in render space (DESIGN 2).
+// volume.h -- one time step of a lake grid prepared for sampling in render space (docs/method.md §2).
 #pragma once
 
 #include <cstdint>

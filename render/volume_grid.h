@@ -58,7 +58,7 @@ struct VolumeGrid {
     std::string timeLabel;     // ISO 8601 as decoded from the file
 };
 
-/// DESIGN 2: the automatic vertical exaggeration draws the deepest point at 4 % of the
+/// docs/method.md §2: the automatic vertical exaggeration draws the deepest point at 4 % of the
 /// lake's longest horizontal extent. Returns 1 for a grid without depth.
 inline float automaticExaggeration(const GridGeometry &g) {
     const float extent = std::max(float(g.nx) * g.dx, float(g.ny) * g.dy);

@@ -1,12 +1,12 @@
 // cmd_bench.cpp -- 'lakecast bench': renders a named scene several times and prints JSON
-// (DESIGN 5): median ms/frame, samples/frame, rays, interval time, march time, Msamples/s,
+// (docs/method.md §5): median ms/frame, samples/frame, rays, interval time, march time, Msamples/s,
 // threads, SIMD target, for the SIMD and/or the scalar marcher.
 //
 // Scenes:
 //   reference  the demo lake, time step 0, 1920x1080, camera from the south turned 15 deg to
 //              the east, 40 deg above the horizon, the grid's box filling ~90 % of the width,
 //              exaggeration 100, step = half the smallest exaggerated spacing, frequency TF,
-//              no shading (DESIGN 5)
+//              no shading (docs/method.md §5)
 //   FILE.toml  any scene file (see 'lakecast render --help')
 // Only the volume is timed (no overlays, no image output). interval_ms and march_ms are
 // summed over the worker threads; ms_per_frame is wall time, cpu_ms_per_frame the process's
@@ -84,7 +84,7 @@ std::string num(double x) {
 
 void addBenchCommand(CLI::App &app) {
     auto *cmd = app.add_subcommand(
-        "bench", "Render a named scene several times and print timings as JSON (DESIGN 5)");
+        "bench", "Render a named scene several times and print timings as JSON (docs/method.md §5)");
     auto opt = std::make_shared<BenchOptions>();
     cmd->add_option("--scene", opt->scene, "'reference' or a scene file (.toml)")
         ->capture_default_str();

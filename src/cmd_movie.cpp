@@ -29,6 +29,7 @@ using Clock = std::chrono::steady_clock;
 
 struct MovieFlags {
     std::string scenePath;  // copy of the positional, for [movie] and keyframes
+    std::string output;     // -o: lake.mp4 or frames/ (not an image, so not the scene key)
     double fps = 24.0;
     int frames = 0;
     double duration = 0.0;
@@ -135,6 +136,7 @@ void runMovie(const SceneFlags &flags, const MovieFlags &f) {
     SceneConfig defaults;
     defaults.output = "lakecast.mp4";
     SceneConfig scene = flags.resolve(defaults);
+    if (!f.output.empty()) scene.output = f.output;
     MovieSettings ms;
     if (!f.scenePath.empty()) ms = loadMovieSettings(f.scenePath, ms);
     if (f.fpsOpt->count()) ms.fps = f.fps;
@@ -290,8 +292,12 @@ void addMovieCommand(CLI::App &app) {
     auto *cmd = app.add_subcommand(
         "movie", "Render a time-series movie (.mp4 through ffmpeg, or a frame folder DIR/)");
     auto flags = std::make_shared<SceneFlags>();
-    flags->addTo(*cmd);
+    SceneFlagOptions so;
+    so.imageOutput = false;
+    flags->addTo(*cmd, so);
     auto f = std::make_shared<MovieFlags>();
+    cmd->add_option("-o,--output", f->output,
+                    "the movie: NAME.mp4 (default lakecast.mp4), or a frame folder DIR/");
     f->stepsOpt = cmd->add_option("--steps", f->steps, "time steps A:B (inclusive; default all)");
     f->fpsOpt = cmd->add_option("--fps", f->fps, "frames per second (default 24)");
     f->framesOpt = cmd->add_option("--frames", f->frames, "number of frames");
@@ -315,10 +321,9 @@ void addMovieCommand(CLI::App &app) {
                   "print the resolved scene, movie settings and camera path, and exit");
     cmd->add_flag("-q,--quiet", f->quiet, "print nothing but errors");
     cmd->footer(std::string(kMovieHelp) + "\n" + sceneFileHelp());
-    cmd->callback([cmd, flags, f] {
+    cmd->callback([flags, f] {
         // The positional scene file, for the [movie] section and the keyframes
-        if (auto *opt = cmd->get_option_no_throw("scene"); opt && opt->count())
-            f->scenePath = opt->as<std::string>();
+        f->scenePath = flags->sceneFile();
         runMovie(*flags, *f);
     });
 }

@@ -1,5 +1,5 @@
 // cmd_tf.cpp -- 'lakecast tf': the P-pixel colour band of a transfer function (the
-// paper's "global colour band") and its JSON (DESIGN 3) with colour metrics.
+// paper's "global colour band") and its JSON (docs/method.md §3) with colour metrics.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>

@@ -136,7 +136,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
 
     m.volume = std::make_unique<Volume>(grid, m.exaggeration);
     // Named views frame the water, not the grid's margins (the reference view keeps the
-    // grid box, as DESIGN 5 defines it).
+    // grid box, as docs/method.md §5 defines it).
     m.lakeBounds = lakeFramingBox(m.volume->renderBounds(), m.shell.mesh.vertices);
     setTimeStep(scene.timeStep);
 

@@ -899,7 +899,7 @@ void setSceneKeyFromText(SceneConfig &scene, const std::string &name, const std:
     checkAndStore(k, scene, fromText(k, text), "");
 }
 
-void validateScene(const SceneConfig &s, const SceneOrigins *origins) {
+void validateScene(const SceneConfig &s, const SceneOrigins *origins, bool imageOutput) {
     auto fileOf = [origins](const std::string &name) {
         if (!origins) return std::string();
         const auto it = origins->find(name);
@@ -907,6 +907,7 @@ void validateScene(const SceneConfig &s, const SceneOrigins *origins) {
     };
     // Every key on its own
     for (const auto &k : keyTable()) {
+        if (!imageOutput && k.name() == "output.file") continue;
         SceneConfig scratch;
         checkAndStore(k, scratch, currentValue(k, s), fileOf(k.name()));
     }

@@ -127,7 +127,9 @@ void setSceneKeyFromText(SceneConfig &scene, const std::string &name, const std:
 /// Checks every key's range / choices and the cross-key rules (levels >= bins, position
 /// and target together, a camera that can look: finite, position != target, up not along
 /// the view). Cheap: no data is read. Throws UsageError naming the key and its flag.
-void validateScene(const SceneConfig &scene, const SceneOrigins *origins = nullptr);
+/// `imageOutput` false: output.file is not checked as an image name (the movie's -o).
+void validateScene(const SceneConfig &scene, const SceneOrigins *origins = nullptr,
+                   bool imageOutput = true);
 
 /// The checks that need the grid (read from the dataset header, before anything is built):
 /// the step gives at most kMaxSamplesPerRay samples along the grid box's diagonal.

@@ -67,6 +67,7 @@ void SceneFlags::addTo(CLI::App &cmd, const SceneFlagOptions &options) {
             "DATA", m.positional, "CF NetCDF model output (= --data; default: the demo lake)");
     for (const SceneKeyInfo &k : sceneKeys()) {
         if (k.flag.empty() || (options.keys && !options.keys(k.name()))) continue;
+        if (!options.imageOutput && k.name() == "output.file") continue;
         m.bound.emplace_back();
         Impl::Bound &b = m.bound.back();
         b.key = k.name();
@@ -103,6 +104,13 @@ bool SceneFlags::given(const std::string &key) const {
             (b.key == key || (b.size && (key == "render.width" || key == "render.height"))))
             return true;
     return false;
+}
+
+std::string SceneFlags::sceneFile() const {
+    const Impl &m = *m_impl;
+    if (m.positional.empty() || m.options.positional != SceneFlagOptions::Positional::SceneOrData)
+        return "";
+    return looksLikeNetcdf(m.positional) ? "" : m.positional;
 }
 
 SceneConfig SceneFlags::resolve(SceneConfig defaults) const {
@@ -145,7 +153,7 @@ SceneConfig SceneFlags::resolve(SceneConfig defaults) const {
         scene.position.reset();
         scene.target.reset();
     }
-    validateScene(scene, &origins);
+    validateScene(scene, &origins, m.options.imageOutput);
     return scene;
 }
 

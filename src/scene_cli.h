@@ -25,6 +25,9 @@ struct SceneFlagOptions {
     std::function<bool(const std::string &key)> keys;
     bool sizeFlag = true;     // --size WxH (render.width and render.height)
     bool frameAlias = false;  // a hidden --frame, the old name of --time
+    /// false: -o is the command's own (movie: an .mp4 or a frame folder DIR/), so the
+    /// output.file key gets no flag and is not checked as an image name.
+    bool imageOutput = true;
 };
 
 /// The data argument of the commands that read data: positional DATA and --data (the same).
@@ -53,6 +56,8 @@ class SceneFlags {
     /// Defaults <- scene file (if given) <- flags that were given, then validateScene:
     /// every value is checked before any data is read.
     SceneConfig resolve(SceneConfig defaults = {}) const;
+    /// The scene file given as the positional argument ("" if none, or if it was data).
+    std::string sceneFile() const;
     /// True if a flag that sets the key ("camera.view") was given on the command line.
     bool given(const std::string &key) const;
 

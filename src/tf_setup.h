@@ -96,7 +96,7 @@ void writeMetricsJson(const std::string &path, const TfSetup &setup,
 /// The text writeMetricsJson writes.
 std::string metricsJson(const TfSetup &setup, const std::vector<ColourMetrics> &metrics);
 
-/// The JSON of DESIGN 3 for one TF plus "variable", "units", "scope" and "metrics".
+/// The JSON of docs/method.md §3 for one TF plus "variable", "units", "scope" and "metrics".
 std::string tfJsonWithContext(const TransferFunction &tf, const TfSetup &setup,
                               const ColourMetrics *metrics);
 

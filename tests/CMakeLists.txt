@@ -56,7 +56,7 @@ catch_discover_tests(lakecast_tests TEST_SPEC "~[realdata]")
 catch_discover_tests(lakecast_tests TEST_SPEC "[realdata]"
     PROPERTIES SKIP_REGULAR_EXPRESSION "lakecast-test-skipped:" LABELS realdata)
 
-# Architecture check: public headers must not include third-party APIs (DESIGN 1).
+# Architecture check: public headers must not include third-party APIs (docs/method.md §1).
 add_test(NAME architecture_public_headers
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_headers.cmake)

@@ -1,4 +1,4 @@
-// classify-inl.h -- the transfer-function and opacity formulas (DESIGN 3), written once over an
+// classify-inl.h -- the transfer-function and opacity formulas (docs/method.md §3), written once over an
 // arithmetic backend B. No include guard on purpose: render/detail/classify.h includes it once
 // for plain floats (the scalar marcher, tracePixel, TfTable), and render/marcher_simd.cpp
 // includes it inside every Highway target's namespace for vectors, so all of them evaluate

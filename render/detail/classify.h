@@ -1,5 +1,5 @@
 // classify.h -- the transfer function as the marchers see it (TfView) and the one definition
-// of classification and opacity correction (DESIGN 3), for plain floats. The formulas live in
+// of classification and opacity correction (docs/method.md §3), for plain floats. The formulas live in
 // classify-inl.h; the Highway marcher instantiates the same templates for vectors.
 #pragma once
 

@@ -1,5 +1,5 @@
 // volume_view.h -- the flat, pointer-only view of a Volume that the marchers sample, and the
-// scalar reference sampler (DESIGN 2). The Highway sampler implements exactly these steps.
+// scalar reference sampler (docs/method.md §2). The Highway sampler implements exactly these steps.
 #pragma once
 
 #include <algorithm>

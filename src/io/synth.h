@@ -1,4 +1,4 @@
-// synth.h -- the demo-lake generator behind `lakecast synth` (DESIGN 6).
+// synth.h -- the demo-lake generator behind `lakecast synth` (docs/method.md §6).
 #pragma once
 
 #include <cstdint>

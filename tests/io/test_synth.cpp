@@ -1,4 +1,4 @@
-// test_synth.cpp -- the demo-lake generator: determinism and the properties DESIGN 6 asks for.
+// test_synth.cpp -- the demo-lake generator: determinism and the properties docs/method.md §6 asks for.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>

@@ -290,7 +290,7 @@ TEST_CASE("bad inputs: grids and time", "[reliability][cli]") {
              "render --time 99 -o out.png",
              2,
              {"99", "8 time steps"}},
-            {"negative time step", "render --time -1 -o out.png", 2, {"data.time", "-1"}},
+            {"time step before the first", "render --time -9 -o out.png", 2, {"data.time", "-9"}},
             {"histogram: frame beyond", "histogram --frame 8 -o out.png", 2, {"8"}},
         });
 }
@@ -435,7 +435,7 @@ TEST_CASE("bad outputs: paths and formats", "[reliability][cli]") {
     runCorpus(
         "out",
         {
-            {"unsupported image type", "render -o out.bmp", 2, {"out.bmp", ".png, .exr"}},
+            {"unsupported image type", "render -o out.bmp", 2, {"out.bmp", "expected .png"}},
             {"output folder missing", "render -o nodir/out.png", 2, {"'nodir' does not exist"}},
             {"output folder is a file", "render -o out.png/x.png", 2, {"is a file, not a folder"}},
             {"output under a file", "render -o out.png/a/x.png", 2, {"is not a folder"}},

@@ -26,7 +26,7 @@ double numpyPercentile(std::vector<double> x, double p) {
 
 }  // namespace
 
-TEST_CASE("normalisation and bin index follow DESIGN 3", "[tf]") {
+TEST_CASE("normalisation and bin index follow docs/method.md §3", "[tf]") {
     CHECK(normaliseValue(5.0, 0.0, 10.0) == 0.5);
     CHECK(normaliseValue(-1.0, 0.0, 10.0) == 0.0);
     CHECK(normaliseValue(11.0, 0.0, 10.0) == 1.0);

@@ -1,4 +1,4 @@
-// test_tf_json.cpp -- the tf JSON (DESIGN 3) against an independent recomputation from
+// test_tf_json.cpp -- the tf JSON (docs/method.md §3) against an independent recomputation from
 // its own exported bins, and the metrics on the demo data.
 #include <array>
 #include <catch2/catch.hpp>
@@ -147,7 +147,7 @@ Json parseJson(const std::string &text) {
     return j;
 }
 
-// --- Independent recomputation of DESIGN 3 from the exported bins ------------------
+// --- Independent recomputation of docs/method.md §3 from the exported bins ------------------
 
 const char *kPaperHex[] = {"8B00FF", "0000FF", "00FFFF", "008800", "00FF00", "FFFF00",
                            "FF7F00", "FF5500", "FF8888", "FF0000", "880000"};
