@@ -267,7 +267,7 @@ struct TileScratch {
     std::vector<int> pixelOf;  // pixel index within the tile per ray
     std::vector<detail::MarchResult> results;
     double intervalMs = 0, marchMs = 0;
-    std::uint64_t rays_ = 0, raysInWater = 0, samples = 0;
+    std::uint64_t rays_ = 0, raysInWater = 0, samples = 0, raysOverflowed = 0;
 };
 
 int generateTileRays(const FrameSetup &f, const TileRect &t, const Coverage &cov, TileScratch &ts) {
@@ -339,10 +339,14 @@ struct WetRays {
     std::vector<detail::MarchRay> march;
     std::vector<SurfaceHit> hits;
     std::vector<int> pixel;  // sample's pixel index within the tile
+    /// Rays that crossed more than RayIntervals::kMaxIntervals water intervals (their last
+    /// interval was extended over the rest, so they march through land in between).
+    std::uint64_t overflowed = 0;
     void clear() {
         march.clear();
         hits.clear();
         pixel.clear();
+        overflowed = 0;
     }
 };
 
@@ -378,6 +382,7 @@ void prepareTile(const FrameSetup &f, const TileRect &t, const Coverage &cov, Ti
     intervalsOf(f, ts.rays.data(), count, ts.intervals.data());
     ts.intervalMs += msSince(t0);
     for (int i = 0; i < count; ++i) {
+        if (ts.intervals[i].overflow) ++wet.overflowed;
         detail::MarchRay mr;
         SurfaceHit hit;
         if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, f.waterColour, ts.jitter[i],
@@ -531,6 +536,14 @@ std::ostream &operator<<(std::ostream &os, const RenderStats &s) {
               << ", threads=" << s.threads << ", simd=" << s.simdTarget << "}";
 }
 
+std::string overflowWarning(const RenderStats &s) {
+    if (s.raysOverflowed == 0) return "";
+    return std::to_string(s.raysOverflowed) + " of " + std::to_string(s.rays) +
+           " rays crossed more than " + std::to_string(RayIntervals::kMaxIntervals) +
+           " stretches of water (islands, a convoluted shore); their last stretch was extended "
+           "over the rest, so those pixels also integrate across the land in between";
+}
+
 Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScene *shell,
                         const Camera &camera, const RenderSettings &s, RenderStats *stats,
                         FrameCache *cache) {
@@ -563,6 +576,7 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
                 wet.clear();
         }
         ts.raysInWater += wet.march.size();
+        ts.raysOverflowed += wet.overflowed;
 
         const int nWet = int(wet.march.size());
         if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
@@ -582,6 +596,7 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
             st.rays += ts.rays_;
             st.raysInWater += ts.raysInWater;
             st.samples += ts.samples;
+            st.raysOverflowed += ts.raysOverflowed;
         }
         st.threads = tbb::this_task_arena::max_concurrency();
         st.simdTarget = f.simd ? simdTargetName() : std::string("scalar");

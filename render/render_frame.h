@@ -61,11 +61,18 @@ struct RenderStats {
     double totalMs = 0, intervalMs = 0, marchMs = 0;
     bool cachedRays = false;  // the rays and intervals came from a FrameCache
     std::uint64_t rays = 0, raysInWater = 0, samples = 0;
+    /// Rays with more water intervals than RayIntervals::kMaxIntervals: their last interval
+    /// was extended over the rest, so they also march across the land in between. Callers
+    /// warn when it is not 0 (see overflowWarning).
+    std::uint64_t raysOverflowed = 0;
     int threads = 0;
     std::string simdTarget;
 };
 
 std::ostream &operator<<(std::ostream &os, const RenderStats &s);
+
+/// "" when no ray overflowed, else a one-line warning naming the count and what it means.
+std::string overflowWarning(const RenderStats &s);
 
 /// The camera-fixed work of a frame, kept across frames (docs/method.md §5).
 ///

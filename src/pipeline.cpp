@@ -1,5 +1,6 @@
 #include "src/pipeline.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -23,6 +24,10 @@
 namespace lakecast {
 
 struct ScenePipeline::Impl {
+    /// Renders, and warns once per pipeline (a movie renders many frames) when rays had more
+    /// water intervals than the interval list holds.
+    Framebuffer renderWarned(const Prepared &p, RenderStats *stats, FrameCache *cache) const;
+    mutable std::atomic<bool> warnedOverflow{false};
     SceneConfig base;
     std::string dataPath;
     Dataset data;
@@ -225,6 +230,17 @@ struct ScenePipeline::Prepared {
     Camera camera;
 };
 
+Framebuffer ScenePipeline::Impl::renderWarned(const Prepared &p, RenderStats *stats,
+                                              FrameCache *cache) const {
+    RenderStats local;
+    RenderStats *st = stats ? stats : &local;
+    Framebuffer fb = renderFrame(*volume, p.table, p.shell, p.camera, p.settings, st, cache);
+    const std::string w = overflowWarning(*st);
+    if (!w.empty() && !warnedOverflow.exchange(true))
+        std::fprintf(stderr, "lakecast: warning: %s\n", w.c_str());
+    return fb;
+}
+
 ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
                                                const TransferFunction &tf) const {
     const Impl &m = *m_impl;
@@ -263,7 +279,7 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
 Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const TransferFunction &tf,
                                         RenderStats *stats, FrameCache *cache) const {
     const Prepared p = prepare(scene, tf);
-    return renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats, cache);
+    return m_impl->renderWarned(p, stats, cache);
 }
 
 std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) const {
@@ -302,8 +318,7 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
                                   FrameCache *cache) const {
     const TransferFunction tf = transferFunction(scene);
     const Prepared p = prepare(scene, tf);
-    Framebuffer fb =
-        renderFrame(*m_impl->volume, p.table, p.shell, p.camera, p.settings, stats, cache);
+    Framebuffer fb = m_impl->renderWarned(p, stats, cache);
     drawOverlays(fb, scene, tf, p.camera);
     return fb;
 }

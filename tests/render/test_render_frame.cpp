@@ -523,3 +523,41 @@ TEST_CASE("a FrameCache is keyed on the volume's geometry and the shell, not its
     renderFrame(scene.volume, scene.tf, shell.get(), cam, s, &st, &cache);
     CHECK(!st.cachedRays);
 }
+
+TEST_CASE("rays through more water stretches than an interval list holds are counted and named",
+          "[render]") {
+    RenderSettings s;
+    s.width = 48;
+    s.height = 32;
+    s.spp = 1;
+    // A comb: water in every even row, land in every odd one. Seen from the south, 30 deg
+    // down through 5 m x 4 exaggeration, a ray crosses about 17 strips: more than
+    // kMaxIntervals.
+    const GridGeometry comb =
+        test::makeGrid(6, 40, 3, 1.f, 1.f, [](int, int j) { return j % 2 ? test::nan() : 5.f; });
+    Volume combVolume(comb, 4.f);
+    combVolume.setValues(test::fillValues(comb, [](int, int, int) { return 0.5f; }));
+    const TfTable tf = test::rampTf(0.f, 1.f, combVolume.smallestSpacing());
+    RenderStats st;
+    renderFrame(combVolume, tf, nullptr, namedView("south", combVolume.renderBounds(), 1.5f), s,
+                &st);
+    INFO(st);
+    CHECK(st.raysOverflowed > 0u);
+    CHECK(st.raysOverflowed <= st.rays);
+    const std::string w = overflowWarning(st);
+    CHECK_THAT(w, Catch::Contains(std::to_string(st.raysOverflowed) + " of " +
+                                  std::to_string(st.rays) + " rays"));
+    CHECK_THAT(w, Catch::Contains(std::to_string(RayIntervals::kMaxIntervals)));
+
+    // The same box without the land rows: every ray has one stretch, nothing to report
+    const GridGeometry box = test::boxLake(6, 40, 3, 1.f, 5.f);
+    Volume boxVolume(box, 4.f);
+    boxVolume.setValues(test::fillValues(box, [](int, int, int) { return 0.5f; }));
+    RenderStats sb;
+    renderFrame(boxVolume, tf, nullptr, namedView("south", boxVolume.renderBounds(), 1.5f), s,
+                &sb);
+    INFO(sb);
+    CHECK(sb.raysInWater > 0u);
+    CHECK(sb.raysOverflowed == 0u);
+    CHECK(overflowWarning(sb).empty());
+}
