@@ -1,7 +1,6 @@
 // render_frame.cpp -- TBB tiles of camera rays: intervals (shell packets or the grid), the
 // march, the hybrid surfaces and the background (docs/method.md §4).
 #include "render/render_frame.h"
-#include "render/render_limits.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -17,6 +16,7 @@
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
 #include "render/grid_intervals.h"
+#include "render/render_limits.h"
 #include "render/surface_shading.h"
 #include "render/tf_table.h"
 

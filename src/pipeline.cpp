@@ -139,7 +139,18 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
                                           : ", NOT certified")
              << "\n";
 
-    m.volume = std::make_unique<Volume>(grid, m.exaggeration);
+    if (!scene.bathymetryPath.empty()) {
+        // One lakebed: the volume's columns take the raster's depth, as the shell's bed did
+        std::size_t replaced = 0;
+        m.volume =
+            std::make_unique<Volume>(gridWithShellBed(grid, m.shell, &replaced), m.exaggeration);
+        std::fprintf(stderr,
+                     "lakecast: bathymetry %s: the bed of %zu of %zu grid columns (sigma "
+                     "depths, shading, contours) comes from the raster, as the shell's does\n",
+                     scene.bathymetryPath.c_str(), replaced, grid.columnCount());
+    } else {
+        m.volume = std::make_unique<Volume>(grid, m.exaggeration);
+    }
     // Named views frame the water, not the grid's margins (the reference view keeps the
     // grid box, as docs/method.md §5 defines it).
     m.lakeBounds = lakeFramingBox(m.volume->renderBounds(), m.shell.mesh.vertices);

@@ -151,4 +151,37 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
     return out;
 }
 
+GridGeometry gridWithShellBed(const GridGeometry &grid, const LakeShell &shell,
+                              std::size_t *replaced) {
+    GridGeometry g = grid;
+    std::size_t n = 0;
+    bool gridHasLand = false;
+    for (std::size_t c = 0; c < grid.columnCount(); ++c)
+        gridHasLand = gridHasLand || c >= grid.depth.size() || !std::isfinite(grid.depth[c]);
+    g.depth.resize(g.columnCount(), std::nanf(""));
+    const Bathymetry &b = shell.bathymetry;
+    const double bx0 = b.x0 - 0.5 * b.dx, bx1 = b.x0 + (b.nx - 0.5) * b.dx;
+    const double by0 = b.y0 - 0.5 * b.dy, by1 = b.y0 + (b.ny - 0.5) * b.dy;
+    for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+            const std::size_t c = g.columnIndex(i, j);
+            const glm::dvec2 p(g.x0 + double(i) * g.dx, g.y0 + double(j) * g.dy);
+            if (!containsPoint(shell.shoreline, p)) {
+                if (!gridHasLand) g.depth[c] = std::nanf("");
+                continue;
+            }
+            if (!std::isfinite(g.depth[c]) && gridHasLand) continue;  // the model's land
+            const bool inRaster = p.x >= bx0 && p.x <= bx1 && p.y >= by0 && p.y <= by1;
+            const float r = inRaster ? b.sample(p.x, p.y) : std::nanf("");
+            if (std::isfinite(r) && r > 0.f) {
+                g.depth[c] = r;
+                ++n;
+            } else if (!gridHasLand && !std::isfinite(g.depth[c])) {
+                g.depth[c] = std::nanf("");
+            }
+        }
+    if (replaced) *replaced = n;
+    return g;
+}
+
 }  // namespace lakecast

@@ -50,4 +50,14 @@ Shoreline shorelineFromBathymetry(const Bathymetry &b, int smoothing = 3);
 /// outside the grid, a CRS that cannot be transformed, ...).
 LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions &options);
 
+/// One lakebed: the grid with its column depths taken from the shell's raster, so the
+/// volume (sigma depths, bed shading, contours, the box) and the shell share the bed. A
+/// column whose centre lies inside the shoreline takes the raster's depth there (bilinear
+/// over the valid samples) when it is positive; columns outside the shoreline become land
+/// (NaN) when the grid had no land of its own (its mask then came from the raster), else
+/// they keep the model's depth, as do columns where the raster has no valid sample.
+/// `replaced` (may be null) receives how many columns took the raster's depth.
+GridGeometry gridWithShellBed(const GridGeometry &grid, const LakeShell &shell,
+                              std::size_t *replaced = nullptr);
+
 }  // namespace lakecast

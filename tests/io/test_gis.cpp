@@ -214,6 +214,42 @@ TEST_CASE("the same WGS84 GeoTIFF under a UTM grid: no manual gdalwarp", "[io][g
     CHECK(hasNote(s.bathymetryNotes, "WGS 84 / UTM zone 50N"));
 }
 
+TEST_CASE("one lakebed: with a raster the volume's columns take the shell's bed", "[io][gis]") {
+    TempDir dir("gis_onebed");
+    const std::string tif = writeWgs84Raster(dir, "bowl_wgs84.tif");
+    const glm::dvec2 c = utm50(kLon0, kLat0);
+    const std::string nc = dir.file("utm.nc");
+    writeGrid(nc, /*lonLat=*/false, c.x, c.y, 250.0, 32, 30);  // no depth: 1 m nominal
+    const Dataset ds = Dataset::open(nc);
+    LakeShellOptions o;
+    o.bathymetryPath = tif;
+    o.conventions = makeBathymetryConventions("auto", "0", 0.0, "");
+    const LakeShell s = buildLakeShellForGrid(ds.grid(), o);
+    std::size_t replaced = 0;
+    const GridGeometry g = gridWithShellBed(ds.grid(), s, &replaced);
+    REQUIRE(g.columnCount() == ds.grid().columnCount());
+    std::size_t water = 0;
+    double worst = 0.0;
+    for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+            const double x = g.x0 + i * g.dx, y = g.y0 + j * g.dy;
+            const float h = g.depth[g.columnIndex(i, j)];
+            // Inside the shoreline: the raster's depth; outside: land (the grid had none)
+            CHECK(std::isfinite(h) == containsPoint(s.shoreline, {x, y}));
+            if (!std::isfinite(h)) continue;
+            ++water;
+            // The analytic bowl (depth = -elevation), within the raster's ~100 m cells
+            const double r = std::hypot(x, y);
+            worst = std::max(worst, std::abs(h + bowlElevation(std::min(r, kRadius))));
+        }
+    INFO("worst depth error " << worst << " m over " << water << " columns");
+    CHECK(replaced == water);
+    CHECK(water > 300u);  // pi * 3 km^2 / (250 m)^2 ~ 450 columns
+    CHECK(worst < 0.6);
+    CHECK(g.maxDepth() == Approx(s.bathymetry.maxDepth()).margin(0.3));
+    CHECK(g.maxDepth() > 9.5f);  // not the grid's nominal 1 m
+}
+
 TEST_CASE("bathymetry conventions: sign, land value, datum offset", "[io][gis]") {
     TempDir dir("gis_conv");
     // 4 x 3, north row first; lake-local = raster coordinates (no CRS, no origin).

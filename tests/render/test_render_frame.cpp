@@ -554,8 +554,7 @@ TEST_CASE("rays through more water stretches than an interval list holds are cou
     Volume boxVolume(box, 4.f);
     boxVolume.setValues(test::fillValues(box, [](int, int, int) { return 0.5f; }));
     RenderStats sb;
-    renderFrame(boxVolume, tf, nullptr, namedView("south", boxVolume.renderBounds(), 1.5f), s,
-                &sb);
+    renderFrame(boxVolume, tf, nullptr, namedView("south", boxVolume.renderBounds(), 1.5f), s, &sb);
     INFO(sb);
     CHECK(sb.raysInWater > 0u);
     CHECK(sb.raysOverflowed == 0u);
