@@ -19,6 +19,7 @@ add_library(lakecast_io STATIC
     html_report.cpp
     scene_cli.cpp
     pipeline.cpp
+    sha256.cpp
 )
 target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(lakecast_io PRIVATE

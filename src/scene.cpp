@@ -49,10 +49,16 @@ struct NumCheck {
     std::string expected;
 };
 
+/// The shortest text (from 10 significant digits up) that reads back as exactly `v`, so a
+/// scene written out and read back renders bit-identically.
 std::string fmt(double v) {
-    std::ostringstream os;
-    os << std::setprecision(10) << v;
-    std::string s = os.str();
+    std::string s;
+    for (int digits = 10; digits <= 17; ++digits) {
+        std::ostringstream os;
+        os << std::setprecision(digits) << v;
+        s = os.str();
+        if (std::strtod(s.c_str(), nullptr) == v) break;
+    }
     if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
     return s;
 }
@@ -855,6 +861,13 @@ std::optional<ClipSpec> parseClip(const std::string &text) {
     }
 }
 
+namespace {
+
+SceneConfig sceneFromToml(const toml::value &root, const std::string &path, SceneConfig base,
+                          SceneOrigins *origins);
+
+}  // namespace
+
 SceneConfig parseSceneFile(const std::string &path, SceneConfig base, SceneOrigins *origins) {
     toml::value root;
     try {
@@ -864,6 +877,27 @@ SceneConfig parseSceneFile(const std::string &path, SceneConfig base, SceneOrigi
     } catch (const std::exception &e) {
         throw UsageError(path + ": cannot read scene file: " + e.what());
     }
+    return sceneFromToml(root, path, std::move(base), origins);
+}
+
+SceneConfig parseSceneText(const std::string &text, const std::string &name, SceneConfig base,
+                           SceneOrigins *origins) {
+    toml::value root;
+    try {
+        std::istringstream in(text);
+        root = toml::parse(in, name);
+    } catch (const toml::syntax_error &e) {
+        throw UsageError(name + ": not a valid TOML scene:\n" + e.what());
+    } catch (const std::exception &e) {
+        throw UsageError(name + ": cannot parse the scene: " + e.what());
+    }
+    return sceneFromToml(root, name, std::move(base), origins);
+}
+
+namespace {
+
+SceneConfig sceneFromToml(const toml::value &root, const std::string &path, SceneConfig base,
+                          SceneOrigins *origins) {
     if (!root.is_table()) throw UsageError(path + ": expected a TOML table at the top level");
     for (const auto &[section, table] : root.as_table()) {
         if (section == "movie") continue;  // read by 'lakecast movie' (src/movie/movie_settings.h)
@@ -886,6 +920,8 @@ SceneConfig parseSceneFile(const std::string &path, SceneConfig base, SceneOrigi
     }
     return base;
 }
+
+}  // namespace
 
 SceneConfig loadSceneFile(const std::string &path, SceneConfig base) {
     SceneOrigins origins;

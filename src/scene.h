@@ -117,6 +117,9 @@ std::optional<ClipSpec> parseClip(const std::string &text);
 /// validateScene. `origins` (may be null) records the keys the file set.
 SceneConfig parseSceneFile(const std::string &path, SceneConfig base = {},
                            SceneOrigins *origins = nullptr);
+/// The same for TOML text (an image's embedded scene); `name` stands for the file in messages.
+SceneConfig parseSceneText(const std::string &text, const std::string &name, SceneConfig base = {},
+                           SceneOrigins *origins = nullptr);
 /// parseSceneFile + validateScene.
 SceneConfig loadSceneFile(const std::string &path, SceneConfig base = {});
 

@@ -4,6 +4,7 @@ add_executable(lakecast_tests
     render/test_image_io.cpp
     test_scene.cpp
     test_scene_cli.cpp
+    test_sha256.cpp
     # -- io (dataset reader, synth, info)
     io/test_cf_time.cpp
     io/test_dataset.cpp
