@@ -25,7 +25,8 @@ void addRenderCommand(CLI::App &app) {
     cmd->add_option("--trace-pixel", *trace,
                     "re-render pixel X,Y alone and print its ray, intervals, samples and colour "
                     "(no image is written)");
-    cmd->add_flag("--dump-scene", *dump, "print the resolved scene as TOML and exit");
+    cmd->add_flag("--dump-scene", *dump,
+                  "print the resolved scene (what the image would embed) as TOML and exit");
     cmd->add_flag_callback(
         "--help-scene",
         [] {
@@ -40,7 +41,9 @@ void addRenderCommand(CLI::App &app) {
     cmd->callback([flags, dump, quiet, trace] {
         const SceneConfig scene = flags->resolve();
         if (*dump) {
-            std::cout << sceneToToml(scene);
+            // Resolved: the data read, the shell built, every automatic choice made
+            const ScenePipeline pipeline(scene, nullptr);
+            std::cout << pipeline.resolvedSceneToml(pipeline.scene());
             return;
         }
         if (trace->empty()) checkImagePath(scene.output);  // before the work, not after

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <mutex>
 #include <ostream>
@@ -18,6 +19,7 @@
 #include "src/app_paths.h"
 #include "src/io/dataset.h"
 #include "src/io/lake_shell.h"
+#include "src/sha256.h"
 #include "src/tf_setup.h"
 #include "src/version.h"
 
@@ -39,6 +41,9 @@ struct ScenePipeline::Impl {
     // Every interval of a ray (sections), built on first use; call_once makes that safe
     // from concurrent const calls.
     mutable std::once_flag shellSceneAllOnce;
+    mutable std::once_flag shaOnce;
+    mutable std::string dataSha;
+    mutable std::uint64_t dataSize = 0;
     mutable std::unique_ptr<ShellScene> shellSceneAll;
     std::unique_ptr<Volume> volume;
     Bounds3 lakeBounds;  // the shell's horizontal extent x the grid box's depth (render space)
@@ -334,6 +339,65 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
     return fb;
 }
 
+const std::string &ScenePipeline::dataSha256(std::uint64_t *size) const {
+    const Impl &m = *m_impl;
+    std::call_once(m.shaOnce, [&m] { m.dataSha = sha256File(m.dataPath, &m.dataSize); });
+    if (size) *size = m.dataSize;
+    return m.dataSha;
+}
+
+SceneConfig ScenePipeline::resolvedScene(const SceneConfig &scene) const {
+    namespace fs = std::filesystem;
+    const Impl &m = *m_impl;
+    auto absolute = [](const std::string &p) {
+        return p.empty() ? p : fs::absolute(fs::path(p)).lexically_normal().string();
+    };
+    SceneConfig r = scene;
+    r.shorelinePath = absolute(scene.shorelinePath.empty() && scene.dataPath.empty()
+                                   ? demoShorelinePath()
+                                   : scene.shorelinePath);
+    r.dataPath = absolute(m.dataPath);
+    r.variable = m.data.variable().name;
+    r.bathymetryPath = absolute(scene.bathymetryPath);
+    r.timeSpec.clear();
+    r.timeStep = m.timeStep;
+    r.exaggeration = m.exaggeration;
+    r.depthK = scene.depthK >= 0 ? scene.depthK : defaultDepthK(m.volume->maxDepth());
+    return r;
+}
+
+std::string ScenePipeline::resolvedSceneToml(const SceneConfig &scene) const {
+    const Impl &m = *m_impl;
+    const SceneConfig r = resolvedScene(scene);
+    std::uint64_t size = 0;
+    const std::string &sha = dataSha256(&size);
+    const Camera cam = camera(r);
+    auto v3 = [](glm::vec3 v) {
+        std::ostringstream os;
+        os.precision(9);
+        os << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+        return os.str();
+    };
+    std::ostringstream os;
+    os.precision(9);
+    os << "# lakecast " << kVersion << ": the scene as rendered (lakecast render --from-image "
+       << "IMAGE -o NEW.png renders it again)\n"
+       << "# data: " << r.dataPath << ", " << size << " bytes, sha256 " << sha << "\n"
+       << "# variable: " << m.data.variable().name << ", time step " << r.timeStep << " of "
+       << m.data.timeCount() << " = " << currentTimeLabel() << "\n"
+       << "# tf: " << r.tf << ", range " << m.tf.histogram.lo << " .. " << m.tf.histogram.hi
+       << " (" << r.range << ", scope " << r.scope << "), " << r.bins << " bins, k_d "
+       << r.depthK << " per m\n"
+       << "# camera: " << (cam.orthographic ? "orthographic" : "perspective") << ", position "
+       << v3(cam.position) << ", target " << v3(cam.target) << ", up " << v3(cam.up)
+       << (cam.orthographic ? ", view height " : ", fov ")
+       << (cam.orthographic ? cam.orthoHeight : cam.fovDegrees)
+       << (cam.orthographic ? "" : " deg") << " (render space: lake-local m, z x "
+       << r.exaggeration << ")\n";
+    os << sceneToToml(r, /*withOutput=*/false);
+    return os.str();
+}
+
 ImageMetadata ScenePipeline::metadata(const SceneConfig &scene, const RenderStats *stats) const {
     const Impl &m = *m_impl;
     ImageMetadata md;
@@ -343,8 +407,9 @@ ImageMetadata ScenePipeline::metadata(const SceneConfig &scene, const RenderStat
          << " from " << m.dataPath << ", time step " << m.timeStep << " (" << currentTimeLabel()
          << ")";
     md.emplace_back("ImageDescription", desc.str());
-    md.emplace_back("lakecast:scene", sceneToToml(scene));
+    md.emplace_back("lakecast:scene", resolvedSceneToml(scene));
     md.emplace_back("lakecast:data", m.dataPath);
+    md.emplace_back("lakecast:data_sha256", dataSha256());
     md.emplace_back("lakecast:variable", m.data.variable().name);
     md.emplace_back("lakecast:time", currentTimeLabel());
     md.emplace_back("lakecast:range",

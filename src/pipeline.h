@@ -2,6 +2,7 @@
 // function, volume, camera, renderFrame, overlays. Shared by render, demo and bench.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -72,6 +73,17 @@ class ScenePipeline {
     /// renderVolume + overlays (colour bar, title, time stamp, scale bar).
     Framebuffer render(const SceneConfig &scene, RenderStats *stats = nullptr,
                        FrameCache *cache = nullptr) const;
+    /// The scene as rendered with every automatic choice explicit: absolute data, shoreline
+    /// and bathymetry paths (the demo's shoreline named), the time step as an index, the
+    /// exaggeration and k_d used. output.file is left out of resolvedSceneToml.
+    SceneConfig resolvedScene(const SceneConfig &scene) const;
+    /// resolvedScene as TOML, headed by comments giving what is derived (the data file's
+    /// size and SHA-256, the time stamp, the TF's numeric range and bins, the camera as
+    /// numbers): what `render --dump-scene` prints and images embed as lakecast:scene, and
+    /// what `render --from-image` renders again.
+    std::string resolvedSceneToml(const SceneConfig &scene) const;
+    /// SHA-256 of the data file (computed on first use) and its size in bytes.
+    const std::string &dataSha256(std::uint64_t *size = nullptr) const;
     /// Metadata that says how an image was made (scene TOML, data, TF, version).
     ImageMetadata metadata(const SceneConfig &scene, const RenderStats *stats = nullptr) const;
 

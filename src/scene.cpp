@@ -1073,10 +1073,11 @@ SceneConfig resolveSceneForDataset(SceneConfig s, const Dataset &data, std::ostr
     return s;
 }
 
-std::string sceneToToml(const SceneConfig &s) {
+std::string sceneToToml(const SceneConfig &s, bool withOutput) {
     std::ostringstream os;
     std::string last;
     for (const auto &k : keyTable()) {
+        if (!withOutput && k.name() == "output.file") continue;
         const std::string v = tomlText(k, s);
         if (v.empty()) continue;
         if (k.section != last) {

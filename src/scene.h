@@ -153,7 +153,9 @@ SceneConfig resolveSceneForDataset(SceneConfig scene, const Dataset &data,
                                    std::ostream *log = nullptr);
 
 /// The scene as TOML text (what an image's metadata stores, and what --dump-scene prints).
-std::string sceneToToml(const SceneConfig &scene);
+/// `withOutput` false leaves output.file out (an image's embedded scene must not name the
+/// image it came from, or rendering it again would overwrite it).
+std::string sceneToToml(const SceneConfig &scene, bool withOutput = true);
 
 /// The key table as aligned text (`lakecast render --help-scene`).
 std::string sceneFileHelp();
