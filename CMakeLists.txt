@@ -32,6 +32,7 @@ find_package(CLI11 REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(Freetype REQUIRED)
 find_package(Fontconfig REQUIRED)
+find_package(PNG REQUIRED)
 
 # Debian's OIIO config names /usr/include/opencv4 as an include directory even when
 # OpenCV is not installed; drop it so a machine without libopencv-core-dev configures.
@@ -55,13 +56,17 @@ set(LAKECAST_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/lakecast")
 file(RELATIVE_PATH LAKECAST_DATA_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${LAKECAST_INSTALL_DATADIR}")
 # The build tree's fallback (used only by executables that live in this build tree).
 set(LAKECAST_BUILD_TREE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+# dlopen'ed modules (the OIIO image codec): lib/lakecast, found relative to the binary.
+set(LAKECAST_INSTALL_MODULEDIR "${CMAKE_INSTALL_LIBDIR}/lakecast")
+file(RELATIVE_PATH LAKECAST_MODULES_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${LAKECAST_INSTALL_MODULEDIR}")
+set(LAKECAST_BUILD_TREE_MODULE_DIR "${PROJECT_BINARY_DIR}/modules")
 
-# The .deb's Depends: the Debian 12 packages of the libraries the binary links (readelf
-# NEEDED -> dpkg -S; the ctest debian_package checks this list against the built binary)
-# and the overlay font.
+# The .deb's Depends: the Debian 12 packages of the libraries the binary and its codec
+# module link (readelf NEEDED -> dpkg -S; the ctest debian_package checks this list
+# against the built files) and the overlay font.
 set(LAKECAST_DEB_DEPENDS
     libc6 libgcc-s1 libstdc++6 libembree3-3 libopenimageio2.4 libnetcdf19 libgdal32
-    libtbb12 libhwy1 libfreetype6 libfontconfig1 libgmp10 fonts-dejavu-core)
+    libtbb12 libhwy1 libfreetype6 libfontconfig1 libgmp10 libpng16-16 fonts-dejavu-core)
 
 # The version, in one place: project(VERSION) -> src/version.h (generated).
 configure_file(${PROJECT_SOURCE_DIR}/src/version.h.in

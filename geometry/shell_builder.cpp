@@ -14,6 +14,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/version.h>
 
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "geometry/error.h"
+#include "geometry/shell_builder_source.h"
 
 namespace lakecast {
 
@@ -306,6 +308,10 @@ std::ostream &operator<<(std::ostream &os, const ShellReport &r) {
        << "  exaggeration:       " << r.exaggeration << "\n"
        << "  build:              " << r.buildMs << " ms, certification " << r.certifyMs << " ms\n";
     return os;
+}
+
+std::string shellBuilderIdentity() {
+    return "CGAL " CGAL_VERSION_STR " builder " LAKECAST_SHELL_BUILDER_SOURCE_SHA;
 }
 
 std::string toJson(const ShellReport &r) {

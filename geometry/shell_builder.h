@@ -68,6 +68,10 @@ ShellMesh buildLakeShell(const Shoreline &shoreline, const Bathymetry &bathymetr
 /// area, volume / mesh.exaggeration). Does not throw for a failed check.
 ShellReport certifyShell(const ShellMesh &mesh);
 
+/// What the shells depend on besides their inputs: CGAL's version and a hash of the
+/// builder's sources (the shell cache's key includes it; geometry/shell_cache.h).
+std::string shellBuilderIdentity();
+
 std::ostream &operator<<(std::ostream &os, const ShellReport &r);
 /// The report as one JSON object.
 std::string toJson(const ShellReport &r);

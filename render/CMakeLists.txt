@@ -28,5 +28,20 @@ add_library(lakecast::render ALIAS lakecast_render)
 target_include_directories(lakecast_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lakecast_render
     PUBLIC  lakecast_geometry glm::glm
-    PRIVATE OpenImageIO::OpenImageIO TBB::tbb hwy::hwy Freetype::Freetype Fontconfig::Fontconfig
+    PRIVATE PNG::PNG TBB::tbb hwy::hwy Freetype::Freetype Fontconfig::Fontconfig ${CMAKE_DL_LIBS}
             lakecast_warnings)
+# Where image_io.cpp looks for the OIIO codec module (see render/detail/image_codec.h)
+target_compile_definitions(lakecast_render PRIVATE
+    LAKECAST_MODULES_FROM_BIN="${LAKECAST_MODULES_FROM_BIN}"
+    LAKECAST_BUILD_TREE="${PROJECT_BINARY_DIR}"
+    LAKECAST_BUILD_TREE_MODULE_DIR="${LAKECAST_BUILD_TREE_MODULE_DIR}")
+
+# The OpenImageIO codec, a dlopen'ed module: OIIO's ~250 shared libraries load only when
+# an EXR/TIFF is written or an image is read, not at every start of lakecast.
+add_library(lakecast_oiio MODULE image_codec_oiio.cpp)
+target_include_directories(lakecast_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(lakecast_oiio PRIVATE OpenImageIO::OpenImageIO lakecast_warnings)
+set_target_properties(lakecast_oiio PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY "${LAKECAST_BUILD_TREE_MODULE_DIR}"
+    CXX_VISIBILITY_PRESET hidden)
+install(TARGETS lakecast_oiio LIBRARY DESTINATION ${LAKECAST_INSTALL_MODULEDIR})

@@ -5,9 +5,12 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <functional>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "geometry/error.h"
@@ -106,6 +109,19 @@ HistogramAccumulator::HistogramAccumulator(double lo, double hi, int bins, Value
     m_hist.hi = hi;
     m_hist.scale = scale;
     m_hist.counts.assign(std::size_t(bins), 0);
+}
+
+void HistogramAccumulator::addRepeated(float x, std::uint64_t count) {
+    const int n = m_hist.bins();
+    const double lo = m_hist.lo, hi = m_hist.hi;
+    if (x < lo) m_hist.below += count;
+    if (x > hi) m_hist.above += count;
+    if (m_hist.scale == ValueScale::Log) {
+        if (!(x > 0.f)) m_hist.nonPositive += count;
+        m_hist.counts[std::size_t(binOf(normaliseValue(x, lo, hi, ValueScale::Log), n))] += count;
+    } else {
+        m_hist.counts[std::size_t(binOf(normaliseValue(x, lo, hi), n))] += count;
+    }
 }
 
 void HistogramAccumulator::add(const float *values, std::size_t count) {
@@ -253,14 +269,16 @@ RangeSpec RangeSpec::parse(const std::string &text, const std::string &optionNam
     return s;
 }
 
-ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
-                           const ValueStats &stats, ValueScale scale) {
+namespace {
+
+ResolvedRange resolveRangeWith(
+    const RangeSpec &spec, const ValueStats &stats, ValueScale scale,
+    const std::function<std::vector<double>(const std::vector<double> &)> &percentilesOf) {
     if (stats.valid == 0) throw Error("range: the data has no valid (finite) value");
     std::vector<double> ps;
     if (spec.loKind == RangeSpec::End::Percentile) ps.push_back(spec.loValue);
     if (spec.hiKind == RangeSpec::End::Percentile) ps.push_back(spec.hiValue);
-    const std::vector<double> pv =
-        ps.empty() ? std::vector<double>{} : percentiles(source, stats, ps);
+    const std::vector<double> pv = ps.empty() ? std::vector<double>{} : percentilesOf(ps);
     std::size_t next = 0;
     auto resolve = [&](RangeSpec::End kind, double value, double automatic) {
         switch (kind) {
@@ -294,6 +312,162 @@ ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
         throw Error(ss.str());
     }
     return r;
+}
+
+}  // namespace
+
+ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
+                           const ValueStats &stats, ValueScale scale) {
+    return resolveRangeWith(spec, stats, scale, [&](const std::vector<double> &ps) {
+        return percentiles(source, stats, ps);
+    });
+}
+
+ResolvedRange resolveRange(const RangeSpec &spec, const ValueTable &table, ValueScale scale) {
+    if (!table.complete()) throw std::logic_error("resolveRange: incomplete ValueTable");
+    return resolveRangeWith(spec, table.stats(), scale,
+                            [&](const std::vector<double> &ps) { return table.percentiles(ps); });
+}
+
+// ---------------------------------------------------------------------------------
+// ValueTable: one pass
+
+namespace {
+
+// Order-preserving map of a float's bits to an unsigned key (finite values; -0 -> +0)
+inline std::uint32_t orderedKey(float x) {
+    if (x == 0.f) x = 0.f;
+    std::uint32_t b;
+    std::memcpy(&b, &x, 4);
+    return (b & 0x80000000u) ? ~b : (b | 0x80000000u);
+}
+inline float keyValue(std::uint32_t k) {
+    const std::uint32_t b = (k & 0x80000000u) ? (k & 0x7fffffffu) : ~k;
+    float x;
+    std::memcpy(&x, &b, 4);
+    return x;
+}
+
+// LSD radix sort of 32-bit keys, two 16-bit digits
+void radixSort(std::vector<std::uint32_t> &keys, std::vector<std::uint32_t> &tmp) {
+    tmp.resize(keys.size());
+    std::vector<std::uint32_t> count(65537);
+    for (int shift : {0, 16}) {
+        std::fill(count.begin(), count.end(), 0u);
+        for (std::uint32_t k : keys) ++count[((k >> shift) & 0xffffu) + 1];
+        for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
+        for (std::uint32_t k : keys) tmp[count[(k >> shift) & 0xffffu]++] = k;
+        keys.swap(tmp);
+    }
+}
+
+}  // namespace
+
+ValueTable ValueTable::scan(const ValueSource &source, std::size_t maxDistinct) {
+    ValueTable t;
+    std::vector<std::uint32_t> tableKeys;  // distinct, ascending
+    std::vector<std::uint64_t> tableCounts;
+    std::vector<std::uint32_t> keys, tmp, mergedKeys;
+    std::vector<std::uint64_t> mergedCounts;
+    ValueStats &s = t.m_stats;
+    for (int step = 0; step < source.steps; ++step) {
+        const std::vector<float> values = source.read(step);
+        // Default cap: as many distinct values as one step has voxels (memory stays a small
+        // multiple of one step, whatever the series' length), within [2^12, 2^23]
+        if (maxDistinct == 0)
+            maxDistinct =
+                std::clamp<std::size_t>(values.size(), std::size_t(1) << 12, std::size_t(1) << 23);
+        keys.clear();
+        keys.reserve(values.size());
+        for (float x : values) {
+            if (!std::isfinite(x)) {
+                ++s.blank;
+                continue;
+            }
+            keys.push_back(orderedKey(x));
+        }
+        s.valid += keys.size();
+        radixSort(keys, tmp);
+        // Merge the step's sorted keys (run-length) into the table
+        mergedKeys.clear();
+        mergedCounts.clear();
+        std::size_t a = 0, b = 0;
+        while (a < tableKeys.size() || b < keys.size()) {
+            if (b >= keys.size() || (a < tableKeys.size() && tableKeys[a] < keys[b])) {
+                mergedKeys.push_back(tableKeys[a]);
+                mergedCounts.push_back(tableCounts[a]);
+                ++a;
+                continue;
+            }
+            const std::uint32_t k = keys[b];
+            std::uint64_t c = 0;
+            while (b < keys.size() && keys[b] == k) ++b, ++c;
+            if (a < tableKeys.size() && tableKeys[a] == k) c += tableCounts[a++];
+            mergedKeys.push_back(k);
+            mergedCounts.push_back(c);
+        }
+        tableKeys.swap(mergedKeys);
+        tableCounts.swap(mergedCounts);
+        if (tableKeys.size() > maxDistinct) return t;  // incomplete: too many distinct values
+    }
+    t.m_values.resize(tableKeys.size());
+    t.m_cumulative.resize(tableKeys.size());
+    std::uint64_t run = 0;
+    for (std::size_t i = 0; i < tableKeys.size(); ++i) {
+        t.m_values[i] = keyValue(tableKeys[i]);
+        run += tableCounts[i];
+        t.m_cumulative[i] = run;
+    }
+    if (s.valid > 0) {
+        s.min = t.m_values.front();
+        s.max = t.m_values.back();
+        // The first value > 0, and the count of values <= 0
+        const auto firstPositive = std::upper_bound(t.m_values.begin(), t.m_values.end(), 0.f);
+        const std::size_t i = std::size_t(firstPositive - t.m_values.begin());
+        if (i < t.m_values.size()) s.minPositive = t.m_values[i];
+        s.nonPositive = i == 0 ? 0 : t.m_cumulative[i - 1];
+    }
+    t.m_complete = true;
+    return t;
+}
+
+Histogram ValueTable::histogram(double lo, double hi, int bins, ValueScale scale) const {
+    if (!m_complete) throw std::logic_error("ValueTable::histogram: incomplete table");
+    HistogramAccumulator acc(lo, hi, bins, scale);
+    std::uint64_t previous = 0;
+    for (std::size_t i = 0; i < m_values.size(); ++i) {
+        acc.addRepeated(m_values[i], m_cumulative[i] - previous);
+        previous = m_cumulative[i];
+    }
+    Histogram h = acc.histogram();
+    h.blank = m_stats.blank;
+    return h;
+}
+
+std::vector<double> ValueTable::percentiles(const std::vector<double> &ps) const {
+    if (!m_complete) throw std::logic_error("ValueTable::percentiles: incomplete table");
+    if (m_stats.valid == 0) throw Error("percentiles: the data has no valid (finite) value");
+    for (double p : ps)
+        if (!(p >= 0.0 && p <= 100.0)) {
+            std::ostringstream ss;
+            ss << "percentile " << p << ": expected a value in [0, 100]";
+            throw Error(ss.str());
+        }
+    const std::uint64_t n = m_stats.valid;
+    std::vector<double> out(ps.size(), m_stats.min);
+    if (!(m_stats.max > m_stats.min)) return out;
+    auto orderStatistic = [&](std::uint64_t r) {  // the value of rank r (0-based)
+        const auto it = std::upper_bound(m_cumulative.begin(), m_cumulative.end(), r);
+        return double(m_values[std::size_t(it - m_cumulative.begin())]);
+    };
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        const double h = double(n - 1) * ps[i] / 100.0;
+        const auto r = std::uint64_t(std::floor(h));
+        const double f = h - std::floor(h);
+        const double a = orderStatistic(r), b = orderStatistic(std::min(r + 1, n - 1));
+        out[i] = a + f * (b - a);
+    }
+    return out;
 }
 
 }  // namespace lakecast

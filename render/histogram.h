@@ -92,6 +92,8 @@ class HistogramAccumulator {
     /// The log scale needs lo > 0 (lakecast::Error otherwise).
     HistogramAccumulator(double lo, double hi, int bins, ValueScale scale = ValueScale::Linear);
     void add(const float *values, std::size_t count);
+    /// `count` voxels of value x (x finite).
+    void addRepeated(float x, std::uint64_t count);
     const Histogram &histogram() const { return m_hist; }
 
   private:
@@ -113,6 +115,38 @@ Histogram buildHistogram(const ValueSource &source, double lo, double hi, int bi
 std::vector<double> percentiles(const ValueSource &source, const ValueStats &stats,
                                 const std::vector<double> &ps);
 
+/// The exact multiset of a scope's valid values -- every distinct value with its count,
+/// ascending -- built in ONE streaming pass (each step read once, radix-sorted and merged),
+/// from which the statistics, any histogram and any exact percentile follow without
+/// reading the data again, with the same results as scanValues / buildHistogram /
+/// percentiles. Memory: the distinct values, at most maxDistinct (default: the voxel count
+/// of one step, so memory stays a small multiple of one step however long the series);
+/// beyond that the scan gives up and complete() is false, and the caller falls back to the
+/// multi-pass functions. Model output stored with a few significant digits (the demo: 26 k
+/// distinct values over 8 steps of 109 k voxels) stays well inside.
+class ValueTable {
+  public:
+    /// Reads every step of `source` once (stops early once over the cap). maxDistinct = 0:
+    /// the default cap (one step's voxel count, within 2^12 .. 2^23).
+    static ValueTable scan(const ValueSource &source, std::size_t maxDistinct = 0);
+
+    bool complete() const { return m_complete; }
+    /// As scanValues(source) (only when complete()).
+    const ValueStats &stats() const { return m_stats; }
+    std::size_t distinct() const { return m_values.size(); }
+    /// As buildHistogram(source, lo, hi, bins, scale) (lakecast::Error likewise).
+    Histogram histogram(double lo, double hi, int bins,
+                        ValueScale scale = ValueScale::Linear) const;
+    /// As percentiles(source, stats(), ps) (lakecast::Error likewise).
+    std::vector<double> percentiles(const std::vector<double> &ps) const;
+
+  private:
+    std::vector<float> m_values;              // distinct valid values, ascending (-0 as +0)
+    std::vector<std::uint64_t> m_cumulative;  // values <= m_values[i], counted
+    ValueStats m_stats;
+    bool m_complete = false;
+};
+
 /// A range request: each end is automatic (min or max), a number, or a percentile.
 /// Text forms: "" or "auto" (min:max), "LO:HI", "p1:p99", mixed "0:p99", "min:p95".
 struct RangeSpec {
@@ -133,5 +167,8 @@ struct ResolvedRange {
 /// percentile) is an error naming the option.
 ResolvedRange resolveRange(const RangeSpec &spec, const ValueSource &source,
                            const ValueStats &stats, ValueScale scale = ValueScale::Linear);
+/// The same from a complete ValueTable (no data read).
+ResolvedRange resolveRange(const RangeSpec &spec, const ValueTable &table,
+                           ValueScale scale = ValueScale::Linear);
 
 }  // namespace lakecast

@@ -1,24 +1,199 @@
 #include "render/image_io.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
+#include <png.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
+#include "render/detail/image_codec.h"
 
 namespace lakecast {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::string lowerExtension(const std::string &path) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
+}
+
+// ---------------------------------------------------------------------------------
+// The OIIO codec module (render/detail/image_codec.h): found next to the executable
+// (bin/../lib/lakecast, an installed tree), in $LAKECAST_MODULE_DIR, or in the build tree
+// (build-tree executables only), loaded once.
+
+constexpr const char *kModuleName = "liblakecast_oiio.so";
+
+bool insideFolder(const fs::path &p, const fs::path &dir) {
+    std::error_code ec;
+    const fs::path a = fs::weakly_canonical(p, ec);
+    if (ec) return false;
+    const fs::path b = fs::weakly_canonical(dir, ec);
+    if (ec || b.empty()) return false;
+    const fs::path rel = a.lexically_relative(b);
+    return !rel.empty() && *rel.begin() != "..";
+}
+
+std::vector<std::string> moduleCandidates() {
+    std::vector<std::string> c;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec && !exe.empty())
+        c.push_back(
+            (exe.parent_path() / LAKECAST_MODULES_FROM_BIN / kModuleName).lexically_normal());
+    if (const char *env = std::getenv("LAKECAST_MODULE_DIR"); env && *env)
+        c.push_back((fs::path(env) / kModuleName).string());
+    if (!ec && insideFolder(exe, LAKECAST_BUILD_TREE))
+        c.push_back((fs::path(LAKECAST_BUILD_TREE_MODULE_DIR) / kModuleName).string());
+    return c;
+}
+
+const detail::ImageCodecApi &codec() {
+    static std::once_flag once;
+    static const detail::ImageCodecApi *api = nullptr;
+    static std::string failure;
+    std::call_once(once, [] {
+        std::string looked;
+        for (const std::string &path : moduleCandidates()) {
+            std::error_code ec;
+            if (!fs::is_regular_file(path, ec)) {
+                looked += (looked.empty() ? "" : ", ") + path + " (absent)";
+                continue;
+            }
+            void *handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+            if (!handle) {
+                const char *why = dlerror();
+                looked += (looked.empty() ? "" : ", ") + path + " (" + (why ? why : "?") + ")";
+                continue;
+            }
+            using Entry = const detail::ImageCodecApi *(*)();
+            auto entry = reinterpret_cast<Entry>(dlsym(handle, "lakecast_image_codec_api"));
+            const detail::ImageCodecApi *a = entry ? entry() : nullptr;
+            if (!a || a->version != detail::kImageCodecApiVersion) {
+                looked += (looked.empty() ? "" : ", ") + path +
+                          " (not lakecast's codec module "
+                          "of this version)";
+                continue;
+            }
+            api = a;  // the handle stays open for the life of the process
+            return;
+        }
+        failure = std::string("lakecast's image codec module ") + kModuleName +
+                  " (OpenImageIO) not found or not loadable; looked in " +
+                  (looked.empty() ? std::string("(nowhere)") : looked) +
+                  ". Reinstall lakecast or set LAKECAST_MODULE_DIR to the folder that holds it";
+    });
+    if (!api) throw Error(failure);
+    return *api;
+}
+
+// ---------------------------------------------------------------------------------
+// PNG through libpng directly (the common output; no OIIO load). The file carries what
+// OIIO's PNG writer wrote (sRGB + gAMA + cHRM, oFFs 0 0, the metadata as tEXt, then
+// oiio:ColorSpace = sRGB), and the samples are converted as OIIO converts float to uint8
+// (round half away from zero, clamp to 0..255), so readers see the same image.
+
+std::uint8_t toUint8(float f) {
+    float s = f * 255.f;
+    s += s < 0.f ? -0.5f : 0.5f;
+    s = std::clamp(s, 0.f, 255.f);
+    return std::uint8_t(s);
+}
+
+struct PngWriteState {
+    std::vector<unsigned char> *out;
+};
+
+extern "C" void pngWriteToVector(png_structp png, png_bytep data, png_size_t size) {
+    auto *st = static_cast<PngWriteState *>(png_get_io_ptr(png));
+    st->out->insert(st->out->end(), data, data + size);
+}
+extern "C" void pngFlushNothing(png_structp) {}
+extern "C" void pngErrorToException(png_structp png, png_const_charp message) {
+    auto *text = static_cast<std::string *>(png_get_error_ptr(png));
+    *text = message ? message : "libpng error";
+    png_longjmp(png, 1);
+}
+extern "C" void pngWarningIgnored(png_structp, png_const_charp) {}
+
+// Everything the libpng calls touch lives here, outside the function that calls setjmp
+// (no C++ object is created or changed between setjmp and a longjmp).
+struct PngJob {
+    int width = 0, height = 0;
+    const std::uint8_t *rgba = nullptr;
+    std::vector<png_text> texts;
+    std::vector<png_bytep> rows;
+    PngWriteState state;
+    std::string error;
+};
+
+bool runPng(PngJob *job) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &job->error,
+                                              pngErrorToException, pngWarningIgnored);
+    if (!png) return false;
+    png_infop info = png_create_info_struct(png);
+    if (!info || setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, info ? &info : nullptr);
+        return false;
+    }
+    png_set_write_fn(png, &job->state, pngWriteToVector, pngFlushNothing);
+    png_set_IHDR(png, info, png_uint_32(job->width), png_uint_32(job->height), 8,
+                 PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
+    png_set_oFFs(png, info, 0, 0, PNG_OFFSET_PIXEL);
+    png_set_text(png, info, job->texts.data(), int(job->texts.size()));
+    png_write_info(png, info);
+    png_write_image(png, job->rows.data());
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    return true;
+}
+
+std::vector<unsigned char> encodePngLibpng(const std::string &path, int width, int height,
+                                           const std::vector<std::uint8_t> &rgba,
+                                           const ImageMetadata &metadata) {
+    std::vector<unsigned char> bytes;
+    // PNG keywords are 1..79 Latin-1 characters; the strings outlive the encoding
+    std::vector<std::string> keys, values;
+    for (const auto &kv : metadata) {
+        keys.push_back(kv.first.substr(0, 79));
+        values.push_back(kv.second);
+    }
+    keys.emplace_back("oiio:ColorSpace");
+    values.emplace_back("sRGB");
+    PngJob job;
+    job.width = width;
+    job.height = height;
+    job.rgba = rgba.data();
+    job.state.out = &bytes;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        if (keys[i].empty()) continue;
+        png_text t{};
+        t.compression = PNG_TEXT_COMPRESSION_NONE;
+        t.key = keys[i].data();
+        t.text = values[i].data();
+        t.text_length = values[i].size();
+        job.texts.push_back(t);
+    }
+    job.rows.resize(std::size_t(height));
+    for (int y = 0; y < height; ++y)
+        job.rows[std::size_t(y)] =
+            const_cast<png_bytep>(rgba.data() + std::size_t(y) * std::size_t(width) * 4);
+    if (!runPng(&job))
+        throw Error(path + ": cannot encode PNG: " +
+                    (job.error.empty() ? std::string("libpng failed") : job.error));
+    return bytes;
 }
 
 }  // namespace
@@ -33,6 +208,11 @@ void checkImagePath(const std::string &path) {
 
 std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffer &fb,
                                        const ImageMetadata &metadata) {
+    return encodeImage(path, fb, metadata, false);
+}
+
+std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffer &fb,
+                                       const ImageMetadata &metadata, bool forceModule) {
     const std::string ext = lowerExtension(path);
     const bool png = ext == ".png", exr = ext == ".exr", tif = ext == ".tif" || ext == ".tiff";
     if (!png && !exr && !tif)
@@ -41,40 +221,28 @@ std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffe
     if (fb.width <= 0 || fb.height <= 0) throw Error(path + ": empty image");
 
     const std::size_t n = std::size_t(fb.width) * fb.height;
-    OIIO::ImageSpec spec(
-        fb.width, fb.height, 4,
-        exr ? OIIO::TypeDesc::FLOAT : (png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16));
-    spec.alpha_channel = 3;
-    for (const auto &kv : metadata) spec.attribute(kv.first, kv.second);
-    std::vector<float> pixels(n * 4);
-    if (exr) {
-        spec.attribute("oiio:ColorSpace", "Linear");
+    // 8/16-bit: straight (un-premultiplied) alpha, sRGB-encoded colour
+    auto straightSrgb = [&fb](std::size_t i, int c) {
+        const glm::vec4 p = fb.rgba[i];
+        const float a = std::clamp(p.a, 0.f, 1.f);
+        if (c == 3) return a;
+        return a > 0.f ? linearToSrgb(p[c] / a) : 0.f;
+    };
+    if (png && !forceModule) {  // straight to 8-bit, no float copy of the frame
+        std::vector<std::uint8_t> rgba(n * 4);
         for (std::size_t i = 0; i < n; ++i)
-            for (int c = 0; c < 4; ++c) pixels[4 * i + c] = fb.rgba[i][c];
-    } else {
-        // 8/16-bit: straight (un-premultiplied) alpha, sRGB-encoded colour.
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-        for (std::size_t i = 0; i < n; ++i) {
-            const glm::vec4 p = fb.rgba[i];
-            const float a = std::clamp(p.a, 0.f, 1.f);
-            for (int c = 0; c < 3; ++c) pixels[4 * i + c] = a > 0.f ? linearToSrgb(p[c] / a) : 0.f;
-            pixels[4 * i + 3] = a;
-        }
+            for (int c = 0; c < 4; ++c) rgba[4 * i + c] = toUint8(straightSrgb(i, c));
+        return encodePngLibpng(path, fb.width, fb.height, rgba, metadata);
     }
+    std::vector<float> pixels(n * 4);
+    for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 4; ++c) pixels[4 * i + c] = exr ? fb.rgba[i][c] : straightSrgb(i, c);
 
-    // Encode into memory (OIIO's file writers do not report every write error, e.g. PNG
-    // on a full disk); the bytes then go to disk through the checked atomic writer.
     std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput proxy(bytes);
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw Error(path + ": cannot create an image writer: " + OIIO::geterror());
-    if (!out->supports("ioproxy") || !out->set_ioproxy(&proxy))
-        throw Error(path + ": the image writer cannot encode into memory");
-    if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) ||
-        !out->close())
-        throw Error(path + ": cannot encode image: " + out->geterror());
-    out.reset();
+    std::string error;
+    if (!codec().encode(path, fb.width, fb.height, exr ? 2 : (png ? 0 : 1), pixels.data(), metadata,
+                        exr ? "Linear" : "sRGB", &bytes, &error))
+        throw Error(path + ": " + error);
     if (bytes.size() < 8) throw Error(path + ": the image encoder produced no data");
     return bytes;
 }
@@ -86,19 +254,25 @@ void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetad
         path, std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size()));
 }
 
+Image8 readImage8(const std::string &path) {
+    Image8 img;
+    std::vector<float> unused;
+    std::string error;
+    if (!codec().read(path, true, &img.width, &img.height, &img.channels, &unused, &img.pixels,
+                      &error))
+        throw Error(path + ": cannot read image: " + error);
+    return img;
+}
+
 Framebuffer readImage(const std::string &path) {
-    // Ask for straight alpha so sRGB decoding happens before premultiplication.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) throw Error(path + ": cannot read image: " + OIIO::geterror());
-    const OIIO::ImageSpec &spec = in->spec();
-    const int nc = spec.nchannels;
-    std::vector<float> pixels(std::size_t(spec.width) * spec.height * nc);
-    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, pixels.data()))
-        throw Error(path + ": cannot read image: " + in->geterror());
+    int width = 0, height = 0, nc = 0;
+    std::vector<float> pixels;
+    std::vector<std::uint8_t> unused;
+    std::string error;
+    if (!codec().read(path, false, &width, &height, &nc, &pixels, &unused, &error))
+        throw Error(path + ": cannot read image: " + error);
     const bool linear = lowerExtension(path) == ".exr";
-    Framebuffer fb(spec.width, spec.height);
+    Framebuffer fb(width, height);
     for (std::size_t i = 0; i < fb.rgba.size(); ++i) {
         glm::vec4 p(0.f, 0.f, 0.f, 1.f);
         for (int c = 0; c < std::min(nc, 4); ++c) p[c] = pixels[i * nc + c];

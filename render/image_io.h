@@ -1,6 +1,9 @@
-// image_io.h -- writing Framebuffers as PNG / EXR / TIFF with metadata (OIIO inside).
+// image_io.h -- writing Framebuffers as PNG / EXR / TIFF with metadata. PNG is written
+// with libpng; EXR, TIFF and every read go through the OpenImageIO codec module, loaded
+// on first use (render/detail/image_codec.h).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,8 +32,22 @@ void checkImagePath(const std::string &path);
 std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffer &fb,
                                        const ImageMetadata &metadata = {});
 
+/// encodeImage with the choice of encoder: forceModule = true encodes PNG through the
+/// OIIO module too (the reference the libpng writer is tested against).
+std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffer &fb,
+                                       const ImageMetadata &metadata, bool forceModule);
+
 /// Reads an image written by writeImage (or any OIIO-readable file) back into linear,
 /// premultiplied RGBA. Throws lakecast::Error if it cannot be read.
 Framebuffer readImage(const std::string &path);
+
+/// An image's stored 8-bit samples as they are in the file (straight alpha, sRGB),
+/// row-major, `channels` per pixel.
+struct Image8 {
+    int width = 0, height = 0, channels = 0;
+    std::vector<std::uint8_t> pixels;
+};
+/// Reads any image OIIO can read as 8-bit samples. Throws lakecast::Error on failure.
+Image8 readImage8(const std::string &path);
 
 }  // namespace lakecast

@@ -7,7 +7,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libembree-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev libglm-dev
-  libopenimageio-dev openimageio-tools libopencv-core-dev
+  libopenimageio-dev openimageio-tools libopencv-core-dev libpng-dev
   libtbb-dev libhwy-dev libnetcdf-dev netcdf-bin libgdal-dev gdal-bin
   libcli11-dev libtoml11-dev libfreetype-dev fonts-dejavu-core libfontconfig-dev fonts-noto-cjk
   catch2 libbenchmark-dev ffmpeg

@@ -48,4 +48,7 @@ add_executable(lakecast
 target_link_libraries(lakecast PRIVATE lakecast_movie lakecast_io lakecast_render lakecast_geometry
     CLI11::CLI11 TBB::tbb lakecast_warnings)
 
+# The image codec module is loaded at run time; build it with the binary
+add_dependencies(lakecast lakecast_oiio)
+
 install(TARGETS lakecast RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

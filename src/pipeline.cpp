@@ -130,7 +130,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
              << m.exaggeration
              << (m.shell.report.certified ? ", certified closed / outward / no self-intersections"
                                           : ", NOT certified")
-             << "\n";
+             << " (shell cache: " << m.shell.cache << ")\n";
 
     m.volume = std::make_unique<Volume>(grid, m.exaggeration);
     // Named views frame the water, not the grid's margins (the reference view keeps the

@@ -145,14 +145,21 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
                              : "all " + std::to_string(data.timeCount()) + " time steps";
     }
 
-    out.stats = scanValues(out.source);
+    // One streaming pass (each step read once): the exact value table gives the
+    // statistics, the range (percentiles included) and the histogram. A series with more
+    // distinct values than the table holds falls back to the multi-pass functions, which
+    // give the same numbers (tests/render/test_histogram.cpp).
+    const ValueTable table = ValueTable::scan(out.source);
+    out.stats = table.complete() ? table.stats() : scanValues(out.source);
     if (out.stats.valid == 0)
         throw Error(data.path() + ": variable '" + data.variable().name +
                     "' has no valid voxel in " + out.scopeLabel + " (all " +
                     std::to_string(out.stats.blank) +
                     " are blank: fill value, missing value, mask or NaN)");
-    const ResolvedRange r = resolveRange(spec, out.source, out.stats, scale);
-    out.histogram = buildHistogram(out.source, r.lo, r.hi, s.bins, scale);
+    const ResolvedRange r = table.complete() ? resolveRange(spec, table, scale)
+                                             : resolveRange(spec, out.source, out.stats, scale);
+    out.histogram = table.complete() ? table.histogram(r.lo, r.hi, s.bins, scale)
+                                     : buildHistogram(out.source, r.lo, r.hi, s.bins, scale);
     if (scale == ValueScale::Log && out.histogram.nonPositive > 0)
         out.warnings.push_back("--scale log: " + std::to_string(out.histogram.nonPositive) +
                                " valid voxel(s) of '" + data.variable().name + "' in " +

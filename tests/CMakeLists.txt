@@ -17,8 +17,10 @@ add_executable(lakecast_tests
     geometry/test_ray_intervals.cpp
     geometry/test_shell_scene.cpp
     geometry/test_lake_shell.cpp
+    geometry/test_shell_cache.cpp
     # -- transfer functions
     render/test_histogram.cpp
+    render/test_value_table.cpp
     render/test_palette.cpp
     render/test_tf.cpp
     render/test_tf_json.cpp
@@ -48,12 +50,15 @@ target_link_libraries(lakecast_tests PRIVATE lakecast_movie lakecast_io lakecast
 target_compile_definitions(lakecast_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LAKECAST_BINARY_PATH="$<TARGET_FILE:lakecast>")
-add_dependencies(lakecast_tests lakecast)
+add_dependencies(lakecast_tests lakecast lakecast_oiio)
 # Tests tagged [realdata] read real files from others; when those are absent they print
 # the skip marker (tests/support/realdata.h) and ctest reports them as skipped.
-catch_discover_tests(lakecast_tests TEST_SPEC "~[realdata]")
+# The shell cache of the tests lives in the build folder, not in the user's ~/.cache
+catch_discover_tests(lakecast_tests TEST_SPEC "~[realdata]"
+    PROPERTIES ENVIRONMENT "LAKECAST_CACHE_DIR=${PROJECT_BINARY_DIR}/test_shell_cache")
 catch_discover_tests(lakecast_tests TEST_SPEC "[realdata]"
-    PROPERTIES SKIP_REGULAR_EXPRESSION "lakecast-test-skipped:" LABELS realdata)
+    PROPERTIES SKIP_REGULAR_EXPRESSION "lakecast-test-skipped:" LABELS realdata
+               ENVIRONMENT "LAKECAST_CACHE_DIR=${PROJECT_BINARY_DIR}/test_shell_cache")
 
 # Architecture check: public headers must not include third-party APIs (DESIGN 1).
 add_test(NAME architecture_public_headers
@@ -69,6 +74,7 @@ add_test(NAME install_relocatable
 list(JOIN LAKECAST_DEB_DEPENDS "," _deb_depends)
 add_test(NAME debian_package
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXE=$<TARGET_FILE:lakecast>
+            -DMODULES=$<TARGET_FILE:lakecast_oiio> -DMODULE_DIR=${LAKECAST_INSTALL_MODULEDIR}
             -DVERSION=${PROJECT_VERSION} -DDEPENDS=${_deb_depends}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/install/debian_package.cmake)
 set_tests_properties(debian_package PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")

@@ -6,6 +6,7 @@
 
 #include "geometry/error.h"
 #include "geometry/mask_outline.h"
+#include "geometry/shell_cache.h"
 #include "src/io/gis.h"
 
 namespace lakecast {
@@ -147,7 +148,10 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
     // One cell's size (geometric mean of dx, dy): the bed is sampled about once per cell.
     so.maxEdge =
         options.maxEdge > 0.0 ? options.maxEdge : std::sqrt(double(grid.dx) * double(grid.dy));
-    out.mesh = buildLakeShell(out.shoreline, out.bathymetry, so, &out.report);
+    // Through the shell cache (geometry/shell_cache.h): the same inputs give the same shell
+    ShellCacheResult cache = ShellCacheResult::Off;
+    out.mesh = buildLakeShellCached(out.shoreline, out.bathymetry, so, &out.report, &cache);
+    out.cache = toString(cache);
     return out;
 }
 

@@ -33,6 +33,8 @@ struct LakeShell {
     /// What was applied to the raster (format, georeference, land value, reprojection,
     /// sign, datum offset) and where the shoreline came from, for the report.
     std::vector<std::string> bathymetryNotes;
+    /// The shell cache's answer: "hit", "stored", "off", ... (geometry/shell_cache.h).
+    std::string cache;
 };
 
 /// The grid's depth as a Bathymetry raster (same cell centres, NaN on land).

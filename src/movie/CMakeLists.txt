@@ -11,4 +11,4 @@ add_library(lakecast_movie STATIC
 target_include_directories(lakecast_movie PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lakecast_movie
     PUBLIC  lakecast_io lakecast_render lakecast_geometry
-    PRIVATE OpenImageIO::OpenImageIO toml11::toml11 lakecast_warnings)
+    PRIVATE toml11::toml11 lakecast_warnings)

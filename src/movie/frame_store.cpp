@@ -1,6 +1,5 @@
 #include "src/movie/frame_store.h"
 
-#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -100,18 +99,12 @@ void FrameFolder::readFrameRgb8(int frame, const std::string &format, int width,
         framebufferToRgb8(fb, rgb);
         return;
     }
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);  // the straight colour, as stored
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) throw Error(path + ": cannot read frame: " + OIIO::geterror());
-    const OIIO::ImageSpec &spec = in->spec();
-    if (spec.width != width || spec.height != height)
+    const Image8 img = readImage8(path);  // the straight colour, as stored
+    if (img.width != width || img.height != height)
         throw Error(path + ": expected " + std::to_string(width) + "x" + std::to_string(height) +
-                    ", found " + std::to_string(spec.width) + "x" + std::to_string(spec.height));
-    const int nc = spec.nchannels;
-    std::vector<std::uint8_t> px(std::size_t(width) * height * nc);
-    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, px.data()))
-        throw Error(path + ": cannot read frame: " + in->geterror());
+                    ", found " + std::to_string(img.width) + "x" + std::to_string(img.height));
+    const int nc = img.channels;
+    const std::vector<std::uint8_t> &px = img.pixels;
     rgb.resize(std::size_t(width) * height * 3);
     const std::size_t n = std::size_t(width) * height;
     for (std::size_t i = 0; i < n; ++i) {

@@ -2,9 +2,12 @@
 # /usr/bin/lakecast and /usr/share/lakecast/demo, and its Depends name the Debian package
 # of every library the binary links directly (readelf NEEDED -> ldd path -> dpkg -S), and
 # no package the binary does not need (fonts-dejavu-core, the overlay font, aside).
-#   -DBUILD_DIR=  -DEXE=  -DVERSION=  -DDEPENDS=a,b,c
+# The dlopen'ed codec module (-DMODULES=) counts as linked: its NEEDED are checked too,
+# and the package must hold it.
+#   -DBUILD_DIR=  -DEXE=  -DMODULES=a.so,b.so  -DVERSION=  -DDEPENDS=a,b,c  -DMODULE_DIR=lib/lakecast
 cmake_minimum_required(VERSION 3.20)
 string(REPLACE "," ";" DEPENDS "${DEPENDS}")
+string(REPLACE "," ";" MODULES "${MODULES}")
 find_program(DPKG dpkg)
 find_program(DPKG_DEB dpkg-deb)
 find_program(READELF readelf)
@@ -13,14 +16,15 @@ if(NOT DPKG OR NOT DPKG_DEB OR NOT READELF)
   return()
 endif()
 
-# 1. Depends against the binary.
-execute_process(COMMAND "${READELF}" -d "${EXE}" OUTPUT_VARIABLE dyn RESULT_VARIABLE rc)
+# 1. Depends against the binary and the modules.
+set(needed_pkgs "")
+foreach(ELF ${EXE} ${MODULES})
+execute_process(COMMAND "${READELF}" -d "${ELF}" OUTPUT_VARIABLE dyn RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "readelf -d ${EXE} failed")
+  message(FATAL_ERROR "readelf -d ${ELF} failed")
 endif()
 string(REGEX MATCHALL "NEEDED\\)[^[]*\\[[^]]+\\]" needed_lines "${dyn}")
-execute_process(COMMAND ldd "${EXE}" OUTPUT_VARIABLE ldd_out)
-set(needed_pkgs "")
+execute_process(COMMAND ldd "${ELF}" OUTPUT_VARIABLE ldd_out)
 foreach(line ${needed_lines})
   string(REGEX REPLACE ".*\\[([^]]+)\\]" "\\1" lib "${line}")
   set(path "")
@@ -36,7 +40,7 @@ foreach(line ${needed_lines})
     endif()
   endif()
   if(NOT path)
-    message(FATAL_ERROR "ldd does not resolve ${lib} (NEEDED by ${EXE})")
+    message(FATAL_ERROR "ldd does not resolve ${lib} (NEEDED by ${ELF})")
   endif()
   file(REAL_PATH "${path}" real)
   execute_process(COMMAND "${DPKG}" -S "${real}" OUTPUT_VARIABLE owner RESULT_VARIABLE rc ERROR_QUIET)
@@ -52,8 +56,9 @@ foreach(line ${needed_lines})
   string(STRIP "${pkg}" pkg)
   list(APPEND needed_pkgs "${pkg}")
   if(NOT pkg IN_LIST DEPENDS)
-    message(FATAL_ERROR "${EXE} links ${lib} from package ${pkg}, which the Depends list lacks: ${DEPENDS}")
+    message(FATAL_ERROR "${ELF} links ${lib} from package ${pkg}, which the Depends list lacks: ${DEPENDS}")
   endif()
+endforeach()
 endforeach()
 foreach(pkg ${DEPENDS})
   if(NOT pkg IN_LIST needed_pkgs AND NOT pkg STREQUAL "fonts-dejavu-core")
@@ -89,7 +94,8 @@ foreach(expect "Package: lakecast" "Version: ${VERSION}" "Depends: ${want}")
 endforeach()
 foreach(f ./usr/bin/lakecast ./usr/share/lakecast/demo/chaohu_chla.nc
           ./usr/share/lakecast/demo/chaohu_shoreline.geojson
-          ./usr/share/lakecast/colormaps/LICENSE.cmocean.txt)
+          ./usr/share/lakecast/colormaps/LICENSE.cmocean.txt
+          ./usr/${MODULE_DIR}/liblakecast_oiio.so)
   string(FIND "${listing}" " ${f}\n" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "${deb} lacks ${f}:\n${listing}")

@@ -90,6 +90,15 @@ run_lakecast("${WORK}/moved_prefix/bin/lakecast" render --size 96x64 -o "${ELSEW
 if(NOT RC EQUAL 0 OR NOT OUT MATCHES "${WORK}/moved_prefix/share/lakecast/demo/chaohu_chla.nc")
   fail("after moving the prefix: expected a render from the moved data; found (${RC}): ${OUT}")
 endif()
+# ... and its dlopen'ed image codec module (EXR goes through OpenImageIO), next to itself
+run_lakecast("${WORK}/moved_prefix/bin/lakecast" render --size 96x64 -o "${ELSEWHERE}/e.exr")
+if(NOT RC EQUAL 0 OR NOT EXISTS "${ELSEWHERE}/e.exr")
+  fail("after moving the prefix: an EXR render (codec module) failed (${RC}): ${OUT}")
+endif()
+string(FIND "${OUT}" "${BUILD_DIR}" _at)
+if(NOT _at EQUAL -1)
+  fail("the installed binary names the build tree: ${OUT}")
+endif()
 
 file(REMOVE_RECURSE "${WORK}")
 message(STATUS "installed, ran from ${ELSEWHERE}, moved, ran again: ok")

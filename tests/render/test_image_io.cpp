@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "geometry/error.h"
 #include "render/image_io.h"
@@ -45,4 +49,84 @@ TEST_CASE("image round trip through PNG and EXR", "[render]") {
         CHECK_THROWS_AS(writeImage((dir / "nope" / "x.png").string(), fb), Error);
         CHECK_FALSE(std::filesystem::exists(dir / "nope"));
     }
+}
+
+namespace {
+
+// Reads the tEXt chunks of a PNG held in memory, in file order.
+std::vector<std::pair<std::string, std::string>> pngTextChunks(
+    const std::vector<unsigned char> &png) {
+    std::vector<std::pair<std::string, std::string>> out;
+    std::size_t i = 8;
+    while (i + 12 <= png.size()) {
+        const std::size_t n = (std::size_t(png[i]) << 24) | (std::size_t(png[i + 1]) << 16) |
+                              (std::size_t(png[i + 2]) << 8) | std::size_t(png[i + 3]);
+        const std::string type(png.begin() + long(i) + 4, png.begin() + long(i) + 8);
+        if (type == "tEXt") {
+            const std::string body(png.begin() + long(i) + 8, png.begin() + long(i + 8 + n));
+            const auto zero = body.find('\0');
+            out.emplace_back(body.substr(0, zero), body.substr(zero + 1));
+        }
+        i += 12 + n;
+    }
+    return out;
+}
+
+std::vector<std::string> pngChunkTypes(const std::vector<unsigned char> &png) {
+    std::vector<std::string> out;
+    std::size_t i = 8;
+    while (i + 12 <= png.size()) {
+        const std::size_t n = (std::size_t(png[i]) << 24) | (std::size_t(png[i + 1]) << 16) |
+                              (std::size_t(png[i + 2]) << 8) | std::size_t(png[i + 3]);
+        const std::string type(png.begin() + long(i) + 4, png.begin() + long(i) + 8);
+        if (out.empty() || out.back() != type) out.push_back(type);
+        i += 12 + n;
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("PNG through libpng equals the OIIO module's PNG: samples, chunks and text", "[render]") {
+    const auto dir = std::filesystem::temp_directory_path() / "lakecast_test_png_libpng";
+    std::filesystem::create_directories(dir);
+    // Every 8-bit level and the rounding edges: values at k/255 +- half a step, alpha 0..1,
+    // out-of-range colour
+    Framebuffer fb(64, 33);
+    for (int y = 0; y < fb.height; ++y)
+        for (int x = 0; x < fb.width; ++x) {
+            const int k = (y * fb.width + x) % 256;
+            const float a = y == 0 ? 0.f : float((x * 7 + y * 3) % 256) / 255.f;
+            const float v = (float(k) + 0.5f * float((x % 3) - 1)) / 255.f;
+            fb.at(x, y) = glm::vec4(v * a, (1.f - v) * a, (x == 5 ? 1.3f : v * v) * a, a);
+        }
+    const ImageMetadata md{{"Software", "lakecast test"},
+                           {"lakecast:scene", "[data]\nfile = \"x\"\n"},
+                           {"lakecast:stats", std::string(900, 's')}};
+    const std::string p = (dir / "a.png").string();
+    const std::vector<unsigned char> lib = encodeImage(p, fb, md);
+    const std::vector<unsigned char> oiio = encodeImage(p, fb, md, true);
+    // The same chunk sequence and text (the compressed pixel bytes may differ)
+    CHECK(pngChunkTypes(lib) == pngChunkTypes(oiio));
+    CHECK(pngTextChunks(lib) == pngTextChunks(oiio));
+    CHECK(pngTextChunks(lib).size() == 4);  // the three keys + oiio:ColorSpace
+    // Decoded: identical samples
+    const std::string pa = (dir / "lib.png").string(), pb = (dir / "oiio.png").string();
+    auto save = [](const std::string &path, const std::vector<unsigned char> &b) {
+        std::FILE *f = std::fopen(path.c_str(), "wb");
+        REQUIRE(f);
+        REQUIRE(std::fwrite(b.data(), 1, b.size(), f) == b.size());
+        std::fclose(f);
+    };
+    save(pa, lib);
+    save(pb, oiio);
+    const Image8 a = readImage8(pa), b = readImage8(pb);
+    REQUIRE(a.width == 64);
+    REQUIRE(a.height == 33);
+    REQUIRE(a.channels == 4);
+    CHECK(a.channels == b.channels);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) differ += a.pixels[i] != b.pixels[i];
+    CHECK(differ == 0);
+    std::filesystem::remove_all(dir);
 }

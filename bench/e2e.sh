@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# e2e.sh -- process start to exit, interleaved, for one or two lakecast binaries:
+#   lakecast --version | lakecast info (demo) | lakecast render (demo, WxH) -o file
+# ROUNDS rounds (default 10); prints the median wall and CPU (user + sys) ms per command
+# and binary. The shell cache of the binaries that have one is warmed first (one render),
+# so `render` is the repeated, cached case; NOCACHE=1 measures the uncached one.
+#   bench/e2e.sh [ROUNDS] [LAKECAST [OTHER_LAKECAST]]
+#   WIDTH=1280 HEIGHT=720 (defaults)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROUNDS=${1:-10}
+A=${2:-build/src/lakecast}
+B=${3:-}
+WIDTH=${WIDTH:-1280}
+HEIGHT=${HEIGHT:-720}
+OUT=$(mktemp -d /tmp/lakecast_e2e.XXXXXX)
+trap 'rm -rf "$OUT"' EXIT
+export LAKECAST_CACHE_DIR="$OUT/cache"
+[ "${NOCACHE:-0}" = 1 ] && export LAKECAST_NO_CACHE=1
+BINS=("$A")
+[ -n "$B" ] && BINS+=("$B")
+DATA=data/demo/chaohu_chla.nc
+echo "rounds=$ROUNDS size=${WIDTH}x${HEIGHT} load_before=$(cut -d' ' -f1-3 /proc/loadavg) cores=$(nproc)"
+for b in "${BINS[@]}"; do "$b" render --width "$WIDTH" --height "$HEIGHT" -o "$OUT/warm.png" >/dev/null 2>&1; done
+
+run() {  # run LABEL BIN ARGS... -> appends "label wall_ms cpu_ms" to $OUT/times
+    local label=$1; shift
+    /usr/bin/time -f "%e %U %S" -o "$OUT/t" "$@" >/dev/null 2>&1
+    read -r e u s <"$OUT/t"
+    echo "$label $(awk -v e="$e" -v u="$u" -v s="$s" 'BEGIN{printf "%.0f %.0f", e*1000, (u+s)*1000}')" >>"$OUT/times"
+}
+for r in $(seq 1 "$ROUNDS"); do
+    for i in "${!BINS[@]}"; do
+        b=${BINS[$i]}
+        run "bin$i:--version" "$b" --version
+        run "bin$i:info" "$b" info "$DATA"
+        run "bin$i:render" "$b" render --width "$WIDTH" --height "$HEIGHT" -o "$OUT/r$i.png"
+    done
+done
+echo "load_after=$(cut -d' ' -f1-3 /proc/loadavg)"
+for i in "${!BINS[@]}"; do echo "bin$i = ${BINS[$i]}"; done
+/usr/bin/python3 - "$OUT/times" <<'PYEOF'
+import statistics, sys, collections
+rows = collections.OrderedDict()
+for line in open(sys.argv[1]):
+    label, wall, cpu = line.split()
+    rows.setdefault(label, []).append((float(wall), float(cpu)))
+print("%-18s %14s %14s" % ("command", "median wall ms", "median CPU ms"))
+for label, v in rows.items():
+    print("%-18s %14.0f %14.0f" % (label, statistics.median(w for w, _ in v),
+                                  statistics.median(c for _, c in v)))
+PYEOF

@@ -1,0 +1,450 @@
+// shell_cache.cpp -- SHA-256, the shell cache key, the entry format and the cached build.
+#include "geometry/shell_cache.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <vector>
+
+#include "geometry/atomic_file.h"
+#include "geometry/error.h"
+
+namespace lakecast {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------
+// SHA-256 (FIPS 180-4)
+
+namespace {
+
+constexpr std::uint32_t kRound[64] = {
+    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
+    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
+    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
+    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
+    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
+    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
+    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
+    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
+
+inline std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+
+}  // namespace
+
+Sha256::Sha256()
+    : m_h{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+          0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
+
+void Sha256::block(const std::uint8_t *p) {
+    std::uint32_t w[64];
+    for (int i = 0; i < 16; ++i)
+        w[i] = (std::uint32_t(p[4 * i]) << 24) | (std::uint32_t(p[4 * i + 1]) << 16) |
+               (std::uint32_t(p[4 * i + 2]) << 8) | std::uint32_t(p[4 * i + 3]);
+    for (int i = 16; i < 64; ++i) {
+        const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
+        const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
+        w[i] = w[i - 16] + s0 + w[i - 7] + s1;
+    }
+    std::uint32_t a = m_h[0], b = m_h[1], c = m_h[2], d = m_h[3], e = m_h[4], f = m_h[5],
+                  g = m_h[6], h = m_h[7];
+    for (int i = 0; i < 64; ++i) {
+        const std::uint32_t S1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
+        const std::uint32_t ch = (e & f) ^ (~e & g);
+        const std::uint32_t t1 = h + S1 + ch + kRound[i] + w[i];
+        const std::uint32_t S0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
+        const std::uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
+        const std::uint32_t t2 = S0 + maj;
+        h = g;
+        g = f;
+        f = e;
+        e = d + t1;
+        d = c;
+        c = b;
+        b = a;
+        a = t1 + t2;
+    }
+    m_h[0] += a;
+    m_h[1] += b;
+    m_h[2] += c;
+    m_h[3] += d;
+    m_h[4] += e;
+    m_h[5] += f;
+    m_h[6] += g;
+    m_h[7] += h;
+}
+
+void Sha256::update(const void *data, std::size_t bytes) {
+    const auto *p = static_cast<const std::uint8_t *>(data);
+    m_length += bytes;
+    while (bytes > 0) {
+        if (m_fill == 0 && bytes >= 64) {
+            block(p);
+            p += 64;
+            bytes -= 64;
+            continue;
+        }
+        const std::size_t take = std::min(bytes, 64 - m_fill);
+        std::memcpy(m_buf.data() + m_fill, p, take);
+        m_fill += take;
+        p += take;
+        bytes -= take;
+        if (m_fill == 64) {
+            block(m_buf.data());
+            m_fill = 0;
+        }
+    }
+}
+
+std::array<std::uint8_t, 32> Sha256::finish() {
+    const std::uint64_t bits = m_length * 8;
+    const std::uint8_t one = 0x80, zero = 0;
+    update(&one, 1);
+    while (m_fill != 56) update(&zero, 1);
+    std::uint8_t len[8];
+    for (int i = 0; i < 8; ++i) len[i] = std::uint8_t(bits >> (56 - 8 * i));
+    update(len, 8);
+    std::array<std::uint8_t, 32> out{};
+    for (int i = 0; i < 8; ++i)
+        for (int k = 0; k < 4; ++k) out[4 * i + k] = std::uint8_t(m_h[i] >> (24 - 8 * k));
+    return out;
+}
+
+std::string Sha256::hex(const std::array<std::uint8_t, 32> &digest) {
+    static const char *digits = "0123456789abcdef";
+    std::string s;
+    for (std::uint8_t b : digest) {
+        s += digits[b >> 4];
+        s += digits[b & 15];
+    }
+    return s;
+}
+
+// ---------------------------------------------------------------------------------
+// Key
+
+namespace {
+
+template <typename T>
+void put(Sha256 &h, const T &v) {
+    h.update(&v, sizeof v);
+}
+
+void putRing(Sha256 &h, const Ring &r) {
+    put(h, std::uint64_t(r.points.size()));
+    if (!r.points.empty()) h.update(r.points.data(), r.points.size() * sizeof(r.points[0]));
+}
+
+}  // namespace
+
+std::string shellCacheKey(const Shoreline &shoreline, const Bathymetry &b, const ShellOptions &o) {
+    Sha256 h;
+    const std::string head = "lakecast shell cache entry v1\n" + shellBuilderIdentity() + "\n";
+    h.update(head.data(), head.size());
+    put(h, o.exaggeration);
+    put(h, o.maxEdge);
+    put(h, o.shapeBound);
+    put(h, o.minDepth);
+    put(h, std::uint64_t(o.maxTriangles));
+    put(h, std::uint8_t(o.certify));
+    put(h, std::uint64_t(shoreline.polygons.size()));
+    for (const LakePolygon &p : shoreline.polygons) {
+        putRing(h, p.outer);
+        put(h, std::uint64_t(p.holes.size()));
+        for (const Ring &r : p.holes) putRing(h, r);
+    }
+    put(h, std::int64_t(b.nx));
+    put(h, std::int64_t(b.ny));
+    put(h, b.x0);
+    put(h, b.y0);
+    put(h, b.dx);
+    put(h, b.dy);
+    put(h, std::uint64_t(b.depth.size()));
+    if (!b.depth.empty()) h.update(b.depth.data(), b.depth.size() * sizeof(float));
+    return Sha256::hex(h.finish());
+}
+
+// ---------------------------------------------------------------------------------
+// Entry format: magic, byte-order mark, format version, key (64 hex digits), counts,
+// the report, the mesh arrays, then the SHA-256 of every byte before it.
+
+namespace {
+
+constexpr char kMagic[8] = {'L', 'K', 'S', 'H', 'E', 'L', 'L', '\n'};
+constexpr std::uint32_t kByteOrder = 0x01020304u;
+constexpr std::uint32_t kFormat = 1;
+
+class Writer {
+  public:
+    template <typename T>
+    void put(const T &v) {
+        bytes.append(reinterpret_cast<const char *>(&v), sizeof v);
+    }
+    void raw(const void *p, std::size_t n) {
+        if (n) bytes.append(static_cast<const char *>(p), n);
+    }
+    std::string bytes;
+};
+
+class Reader {
+  public:
+    explicit Reader(const std::string &b) : m_b(b) {}
+    template <typename T>
+    bool get(T &v) {
+        if (m_b.size() - m_at < sizeof v) return false;
+        std::memcpy(&v, m_b.data() + m_at, sizeof v);
+        m_at += sizeof v;
+        return true;
+    }
+    bool raw(void *p, std::size_t n) {
+        if (m_b.size() - m_at < n) return false;
+        if (n) std::memcpy(p, m_b.data() + m_at, n);
+        m_at += n;
+        return true;
+    }
+    std::size_t left() const { return m_b.size() - m_at; }
+
+  private:
+    const std::string &m_b;
+    std::size_t m_at = 0;
+};
+
+void putReport(Writer &w, const ShellReport &r) {
+    w.put(std::uint8_t(r.closed));
+    w.put(std::uint8_t(r.boundsVolume));
+    w.put(std::uint8_t(r.outward));
+    w.put(std::uint8_t(r.selfIntersects));
+    w.put(std::uint8_t(r.certified));
+    for (std::size_t v :
+         {r.triangles, r.vertices, r.bedTriangles, r.wallTriangles, r.surfaceTriangles})
+        w.put(std::uint64_t(v));
+    for (double v :
+         {r.surfaceArea, r.shellArea, r.volume, r.maxDepth, r.buildMs, r.certifyMs, r.maxEdge})
+        w.put(v);
+    w.put(r.exaggeration);
+}
+
+bool getReport(Reader &rd, ShellReport &r) {
+    std::uint8_t f[5];
+    if (!rd.raw(f, 5)) return false;
+    for (std::uint8_t x : f)
+        if (x > 1) return false;
+    r.closed = f[0];
+    r.boundsVolume = f[1];
+    r.outward = f[2];
+    r.selfIntersects = f[3];
+    r.certified = f[4];
+    std::uint64_t s[5];
+    for (auto &v : s)
+        if (!rd.get(v)) return false;
+    r.triangles = s[0];
+    r.vertices = s[1];
+    r.bedTriangles = s[2];
+    r.wallTriangles = s[3];
+    r.surfaceTriangles = s[4];
+    double d[7];
+    for (auto &v : d)
+        if (!rd.get(v)) return false;
+    r.surfaceArea = d[0];
+    r.shellArea = d[1];
+    r.volume = d[2];
+    r.maxDepth = d[3];
+    r.buildMs = d[4];
+    r.certifyMs = d[5];
+    r.maxEdge = d[6];
+    return rd.get(r.exaggeration);
+}
+
+}  // namespace
+
+std::string encodeShellCacheEntry(const std::string &key, const ShellMesh &mesh,
+                                  const ShellReport &report) {
+    Writer w;
+    w.raw(kMagic, sizeof kMagic);
+    w.put(kByteOrder);
+    w.put(kFormat);
+    w.raw(key.data(), key.size());
+    w.put(std::uint64_t(mesh.vertices.size()));
+    w.put(std::uint64_t(mesh.indices.size()));
+    w.put(std::uint64_t(mesh.surface.size()));
+    w.put(mesh.exaggeration);
+    putReport(w, report);
+    w.raw(mesh.vertices.data(), mesh.vertices.size() * sizeof(glm::vec3));
+    w.raw(mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
+    w.raw(mesh.surface.data(), mesh.surface.size() * sizeof(Surface));
+    Sha256 h;
+    h.update(w.bytes.data(), w.bytes.size());
+    const auto digest = h.finish();
+    w.raw(digest.data(), digest.size());
+    return std::move(w.bytes);
+}
+
+std::optional<std::pair<ShellMesh, ShellReport>> decodeShellCacheEntry(const std::string &bytes,
+                                                                       const std::string &key,
+                                                                       std::string *why) {
+    auto fail = [&](const char *reason) {
+        if (why) *why = reason;
+        return std::nullopt;
+    };
+    if (bytes.size() < sizeof kMagic + 8 + key.size() + 32) return fail("truncated");
+    // The checksum first: a flipped bit anywhere fails here
+    Sha256 h;
+    h.update(bytes.data(), bytes.size() - 32);
+    const auto digest = h.finish();
+    if (std::memcmp(digest.data(), bytes.data() + bytes.size() - 32, 32) != 0)
+        return fail("checksum mismatch (truncated or damaged)");
+    const std::string body = bytes.substr(0, bytes.size() - 32);
+    Reader rd(body);
+    char magic[sizeof kMagic];
+    std::uint32_t order = 0, format = 0;
+    if (!rd.raw(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
+        return fail("not a lakecast shell cache entry");
+    if (!rd.get(order) || order != kByteOrder) return fail("written with another byte order");
+    if (!rd.get(format) || format != kFormat) return fail("another entry format");
+    std::string storedKey(key.size(), '\0');
+    if (!rd.raw(storedKey.data(), storedKey.size()) || storedKey != key)
+        return fail("the entry holds another key");
+    std::uint64_t nv = 0, ni = 0, ns = 0;
+    ShellMesh mesh;
+    ShellReport report;
+    if (!rd.get(nv) || !rd.get(ni) || !rd.get(ns) || !rd.get(mesh.exaggeration) ||
+        !getReport(rd, report))
+        return fail("truncated header");
+    if (ni != 3 * ns || nv == 0 || ns == 0) return fail("inconsistent counts");
+    if (rd.left() != nv * sizeof(glm::vec3) + ni * sizeof(std::uint32_t) + ns * sizeof(Surface))
+        return fail("size does not match the counts");
+    mesh.vertices.resize(nv);
+    mesh.indices.resize(ni);
+    mesh.surface.resize(ns);
+    rd.raw(mesh.vertices.data(), nv * sizeof(glm::vec3));
+    rd.raw(mesh.indices.data(), ni * sizeof(std::uint32_t));
+    rd.raw(mesh.surface.data(), ns * sizeof(Surface));
+    for (const glm::vec3 &v : mesh.vertices)
+        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+            return fail("a vertex is not finite");
+    for (std::uint32_t i : mesh.indices)
+        if (i >= nv) return fail("a triangle index is out of range");
+    for (Surface s : mesh.surface)
+        if (s != Surface::Bed && s != Surface::Wall && s != Surface::WaterSurface)
+            return fail("a surface tag is invalid");
+    if (!report.certified || report.triangles != ns || report.vertices != nv ||
+        !(mesh.exaggeration > 0.f) || mesh.exaggeration != report.exaggeration)
+        return fail("the report does not match the mesh");
+    return std::make_pair(std::move(mesh), report);
+}
+
+// ---------------------------------------------------------------------------------
+// Folder and the cached build
+
+std::string shellCacheDir() {
+    if (const char *off = std::getenv("LAKECAST_NO_CACHE"); off && *off && std::string(off) != "0")
+        return "";
+    if (const char *d = std::getenv("LAKECAST_CACHE_DIR"); d && *d) return d;
+    if (const char *x = std::getenv("XDG_CACHE_HOME"); x && *x && x[0] == '/')
+        return (fs::path(x) / "lakecast").string();
+    if (const char *home = std::getenv("HOME"); home && *home)
+        return (fs::path(home) / ".cache" / "lakecast").string();
+    return "";
+}
+
+const char *toString(ShellCacheResult r) {
+    switch (r) {
+        case ShellCacheResult::Off:
+            return "off";
+        case ShellCacheResult::Hit:
+            return "hit";
+        case ShellCacheResult::Stored:
+            return "stored";
+        case ShellCacheResult::Rebuilt:
+            return "rebuilt (corrupt entry replaced)";
+        case ShellCacheResult::StoreFailed:
+            return "miss (not stored)";
+    }
+    return "?";
+}
+
+namespace {
+
+constexpr std::size_t kMaxEntries = 64;  // the oldest entries beyond this are removed
+
+bool readWhole(const fs::path &p, std::string &out) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) return false;
+    out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    return !in.bad();
+}
+
+void pruneOldEntries(const fs::path &dir) {
+    std::error_code ec;
+    std::vector<std::pair<fs::file_time_type, fs::path>> entries;
+    for (const auto &e : fs::directory_iterator(dir, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("shell-", 0) != 0 || e.path().extension() != ".bin") continue;
+        entries.emplace_back(fs::last_write_time(e.path(), ec), e.path());
+    }
+    if (entries.size() <= kMaxEntries) return;
+    std::sort(entries.begin(), entries.end());
+    for (std::size_t i = 0; i + kMaxEntries < entries.size(); ++i)
+        fs::remove(entries[i].second, ec);
+}
+
+}  // namespace
+
+ShellMesh buildLakeShellCached(const Shoreline &shoreline, const Bathymetry &bathymetry,
+                               const ShellOptions &options, ShellReport *report,
+                               ShellCacheResult *result, const std::string &dirArg) {
+    const std::string dir = dirArg.empty() ? shellCacheDir() : dirArg;
+    auto setResult = [&](ShellCacheResult r) {
+        if (result) *result = r;
+    };
+    if (dir.empty()) {
+        setResult(ShellCacheResult::Off);
+        return buildLakeShell(shoreline, bathymetry, options, report);
+    }
+    const std::string key = shellCacheKey(shoreline, bathymetry, options);
+    const fs::path entry = fs::path(dir) / ("shell-" + key + ".bin");
+    bool corrupt = false;
+    std::error_code ec;
+    if (fs::is_regular_file(entry, ec)) {
+        std::string bytes, why;
+        if (readWhole(entry, bytes)) {
+            if (auto hit = decodeShellCacheEntry(bytes, key, &why)) {
+                if (report) *report = hit->second;
+                fs::last_write_time(entry, fs::file_time_type::clock::now(), ec);  // LRU
+                setResult(ShellCacheResult::Hit);
+                return std::move(hit->first);
+            }
+            corrupt = true;
+            std::fprintf(stderr, "lakecast: shell cache: %s: %s; rebuilding it\n",
+                         entry.string().c_str(), why.c_str());
+        }
+    }
+    ShellReport built;
+    ShellMesh mesh = buildLakeShell(shoreline, bathymetry, options, &built);
+    if (report) *report = built;
+    if (!built.certified) {  // only certified shells are kept
+        setResult(ShellCacheResult::StoreFailed);
+        return mesh;
+    }
+    try {
+        fs::create_directories(dir);
+        writeFileAtomically(entry.string(), encodeShellCacheEntry(key, mesh, built));
+        pruneOldEntries(dir);
+        setResult(corrupt ? ShellCacheResult::Rebuilt : ShellCacheResult::Stored);
+    } catch (const std::exception &) {
+        // A read-only or full cache folder is not the render's failure
+        setResult(ShellCacheResult::StoreFailed);
+    }
+    return mesh;
+}
+
+}  // namespace lakecast

@@ -1,0 +1,73 @@
+// shell_cache.h -- a disk cache of certified lake shells, keyed by a SHA-256 of exactly
+// what buildLakeShell reads (shoreline rings, bathymetry raster, ShellOptions) and of the
+// builder itself (its source and CGAL's version), so a cached shell is the shell the
+// builder would make now.
+//
+// Building and certifying the demo's shell with CGAL is most of a `lakecast render`'s
+// CPU time; the shell depends only on those inputs, so it is built once per input set.
+// Entries are written atomically (geometry/atomic_file.h) and carry their key, sizes and
+// a SHA-256 of their content: an entry that does not verify (truncated, bit-flipped,
+// another key, an index out of range, ...) is never used; it is rebuilt and replaced.
+//
+// Location: $LAKECAST_CACHE_DIR, else $XDG_CACHE_HOME/lakecast, else ~/.cache/lakecast.
+// LAKECAST_NO_CACHE=1 (any value but empty or 0) turns the cache off.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "geometry/bathymetry.h"
+#include "geometry/shell_builder.h"
+#include "geometry/shell_mesh.h"
+#include "geometry/shoreline.h"
+
+namespace lakecast {
+
+/// SHA-256 (FIPS 180-4), incremental.
+class Sha256 {
+  public:
+    Sha256();
+    void update(const void *data, std::size_t bytes);
+    std::array<std::uint8_t, 32> finish();
+    /// The digest of `bytes` as 64 lower-case hex digits.
+    static std::string hex(const std::array<std::uint8_t, 32> &digest);
+
+  private:
+    void block(const std::uint8_t *p);
+    std::array<std::uint32_t, 8> m_h;
+    std::array<std::uint8_t, 64> m_buf{};
+    std::size_t m_fill = 0;
+    std::uint64_t m_length = 0;
+};
+
+/// The cache key (64 hex digits) of a shell built by buildLakeShell(shoreline, bathymetry,
+/// options): every input byte, the builder's identity and the entry format.
+std::string shellCacheKey(const Shoreline &shoreline, const Bathymetry &bathymetry,
+                          const ShellOptions &options);
+
+/// The cache folder in use ("" when the cache is off: LAKECAST_NO_CACHE, or no location).
+std::string shellCacheDir();
+
+/// What happened to one lookup (for logs and tests).
+enum class ShellCacheResult { Off, Hit, Stored, Rebuilt, StoreFailed };
+const char *toString(ShellCacheResult r);
+
+/// An entry's file contents for (key, mesh, report), and the reverse. decode returns
+/// nothing (and a reason) unless the bytes are a complete, self-consistent entry of `key`.
+std::string encodeShellCacheEntry(const std::string &key, const ShellMesh &mesh,
+                                  const ShellReport &report);
+std::optional<std::pair<ShellMesh, ShellReport>> decodeShellCacheEntry(const std::string &bytes,
+                                                                       const std::string &key,
+                                                                       std::string *why);
+
+/// buildLakeShell(shoreline, bathymetry, options, report) through the cache in `dir`
+/// ("" = shellCacheDir()): a verified entry is returned as is; otherwise the shell is
+/// built (lakecast::Error as buildLakeShell) and, when certified, stored (a failure to
+/// store is not an error). A corrupt entry is reported on stderr once and replaced.
+ShellMesh buildLakeShellCached(const Shoreline &shoreline, const Bathymetry &bathymetry,
+                               const ShellOptions &options, ShellReport *report,
+                               ShellCacheResult *result = nullptr, const std::string &dir = "");
+
+}  // namespace lakecast
