@@ -102,6 +102,28 @@ HWY_INLINE VF InvertLevels(const VolumeView &v, VF s) {
     return hn::Add(hn::ConvertTo(df, m), hn::Div(hn::Sub(s, l0), hn::Sub(l1, l0)));
 }
 
+/// base[idx] and base[idx + 1] of every lane. The sampler's x-neighbours are adjacent in
+/// memory (i1 = i0 + 1 always), so on vector targets one 64-bit gather fetches both: half
+/// the gathered elements of two 32-bit gathers; the pairs are split by even / odd lanes.
+HWY_INLINE void GatherPair(const float *base, VI idx, VF &first, VF &second) {
+    const DF df;
+#if HWY_TARGET == HWY_SCALAR
+    first = hn::GatherIndex(df, base, idx);
+    second = hn::GatherIndex(df, base, hn::Add(idx, hn::Set(DI(), 1)));
+#else
+    const hn::Repartition<std::int64_t, DF> d64;
+    const hn::Half<DI> dh;
+    const auto *b64 = reinterpret_cast<const std::int64_t *>(base);
+    // Byte offsets (4 per float) of the lower and upper halves of the lanes
+    const auto offLo = hn::ShiftLeft<2>(hn::PromoteTo(d64, hn::LowerHalf(dh, idx)));
+    const auto offHi = hn::ShiftLeft<2>(hn::PromoteTo(d64, hn::UpperHalf(dh, idx)));
+    const VF lo = hn::BitCast(df, hn::GatherOffset(d64, b64, offLo));
+    const VF hi = hn::BitCast(df, hn::GatherOffset(d64, b64, offHi));
+    first = hn::ConcatEven(df, hi, lo);
+    second = hn::ConcatOdd(df, hi, lo);
+#endif
+}
+
 /// sampleVolume, vectorised: NaN where transparent.
 HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
     const DF df;
@@ -139,7 +161,8 @@ HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
     VF hc[4];
     VF hNear;
     if (v.sigma) {
-        for (int c = 0; c < 4; ++c) hc[c] = hn::GatherIndex(df, v.depth, col[c]);
+        GatherPair(v.depth, col[0], hc[0], hc[1]);
+        GatherPair(v.depth, col[2], hc[2], hc[3]);
         const MF nearI = hn::Add(fi, half) >= hn::ConvertTo(df, hn::Add(i0, one));
         const MF nearJ = hn::Add(fj, half) >= hn::ConvertTo(df, hn::Add(j0, one));
         hNear = hn::IfThenElse(nearJ, hn::IfThenElse(nearI, hc[3], hc[2]),
@@ -177,10 +200,12 @@ HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
     const VI base[2] = {hn::Mul(k0, plane), hn::Mul(k1, plane)};
 
     // Trilinear over the non-blank corners (same order as the scalar sampler)
+    VF corner[8];
+    for (int n = 0; n < 8; n += 2)
+        GatherPair(v.values, hn::Add(base[n >> 2], col[n & 3]), corner[n], corner[n + 1]);
     VF sum = zero, wsum = zero;
     for (int n = 0; n < 8; ++n) {
-        const VI idx = hn::Add(base[n >> 2], col[n & 3]);
-        const VF c = hn::GatherIndex(df, v.values, idx);
+        const VF c = corner[n];
         const MF valid = hn::Not(hn::IsNaN(c));
         const VF w =
             hn::IfThenElseZero(valid, hn::Mul(hn::Mul(wi[n & 1], wj[(n >> 1) & 1]), wk[n >> 2]));
@@ -277,12 +302,17 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                   samples);
         bool any = !hn::AllFalse(df, fast);
         if (!hn::AllTrue(df, fast)) {
-            HWY_ALIGN float fastF[kMaxLanes];
-            hn::Store(hn::IfThenElseZero(fast, oneF), df, fastF);
             // Slow path (scalar): span changes, spans too short for a grid point, early exit;
-            // a finished ray writes its result and the lane takes the next ray
-            for (std::size_t l = 0; l < lanes; ++l) {
-                if (fastF[l] != 0.f) continue;
+            // a finished ray writes its result and the lane takes the next ray. Only the
+            // lanes off the fast path are visited (a bit mask of them).
+            HWY_ALIGN std::uint8_t fastBits[(kMaxLanes + 7) / 8 + 8] = {};
+            hn::StoreMaskBits(df, fast, fastBits);
+            std::uint64_t slow = 0;
+            for (std::size_t byte = 0; byte < (lanes + 7) / 8; ++byte)
+                slow |= std::uint64_t(fastBits[byte]) << (8 * byte);
+            slow = ~slow & (lanes >= 64 ? ~0ull : ((1ull << lanes) - 1));
+            for (; slow != 0; slow &= slow - 1) {
+                const std::size_t l = std::size_t(hwy::Num0BitsBelowLS1Bit_Nonzero64(slow));
                 if (regF[l] != 0.f) cursor[l].n = int(nA[l]);
                 while (rayOf[l] >= 0) {
                     const MarchRay &ray = rays[rayOf[l]];
