@@ -23,7 +23,14 @@ void addSynthCommand(CLI::App &app) {
     cmd->add_option("--outline", opts->outlineSource,
                     "vector file with the lake outline (default: ../shared/realdata/natural-earth-"
                     "lakes/ne_10m_lakes.json if present, else data/demo/chaohu_shoreline.geojson)");
-    cmd->callback([opts] {
+    auto refine = std::make_shared<int>(1);
+    cmd->add_option("--refine", *refine,
+                    "N: an N x N finer horizontal grid (N^2 times the columns; benchmarks)")
+        ->check(CLI::Range(1, 16))
+        ->capture_default_str();
+    cmd->callback([opts, refine] {
+        opts->nx *= *refine;
+        opts->ny *= *refine;
         const auto t0 = std::chrono::steady_clock::now();
         const SynthReport r = writeDemoData(*opts);
         const double s =
