@@ -3,6 +3,7 @@ add_executable(lakecast_tests
     # -- core
     render/test_image_io.cpp
     test_scene.cpp
+    test_scene_cli.cpp
     # -- io (dataset reader, synth, info)
     io/test_cf_time.cpp
     io/test_dataset.cpp
@@ -60,7 +61,7 @@ catch_discover_tests(lakecast_tests TEST_SPEC "[realdata]"
     PROPERTIES SKIP_REGULAR_EXPRESSION "lakecast-test-skipped:" LABELS realdata
                ENVIRONMENT "LAKECAST_CACHE_DIR=${PROJECT_BINARY_DIR}/test_shell_cache")
 
-# Architecture check: public headers must not include third-party APIs (DESIGN 1).
+# Architecture check: public headers must not include third-party APIs (docs/method.md §1).
 add_test(NAME architecture_public_headers
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_headers.cmake)
