@@ -142,7 +142,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
              << m.exaggeration
              << (m.shell.report.certified ? ", certified closed / outward / no self-intersections"
                                           : ", NOT certified")
-             << "\n";
+             << " (shell cache: " << m.shell.cache << ")\n";
 
     if (!scene.bathymetryPath.empty()) {
         // One lakebed: the volume's columns take the raster's depth, as the shell's bed did
