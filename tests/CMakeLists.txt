@@ -38,6 +38,7 @@ add_executable(lakecast_tests
     # -- reliability (output writer, bad-input corpus)
     reliability/test_atomic_file.cpp
     reliability/test_bad_inputs.cpp
+    reliability/test_netcdf_header.cpp
     reliability/test_render_threads.cpp
     # -- movies
     movie/test_movie_units.cpp

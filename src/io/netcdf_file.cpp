@@ -128,84 +128,100 @@ std::string humanBytes(double b) {
     return buf;
 }
 
-// ---- classic (CDF-1/2/5) header: where each variable's data ends ---------------------
+// ---- classic (CDF-1/2/5) header: a bounded walk before netCDF-C sees the file -------
 
-/// Reads the classic header far enough to know how many bytes the data needs. Returns
-/// 0 when the header cannot be followed (netCDF-C has accepted it; no check then).
+/// Walks a classic header (the CDF-1/2/5 layout) before nc_open: netCDF-C trusts the
+/// counts and lengths it finds and allocates from them before it notices that the file is
+/// too short (a corrupt 1 KB header made it allocate 17 GB). Here every list count, name
+/// length, attribute length and dimension count must fit in the bytes that are left in the
+/// file, and names are at most NC_MAX_NAME bytes; memory is O(variables), reads stay inside
+/// the header. Afterwards requiredBytes() tells where the last variable's data ends.
 class ClassicHeader {
   public:
-    explicit ClassicHeader(const std::string &path) : in(path, std::ios::binary) {}
+    ClassicHeader(const std::string &path, std::uint64_t fileSize)
+        : m_path(path), m_size(fileSize), in(path, std::ios::binary) {}
 
-    std::uint64_t requiredBytes(std::string &lastVar) {
+    /// Throws lakecast::Error for a header that cannot be right (a count or length beyond
+    /// the end of the file, a name longer than NC_MAX_NAME, a dimension id that does not
+    /// exist). Returns false when the walk stopped at something netCDF-C refuses by itself
+    /// (an unknown tag or type: netCDF-C reads the header in the same order and stops at
+    /// the same place), true when the whole header was read.
+    bool walk() {
         char magic[4];
-        if (!in.read(magic, 4) || magic[0] != 'C' || magic[1] != 'D' || magic[2] != 'F') return 0;
+        if (!in.read(magic, 4) || magic[0] != 'C' || magic[1] != 'D' || magic[2] != 'F')
+            return false;
+        m_pos = 4;
         const int version = magic[3];
-        if (version != 1 && version != 2 && version != 5) return 0;
+        if (version != 1 && version != 2 && version != 5) return false;
         cdf5 = version == 5;
-        const bool offset64 = version != 1;
-        std::uint64_t numrecs = cdf5 ? u64() : u32();
-        if (numrecs == 0xFFFFFFFFu && !cdf5) return 0;  // streaming: numrecs unknown
-        // dimensions
-        std::vector<std::uint64_t> dimLen;
-        std::int64_t recDim = -1;
-        std::uint32_t tag = u32();
-        std::uint64_t n = count();
-        if (tag != 0 && tag != 0x0A) return 0;
-        for (std::uint64_t d = 0; d < n && ok(); ++d) {
-            skipName();
-            const std::uint64_t len = cdf5 ? u64() : u32();
-            if (len == 0) recDim = std::int64_t(d);
-            dimLen.push_back(len);
+        offset64 = version != 1;
+        m_format = "CDF-" + std::to_string(version);
+        m_numrecs = cdf5 ? u64("the record count") : u32("the record count");
+        m_streaming = !cdf5 && m_numrecs == 0xFFFFFFFFu;
+
+        // Dimensions: a name and a length each.
+        std::uint64_t n = 0;
+        if (!list(0x0A, "dimension", nameMin() + countSize(), n)) return false;
+        for (std::uint64_t d = 0; d < n; ++d) {
+            (void)name("the name of dimension " + std::to_string(d));
+            const std::uint64_t len = count("the length of dimension " + std::to_string(d));
+            if (len == 0) m_recDim = std::int64_t(d);
+            m_dimLen.push_back(len);
         }
-        skipAttributes();
-        // variables
-        tag = u32();
-        n = count();
-        if (tag != 0 && tag != 0x0B) return 0;
-        struct V {
-            std::string name;
-            bool rec = false;
-            std::uint64_t bytes = 0, vsize = 0, begin = 0;
-        };
-        std::vector<V> vars;
-        for (std::uint64_t i = 0; i < n && ok(); ++i) {
-            V v;
-            v.name = name();
-            const std::uint64_t nd = count();
+        if (!attributes("global attribute")) return false;
+
+        // Variables: name, dimension ids, attributes, type, vsize, begin.
+        const std::uint64_t varMin =
+            nameMin() + countSize() + 4 + countSize() + 4 + countSize() + (offset64 ? 8 : 4);
+        if (!list(0x0B, "variable", varMin, n)) return false;
+        for (std::uint64_t i = 0; i < n; ++i) {
+            Var v;
+            v.name = name("the name of variable " + std::to_string(i));
+            const std::string what = "variable '" + v.name + "'";
+            const std::uint64_t nd = count(what + ": the number of dimensions");
+            fits(nd, countSize(), what + " declares " + std::to_string(nd) + " dimensions");
             std::uint64_t elems = 1;
-            for (std::uint64_t d = 0; d < nd && ok(); ++d) {
-                const std::uint64_t id = cdf5 ? u64() : u32();
-                if (id >= dimLen.size()) return 0;
-                if (d == 0 && std::int64_t(id) == recDim)
+            for (std::uint64_t d = 0; d < nd; ++d) {
+                const std::uint64_t id = count(what + ": a dimension id");
+                if (id >= m_dimLen.size())
+                    fail(what + " uses dimension id " + std::to_string(id) +
+                         " (expected an id below " + std::to_string(m_dimLen.size()) +
+                         ", the number of dimensions)");
+                if (d == 0 && std::int64_t(id) == m_recDim)
                     v.rec = true;
                 else
-                    elems *= dimLen[id];
+                    elems = mulSat(elems, m_dimLen[id]);
             }
-            skipAttributes();
-            const std::uint32_t type = u32();
-            v.vsize = cdf5 ? u64() : u32();
-            v.begin = offset64 ? u64() : u32();
-            v.bytes = elems * typeSize(type);
-            if (typeSize(type) == 0) return 0;
-            vars.push_back(v);
+            if (!attributes(what + ": attribute")) return false;
+            const std::uint32_t type = u32(what + ": the type");
+            if (typeSize(type) == 0) return false;
+            v.vsize = count(what + ": the size");
+            v.begin = offset64 ? u64(what + ": the data offset") : u32(what + ": the data offset");
+            v.bytes = mulSat(elems, typeSize(type));
+            m_vars.push_back(std::move(v));
         }
-        if (!ok()) return 0;
+        return true;
+    }
+
+    /// Bytes the data section needs (0: unknown, e.g. a streamed file's record count).
+    std::uint64_t requiredBytes(std::string &lastVar) const {
+        if (m_streaming) return 0;
         std::uint64_t recSize = 0, recVars = 0;
-        for (const V &v : vars)
+        for (const Var &v : m_vars)
             if (v.rec) {
-                recSize += v.vsize;
+                recSize = addSat(recSize, v.vsize);
                 ++recVars;
             }
         if (recVars == 1)
-            for (const V &v : vars)
+            for (const Var &v : m_vars)
                 if (v.rec) recSize = v.bytes;  // a single record variable is not padded
         std::uint64_t need = 0;
-        for (const V &v : vars) {
+        for (const Var &v : m_vars) {
             std::uint64_t end = 0;
             if (!v.rec)
-                end = v.begin + v.bytes;
-            else if (numrecs > 0)
-                end = v.begin + (numrecs - 1) * recSize + v.bytes;
+                end = addSat(v.begin, v.bytes);
+            else if (m_numrecs > 0)
+                end = addSat(addSat(v.begin, mulSat(m_numrecs - 1, recSize)), v.bytes);
             if (end > need) {
                 need = end;
                 lastVar = v.name;
@@ -214,21 +230,75 @@ class ClassicHeader {
         return need;
     }
 
+    const std::string &format() const { return m_format; }
+
   private:
+    struct Var {
+        std::string name;
+        bool rec = false;
+        std::uint64_t bytes = 0, vsize = 0, begin = 0;
+    };
+    std::string m_path;
+    std::uint64_t m_size = 0;
     std::ifstream in;
-    bool cdf5 = false;
-    bool ok() const { return bool(in); }
-    std::uint32_t u32() {
-        unsigned char b[4] = {0, 0, 0, 0};
-        in.read(reinterpret_cast<char *>(b), 4);
+    std::uint64_t m_pos = 0;  // bytes consumed so far
+    bool cdf5 = false, offset64 = false, m_streaming = false;
+    std::string m_format;
+    std::uint64_t m_numrecs = 0;
+    std::int64_t m_recDim = -1;
+    std::vector<std::uint64_t> m_dimLen;
+    std::vector<Var> m_vars;
+
+    static std::uint64_t mulSat(std::uint64_t a, std::uint64_t b) {
+        if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a)
+            return std::numeric_limits<std::uint64_t>::max();
+        return a * b;
+    }
+    static std::uint64_t addSat(std::uint64_t a, std::uint64_t b) {
+        return b > std::numeric_limits<std::uint64_t>::max() - a
+                   ? std::numeric_limits<std::uint64_t>::max()
+                   : a + b;
+    }
+    std::uint64_t remaining() const { return m_size > m_pos ? m_size - m_pos : 0; }
+    std::uint64_t countSize() const { return cdf5 ? 8 : 4; }
+    std::uint64_t nameMin() const { return countSize(); }  // an empty name: its length only
+
+    [[noreturn]] void fail(const std::string &what) const {
+        throw Error("'" + m_path + "': corrupt classic NetCDF header (" + m_format + "): " + what +
+                    "; the file is damaged or was not written completely");
+    }
+    /// `n` items of `unit` bytes each must fit in what is left of the file (called right
+    /// after reading the count n, whose offset the message names).
+    void fits(std::uint64_t n, std::uint64_t unit, const std::string &what) const {
+        if (unit == 0 || n <= remaining() / unit) return;
+        fail(what + " at byte " + std::to_string(m_pos - countSize()) + " (at least " +
+             humanBytes(double(n) * double(unit)) + "), but only " + std::to_string(remaining()) +
+             " bytes follow in the " + std::to_string(m_size) +
+             "-byte file (expected counts and lengths that fit in the file)");
+    }
+    void readExact(unsigned char *b, std::uint64_t n, const std::string &what) {
+        if (n > remaining() || !in.read(reinterpret_cast<char *>(b), std::streamsize(n)))
+            fail("the header ends at byte " + std::to_string(m_size) + ", inside " + what +
+                 " at byte " + std::to_string(m_pos) + " (expected " + std::to_string(n) +
+                 " more bytes)");
+        m_pos += n;
+    }
+    std::uint32_t u32(const std::string &what) {
+        unsigned char b[4];
+        readExact(b, 4, what);
         return (std::uint32_t(b[0]) << 24) | (std::uint32_t(b[1]) << 16) |
                (std::uint32_t(b[2]) << 8) | b[3];
     }
-    std::uint64_t u64() {
-        const std::uint64_t hi = u32();
-        return (hi << 32) | u32();
+    std::uint64_t u64(const std::string &what) {
+        const std::uint64_t hi = u32(what);
+        return (hi << 32) | u32(what);
     }
-    std::uint64_t count() { return cdf5 ? u64() : u32(); }
+    std::uint64_t count(const std::string &what) { return cdf5 ? u64(what) : u32(what); }
+    void skip(std::uint64_t n, const std::string &what) {
+        if (n > remaining()) readExact(nullptr, n, what);  // fails with the message
+        in.seekg(std::streamoff(n), std::ios::cur);
+        m_pos += n;
+    }
     static std::uint64_t typeSize(std::uint32_t t) {
         switch (t) {
             case NC_BYTE:
@@ -251,36 +321,42 @@ class ClassicHeader {
         }
     }
     static std::uint64_t pad4(std::uint64_t n) { return (n + 3) / 4 * 4; }
-    std::string name() {
-        const std::uint64_t len = count();
-        if (!ok() || len > (1u << 20)) {
-            in.setstate(std::ios::failbit);
-            return {};
-        }
+    /// A list header: its tag (or 0 for an absent list) and its count, which must fit.
+    bool list(std::uint32_t tag, const std::string &item, std::uint64_t itemMin, std::uint64_t &n) {
+        const std::uint32_t t = u32("the " + item + " list's tag");
+        n = count("the " + item + " list's length");
+        if (t != 0 && t != tag) return false;  // netCDF-C: "not a netCDF file"
+        fits(n, itemMin,
+             "the " + item + " list declares " + std::to_string(n) + " entries of " +
+                 std::to_string(itemMin) + "+ bytes");
+        return true;
+    }
+    std::string name(const std::string &what) {
+        const std::uint64_t len = count(what + "'s length");
+        if (len > NC_MAX_NAME)
+            fail(what + " is " + std::to_string(len) + " bytes long at byte " +
+                 std::to_string(m_pos - countSize()) + " (expected at most " +
+                 std::to_string(NC_MAX_NAME) + " bytes)");
         std::string s(pad4(len), '\0');
-        in.read(s.data(), std::streamsize(s.size()));
+        readExact(reinterpret_cast<unsigned char *>(s.data()), s.size(), what);
         s.resize(len);
         return s;
     }
-    void skipName() { name(); }
-    void skipAttributes() {
-        const std::uint32_t tag = u32();
-        const std::uint64_t n = count();
-        if (tag != 0 && tag != 0x0C) {
-            in.setstate(std::ios::failbit);
-            return;
-        }
-        for (std::uint64_t a = 0; a < n && ok(); ++a) {
-            skipName();
-            const std::uint32_t type = u32();
-            const std::uint64_t len = count();
+    bool attributes(const std::string &what) {
+        std::uint64_t n = 0;
+        if (!list(0x0C, what, nameMin() + 4 + countSize(), n)) return false;
+        for (std::uint64_t a = 0; a < n; ++a) {
+            const std::string att = what + " '" + name(what + " " + std::to_string(a)) + "'";
+            const std::uint32_t type = u32(att + ": its type");
+            const std::uint64_t len = count(att + ": its length");
             const std::uint64_t sz = typeSize(type);
-            if (sz == 0) {
-                in.setstate(std::ios::failbit);
-                return;
-            }
-            in.seekg(std::streamoff(pad4(len * sz)), std::ios::cur);
+            if (sz == 0) return false;  // netCDF-C: "bad type"
+            fits(
+                len, sz,
+                att + " declares " + std::to_string(len) + " " + ncTypeName(int(type)) + " values");
+            skip(pad4(len * sz), att + "'s values");
         }
+        return true;
     }
 };
 
@@ -303,6 +379,17 @@ NcFile::NcFile(const std::string &filePath) {
     }
     const auto size = fs::file_size(filePath, ec);
     m_path = filePath;
+    if (magic[0] == 'C' && magic[1] == 'D' && magic[2] == 'F') {
+        // Classic: check the header's counts against the file's size before netCDF-C
+        // allocates from them, and that the data section is complete.
+        ClassicHeader header(filePath, std::uint64_t(size));
+        std::string lastVar;
+        const std::uint64_t need = header.walk() ? header.requiredBytes(lastVar) : 0;
+        if (need > size)
+            throw Error(where() + ": truncated classic NetCDF file (the header implies " +
+                        std::to_string(need) + " bytes, up to the end of variable '" + lastVar +
+                        "'; found " + std::to_string(size) + " bytes)");
+    }
     const int st = nc_open(filePath.c_str(), NC_NOWRITE, &m_nc);
     if (st != NC_NOERR) {
         m_nc = -1;
@@ -372,25 +459,10 @@ NcFile::NcFile(const std::string &filePath) {
         }
         m_vars.push_back(std::move(var));
     }
-    validateSize();
 }
 
 NcFile::~NcFile() {
     if (m_nc >= 0) nc_close(m_nc);
-}
-
-void NcFile::validateSize() const {
-    if (m_format != NC_FORMAT_CLASSIC && m_format != NC_FORMAT_64BIT_OFFSET &&
-        m_format != NC_FORMAT_CDF5)
-        return;
-    std::string lastVar;
-    const std::uint64_t need = ClassicHeader(m_path).requiredBytes(lastVar);
-    std::error_code ec;
-    const auto have = std::filesystem::file_size(m_path, ec);
-    if (need == 0 || ec || have >= need) return;
-    throw Error(where() + ": truncated classic NetCDF file (the header implies " +
-                std::to_string(need) + " bytes, up to the end of variable '" + lastVar +
-                "'; found " + std::to_string(have) + " bytes)");
 }
 
 std::string NcFile::where(const std::string &var) const {

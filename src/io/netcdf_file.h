@@ -114,7 +114,6 @@ class NcFile {
     void limitChunkCache(const NcVar &v) const;
 
   private:
-    void validateSize() const;
     std::string m_path;
     int m_nc = -1;
     int m_format = 0;
