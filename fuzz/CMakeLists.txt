@@ -12,7 +12,7 @@ set(_netcdf_src ${_root}/src/io/dataset.cpp ${_root}/src/io/cf_roles.cpp
     ${_root}/src/io/cf_time.cpp ${_root}/src/io/grid_columns.cpp
     ${_root}/src/io/horizontal_grid.cpp ${_root}/src/io/netcdf_file.cpp
     ${_root}/src/io/time_coord.cpp ${_root}/src/io/vertical_coord.cpp
-    ${_root}/src/io/water_columns.cpp ${_root}/render/volume_grid.cpp)
+    ${_root}/src/io/water_columns.cpp ${_root}/src/io/crs.cpp ${_root}/render/volume_grid.cpp)
 foreach(_t scene palette shoreline netcdf)
   add_executable(fuzz_${_t} fuzz_${_t}.cpp ${_${_t}_src})
   target_include_directories(fuzz_${_t} PRIVATE ${_root})

@@ -18,11 +18,16 @@
 //   fig5_{tf}.png             every time step (Fig. 5)
 //   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency side by side
 //   metrics.json              colour-discrimination metrics of the three TFs
+#include <stdlib.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -32,9 +37,11 @@
 #include <optional>
 #include <sstream>
 
+#include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "geometry/math_constants.h"
 #include "render/chart.h"
+#include "render/colour_bar.h"
 #include "render/image_io.h"
 #include "render/text.h"
 #include "render/volume.h"
@@ -42,6 +49,9 @@
 #include "src/commands.h"
 #include "src/html_report.h"
 #include "src/io/dataset.h"
+#include "src/movie/encoder.h"
+#include "src/movie/movie_renderer.h"
+#include "src/movie/movie_settings.h"
 #include "src/pipeline.h"
 #include "src/scene.h"
 #include "src/tf_setup.h"
@@ -74,17 +84,36 @@ struct DemoSection {
     std::string inlineFile;  // a file written before this section, shown as text (metrics.json)
 };
 
-/// Lays images side by side in `columns` columns, each with a caption below, on white.
+/// Lays images side by side in `columns` columns, each with a caption below, on white;
+/// with `bar`, one colour bar for all of them at the right (its title `barTitle`).
 Framebuffer montage(const std::vector<const Framebuffer *> &images,
                     const std::vector<std::string> &captions, int columns, const Font &font,
-                    const std::string &title) {
+                    const std::string &title, const TransferFunction *bar = nullptr,
+                    const std::string &barTitle = {}) {
     const int w = images.front()->width, h = images.front()->height;
     const int rows = int((images.size() + columns - 1) / columns);
     const float captionPx = std::max(14.f, h / 22.f);
     const int gap = int(captionPx * 0.8f), captionH = int(captionPx * 1.8f);
     const int titleH = title.empty() ? 0 : int(captionPx * 2.2f);
-    Framebuffer m(columns * w + (columns + 1) * gap, titleH + rows * (h + captionH + gap) + gap,
-                  glm::vec4(1.f));
+    const int gridW = columns * w + (columns + 1) * gap, gridH = rows * (h + captionH + gap) - gap;
+    // The shared bar: dark labels, no panel, as tall as the panels allow.
+    ColourBarOptions bo;
+    PixelRect barRect;
+    if (bar) {
+        bo.vertical = true;
+        bo.fontPx = captionPx;
+        bo.thickness = std::max(12, int(captionPx * 1.4f));
+        bo.title = barTitle;
+        bo.textColour = glm::vec4(0.1f, 0.1f, 0.1f, 1.f);
+        bo.panelColour = glm::vec4(0.f);
+        bo.length = std::max(40, int(gridH * 0.8f));
+        barRect = colourBarExtent(*bar, font, bo);
+        if (barRect.h > gridH) {
+            bo.length = std::max(40, bo.length - (barRect.h - gridH));
+            barRect = colourBarExtent(*bar, font, bo);
+        }
+    }
+    Framebuffer m(gridW + (bar ? barRect.w + gap : 0), titleH + gridH + 2 * gap, glm::vec4(1.f));
     if (!title.empty())
         drawText(m, font, m.width / 2, gap + titleH / 2, title, captionPx * 1.2f,
                  glm::vec4(0.1f, 0.1f, 0.1f, 1.f), {0.5f, 0.5f});
@@ -100,7 +129,42 @@ Framebuffer montage(const std::vector<const Framebuffer *> &images,
         drawText(m, font, x0 + w / 2, y0 + h + captionH / 2, captions[n], captionPx,
                  glm::vec4(0.1f, 0.1f, 0.1f, 1.f), {0.5f, 0.5f});
     }
+    if (bar) {
+        bo.x = gridW;
+        bo.y = titleH + gap + std::max(0, (gridH - barRect.h) / 2);
+        drawColourBar(m, *bar, font, bo);
+    }
     return m;
+}
+
+/// A panel's date: "2020-07-01" for a time stamp at midnight, else the stamp with a space
+/// for the 'T' ("2020-07-01 06:00:00Z").
+std::string panelDate(const std::string &label) {
+    const std::string midnight = "T00:00:00Z";
+    if (label.size() > midnight.size() &&
+        label.compare(label.size() - midnight.size(), midnight.size(), midnight) == 0)
+        return label.substr(0, label.size() - midnight.size());
+    std::string s = label;
+    const auto t = s.find('T');
+    if (t != std::string::npos && t == 10) s[t] = ' ';
+    return s;
+}
+
+/// Is `program` an executable on PATH (or, with a '/', that file)?
+bool programOnPath(const std::string &program) {
+    if (program.find('/') != std::string::npos) return ::access(program.c_str(), X_OK) == 0;
+    const char *env = std::getenv("PATH");
+    std::string path = env ? env : "";
+    std::size_t start = 0;
+    while (start <= path.size()) {
+        const std::size_t end = std::min(path.find(':', start), path.size());
+        const std::string dir = end > start ? path.substr(start, end - start) : ".";
+        const std::string candidate = dir + "/" + program;
+        if (::access(candidate.c_str(), X_OK) == 0 && !std::filesystem::is_directory(candidate))
+            return true;
+        start = end + 1;
+    }
+    return false;
 }
 
 /// A perspective camera for a section at mid-lake (y > 0.5 of the box kept): from the
@@ -412,7 +476,8 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
         sections.push_back(std::move(s));
     }
 
-    // Fig. 5: the time series, one montage per TF
+    // Fig. 5: the time series, one montage per TF (panels labelled by date, one colour
+    // bar), and demo.mp4: the steps interpolated in time (when ffmpeg is installed)
     {
         const PlumeTrack plume = trackPlume(data, setup.histogram);
         std::string motion;
@@ -424,7 +489,8 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
         DemoSection s;
         s.title = "Fig. 5 - time series";
         s.text = "All " + timeStepsPhrase(data) + ", " + data.timeLabel(0) + " to " +
-                 data.timeLabel(data.timeCount() - 1) + ", from the oblique view." + motion;
+                 data.timeLabel(data.timeCount() - 1) +
+                 ", from the oblique view, one colour scale for the whole series." + motion;
         for (int k = 0; k < 3; ++k)
             s.figures.push_back({std::string("fig5_") + kTfNames[k] + ".png", kTfCaptions[k], true,
                                  [&c, &font, k](const std::string &path) {
@@ -442,16 +508,65 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                                      for (int t = 0; t < n; ++t) {
                                          c.pipeline.setTimeStep(t);
                                          frames.push_back(c.pipeline.render(sc));
-                                         labels.push_back("t = " + std::to_string(t));
+                                         labels.push_back(panelDate(c.pipeline.timeLabel(t)));
                                      }
                                      c.pipeline.setTimeStep(c.base.timeStep);
                                      std::vector<const Framebuffer *> ptrs;
                                      for (const auto &f : frames) ptrs.push_back(&f);
-                                     writeImage(path,
-                                                montage(ptrs, labels, 4, font,
-                                                        std::string(kTfTitles[k]) + ": " +
-                                                            std::to_string(n) + " time steps"));
+                                     // TF scope series: one table for every step, so one bar for
+                                     // all panels
+                                     const TransferFunction tf = c.pipeline.transferFunction(sc);
+                                     writeImage(
+                                         path, montage(ptrs, labels, 4, font,
+                                                       std::string(kTfTitles[k]) + ": " +
+                                                           std::to_string(n) + " time steps",
+                                                       &tf,
+                                                       colourBarLabel(c.pipeline.tfSetup().variable,
+                                                                      sc.barLabel, sc.units)));
                                  }});
+        if (data.timeCount() < 2) {
+            s.text += " (No movie: the data has a single time step.)";
+        } else if (!programOnPath("ffmpeg")) {
+            s.text +=
+                " (demo.mp4 was not made: the ffmpeg program is not installed or not on "
+                "PATH.)";
+            std::fprintf(stderr,
+                         "lakecast: note: demo.mp4 skipped: the ffmpeg program is not on PATH "
+                         "(Debian: apt-get install ffmpeg); every other file is made\n");
+        } else {
+            MovieSettings ms;
+            ms.fps = 24.0;  // half a second per step interval (resolveFrameCount's default)
+            const int frames = resolveFrameCount(ms, data.timeCount());
+            s.figures.push_back(
+                {"demo.mp4",
+                 "Frequency TF, oblique view: the " + std::to_string(data.timeCount()) +
+                     " steps linearly interpolated in time, " + std::to_string(frames) +
+                     " frames at " + fmt(ms.fps) + " fps (H.264)",
+                 true, [&c, ms](const std::string &path) {
+                     SceneConfig sc = c.base;
+                     sc.view = "oblique";
+                     sc.tf = "frequency";
+                     sc.depthK = -1.0;
+                     sc.title = "Frequency TF";
+                     sc = movieScene(sc, ms, false);
+                     const MoviePlan plan = planMovie(c.pipeline, sc, ms);
+                     EncoderOptions eo;
+                     eo.width = sc.width;
+                     eo.height = sc.height;
+                     eo.fps = ms.fps;
+                     FfmpegEncoder enc(path, eo);
+                     {
+                         MovieFrameRenderer renderer(c.pipeline, plan, true);
+                         std::vector<std::uint8_t> rgb;
+                         for (int f = 0; f < plan.frames; ++f) {
+                             framebufferToRgb8(renderer.render(f), rgb);
+                             enc.writeFrame(rgb.data());
+                         }
+                     }
+                     enc.finish();
+                     c.pipeline.setTimeStep(c.base.timeStep);
+                 }});
+        }
         sections.push_back(std::move(s));
     }
 
@@ -473,16 +588,96 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
     return sections;
 }
 
+/// The demo's output folder, staged: every file is written into a fresh hidden folder
+/// (mkdtemp) and moved into place only when all of them are complete, so a failure (disk
+/// full, a file-size limit, an error half-way) leaves neither an empty nor a half-filled
+/// folder, and the files of an earlier demo in an existing folder stay as they were.
+///   -o DIR that does not exist: staged as .DIR.XXXXXX beside it (in the nearest folder
+///   that exists), renamed to DIR at the end (missing parents created then);
+///   -o DIR that exists: staged as DIR/.lakecast-demo.XXXXXX, each file renamed into DIR.
+class StagedFolder {
+  public:
+    explicit StagedFolder(const std::string &target) : m_target(target) {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        const fs::path t = fs::path(target).lexically_normal();
+        if (fs::exists(t, ec) && !fs::is_directory(t, ec))
+            throw Error("-o " + target +
+                        ": is a file, not a folder (expected a folder for the "
+                        "demo's files)");
+        m_exists = fs::is_directory(t, ec);
+        fs::path base;
+        std::string name;
+        if (m_exists) {
+            base = t;
+            name = ".lakecast-demo";
+        } else {
+            base = t.parent_path();
+            while (!base.empty() && !fs::exists(base, ec)) base = base.parent_path();
+            if (base.empty()) base = ".";
+            if (!fs::is_directory(base, ec))
+                throw Error("-o " + target + ": '" + base.string() +
+                            "' is not a folder (expected a folder to create the output in)");
+            name = "." + t.filename().string();
+        }
+        std::string tmpl = (base / (name + ".XXXXXX")).string();
+        std::vector<char> buf(tmpl.begin(), tmpl.end());
+        buf.push_back(0);
+        if (!::mkdtemp(buf.data()))
+            throw Error("-o " + target + ": cannot create the output folder in '" + base.string() +
+                        "': " + std::strerror(errno));
+        m_stage = buf.data();
+    }
+    ~StagedFolder() {
+        if (m_committed) return;
+        std::error_code ec;
+        std::filesystem::remove_all(m_stage, ec);
+    }
+    StagedFolder(const StagedFolder &) = delete;
+    StagedFolder &operator=(const StagedFolder &) = delete;
+
+    /// Where a file is written now.
+    std::string stagePath(const std::string &name) const {
+        return (std::filesystem::path(m_stage) / name).string();
+    }
+    /// Where it ends up.
+    std::string finalPath(const std::string &name) const {
+        return (std::filesystem::path(m_target) / name).string();
+    }
+
+    /// Moves everything into place. Throws lakecast::Error (and the destructor removes
+    /// what was staged) if that fails.
+    void commit() {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        if (!m_exists) {
+            const fs::path t = fs::path(m_target).lexically_normal();
+            if (t.has_parent_path()) fs::create_directories(t.parent_path(), ec);
+            if (!ec) fs::rename(m_stage, t, ec);
+            if (ec)
+                throw Error("-o " + m_target +
+                            ": cannot move the finished folder into place: " + ec.message());
+        } else {
+            for (const auto &e : fs::directory_iterator(m_stage)) {
+                fs::rename(e.path(), fs::path(m_target) / e.path().filename(), ec);
+                if (ec)
+                    throw Error("-o " + m_target + ": cannot move " + e.path().filename().string() +
+                                " into place: " + ec.message());
+            }
+            fs::remove(m_stage, ec);
+        }
+        m_committed = true;
+    }
+
+  private:
+    std::string m_target, m_stage;
+    bool m_exists = false, m_committed = false;
+};
+
 void runDemo(const DemoOptions &o) {
     namespace fs = std::filesystem;
     const auto t0 = std::chrono::steady_clock::now();
-    std::error_code ec;
-    fs::create_directories(o.outDir, ec);
-    if (ec || !fs::is_directory(o.outDir))
-        throw Error("-o " + o.outDir + ": cannot create the output folder" +
-                    (ec ? ": " + ec.message() : ""));
     std::ostream *log = o.quiet ? nullptr : &std::cerr;
-    auto path = [&](const std::string &name) { return (fs::path(o.outDir) / name).string(); };
 
     SceneConfig base;
     {
@@ -497,6 +692,8 @@ void runDemo(const DemoOptions &o) {
     }
     base.spp = o.spp;
     base.timeStep = o.timeStep;
+    StagedFolder out(o.outDir);
+    auto path = [&](const std::string &name) { return out.stagePath(name); };
     ScenePipeline pipeline(base, log);
     const Font font(fontPath());
     DemoContext context{pipeline, base, font, computeAllTfMetrics(pipeline.tfSetup()), {}};
@@ -507,8 +704,13 @@ void runDemo(const DemoOptions &o) {
     for (const DemoSection &section : table) {
         ReportSection rs{section.title, section.text, {}, {}};
         for (const DemoFigure &f : section.figures) {
-            f.make(path(f.file));
-            if (log) *log << "wrote     " << path(f.file) << "\n";
+            try {
+                f.make(path(f.file));
+            } catch (const Error &e) {
+                throw Error("demo -o " + o.outDir + ": " + f.file +
+                            " could not be made, so no output was kept: " + e.what());
+            }
+            if (log) *log << "made      " << out.finalPath(f.file) << "\n";
             rs.figures.push_back({f.file, f.caption, f.wide});
         }
         if (!section.inlineFile.empty()) {
@@ -542,11 +744,12 @@ void runDemo(const DemoOptions &o) {
             " samples per pixel, inside the certified lake shell (vertical exaggeration " +
             std::to_string(int(pipeline.exaggeration() + 0.5f)) + ").",
         report);
-    if (log) *log << "wrote     " << path("index.html") << "\n";
+    out.commit();
+    if (log) *log << "wrote     " << o.outDir << "/ (every file above and index.html)\n";
     if (log)
         *log << "demo      done in "
              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-             << " s; open " << path("index.html") << "\n";
+             << " s; open " << out.finalPath("index.html") << "\n";
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ struct ShellArgs {
     std::string data;
     std::string output;
     std::string depthVariable;
+    double assumeDepth = 0.0;
     LakeShellOptions shell;
     bool json = false;
     std::string bathymetrySign = "auto", landValue, georef;
@@ -56,6 +57,10 @@ void addShellCommand(CLI::App &app) {
                     "georeference for a raster without one: [CRS,]XMIN,YMIN,CELL (south-west "
                     "corner and cell size; CRS default: the grid's)");
     cmd->add_option("--depth", a->depthVariable, "bathymetry variable of DATA (default: auto)");
+    cmd->add_option("--assume-depth", a->assumeDepth,
+                    "for a file without bathymetry: draw every water column this many metres "
+                    "deep (a flat bed; sigma layers are refused without a depth)")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--exaggeration", a->shell.exaggeration,
                     "vertical exaggeration (0 = automatic: deepest point at 4 % of the extent)");
     cmd->add_option("--max-edge", a->shell.maxEdge,
@@ -73,7 +78,9 @@ void addShellCommand(CLI::App &app) {
         if (ext != ".ply" && ext != ".obj")
             throw Error("-o " + a->output + ": expected a .ply or .obj file name");
         checkOutputPath(a->output);  // before the work, not after
-        const Dataset ds = Dataset::open(path, DatasetOptions{{}, {}, a->depthVariable});
+        const Dataset ds =
+            Dataset::open(path, DatasetOptions{{}, {}, a->depthVariable, a->assumeDepth});
+        if (opt.bathymetryPath.empty()) requireWaterDepth(ds, "--depth", "--assume-depth");
         printDatasetWarnings(ds, std::cerr);
         const LakeShell shell = buildLakeShellForGrid(ds.grid(), opt);
         writeShellMesh(a->output, shell.mesh);

@@ -1,5 +1,6 @@
 // main.cpp -- the lakecast command line: subcommands, and the one place that catches.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -21,6 +22,22 @@ int main(int argc, char **argv) {
     lakecast::addMovieCommand(app);
     lakecast::addDemoCommand(app);
     lakecast::addBenchCommand(app);
+    // The first word must name a subcommand: say which ones there are (CLI11 alone says
+    // "A subcommand is required" for a misspelt one).
+    const auto all = app.get_subcommands([](CLI::App *) { return true; });
+    const bool noCommand = argc < 2;
+    if (noCommand || (argv[1][0] != '-' && std::none_of(all.begin(), all.end(), [&](CLI::App *s) {
+                          return s->check_name(argv[1]);
+                      }))) {
+        std::string names;
+        for (const CLI::App *s : all) names += (names.empty() ? "" : ", ") + s->get_name();
+        std::fprintf(
+            stderr, "lakecast: error: %s (expected one of: %s)\nRun 'lakecast --help' for usage.\n",
+            noCommand ? "no subcommand given"
+                      : ("unknown subcommand '" + std::string(argv[1]) + "'").c_str(),
+            names.c_str());
+        return 2;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp &e) {

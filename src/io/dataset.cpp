@@ -289,11 +289,18 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     m.inform(vc.info);
     m.warn(vc.notes);
     if (l.depthVariable.empty()) {
-        // No bathymetry: give water columns a nominal depth so the geometry is usable.
-        const float depth = nominalDepth(vc);
+        // No bathymetry: every water column gets the assumed depth, else a nominal one
+        // (which the geometry commands refuse for sigma layers: requireWaterDepth).
+        const bool assumed = options.assumeDepth > 0.0;
+        const float depth = assumed ? float(options.assumeDepth) : nominalDepth(vc);
         for (std::size_t c = 0; c < g.depth.size(); ++c) g.depth[c] = m.water[c] ? depth : kNaN;
+        l.depthNominal = !assumed;
         m.warn({"no bathymetry variable found: every water column is " + fmtNum(depth) +
-                " m deep (nominal)"});
+                " m deep (" + (assumed ? "assumed: a flat bed, not the lake's" : "nominal") + ")"});
+    } else if (options.assumeDepth > 0.0) {
+        m.warn({"the assumed depth of " + fmtNum(options.assumeDepth) +
+                " m is not used: the file's bathymetry variable '" + l.depthVariable +
+                "' gives the depth"});
     }
 
     // Time
@@ -428,6 +435,22 @@ void printDatasetWarnings(const Dataset &data, std::ostream &err) {
         if (printed.insert(line).second) err << line;
     }
     err.flush();
+}
+
+void requireWaterDepth(const Dataset &data, const std::string &depthOption,
+                       const std::string &assumeOption) {
+    const FieldLayout &l = data.layout();
+    if (!l.depthNominal || data.grid().vertical != VerticalKind::Sigma) return;
+    std::string names;
+    for (const char *n : kDepthNames) names += std::string(names.empty() ? "" : ", ") + n;
+    throw Error("'" + data.path() + "': variable '" + data.variable().name +
+                "' is on sigma layers (fractions of the local water depth), but the file has "
+                "no bathymetry variable, so the lake's depth is unknown (expected the "
+                "coordinate's formula_terms depth, a variable with standard_name "
+                "sea_floor_depth*, or one named " +
+                names + "; found none); name the depth variable with " + depthOption +
+                " VAR, or give " + assumeOption +
+                " METRES to draw every water column that deep (a flat bed, not the lake's)");
 }
 
 }  // namespace lakecast

@@ -14,6 +14,10 @@ struct DatasetOptions {
     std::string variable;       // name or standard_name; empty = pick the first 3D/4D field
     std::string maskVariable;   // optional (e.g. mask_rho); empty = auto-detect
     std::string depthVariable;  // optional bathymetry variable (e.g. h); empty = auto-detect
+    /// > 0: the depth (metres) of every water column when the file has no bathymetry
+    /// variable (a flat bed, stated in the warnings). 0 = the nominal depth (nominalDepth),
+    /// which requireWaterDepth() refuses for sigma layers.
+    double assumeDepth = 0.0;
 };
 
 /// Everything `lakecast info` reports about one variable of the file.
@@ -53,6 +57,9 @@ struct FieldLayout {
     bool curvilinear = false;  // 2D lon/lat approximated by a regular grid (see notes)
     bool geographic = false;   // lon/lat degrees converted to metres (local equirectangular)
     bool flippedY = false, flippedX = false, flippedK = false;
+    /// No bathymetry variable and no DatasetOptions::assumeDepth: every water column got
+    /// the nominal depth (1 m for sigma layers, the deepest z level's bottom for z levels).
+    bool depthNominal = false;
     std::vector<std::string> notes;     // everything `info` lists under "notes"
     std::vector<std::string> warnings;  // the notes that are approximations / assumptions
 };
@@ -131,5 +138,14 @@ class Dataset {
 /// Prints data.warnings() to err as "lakecast: warning: FILE: ..." lines, each once per
 /// process (commands that open the same file several times warn once).
 void printDatasetWarnings(const Dataset &data, std::ostream &err);
+
+/// For the commands that build the lake's geometry (shell, render, movie, bench, demo):
+/// throws lakecast::Error when the field is on sigma layers and the file gave no water depth
+/// (FieldLayout::depthNominal): the layers are fractions of a depth that is unknown, so a
+/// nominal 1 m lake would be drawn and certified. The message names the file, the depth
+/// names looked for and the two ways out (a depth variable, an assumed depth). `depthOption`
+/// and `assumeOption` are the names of those options in the calling command.
+void requireWaterDepth(const Dataset &data, const std::string &depthOption,
+                       const std::string &assumeOption);
 
 }  // namespace lakecast

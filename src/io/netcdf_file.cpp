@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "geometry/error.h"
 
@@ -141,11 +142,11 @@ class ClassicHeader {
     ClassicHeader(const std::string &path, std::uint64_t fileSize)
         : m_path(path), m_size(fileSize), in(path, std::ios::binary) {}
 
-    /// Throws lakecast::Error for a header that cannot be right (a count or length beyond
+    /// Throws lakecast::Error for a header that cannot be right: a count or length beyond
     /// the end of the file, a name longer than NC_MAX_NAME, a dimension id that does not
-    /// exist). Returns false when the walk stopped at something netCDF-C refuses by itself
-    /// (an unknown tag or type: netCDF-C reads the header in the same order and stops at
-    /// the same place), true when the whole header was read.
+    /// exist, an unknown list tag or type. (Stopping at an unknown type and leaving the rest
+    /// to netCDF-C is not safe: it read on and allocated 1.9 GB from a later field.) Returns
+    /// false only for a file that is not CDF-1/2/5 at all.
     bool walk() {
         char magic[4];
         if (!in.read(magic, 4) || magic[0] != 'C' || magic[1] != 'D' || magic[2] != 'F')
@@ -161,19 +162,19 @@ class ClassicHeader {
 
         // Dimensions: a name and a length each.
         std::uint64_t n = 0;
-        if (!list(0x0A, "dimension", nameMin() + countSize(), n)) return false;
+        list(0x0A, "dimension", nameMin() + countSize(), n);
         for (std::uint64_t d = 0; d < n; ++d) {
             (void)name("the name of dimension " + std::to_string(d));
             const std::uint64_t len = count("the length of dimension " + std::to_string(d));
             if (len == 0) m_recDim = std::int64_t(d);
             m_dimLen.push_back(len);
         }
-        if (!attributes("global attribute")) return false;
+        attributes("global attribute");
 
         // Variables: name, dimension ids, attributes, type, vsize, begin.
         const std::uint64_t varMin =
             nameMin() + countSize() + 4 + countSize() + 4 + countSize() + (offset64 ? 8 : 4);
-        if (!list(0x0B, "variable", varMin, n)) return false;
+        list(0x0B, "variable", varMin, n);
         for (std::uint64_t i = 0; i < n; ++i) {
             Var v;
             v.name = name("the name of variable " + std::to_string(i));
@@ -192,9 +193,9 @@ class ClassicHeader {
                 else
                     elems = mulSat(elems, m_dimLen[id]);
             }
-            if (!attributes(what + ": attribute")) return false;
+            attributes(what + ": attribute");
             const std::uint32_t type = u32(what + ": the type");
-            if (typeSize(type) == 0) return false;
+            if (typeSize(type) == 0) badType(type, what);
             v.vsize = count(what + ": the size");
             v.begin = offset64 ? u64(what + ": the data offset") : u32(what + ": the data offset");
             v.bytes = mulSat(elems, typeSize(type));
@@ -222,6 +223,8 @@ class ClassicHeader {
                 end = addSat(v.begin, v.bytes);
             else if (m_numrecs > 0)
                 end = addSat(addSat(v.begin, mulSat(m_numrecs - 1, recSize)), v.bytes);
+            else
+                end = v.begin;  // no records yet: the offset must still be inside the file
             if (end > need) {
                 need = end;
                 lastVar = v.name;
@@ -322,14 +325,19 @@ class ClassicHeader {
     }
     static std::uint64_t pad4(std::uint64_t n) { return (n + 3) / 4 * 4; }
     /// A list header: its tag (or 0 for an absent list) and its count, which must fit.
-    bool list(std::uint32_t tag, const std::string &item, std::uint64_t itemMin, std::uint64_t &n) {
+    void list(std::uint32_t tag, const std::string &item, std::uint64_t itemMin, std::uint64_t &n) {
         const std::uint32_t t = u32("the " + item + " list's tag");
         n = count("the " + item + " list's length");
-        if (t != 0 && t != tag) return false;  // netCDF-C: "not a netCDF file"
+        if (t != 0 && t != tag) {
+            char found[16], want[16];
+            std::snprintf(found, sizeof found, "0x%X", unsigned(t));
+            std::snprintf(want, sizeof want, "0x%X", unsigned(tag));
+            fail("the " + item + " list at byte " + std::to_string(m_pos - 4 - countSize()) +
+                 " starts with the tag " + found + " (expected " + want + ", or 0 for none)");
+        }
         fits(n, itemMin,
              "the " + item + " list declares " + std::to_string(n) + " entries of " +
                  std::to_string(itemMin) + "+ bytes");
-        return true;
     }
     std::string name(const std::string &what) {
         const std::uint64_t len = count(what + "'s length");
@@ -342,21 +350,25 @@ class ClassicHeader {
         s.resize(len);
         return s;
     }
-    bool attributes(const std::string &what) {
+    void attributes(const std::string &what) {
         std::uint64_t n = 0;
-        if (!list(0x0C, what, nameMin() + 4 + countSize(), n)) return false;
+        list(0x0C, what, nameMin() + 4 + countSize(), n);
         for (std::uint64_t a = 0; a < n; ++a) {
             const std::string att = what + " '" + name(what + " " + std::to_string(a)) + "'";
             const std::uint32_t type = u32(att + ": its type");
-            const std::uint64_t len = count(att + ": its length");
             const std::uint64_t sz = typeSize(type);
-            if (sz == 0) return false;  // netCDF-C: "bad type"
+            if (sz == 0) badType(type, att);
+            const std::uint64_t len = count(att + ": its length");
             fits(
                 len, sz,
                 att + " declares " + std::to_string(len) + " " + ncTypeName(int(type)) + " values");
             skip(pad4(len * sz), att + "'s values");
         }
-        return true;
+    }
+    [[noreturn]] void badType(std::uint32_t type, const std::string &what) const {
+        fail(what + " has the type " + std::to_string(type) + " at byte " +
+             std::to_string(m_pos - 4) +
+             " (expected a classic type: 1-6, or 7-11 in CDF-5; 12 = string is netCDF-4 only)");
     }
 };
 
@@ -426,6 +438,7 @@ NcFile::NcFile(const std::string &filePath) {
     std::vector<int> dimIds(std::max(ndims, 1));
     nc_inq_dimids(m_nc, &ndims, dimIds.data(), 0);
     std::map<int, std::pair<std::string, std::size_t>> dimInfo;
+    std::set<std::string> dimNames, varNames;  // netCDF names are unique; a corrupt header's not
     for (int d = 0; d < ndims; ++d) {
         char name[NC_MAX_NAME + 1];
         std::size_t len = 0;
@@ -433,6 +446,9 @@ NcFile::NcFile(const std::string &filePath) {
         NcDim s{name, len, false};
         for (int u = 0; u < nunlim; ++u) s.unlimited |= unlimIds[u] == dimIds[d];
         dimInfo[dimIds[d]] = {name, len};
+        if (!dimNames.insert(s.name).second)
+            throw Error(where() + ": corrupt header: two dimensions are named '" + s.name +
+                        "' (expected unique dimension names)");
         m_dims.push_back(s);
     }
     for (int a = 0; a < ngatts; ++a) {
@@ -451,6 +467,9 @@ NcFile::NcFile(const std::string &filePath) {
         check(nc_inq_var(m_nc, v, name, &type, &nd, nullptr, nullptr), "reading variables");
         var.name = name;
         var.type = type;
+        if (!varNames.insert(var.name).second)
+            throw Error(where() + ": corrupt header: two variables are named '" + var.name +
+                        "' (expected unique variable names)");
         std::vector<int> ids(std::size_t(std::max(nd, 0)));
         if (nd) nc_inq_vardimid(m_nc, v, ids.data());
         for (int id : ids) {

@@ -343,10 +343,11 @@ TEST_CASE("approximations reach render and shell as warnings on stderr", "[io][c
     const auto q = lakecast::test::runLakecast(
         "render --quiet --data \"" + p + "\" --size 64x48 -o \"" + png + "\"", true);
     CHECK(q.out.find("unit spacing (1 m) assumed") != std::string::npos);
-    const auto sh =
-        lakecast::test::runLakecast("shell \"" + p + "\" -o \"" + dir.file("s.ply") + "\"", true);
+    const auto sh = lakecast::test::runLakecast(
+        "shell \"" + p + "\" --assume-depth 4 -o \"" + dir.file("s.ply") + "\"", true);
     INFO(sh.out);
     CHECK(sh.status == 0);
+    CHECK(sh.out.find("every water column is 4 m deep (assumed") != std::string::npos);
     CHECK(sh.out.find("lakecast: warning:") != std::string::npos);
     CHECK(sh.out.find("unit spacing (1 m) assumed") != std::string::npos);
     // A file with coordinates and bathymetry has nothing to warn about.

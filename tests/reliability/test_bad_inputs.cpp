@@ -12,6 +12,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -38,9 +39,11 @@ std::string quote(const std::string &s) { return "'" + s + "'"; }
 
 /// Runs `lakecast <args>` in `dir`; with fsizeBlocks > 0 under `ulimit -f` (sh: 512-byte
 /// blocks) -- the "disk full" of these tests.
-Run runIn(const fs::path &dir, const std::string &args, long fsizeBlocks = 0) {
+Run runIn(const fs::path &dir, const std::string &args, long fsizeBlocks = 0,
+          const std::string &path = {}) {
     std::string cmd = "cd " + quote(dir.string()) + " && ";
     if (fsizeBlocks > 0) cmd += "ulimit -f " + std::to_string(fsizeBlocks) + " && ";
+    if (!path.empty()) cmd += "export PATH=" + quote(path) + " && ";
     cmd += std::string("exec \"") + LAKECAST_BINARY_PATH + "\" " + args + " 2>&1";
     Run r;
     FILE *p = popen(cmd.c_str(), "r");
@@ -73,18 +76,25 @@ struct GridSpec {
     std::vector<double> x;  // empty: 500000 + 10 i
     bool depth = true;      // an h(y, x) variable
     bool allFill = false;   // every value of the field is _FillValue
+    bool zLevels = false;   // z levels (metres, positive down) instead of sigma layers
     std::string timeUnits = "days since 2000-01-01 00:00:00";
 };
 
 void writeGrid(const std::string &path, const GridSpec &g) {
     NcOut f(path);
-    const int dt = f.dim("time", std::size_t(g.nt)), dk = f.dim("sigma", std::size_t(g.nk));
+    const char *layer = g.zLevels ? "z" : "sigma";
+    const int dt = f.dim("time", std::size_t(g.nt)), dk = f.dim(layer, std::size_t(g.nk));
     const int dy = f.dim("y", std::size_t(g.ny)), dx = f.dim("x", std::size_t(g.nx));
     const int vt = f.var("time", NC_DOUBLE, {dt});
     f.text(vt, "units", g.timeUnits);
-    const int vk = f.var("sigma", NC_DOUBLE, {dk});
-    f.text(vk, "standard_name", "ocean_sigma_coordinate");
-    f.text(vk, "positive", "up");
+    const int vk = f.var(layer, NC_DOUBLE, {dk});
+    if (g.zLevels) {
+        f.text(vk, "units", "m");
+        f.text(vk, "positive", "down");
+    } else {
+        f.text(vk, "standard_name", "ocean_sigma_coordinate");
+        f.text(vk, "positive", "up");
+    }
     const int vy = f.var("y", NC_DOUBLE, {dy});
     f.text(vy, "standard_name", "projection_y_coordinate");
     f.text(vy, "units", "m");
@@ -102,7 +112,7 @@ void writeGrid(const std::string &path, const GridSpec &g) {
     f.endDef();
     std::vector<double> t(std::size_t(g.nt)), k(std::size_t(g.nk)), y(std::size_t(g.ny)), x = g.x;
     for (int i = 0; i < g.nt; ++i) t[std::size_t(i)] = i;
-    for (int i = 0; i < g.nk; ++i) k[std::size_t(i)] = -(i + 0.5) / g.nk;
+    for (int i = 0; i < g.nk; ++i) k[std::size_t(i)] = g.zLevels ? i + 0.5 : -(i + 0.5) / g.nk;
     for (int i = 0; i < g.ny; ++i) y[std::size_t(i)] = 3000000.0 + 10.0 * i;
     if (x.empty())
         for (int i = 0; i < g.nx; ++i) x.push_back(500000.0 + 10.0 * i);
@@ -160,6 +170,11 @@ const fs::path &fixtures() {
         GridSpec fill = g;
         fill.allFill = true;
         writeGrid((d / "all_fill.nc").string(), fill);
+        GridSpec nodepth = g;
+        nodepth.depth = false;
+        writeGrid((d / "no_depth.nc").string(), nodepth);
+        nodepth.zLevels = true;
+        writeGrid((d / "z_no_depth.nc").string(), nodepth);
         GridSpec badtime = g;
         badtime.timeUnits = "fortnights after the flood";
         writeGrid((d / "bad_time.nc").string(), badtime);
@@ -286,6 +301,15 @@ TEST_CASE("bad inputs: grids and time", "[reliability][cli]") {
             {"one column grid", "shell {F}/one_column.nc -o s.ply", 2, {"2 x 2", "1 x 4"}},
             {"every value is fill", "histogram {F}/all_fill.nc -o out.png", 2, {"all_fill.nc"}},
             {"bad time units", "info {F}/bad_time.nc", 2, {"bad_time.nc", "time"}},
+            {"sigma grid without depth: shell",
+             "shell {F}/no_depth.nc -o s.ply",
+             2,
+             {"no_depth.nc': variable 'temp' is on sigma layers", "no bathymetry variable",
+              "lake's depth is unknown", "with --depth VAR", "--assume-depth METRES"}},
+            {"assumed depth not positive",
+             "shell {F}/no_depth.nc --assume-depth -3 -o s.ply",
+             2,
+             {"--assume-depth"}},
             {"time step beyond the series",
              "render --time 99 -o out.png",
              2,
@@ -293,6 +317,42 @@ TEST_CASE("bad inputs: grids and time", "[reliability][cli]") {
             {"negative time step", "render --time -1 -o out.png", 2, {"data.time", "-1"}},
             {"histogram: frame beyond", "histogram --frame 8 -o out.png", 2, {"8"}},
         });
+}
+
+TEST_CASE("a grid without depth: sigma needs a depth, --assume-depth draws a flat bed",
+          "[reliability][cli]") {
+    const fs::path dir =
+        fs::temp_directory_path() / ("lakecast_badinput_nodepth_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // Sigma layers and an assumed depth: every column 6 m deep, so the enclosed volume is
+    // the water surface's area times 6 m (a flat bed), and the warning says so.
+    const Run r = runIn(dir, expand("shell {F}/no_depth.nc --assume-depth 6 --json -o s.ply"));
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("every water column is 6 m deep (assumed: a flat bed"));
+    auto number = [](const Run &run, const std::string &key) {
+        const auto p = run.out.find("\"" + key + "\": ");
+        REQUIRE(p != std::string::npos);
+        return std::stod(run.out.substr(p + key.size() + 4));
+    };
+    CHECK(number(r, "max_depth_m") == Approx(6.0).epsilon(1e-6));
+    CHECK(number(r, "volume_m3") == Approx(6.0 * number(r, "surface_area_m2")).epsilon(1e-6));
+    CHECK(number(r, "surface_area_m2") > 0.0);
+    // A file with a depth variable keeps it; the assumed depth is reported as not used.
+    const Run g = runIn(dir, expand("shell {F}/good.nc --assume-depth 9 --json -o s.ply"));
+    INFO(g.out);
+    REQUIRE(g.status == 0);
+    CHECK_THAT(g.out, Catch::Contains("assumed depth of 9 m is not used"));
+    CHECK(number(g, "max_depth_m") == Approx(5.0).epsilon(1e-6));
+    // z levels without depth: the levels are metres, so the nominal depth (the deepest
+    // level's bottom, 2 m here) is a stated approximation, not refused.
+    const Run z = runIn(dir, expand("shell {F}/z_no_depth.nc --json -o s.ply"));
+    INFO(z.out);
+    REQUIRE(z.status == 0);
+    CHECK_THAT(z.out, Catch::Contains("every water column is 2 m deep (nominal)"));
+    CHECK(number(z, "max_depth_m") == Approx(2.0).epsilon(1e-6));
+    fs::remove_all(dir);
 }
 
 TEST_CASE("bad inputs: shorelines and bathymetry", "[reliability][cli]") {
@@ -426,8 +486,17 @@ TEST_CASE("bad inputs: scene files and options", "[reliability][cli]") {
             {"bad trace pixel", "render --trace-pixel 1", 2, {"--trace-pixel"}},
             {"bench: zero frames", "bench --frames 0 -o b.json", 2, {"--frames"}},
             {"bench: unknown marcher", "bench --marcher fast -o b.json", 2, {"fast"}},
-            {"no subcommand", "", 2, {}},
-            {"unknown subcommand", "paint", 2, {"subcommand"}},
+            {"no subcommand",
+             "",
+             2,
+             {"no subcommand given (expected one of: info, synth, shell, histogram, tf, render, "
+              "movie, demo, bench"}},
+            {"unknown subcommand",
+             "paint",
+             2,
+             {"unknown subcommand 'paint' (expected one of: info, synth, shell, histogram, tf, "
+              "render, movie, demo, bench"}},
+            {"unknown subcommand with options", "rendr -o out.png", 2, {"'rendr'", "render"}},
         });
 }
 
@@ -475,6 +544,19 @@ TEST_CASE("disk full (file-size limit): an error, the earlier output kept, no te
             {"shell PLY", "shell -o s.ply", 2, {"s.ply", "File too large"}, 8},
             {"shell OBJ", "shell -o s.obj", 2, {"s.obj", "File too large"}, 8},
             {"demo", "demo -o .", 2, {"File too large"}, 8},
+            // 200 blocks = 100 KiB: the histogram, bands and LUTs fit, the Fig. 3 montage
+            // does not -- the demo fails half-way and must leave no folder or file.
+            {"demo half-way, new folder",
+             "demo -q --size 320x180 --spp 1 -o new/sub",
+             2,
+             {"demo -o new/sub: montage_fig3.png could not be made, so no output was kept",
+              "File too large"},
+             200},
+            {"demo half-way, existing folder",
+             "demo -q --size 320x180 --spp 1 -o .",
+             2,
+             {"montage_fig3.png could not be made", "File too large"},
+             200},
         });
 }
 
@@ -511,5 +593,61 @@ TEST_CASE("concurrent writers to one path leave one complete, valid file", "[rel
     for (const auto &e : fs::directory_iterator(dir)) names.push_back(e.path().filename());
     std::sort(names.begin(), names.end());
     CHECK(names == std::vector<std::string>{"same.ply", "same.png"});
+    fs::remove_all(dir);
+}
+
+TEST_CASE("demo: demo.mp4 with ffmpeg, a note and every other file without it",
+          "[reliability][cli][demo]") {
+    const fs::path dir =
+        fs::temp_directory_path() / ("lakecast_badinput_demomovie_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string args = "demo --size 160x90 --spp 1 -o out";
+    const bool haveFfmpeg = std::system("command -v ffmpeg >/dev/null 2>&1") == 0 &&
+                            std::system("command -v ffprobe >/dev/null 2>&1") == 0;
+    if (haveFfmpeg) {
+        const Run r = runIn(dir, args);
+        INFO(r.out);
+        REQUIRE(r.status == 0);
+        REQUIRE(fs::exists(dir / "out" / "demo.mp4"));
+        // H.264, yuv420p, the demo size, 8 steps at half a second each: 7 * 12 + 1 frames
+        const std::string probe =
+            "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+            "stream=codec_name,pix_fmt,width,height,nb_read_frames,r_frame_rate -of "
+            "default=nw=1 " +
+            quote((dir / "out" / "demo.mp4").string()) + " 2>&1";
+        std::string info;
+        FILE *f = popen(probe.c_str(), "r");
+        REQUIRE(f != nullptr);
+        char buf[512];
+        while (std::fgets(buf, sizeof buf, f)) info += buf;
+        pclose(f);
+        INFO(info);
+        CHECK_THAT(info, Catch::Contains("codec_name=h264"));
+        CHECK_THAT(info, Catch::Contains("pix_fmt=yuv420p"));
+        CHECK_THAT(info, Catch::Contains("width=160"));
+        CHECK_THAT(info, Catch::Contains("height=90"));
+        CHECK_THAT(info, Catch::Contains("r_frame_rate=24/1"));
+        CHECK_THAT(info, Catch::Contains("nb_read_frames=85"));
+        const std::string html = slurp(dir / "out" / "index.html");
+        CHECK_THAT(html, Catch::Contains("<video controls"));
+        CHECK_THAT(html, Catch::Contains("src=\"demo.mp4\""));
+        fs::remove_all(dir / "out");
+    }
+    // Without ffmpeg on PATH: a note, exit 0, every other file, no video in index.html
+    const Run r = runIn(dir, args, 0, "/nonexistent");
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("demo.mp4 skipped: the ffmpeg program is not on PATH"));
+    CHECK_FALSE(fs::exists(dir / "out" / "demo.mp4"));
+    CHECK(fs::exists(dir / "out" / "fig5_frequency.png"));
+    CHECK(fs::exists(dir / "out" / "metrics.json"));
+    const std::string html = slurp(dir / "out" / "index.html");
+    CHECK_THAT(html, !Catch::Contains("<video"));
+    CHECK_THAT(html, Catch::Contains("demo.mp4 was not made: the ffmpeg program is not installed"));
+    // Nothing but the output folder (no staging folder left)
+    std::vector<std::string> names;
+    for (const auto &e : fs::directory_iterator(dir)) names.push_back(e.path().filename());
+    CHECK(names == std::vector<std::string>{"out"});
     fs::remove_all(dir);
 }

@@ -172,6 +172,11 @@ TEST_CASE("the fuzz findings: corrupt CDF headers are refused before netCDF-C al
         {"netcdf_calloc_2_9GB.nc",
          {"corrupt classic NetCDF header (CDF-2)", "the name of variable 2",
           "2902458371 bytes long", "expected at most 256 bytes"}},
+        {"netcdf_string_att_2GB.nc",  // netCDF-C read on past the bad type: a 1.9 GB calloc
+         {"corrupt classic NetCDF header (CDF-1)", "variable 'crs': attribute 'epsg_code'",
+          "has the type 12"}},
+        {"netcdf_duplicate_dim_overflow.nc",  // heap-buffer-overflow in ColumnFrame::read
+         {"corrupt header: two dimensions are named 'x'", "expected unique dimension names"}},
         {"netcdf_rss_16GB.nc",
          {"corrupt classic NetCDF header (CDF-1)", "variable 'h': attribute '_FillValue'",
           "declares 4278190081 float values", "but only 816 bytes follow in the 1528-byte file"}},
@@ -227,6 +232,19 @@ TEST_CASE("spoilt CDF-1/2/5 headers: each count and length is checked against th
         {"a dimension id that does not exist",
          [](std::string &b, int L) { put(b, find(b, "temp") + 4 + std::size_t(L), 9, L); },
          {"variable 'temp' uses dimension id 9", "expected an id below 4"}},
+        {"an attribute of type string (netCDF-4 only)",
+         [](std::string &b, int) { put(b, find(b, "_FillValue") + pad4(10), 12, 4); },
+         {"attribute '_FillValue' has the type 12", "12 = string is netCDF-4 only"}},
+        {"a variable of an unknown type",
+         [](std::string &b, int L) {
+             // temp's type: after its name, ndims, 4 dim ids and its attribute list (units,
+             // _FillValue); found from the end of _FillValue's single float value
+             put(b, find(b, "_FillValue") + pad4(10) + 4 + std::size_t(L) + 4, 99, 4);
+         },
+         {"variable 'temp' has the type 99"}},
+        {"a wrong list tag",
+         [](std::string &b, int L) { put(b, 4 + std::size_t(L), 0x0B, 4); },
+         {"the dimension list at byte", "starts with the tag 0xB (expected 0xA, or 0 for none)"}},
         {"header cut short (inside a name)",
          [](std::string &b, int) { b.resize(find(b, "_FillValue") + 3); },
          {"the header ends at byte", "expected"}},
