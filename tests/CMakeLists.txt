@@ -73,3 +73,14 @@ add_test(NAME debian_package
             -DVERSION=${PROJECT_VERSION} -DDEPENDS=${_deb_depends}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/install/debian_package.cmake)
 set_tests_properties(debian_package PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+
+# The render / thread tests alone, for the ThreadSanitizer run (scripts/tsan-tests.sh): a
+# TSan build then compiles only the render and geometry libraries. Not built by default
+# and not registered with ctest (lakecast_tests holds the same tests).
+add_executable(lakecast_thread_tests EXCLUDE_FROM_ALL
+    reliability/test_render_threads.cpp
+    render/test_render_frame.cpp)
+target_link_libraries(lakecast_thread_tests PRIVATE lakecast_render lakecast_geometry
+    Catch2::Catch2WithMain OpenImageIO::OpenImageIO lakecast_warnings)
+target_compile_definitions(lakecast_thread_tests PRIVATE
+    LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "geometry/error.h"
+#include "src/io/netcdf_file.h"
 #include "tests/io/nc_fixture.h"
 
 namespace fs = std::filesystem;
@@ -270,21 +272,41 @@ TEST_CASE("spoilt CDF-1/2/5 headers: each count and length is checked against th
             CHECK(c.status == 0);
             CHECK_THAT(c.out, Catch::Contains("temp(time, sigma, y, x)"));
         }
+        // CDF-1 through the real binary (exit status, one line, peak memory); CDF-2 and
+        // CDF-5 in-process through NcFile, the same code (a process start costs about a
+        // second here), and only once CDF-1 has shown that the walk stops every spoil
+        // before netCDF-C could allocate from it.
+        const bool binary = fmt.L == 4 && fmt.mode == NC_CLOBBER;
         for (const Spoil &s : spoils) {
             std::string b = bytes;
             s.edit(b, fmt.L);
             const std::string bad = dir.file(std::string(fmt.name) + "_bad.nc");
             spit(bad, b);
-            const Child c = runInfo(bad);
-            INFO(fmt.name << ", " << s.name << ": " << c.out << "peak RSS " << c.maxRssKb << " kB");
-            CHECK(c.status == 2);
-            CHECK(c.out.rfind("lakecast: error: '" + bad + "': ", 0) == 0);
-            CHECK(std::count(c.out.begin(), c.out.end(), '\n') == 1);
+            std::string message;
+            if (binary) {
+                const Child c = runInfo(bad);
+                INFO(fmt.name << ", " << s.name << ": " << c.out << "peak RSS " << c.maxRssKb
+                              << " kB");
+                REQUIRE(c.status == 2);
+                REQUIRE(c.maxRssKb < 1024 * 1024);
+                CHECK(std::count(c.out.begin(), c.out.end(), '\n') == 1);
+                const std::string prefix = "lakecast: error: ";
+                REQUIRE(c.out.rfind(prefix, 0) == 0);
+                message = c.out.substr(prefix.size());
+            } else {
+                try {
+                    lakecast::NcFile f(bad);
+                    FAIL(fmt.name << ", " << s.name << ": opened without an error");
+                } catch (const lakecast::Error &e) {
+                    message = e.what();
+                }
+            }
+            INFO(fmt.name << ", " << s.name << ": " << message);
+            CHECK(message.rfind("'" + bad + "': ", 0) == 0);
             if (std::strncmp(s.name, "record count", 12) != 0)
-                CHECK_THAT(c.out, Catch::Contains(std::string("corrupt classic NetCDF header (") +
-                                                  fmt.name + ")"));
-            for (const auto &e : s.expected) CHECK_THAT(c.out, Catch::Contains(e));
-            CHECK(c.maxRssKb < 1024 * 1024);
+                CHECK_THAT(message, Catch::Contains(std::string("corrupt classic NetCDF header (") +
+                                                    fmt.name + ")"));
+            for (const auto &e : s.expected) CHECK_THAT(message, Catch::Contains(e));
         }
     }
 }
