@@ -1,6 +1,7 @@
 // render_frame.cpp -- TBB tiles of camera rays: intervals (shell packets or the grid), the
-// march, the hybrid surfaces and the background (DESIGN 4).
+// march, the hybrid surfaces and the background (docs/method.md §4).
 #include "render/render_frame.h"
+#include "render/render_limits.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -56,11 +57,13 @@ struct SurfaceHit {
 // Stage 1: validate
 
 void validateSettings(const Volume &volume, const RenderSettings &s) {
-    if (s.width < 1 || s.height < 1 || s.width > 32768 || s.height > 32768)
-        throw Error("render: image size must be 1..32768 pixels each way, found " +
-                    std::to_string(s.width) + "x" + std::to_string(s.height));
-    if (s.spp < 1 || s.spp > 4096)
-        throw Error("render: spp must be 1..4096, found " + std::to_string(s.spp));
+    if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide)
+        throw Error("render: image size must be 1.." + std::to_string(kMaxImageSide) +
+                    " pixels each way, found " + std::to_string(s.width) + "x" +
+                    std::to_string(s.height));
+    if (s.spp < 1 || s.spp > kMaxSpp)
+        throw Error("render: spp must be 1.." + std::to_string(kMaxSpp) + ", found " +
+                    std::to_string(s.spp));
     if (!(s.stepFactor > 0.f) || !std::isfinite(s.stepFactor))
         throw Error("render: step factor must be positive, found " + std::to_string(s.stepFactor));
     if (s.tileSize < 1 || s.tileSize > 256)

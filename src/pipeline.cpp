@@ -83,8 +83,8 @@ RenderSettings renderSettingsFromScene(const SceneConfig &scene) {
     return s;
 }
 
-ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
-    : m_impl(std::make_unique<Impl>(scene, resolvedDataPath(scene))) {
+ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
+    : m_impl(std::make_unique<Impl>(sceneIn, resolvedDataPath(sceneIn))) {
     Impl &m = *m_impl;
     const GridGeometry &grid = m.data.grid();
     if (log)
@@ -92,6 +92,8 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
              << " x " << grid.ny << " x " << grid.nk << ", " << m.data.timeCount()
              << " time steps\n";
     printDatasetWarnings(m.data, std::cerr);  // approximations: always, even when quiet
+    m.base = resolveSceneForDataset(sceneIn, m.data, log);  // cheap checks before building
+    const SceneConfig &scene = m.base;
     if (scene.timeStep >= m.data.timeCount())
         throw Error("data.time: step " + std::to_string(scene.timeStep) + " requested, but " +
                     m.dataPath + " has " + std::to_string(m.data.timeCount()) + " time steps (0.." +
@@ -134,7 +136,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &scene, std::ostream *log)
 
     m.volume = std::make_unique<Volume>(grid, m.exaggeration);
     // Named views frame the water, not the grid's margins (the reference view keeps the
-    // grid box, as DESIGN 5 defines it).
+    // grid box, as docs/method.md §5 defines it).
     m.lakeBounds = lakeFramingBox(m.volume->renderBounds(), m.shell.mesh.vertices);
     setTimeStep(scene.timeStep);
 
@@ -177,6 +179,7 @@ std::string ScenePipeline::currentTimeLabel() const {
 int ScenePipeline::timeStep() const { return m_impl->timeStep; }
 int ScenePipeline::timeCount() const { return m_impl->data.timeCount(); }
 std::string ScenePipeline::timeLabel(int t) const { return m_impl->data.timeLabel(t); }
+const SceneConfig &ScenePipeline::scene() const { return m_impl->base; }
 const Dataset &ScenePipeline::dataset() const { return m_impl->data; }
 const TfSetup &ScenePipeline::tfSetup() const { return m_impl->tf; }
 const Volume &ScenePipeline::volume() const { return *m_impl->volume; }
