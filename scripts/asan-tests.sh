@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer (gcc, -O1, with
 # float-cast-overflow; every UB report is fatal) into build-asan/ and runs it through ctest
-# with halt_on_error=1. The tests run the sanitized lakecast binary too. Called by .ci/run
-# after ./scripts/run-tests.sh.
+# with halt_on_error=1. The tests run the sanitized lakecast binary too.
 #
-# Excluded from this run (by ctest name, -E): debian_package -- it checks that every
-# library the binary links is in the .deb's Depends, and a sanitized binary links libasan
-# (a correct failure for this build, not a defect). Any benchmark-like or very slow test
-# added later goes into LAKECAST_ASAN_EXCLUDE below, with the reason.
+# Run by .ci/run after ./scripts/run-tests.sh, so it must fit in CI's 90 minutes next to
+# the normal build and tests. Left out (ctest -E, by name; override with
+# LAKECAST_ASAN_EXCLUDE, "" runs everything):
+#   debian_package       checks that every library the binary links is in the .deb's
+#                        Depends; a sanitized binary links libasan (a correct failure here)
+#   install_relocatable  installs and moves the tree: packaging, no code of ours runs that
+#                        the other tests do not run
+#   movie: ... / demo: ...  the longest tests (ffmpeg encodes, 85-frame movies and the whole
+#                        demo, 10-30 s each unsanitized, 3-5x that under ASan); the movie
+#                        code they drive is also run by the movie unit tests, and the
+#                        renderer, reader and writers by everything else
+# Everything else runs: the unit tests, the bad-input corpus and the header/fuzz findings
+# through the sanitized binary, the render/thread tests, the pipeline tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=build-asan
@@ -24,7 +32,7 @@ cmake --build "$B" -j "$(nproc)"
 # what this run is for.
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-LAKECAST_ASAN_EXCLUDE="${LAKECAST_ASAN_EXCLUDE:-^debian_package$}"
+LAKECAST_ASAN_EXCLUDE="${LAKECAST_ASAN_EXCLUDE-^(debian_package|install_relocatable|movie: .*|demo: .*)$}"
 args=(--test-dir "$B" --output-on-failure -j "$(nproc)" --timeout 1500)
 [ -n "$LAKECAST_ASAN_EXCLUDE" ] && args+=(-E "$LAKECAST_ASAN_EXCLUDE")
 ctest "${args[@]}"

@@ -83,7 +83,8 @@ void addShellCommand(CLI::App &app) {
         checkOutputPath(a->output);  // before the work, not after
         const Dataset ds =
             Dataset::open(path, DatasetOptions{{}, {}, a->depthVariable, a->assumeDepth});
-        if (opt.bathymetryPath.empty()) requireWaterDepth(ds, "--depth", "--assume-depth");
+        if (opt.bathymetryPath.empty())
+            requireWaterDepth(ds, "--depth VAR", "--assume-depth METRES");
         printDatasetWarnings(ds, std::cerr);
         const LakeShell shell = buildLakeShellForGrid(ds.grid(), opt);
         writeShellMesh(a->output, shell.mesh);

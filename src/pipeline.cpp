@@ -44,7 +44,8 @@ struct ScenePipeline::Impl {
     Impl(const SceneConfig &scene, std::string path)
         : base(scene),
           dataPath(std::move(path)),
-          data(Dataset::open(dataPath, {scene.variable, {}, {}})) {}
+          data(Dataset::open(dataPath,
+                             {scene.variable, {}, scene.depthVariable, scene.assumeDepth})) {}
 };
 
 namespace {
@@ -91,6 +92,9 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
         *log << "data      " << m.dataPath << ": " << m.data.variable().name << " on " << grid.nx
              << " x " << grid.ny << " x " << grid.nk << ", " << m.data.timeCount()
              << " time steps\n";
+    // Sigma layers without a depth: no geometry to draw (not a nominal 1 m "certified" lake)
+    requireWaterDepth(m.data, "--depth VAR (data.depth)",
+                      "--assume-depth METRES (data.assume_depth)");
     printDatasetWarnings(m.data, std::cerr);  // approximations: always, even when quiet
     m.base = resolveSceneForDataset(sceneIn, m.data, log);  // cheap checks before building
     const SceneConfig &scene = m.base;

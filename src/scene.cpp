@@ -327,6 +327,12 @@ const std::vector<KeyDef> &keyTable() {
                          "water surface above the raster's datum, m (added to depths)"));
         t.push_back(str("data", "georef", "--georef", &S::georef,
                         "`[CRS,]XMIN,YMIN,CELL` georeference for a raster without one", ""));
+        t.push_back(str("data", "depth", "--depth", &S::depthVariable,
+                        "the file's bathymetry (water depth) variable, e.g. `h`", "(by name)"));
+        t.push_back(real("data", "assume_depth", "--assume-depth", &S::assumeDepth,
+                         numRange(0, 1e5, false, false, "metres"),
+                         "for a file without bathymetry: every water column this deep, a flat "
+                         "bed (0 = none; sigma layers are refused without a depth)"));
         // [tf]
         t.push_back(choice(
             "tf", "kind", "--tf", &S::tf,
@@ -454,8 +460,8 @@ const std::vector<KeyDef> &keyTable() {
                             "colour bar with the variable's name and units"));
         t.push_back(
             str("overlays", "title", "--title", &S::title, "title text (empty: none)", "\"\""));
-        t.push_back(str("overlays", "bar_label", "--bar-label", &S::barLabel,
-                        "colour bar label", "the variable's name"));
+        t.push_back(str("overlays", "bar_label", "--bar-label", &S::barLabel, "colour bar label",
+                        "the variable's name"));
         t.push_back(str("overlays", "units", "--units", &S::units,
                         "colour bar units (`none` hides them)", "the file's, pretty-printed"));
         t.push_back(choice(

@@ -31,6 +31,8 @@ struct SceneConfig {
     std::string landValue;                // "" = none; a number marks land in the raster
     double datumOffset = 0.0;             // water surface above the raster's datum, m
     std::string georef;                   // [CRS,]XMIN,YMIN,CELL for an ungeoreferenced raster
+    std::string depthVariable;            // the file's bathymetry variable; "" = found by name
+    double assumeDepth = 0.0;             // > 0: every column this deep when the file has none
     // [tf]
     std::string tf = "frequency";  // segment | linear | frequency
     int bins = 10;

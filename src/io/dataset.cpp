@@ -449,8 +449,8 @@ void requireWaterDepth(const Dataset &data, const std::string &depthOption,
                 "coordinate's formula_terms depth, a variable with standard_name "
                 "sea_floor_depth*, or one named " +
                 names + "; found none); name the depth variable with " + depthOption +
-                " VAR, or give " + assumeOption +
-                " METRES to draw every water column that deep (a flat bed, not the lake's)");
+                ", or give " + assumeOption +
+                " to draw every water column that deep (a flat bed, not the lake's)");
 }
 
 }  // namespace lakecast

@@ -332,16 +332,17 @@ TEST_CASE("approximations reach render and shell as warnings on stderr", "[io][c
     write(p, s);
     const std::string png = dir.file("nocoords.png");
     const auto r = lakecast::test::runLakecast(
-        "render --data \"" + p + "\" --size 64x48 -o \"" + png + "\"", true);
+        "render --data \"" + p + "\" --assume-depth 4 --size 64x48 -o \"" + png + "\"", true);
     INFO(r.out);
     CHECK(r.status == 0);
     CHECK(fs::exists(png));
     CHECK(r.out.find("lakecast: warning: '" + p +
                      "': no x/y or lon/lat coordinates found: "
                      "unit spacing (1 m) assumed") != std::string::npos);
-    CHECK(r.out.find("every water column is 1 m deep (nominal)") != std::string::npos);
+    CHECK(r.out.find("every water column is 4 m deep (assumed") != std::string::npos);
     const auto q = lakecast::test::runLakecast(
-        "render --quiet --data \"" + p + "\" --size 64x48 -o \"" + png + "\"", true);
+        "render --quiet --data \"" + p + "\" --assume-depth 4 --size 64x48 -o \"" + png + "\"",
+        true);
     CHECK(q.out.find("unit spacing (1 m) assumed") != std::string::npos);
     const auto sh = lakecast::test::runLakecast(
         "shell \"" + p + "\" --assume-depth 4 -o \"" + dir.file("s.ply") + "\"", true);

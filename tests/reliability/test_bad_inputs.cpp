@@ -306,6 +306,23 @@ TEST_CASE("bad inputs: grids and time", "[reliability][cli]") {
              2,
              {"no_depth.nc': variable 'temp' is on sigma layers", "no bathymetry variable",
               "lake's depth is unknown", "with --depth VAR", "--assume-depth METRES"}},
+            {"sigma grid without depth: render",
+             "render --data {F}/no_depth.nc -o out.png",
+             2,
+             {"no_depth.nc': variable 'temp' is on sigma layers", "lake's depth is unknown",
+              "--depth VAR (data.depth)", "--assume-depth METRES (data.assume_depth)"}},
+            {"sigma grid without depth: movie",
+             "movie --data {F}/no_depth.nc -o m.mp4",
+             2,
+             {"no_depth.nc': variable 'temp' is on sigma layers"}},
+            {"render: depth variable that is not there",
+             "render --data {F}/good.nc --depth nope -o out.png",
+             2,
+             {"nope"}},
+            {"render: assumed depth negative",
+             "render --data {F}/no_depth.nc --assume-depth -1 -o out.png",
+             2,
+             {"data.assume_depth", "-1"}},
             {"assumed depth not positive",
              "shell {F}/no_depth.nc --assume-depth -3 -o s.ply",
              2,
@@ -339,6 +356,13 @@ TEST_CASE("a grid without depth: sigma needs a depth, --assume-depth draws a fla
     CHECK(number(r, "max_depth_m") == Approx(6.0).epsilon(1e-6));
     CHECK(number(r, "volume_m3") == Approx(6.0 * number(r, "surface_area_m2")).epsilon(1e-6));
     CHECK(number(r, "surface_area_m2") > 0.0);
+    // render with an assumed depth draws; the warning says so
+    const Run rr =
+        runIn(dir, expand("render --data {F}/no_depth.nc --assume-depth 6 --size 64x48 -o r.png"));
+    INFO(rr.out);
+    CHECK(rr.status == 0);
+    CHECK(fs::exists(dir / "r.png"));
+    CHECK_THAT(rr.out, Catch::Contains("every water column is 6 m deep (assumed: a flat bed"));
     // A file with a depth variable keeps it; the assumed depth is reported as not used.
     const Run g = runIn(dir, expand("shell {F}/good.nc --assume-depth 9 --json -o s.ply"));
     INFO(g.out);
