@@ -23,6 +23,8 @@ add_library(lakecast_render STATIC
     marcher_simd.cpp
     surface_shading.cpp
     render_frame.cpp
+    # -- sections and slices
+    section.cpp
 )
 add_library(lakecast::render ALIAS lakecast_render)
 target_include_directories(lakecast_render PUBLIC ${PROJECT_SOURCE_DIR})

@@ -96,7 +96,10 @@ std::string colourMetricsJson(const ColourMetrics &m) {
     std::ostringstream os;
     os << "{\"top_bin\": " << m.topBin << ", \"top_bin_count\": " << m.topBinCount
        << ", \"distinct_colours_top_bin\": " << m.distinctColoursTopBin
-       << ", \"mean_delta_e76_percentiles\": " << jsonNumber(m.meanDeltaE) << "}";
+       << ", \"mean_delta_e76_percentiles\": " << jsonNumber(m.meanDeltaE);
+    if (m.meanDeltaELayers)
+        os << ", \"mean_delta_e76_layers\": " << jsonNumber(*m.meanDeltaELayers);
+    os << "}";
     return os.str();
 }
 

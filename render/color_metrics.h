@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -27,6 +28,9 @@ struct ColourMetrics {
     int distinctColoursTopBin = 0;         // (a) distinct 8-bit colours among those voxels
     double meanDeltaE = 0.0;               // (b) mean CIE76 dE between percentiles 1..99
     std::vector<double> percentileValues;  // the 99 raw values P1..P99
+    /// (c) mean CIE76 dE between vertically adjacent layers of a section plot
+    /// (docs/method.md §8, src/section_plot.h); set only where a section was made.
+    std::optional<double> meanDeltaELayers;
 };
 std::ostream &operator<<(std::ostream &os, const ColourMetrics &m);
 
@@ -41,7 +45,7 @@ std::vector<ColourMetrics> computeColourMetrics(const std::vector<const Transfer
 /// {"segment": {...}, "linear": {...}, ...} with the metrics of each TF.
 std::string colourMetricsJson(const std::vector<ColourMetrics> &metrics);
 /// One TF's metrics object: {"top_bin", "top_bin_count", "distinct_colours_top_bin",
-/// "mean_delta_e76_percentiles"}.
+/// "mean_delta_e76_percentiles"}, and "mean_delta_e76_layers" when meanDeltaELayers is set.
 std::string colourMetricsJson(const ColourMetrics &m);
 
 }  // namespace lakecast

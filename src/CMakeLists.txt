@@ -19,6 +19,8 @@ add_library(lakecast_io STATIC
     html_report.cpp
     scene_cli.cpp
     pipeline.cpp
+    io/transect_input.cpp
+    section_plot.cpp
 )
 target_include_directories(lakecast_io PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(lakecast_io PRIVATE
@@ -44,6 +46,7 @@ add_executable(lakecast
     cmd_demo.cpp
     cmd_bench.cpp
     cmd_movie.cpp
+    render_section.cpp
 )
 target_link_libraries(lakecast PRIVATE lakecast_movie lakecast_io lakecast_render lakecast_geometry
     CLI11::CLI11 TBB::tbb lakecast_warnings)

@@ -12,12 +12,15 @@
 //   fig2_histogram.png        frequency distribution of the voxels (Fig. 2)
 //   band_{tf}.png, tf_{tf}.json  the colour band and exported LUT of each TF
 //   fig3_{tf}.png             colour expression: plan view, value opacity only (Fig. 3)
-//   fig4_{tf}.png             perspective view of the lake cut open at mid-lake (the cut face
-//                             shows the layers); segment / linear map the value linearly to
-//                             opacity, the frequency TF adds the depth term exp(-k_d d) (Fig. 4)
+//   fig4_{tf}.png             a vertical section along a transect through the plume (distance x
+//                             true depth, one value per layer, interfaces drawn), coloured by each
+//                             TF, so the layers' colours can be compared (Fig. 4)
+//   montage_fig4_clip.png     the 3-D view of the lake cut open at mid-lake, per TF (the earlier
+//                             Fig. 4; segment / linear without, frequency with exp(-k_d d))
 //   fig5_{tf}.png             every time step (Fig. 5)
-//   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency side by side
-//   metrics.json              colour-discrimination metrics of the three TFs
+//   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency together
+//   metrics.json              colour-discrimination metrics of the three TFs (with the mean
+//                             Delta-E between adjacent layers of the Fig. 4 section)
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -44,6 +47,7 @@
 #include "src/io/dataset.h"
 #include "src/pipeline.h"
 #include "src/scene.h"
+#include "src/section_plot.h"
 #include "src/tf_setup.h"
 
 namespace lakecast {
@@ -216,6 +220,57 @@ std::string motionPhrase(glm::dvec2 from, glm::dvec2 to) {
 
 std::string percent(double share) { return fmt(100.0 * share) + " %"; }
 
+/// Fig. 4's transect: the straight line through the centroid of the surface-layer voxels
+/// above `threshold` at step t, along their principal axis (the largest eigenvector of
+/// their positions' covariance), from the first to the last water along it, west end
+/// first. Without such voxels: west to east through the middle of the grid.
+std::vector<glm::dvec2> plumeTransect(const Dataset &d, const Volume &volume, int t,
+                                      double threshold) {
+    const GridGeometry &g = d.grid();
+    const std::vector<float> v = d.readStep(t);
+    glm::dvec2 sum(0.0);
+    double n = 0.0;
+    for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+            const float x = v[g.voxelIndex(i, j, 0)];
+            if (!(std::isfinite(x) && x > threshold)) continue;
+            sum += glm::dvec2(g.x0 + i * double(g.dx), g.y0 + j * double(g.dy));
+            n += 1.0;
+        }
+    const Bounds3 box = volume.renderBounds();
+    glm::dvec2 centre(0.5 * (box.lo.x + box.hi.x), 0.5 * (box.lo.y + box.hi.y)), dir(1.0, 0.0);
+    if (n >= 3.0) {
+        centre = sum / n;
+        double cxx = 0, cyy = 0, cxy = 0;
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                const float x = v[g.voxelIndex(i, j, 0)];
+                if (!(std::isfinite(x) && x > threshold)) continue;
+                const glm::dvec2 p =
+                    glm::dvec2(g.x0 + i * double(g.dx), g.y0 + j * double(g.dy)) - centre;
+                cxx += p.x * p.x, cyy += p.y * p.y, cxy += p.x * p.y;
+            }
+        const double angle = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
+        dir = glm::dvec2(std::cos(angle), std::sin(angle));
+        if (dir.x < 0.0) dir = -dir;
+    }
+    // Walk the whole line across the box; keep the first and last water
+    const double reach = std::hypot(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
+    const int steps = 4000;
+    double first = 1.0, last = -1.0;
+    for (int k = 0; k <= steps; ++k) {
+        const double s = -reach + 2.0 * reach * k / steps;
+        const glm::dvec2 p = centre + s * dir;
+        if (volume.depthAt(float(p.x), float(p.y)) > 0.f) {
+            if (first > last) first = s;
+            last = s;
+        }
+    }
+    if (first >= last) return {centre - 0.5 * reach * dir, centre + 0.5 * reach * dir};
+    const double pad = 2.0 * reach / steps;
+    return {centre + (first - pad) * dir, centre + (last + pad) * dir};
+}
+
 // ---------------------------------------------------------------------------------
 // The figure table
 
@@ -264,6 +319,52 @@ struct DemoContext {
     }
     const Render &fig3(int k) { return render(std::string("fig3_") + kTfNames[k], fig3Scene(k)); }
     const Render &fig4(int k) { return render(std::string("fig4_") + kTfNames[k], fig4Scene(k)); }
+
+    /// Fig. 4: the section through the plume (plumeTransect at the base step) coloured by
+    /// TF k, one value per layer, interfaces drawn. Made once, on first use.
+    std::vector<glm::dvec2> transect;
+    std::map<int, SectionPlot> sections;
+    const SectionPlot &fig4Section(int k) {
+        auto it = sections.find(k);
+        if (it != sections.end()) return it->second;
+        if (pipeline.timeStep() != base.timeStep) pipeline.setTimeStep(base.timeStep);
+        if (transect.empty()) {
+            const Histogram &h = pipeline.tfSetup().histogram;
+            transect = plumeTransect(pipeline.dataset(), pipeline.volume(), base.timeStep,
+                                     0.5 * (h.lo + h.hi));
+        }
+        SceneConfig sc = base;
+        sc.tf = kTfNames[k];
+        SectionPlotOptions o;
+        o.width = std::max(base.width, 640);  // a plot needs room for its axes
+        o.height = std::max(base.height, 360);
+        o.title = std::string(kTfTitles[k]) + ": section through the plume, " +
+                  pipeline.timeLabel(base.timeStep);
+        o.colourBarTitle = pipeline.overlayContent(sc).colourBarTitle;
+        o.logValues = pipeline.tfSetup().histogram.scale == ValueScale::Log;
+        o.layers = LayerSampling::Cells;
+        const TransferFunction tf = pipeline.transferFunction(sc);
+        SectionPlot plot = plotSection(pipeline.volume(), transect, tf, font, o);
+        return sections.emplace(k, std::move(plot)).first->second;
+    }
+    /// mean_delta_e76_layers of TF k on its Fig. 4 section.
+    /// With lo < hi: only the layer pairs whose values both lie in [lo, hi).
+    double fig4LayerDeltaE(int k, double lo = 0.0, double hi = 0.0, std::size_t *pairs = nullptr) {
+        const SectionPlot &p = fig4Section(k);
+        if (pipeline.timeStep() != base.timeStep) pipeline.setTimeStep(base.timeStep);
+        SceneConfig sc = base;
+        sc.tf = kTfNames[k];
+        return meanLayerDeltaE76(pipeline.volume(), p.section, pipeline.transferFunction(sc),
+                                 pipeline.tfSetup().histogram.scale == ValueScale::Log, pairs, lo,
+                                 hi);
+    }
+    /// The metrics with mean_delta_e76_layers (metrics.json only).
+    std::vector<ColourMetrics> metricsWithLayers() {
+        std::vector<ColourMetrics> out = metrics;
+        for (int k = 0; k < int(out.size()) && k < 3; ++k)
+            out[k].meanDeltaELayers = fig4LayerDeltaE(k);
+        return out;
+    }
 };
 
 std::vector<DemoSection> demoSections(DemoContext &c) {
@@ -346,9 +447,10 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                                          path, tfJsonWithContext(c.pipeline.transferFunction(sc),
                                                                  setup, &c.metrics[k]));
                                  }});
-        s.figures.push_back(
-            {"metrics.json", "The metrics of the three TFs (JSON, shown below)", false,
-             [&setup, &c](const std::string &path) { writeMetricsJson(path, setup, c.metrics); }});
+        s.figures.push_back({"metrics.json", "The metrics of the three TFs (JSON, shown below)",
+                             false, [&setup, &c](const std::string &path) {
+                                 writeMetricsJson(path, setup, c.metricsWithLayers());
+                             }});
         sections.push_back(std::move(s));
     }
 
@@ -379,21 +481,93 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
         sections.push_back(std::move(s));
     }
 
-    // Fig. 4: perspective, depth-based opacity
+    // Fig. 4: the three TFs on one section through the plume (and the 3-D cut view)
     {
         const double hMax = pipeline.volume().maxDepth();
+        const SectionPlot &sec = c.fig4Section(2);
+        const glm::dvec2 a = c.transect.front() + glm::dvec2(grid.originX, grid.originY);
+        const glm::dvec2 b = c.transect.back() + glm::dvec2(grid.originX, grid.originY);
+        // The layer contrast over the whole section, and over the pairs inside the most
+        // populated bin (where the frequency TF spends its colour levels)
+        const Histogram &hist = setup.histogram;
+        const int top = m[2].topBin;
+        const double topLo = hist.binLo(top), topHi = hist.binHi(top);
+        double de[3], deTop[3];
+        std::size_t pairsAll = 0, pairsTop = 0;
+        for (int k = 0; k < 3; ++k) {
+            de[k] = c.fig4LayerDeltaE(k, 0.0, 0.0, &pairsAll);
+            deTop[k] = c.fig4LayerDeltaE(k, topLo, topHi + (top == hist.bins() - 1 ? 1e-9 : 0.0),
+                                         &pairsTop);
+        }
+        const double w = (hist.hi - hist.lo) / hist.bins();
+        const std::string topRange =
+            formatTickValue(topLo, w) + " - " + formatTickValue(topHi, w) + units;
+        const bool freqWinsAll = de[2] > de[0] && de[2] > de[1];
+        const bool freqWinsTop = deTop[2] > deTop[0] && deTop[2] > deTop[1];
         DemoSection s;
-        s.title = "Fig. 4 - perspective expression";
+        s.title = "Fig. 4 - perspective expression: the layers on a section";
         s.text =
-            "Perspective view of the lake cut open along an east-west section at mid-lake "
-            "(southern half removed, --clip " +
-            c.fig4Scene(0).clip + "), so the cut face shows the " + layersPhrase(grid) +
-            ". (a) and (b) map the value linearly to opacity; (c) uses the frequency TF's "
-            "u(v) and the depth attenuation exp(-k_d d), k_d = ln 4 / H_max = " +
-            fmt(defaultDepthK(hMax)) + " per m (H_max = " + fmt(hMax) +
-            " m), so the layers below the surface show through.";
+            "A vertical section through the plume at " + baseTime +
+            ": the straight line along "
+            "the plume's long axis (the principal axis of the surface voxels above " +
+            fmt(0.5 * (setup.histogram.lo + setup.histogram.hi)) + units + "), " +
+            fmt(sec.section.length / 1000.0) + " km from A (" + fmt(a.x, 7) + ", " + fmt(a.y, 7) +
+            ") to B (" + fmt(b.x, 7) + ", " + fmt(b.y, 7) +
+            ") in the grid's CRS; true depth down, "
+            "each of the " +
+            layersPhrase(grid) +
+            " drawn with its own value between its "
+            "interfaces (faint lines). Same section, same data, three TFs. Mean CIE76 colour "
+            "difference between vertically adjacent layers over the whole section (metrics.json, "
+            "mean_delta_e76_layers): segment " +
+            fmt(de[0]) + ", linear " + fmt(de[1]) + ", frequency " + fmt(de[2]) +
+            (freqWinsAll ? " (the frequency TF separates the layers most)."
+                         : ". Here the layer pairs in the plume's high values dominate, and the "
+                           "frequency TF gives those sparse upper bins few colour levels: its "
+                           "plume core shows the layers in close shades of red, where (a) and (b) "
+                           "give them distinct hues.") +
+            " Now look at the layers where the values are low and crowded (" + topRange +
+            ", the most populated bin; " + percent(pairsAll ? double(pairsTop) / pairsAll : 0.0) +
+            " of the layer pairs, at the ends of the section around the plume): there the mean "
+            "difference is segment " +
+            fmt(deTop[0]) + ", linear " + fmt(deTop[1]) + ", frequency " + fmt(deTop[2]) +
+            (freqWinsTop ? " -- (a) paints those layers one colour, (b) nearly one, while (c) "
+                           "gives each its own colour: the paper's claim holds in the range the "
+                           "frequency TF is built for"
+                         : "") +
+            ". Below: the earlier 3-D view of the lake cut open at mid-lake (--clip " +
+            c.fig4Scene(0).clip +
+            "), where (c) also applies the depth attenuation exp(-k_d d), k_d = ln 4 / H_max = " +
+            fmt(defaultDepthK(hMax)) + " per m (H_max = " + fmt(hMax) + " m).";
         s.figures.push_back(
-            {"montage_fig4.png", "(a) segment, (b) linear, (c) frequency with depth-based opacity",
+            {"montage_fig4.png", "(a) segment, (b) linear, (c) frequency on the same section", true,
+             [&c, &font, baseTime](const std::string &path) {
+                 const std::vector<std::string> captions(std::begin(kTfTitles),
+                                                         std::end(kTfTitles));
+                 writeImage(path,
+                            montage({&c.fig4Section(0).image, &c.fig4Section(1).image,
+                                     &c.fig4Section(2).image},
+                                    captions, 1, font,
+                                    "The layers on a section through the plume, " + baseTime));
+             }});
+        for (int k = 0; k < 3; ++k)
+            s.figures.push_back({std::string("fig4_") + kTfNames[k] + ".png",
+                                 std::string(kTfCaptions[k]) + ": section", false,
+                                 [&c, k](const std::string &path) {
+                                     SceneConfig sc = c.base;
+                                     sc.tf = kTfNames[k];
+                                     ImageMetadata md = c.pipeline.metadata(sc);
+                                     std::string line;
+                                     for (const auto &p : c.transect)
+                                         line += (line.empty() ? "" : ";") + fmt(p.x, 9) + "," +
+                                                 fmt(p.y, 9);
+                                     md.emplace_back("lakecast:transect_local", line);
+                                     writeImage(path, c.fig4Section(k).image, md);
+                                 }});
+        s.figures.push_back(
+            {"montage_fig4_clip.png",
+             "3-D: (a) segment, (b) linear, (c) frequency with depth-based opacity, cut open at "
+             "mid-lake",
              true, [&c, &font, baseTime](const std::string &path) {
                  const std::vector<std::string> captions(std::begin(kTfTitles),
                                                          std::end(kTfTitles));
@@ -403,12 +577,6 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                                           "opacity, " +
                                               baseTime));
              }});
-        for (int k = 0; k < 3; ++k)
-            s.figures.push_back({std::string("fig4_") + kTfNames[k] + ".png", kTfCaptions[k], false,
-                                 [&c, k](const std::string &path) {
-                                     const auto &r = c.fig4(k);
-                                     writeImage(path, r.image, r.metadata);
-                                 }});
         sections.push_back(std::move(s));
     }
 
@@ -499,7 +667,7 @@ void runDemo(const DemoOptions &o) {
     base.timeStep = o.timeStep;
     ScenePipeline pipeline(base, log);
     const Font font(fontPath());
-    DemoContext context{pipeline, base, font, computeAllTfMetrics(pipeline.tfSetup()), {}};
+    DemoContext context{pipeline, base, font, computeAllTfMetrics(pipeline.tfSetup()), {}, {}, {}};
 
     // Make every file of the table, in order, then the report that links the same files.
     const std::vector<DemoSection> table = demoSections(context);

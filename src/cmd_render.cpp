@@ -8,6 +8,7 @@
 #include "render/image_io.h"
 #include "src/commands.h"
 #include "src/pipeline.h"
+#include "src/render_section.h"
 #include "src/scene.h"
 #include "src/scene_cli.h"
 
@@ -26,11 +27,19 @@ void addRenderCommand(CLI::App &app) {
                     "(no image is written)");
     cmd->add_flag("--dump-scene", *dump, "print the resolved scene as TOML and exit");
     cmd->add_flag("-q,--quiet", *quiet, "print nothing but errors");
+    auto section = std::make_shared<SectionRequest>();
+    addSectionOptions(*cmd, *section);
     cmd->footer("\n" + sceneFileHelp());
-    cmd->callback([flags, dump, quiet, trace] {
+    cmd->callback([flags, dump, quiet, trace, section] {
         const SceneConfig scene = flags->resolve();
         if (*dump) {
             std::cout << sceneToToml(scene);
+            return;
+        }
+        if (section->active()) {
+            if (!trace->empty())
+                throw Error("--trace-pixel: not available with --transect / --slice-*");
+            runSectionRequest(scene, *section, *quiet);
             return;
         }
         if (trace->empty()) checkImagePath(scene.output);  // before the work, not after

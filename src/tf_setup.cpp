@@ -219,7 +219,14 @@ std::string metricsJson(const TfSetup &setup, const std::vector<ColourMetrics> &
           "colours "
           "given to the voxels of the most populated bin\", \"mean_delta_e76_percentiles\": \"mean "
           "CIE76 "
-          "dE (CIELAB, D65) between the colours of adjacent voxel percentiles 1..99\"},\n";
+          "dE (CIELAB, D65) between the colours of adjacent voxel percentiles 1..99\"";
+    bool layers = false;
+    for (const auto &m : metrics) layers = layers || m.meanDeltaELayers.has_value();
+    if (layers)
+        os << ", \"mean_delta_e76_layers\": \"mean CIE76 dE (CIELAB, D65) between the 8-bit "
+              "colours at the centres of vertically adjacent layers, over every column of the "
+              "Fig. 4 section (docs/method.md section 8)\"";
+    os << "},\n";
     const ColourMetrics *freq = nullptr;
     for (const auto &m : metrics) {
         os << "  " << jsonString(m.tf) << ": " << colourMetricsJson(m) << ",\n";

@@ -33,6 +33,8 @@ add_executable(lakecast_tests
     render/test_marcher.cpp
     render/test_render_frame.cpp
     render/test_simd.cpp
+    render/test_section.cpp
+    pipeline/test_section_cli.cpp
     # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
     pipeline/test_pipeline.cpp
     # -- reliability (output writer, bad-input corpus)
