@@ -139,6 +139,76 @@ void reserveRightEdge(Camera &cam, float aspect, float fraction) {
     cam.target += right * shift;
 }
 
+void fitCameraToPoints(Camera &cam, const std::vector<glm::vec3> &points, float aspect,
+                       float rightReserve, float fill) {
+    if (points.empty() || !(aspect > 0.f) || !(fill > 0.f)) return;
+    const float r = std::clamp(rightReserve, 0.f, 0.9f);
+    glm::vec3 f, right, up;
+    basis(cam, f, right, up);
+    const float targetDist = glm::length(cam.target - cam.position);
+    if (cam.orthographic) {
+        float x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        for (const glm::vec3 &p : points) {
+            const glm::vec3 q = p - cam.position;
+            const float x = glm::dot(q, right), y = glm::dot(q, up);
+            x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        }
+        const float h = std::max({y1 - y0, (x1 - x0) / (aspect * (1.f - r)), 1e-3f}) / fill;
+        // the free strip's centre sits r/2 of the width left of the image centre
+        const glm::vec3 shift =
+            right * (0.5f * (x0 + x1) + 0.5f * r * h * aspect) + up * (0.5f * (y0 + y1));
+        cam.position += shift;
+        cam.target += shift;
+        cam.orthoHeight = h;
+        return;
+    }
+    const float th = std::tan(0.5f * radians(cam.fovDegrees)), tw = th * aspect;
+    float depth = targetDist;  // the points' mean depth: the new target's distance
+    for (int it = 0; it < 120; ++it) {
+        float u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY, zMin = INFINITY;
+        double zSum = 0.0;
+        for (const glm::vec3 &p : points) {
+            const glm::vec3 q = p - cam.position;
+            const float z = glm::dot(q, f);
+            zMin = std::min(zMin, z);
+            zSum += z;
+        }
+        const float zMean = float(zSum / double(points.size()));
+        if (!(zMean > 0.f)) return;  // the points are behind the camera: leave it
+        depth = zMean;
+        if (zMin < 1e-3f * zMean) {  // a point at or behind the camera: back off, retry
+            cam.position -= f * zMean;
+            continue;
+        }
+        float zu0 = zMean, zu1 = zMean, zv0 = zMean, zv1 = zMean;  // depths of the extremes
+        for (const glm::vec3 &p : points) {
+            const glm::vec3 q = p - cam.position;
+            const float z = glm::dot(q, f);
+            const float u = glm::dot(q, right) / (z * tw), v = glm::dot(q, up) / (z * th);
+            if (u < u0) u0 = u, zu0 = z;
+            if (u > u1) u1 = u, zu1 = z;
+            if (v < v0) v0 = v, zv0 = z;
+            if (v > v1) v1 = v, zv1 = z;
+        }
+        // image coordinates in [-1, 1]; the free strip is u in [-1, 1 - 2r]
+        const float du = 0.5f * (u0 + u1) + r, dv = 0.5f * (v0 + v1);
+        const float span = std::max((u1 - u0) / (2.f * (1.f - r)), 0.5f * (v1 - v0));
+        const float scale = span / fill;
+        if (std::abs(du) < 1e-4f && std::abs(dv) < 1e-4f && std::abs(scale - 1.f) < 1e-3f) break;
+        // A sideways move by s shifts a point at depth z by s / z: move by the extremes'
+        // harmonic-mean depth, damped (the extremes may change from step to step)
+        const float zu = 2.f / (1.f / zu0 + 1.f / zu1), zv = 2.f / (1.f / zv0 + 1.f / zv1);
+        const float gain = 0.6f;
+        cam.position += gain * (right * (du * tw * zu) + up * (dv * th * zv));
+        // move along the view: back by (scale - 1) of the mean depth, or forward by at most
+        // half the nearest point's depth (near points grow faster than the mean)
+        const float move = gain * std::max(zMean * (scale - 1.f), -0.5f * zMin);
+        cam.position -= f * move;
+        depth = zMean + move;
+    }
+    cam.target = cam.position + f * depth;
+}
+
 Camera frameCamera(const ViewRequest &request, const Bounds3 &gridBox, const Bounds3 &lakeBox,
                    float aspect, float rightReserve) {
     Camera cam;

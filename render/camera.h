@@ -41,6 +41,15 @@ Camera namedView(const std::string &name, const Bounds3 &b, float aspect);
 /// move right by half the freed width. fraction 0 leaves the camera unchanged.
 void reserveRightEdge(Camera &cam, float aspect, float fraction);
 
+/// Re-frames `cam` on what is to be drawn (`points`, render space): its viewing direction,
+/// up vector and field of view are kept; it is moved (and, orthographic, its view height
+/// set) so that the points' image bounding box is centred in the part of the image left
+/// free by the colour bar (the left 1 - rightReserve of the width) and spans `fill` of that
+/// free width or of the image height, whichever binds. Perspective cameras converge in a
+/// few iterations (the fit is exact to ~0.1 %). No points: unchanged.
+void fitCameraToPoints(Camera &cam, const std::vector<glm::vec3> &points, float aspect,
+                       float rightReserve, float fill = 0.92f);
+
 /// What a scene says about its camera.
 struct ViewRequest {
     std::string view = "oblique";  // a namedViewNames() entry; used without an explicit pose

@@ -210,8 +210,76 @@ Camera ScenePipeline::camera(const SceneConfig &scene) const {
         r.fovDegrees = float(scene.fovDegrees);
     }
     const OverlayLayout layout(scene.width, scene.height, scene.colourBar);
-    return frameCamera(r, m_impl->volume->renderBounds(), m_impl->lakeBounds,
-                       float(scene.width) / float(scene.height), layout.colourBarReserve());
+    const float aspect = float(scene.width) / float(scene.height);
+    Camera cam = frameCamera(r, m_impl->volume->renderBounds(), m_impl->lakeBounds, aspect,
+                             layout.colourBarReserve());
+    if (r.explicitPose || r.view == "reference") return cam;
+    // Named views: fit what is drawn -- the shell's vertices, those a clip keeps -- into the
+    // width the colour bar leaves free (measured from the bar itself), or the height.
+    std::vector<glm::vec3> points;
+    Bounds3 keep = clipKeepBox(scene);
+    const Bounds3 grid = m_impl->volume->renderBounds();
+    for (int a = 0; a < 2; ++a) {
+        keep.lo[a] = std::max(keep.lo[a], grid.lo[a]);
+        keep.hi[a] = std::min(keep.hi[a], grid.hi[a]);
+    }
+    // The silhouette is the water surface's outline and the walls (the bed lies inside it)
+    const ShellMesh &mesh = m_impl->shell.mesh;
+    std::vector<char> outline(mesh.vertices.size(), 0);
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+        if (mesh.surface[t] != Surface::Bed)
+            for (int c = 0; c < 3; ++c) outline[mesh.indices[3 * t + c]] = 1;
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+        const glm::vec3 &v = mesh.vertices[i];
+        if (outline[i] && v.x >= keep.lo.x && v.x <= keep.hi.x && v.y >= keep.lo.y &&
+            v.y <= keep.hi.y)
+            points.push_back(v);
+    }
+    if (const auto clip = parseClip(scene.clip)) {
+        // the cut face: its outline on the grid box's plane, at the surface and the bottom
+        const Bounds3 b = m_impl->lakeBounds;
+        const int a = clip->axis;
+        const float cut = clip->keepBelow ? keep.hi[a] : keep.lo[a];
+        for (int n = 0; n <= 64; ++n) {
+            glm::vec3 p(0.f);
+            p[a] = cut;
+            p[1 - a] = b.lo[1 - a] + float(n) / 64.f * (b.hi[1 - a] - b.lo[1 - a]);
+            const float h = m_impl->volume->depthAt(p.x, p.y);
+            if (!(h > 0.f)) continue;
+            points.push_back(p);
+            points.push_back(glm::vec3(p.x, p.y, -h * m_impl->exaggeration));
+        }
+    }
+    float reserve = 0.f;
+    if (scene.colourBar) {
+        const Font font(fontPath());
+        const TransferFunction tf = transferFunction(scene);
+        const PixelRect bar = colourBarExtent(
+            tf, font,
+            layout.colourBar(tf, font,
+                             colourBarLabel(m_impl->tf.variable, scene.barLabel, scene.units)));
+        if (scene.barOrientation != "horizontal")
+            reserve = std::max(layout.colourBarReserve(),
+                               float(scene.width - bar.x + layout.margin()) / float(scene.width));
+    }
+    fitCameraToPoints(cam, points, aspect, reserve);
+    return cam;
+}
+
+Bounds3 ScenePipeline::clipKeepBox(const SceneConfig &scene) const {
+    Bounds3 keep;
+    keep.lo = glm::vec3(-1e30f);
+    keep.hi = glm::vec3(1e30f);
+    if (const auto clip = parseClip(scene.clip)) {
+        const Bounds3 b = m_impl->volume->renderBounds();
+        const float cut =
+            b.lo[clip->axis] + float(clip->fraction) * (b.hi[clip->axis] - b.lo[clip->axis]);
+        if (clip->keepBelow)
+            keep.hi[clip->axis] = cut;
+        else
+            keep.lo[clip->axis] = cut;
+    }
+    return keep;
 }
 
 /// What renderVolume and tracePixel share: the baked TF, the settings, the scene to query.
@@ -233,16 +301,8 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
     if (const auto clip = parseClip(scene.clip)) {
         // Keep one side of the cut through the grid box; everything else (bed, walls and
         // the shell's margin beyond the box included) is removed.
-        const Bounds3 b = m.volume->renderBounds();
-        const float cut =
-            b.lo[clip->axis] + float(clip->fraction) * (b.hi[clip->axis] - b.lo[clip->axis]);
         p.settings.clip = true;
-        p.settings.clipBox.lo = glm::vec3(-1e30f);
-        p.settings.clipBox.hi = glm::vec3(1e30f);
-        if (clip->keepBelow)
-            p.settings.clipBox.hi[clip->axis] = cut;
-        else
-            p.settings.clipBox.lo[clip->axis] = cut;
+        p.settings.clipBox = clipKeepBox(scene);
     }
     // The default scene stops each ray at the first bed / wall; a section can remove that
     // bed, so it needs every interval of the ray.

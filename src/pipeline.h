@@ -82,6 +82,8 @@ class ScenePipeline {
     void drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf) const;
 
   private:
+    /// The part of render space a scene's clip keeps (everything without a clip).
+    Bounds3 clipKeepBox(const SceneConfig &scene) const;
     struct Prepared;
     Prepared prepare(const SceneConfig &scene, const TransferFunction &tf) const;
     struct Impl;

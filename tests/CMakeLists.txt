@@ -35,6 +35,7 @@ add_executable(lakecast_tests
     render/test_simd.cpp
     render/test_section.cpp
     pipeline/test_section_cli.cpp
+    pipeline/test_framing.cpp
     # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
     pipeline/test_pipeline.cpp
     # -- reliability (output writer, bad-input corpus)
