@@ -9,6 +9,7 @@
 #include "render/image_io.h"
 #include "src/commands.h"
 #include "src/pipeline.h"
+#include "src/render_section.h"
 #include "src/scene.h"
 #include "src/scene_cli.h"
 
@@ -35,15 +36,23 @@ void addRenderCommand(CLI::App &app) {
         },
         "print every scene key (type, default, allowed values, flag) and exit");
     cmd->add_flag("-q,--quiet", *quiet, "print nothing but errors");
+    auto section = std::make_shared<SectionRequest>();
+    addSectionOptions(*cmd, *section);
     cmd->footer(
         "\nA scene file (TOML) can hold every flag's value; flags override it. 'lakecast render "
         "--help-scene' lists the keys.");
-    cmd->callback([flags, dump, quiet, trace] {
+    cmd->callback([flags, dump, quiet, trace, section] {
         const SceneConfig scene = flags->resolve();
         if (*dump) {
             // Resolved: the data read, the shell built, every automatic choice made
             const ScenePipeline pipeline(scene, nullptr);
             std::cout << pipeline.resolvedSceneToml(pipeline.scene());
+            return;
+        }
+        if (section->active()) {
+            if (!trace->empty())
+                throw Error("--trace-pixel: not available with --transect / --slice-*");
+            runSectionRequest(scene, *section, *quiet);
             return;
         }
         if (trace->empty()) checkImagePath(scene.output);  // before the work, not after
