@@ -34,6 +34,7 @@ add_library(lakecast_geometry STATIC
     embree_device.cpp
     shell_scene.cpp
     shell_cache.cpp
+    sha256.cpp
 )
 add_library(lakecast::geometry ALIAS lakecast_geometry)
 target_include_directories(lakecast_geometry PUBLIC ${PROJECT_SOURCE_DIR})

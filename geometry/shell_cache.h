@@ -19,28 +19,12 @@
 #include <string>
 
 #include "geometry/bathymetry.h"
+#include "geometry/sha256.h"
 #include "geometry/shell_builder.h"
 #include "geometry/shell_mesh.h"
 #include "geometry/shoreline.h"
 
 namespace lakecast {
-
-/// SHA-256 (FIPS 180-4), incremental.
-class Sha256 {
-  public:
-    Sha256();
-    void update(const void *data, std::size_t bytes);
-    std::array<std::uint8_t, 32> finish();
-    /// The digest of `bytes` as 64 lower-case hex digits.
-    static std::string hex(const std::array<std::uint8_t, 32> &digest);
-
-  private:
-    void block(const std::uint8_t *p);
-    std::array<std::uint32_t, 8> m_h;
-    std::array<std::uint8_t, 64> m_buf{};
-    std::size_t m_fill = 0;
-    std::uint64_t m_length = 0;
-};
 
 /// The cache key (64 hex digits) of a shell built by buildLakeShell(shoreline, bathymetry,
 /// options): every input byte, the builder's identity and the entry format.

@@ -3,10 +3,26 @@
 // dlopen by render/image_io.cpp on first use (see there why).
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include "render/detail/image_codec.h"
 
 namespace {
+
+bool isTiff(const std::string &path) {
+    const auto dot = path.rfind('.');
+    std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+    for (char &c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".tif" || ext == ".tiff";
+}
 
 bool encode(const std::string &path, int width, int height, int sampleType, const float *pixels,
             const std::vector<std::pair<std::string, std::string>> &attributes,
@@ -22,22 +38,51 @@ bool encode(const std::string &path, int width, int height, int sampleType, cons
     // Encode into memory (OIIO's file writers do not report every write error, e.g. PNG
     // on a full disk); the caller writes the bytes through the checked atomic writer.
     out->clear();
-    OIIO::Filesystem::IOVecOutput proxy(*out);
     auto writer = OIIO::ImageOutput::create(path);
     if (!writer) {
         *error = "cannot create an image writer: " + OIIO::geterror();
         return false;
     }
-    if (!writer->supports("ioproxy") || !writer->set_ioproxy(&proxy)) {
-        *error = "the image writer cannot encode into memory";
+    if (!isTiff(path)) {
+        OIIO::Filesystem::IOVecOutput proxy(*out);
+        if (!writer->supports("ioproxy") || !writer->set_ioproxy(&proxy)) {
+            *error = "the image writer cannot encode into memory";
+            return false;
+        }
+        if (!writer->open(path, spec) || !writer->write_image(OIIO::TypeDesc::FLOAT, pixels) ||
+            !writer->close()) {
+            *error = "cannot encode image: " + writer->geterror();
+            return false;
+        }
+        return true;
+    }
+    // libtiff through OIIO 2.4's in-memory proxy writes a directory without its
+    // ImageLength (an unreadable file), so TIFF is encoded into a private temporary file
+    // and read back; the caller still writes the bytes through the checked atomic writer.
+    char tmpl[] = "/tmp/lakecast-tiff-XXXXXX";
+    const int fd = ::mkstemp(tmpl);
+    if (fd < 0) {
+        *error =
+            std::string("cannot create a temporary file to encode TIFF: ") + std::strerror(errno);
         return false;
     }
-    if (!writer->open(path, spec) || !writer->write_image(OIIO::TypeDesc::FLOAT, pixels) ||
-        !writer->close()) {
-        *error = "cannot encode image: " + writer->geterror();
+    ::close(fd);
+    const std::string tmp = std::string(tmpl) + ".tif";
+    if (std::rename(tmpl, tmp.c_str()) != 0) {
+        ::unlink(tmpl);
+        *error = "cannot name the temporary TIFF file";
         return false;
     }
-    return true;
+    const bool ok = writer->open(tmp, spec) && writer->write_image(OIIO::TypeDesc::FLOAT, pixels) &&
+                    writer->close();
+    if (!ok) *error = "cannot encode image: " + writer->geterror();
+    if (ok) {
+        std::ifstream in(tmp, std::ios::binary);
+        out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        if (!in.good() && !in.eof()) *error = "cannot read back the encoded TIFF";
+    }
+    ::unlink(tmp.c_str());
+    return ok && !out->empty();
 }
 
 bool read(const std::string &path, bool asUint8, int *width, int *height, int *channels,
@@ -67,7 +112,23 @@ bool read(const std::string &path, bool asUint8, int *width, int *height, int *c
     return ok;
 }
 
-const lakecast::detail::ImageCodecApi kApi{lakecast::detail::kImageCodecApiVersion, &encode, &read};
+bool readAttributes(const std::string &path,
+                    std::vector<std::pair<std::string, std::string>> *attributes,
+                    std::string *error) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        *error = OIIO::geterror();
+        return false;
+    }
+    attributes->clear();
+    for (const auto &p : in->spec().extra_attribs)
+        if (p.type() == OIIO::TypeDesc::STRING)
+            attributes->emplace_back(p.name().string(), p.get_string());
+    return true;
+}
+
+const lakecast::detail::ImageCodecApi kApi{lakecast::detail::kImageCodecApiVersion, &encode, &read,
+                                           &readAttributes};
 
 }  // namespace
 

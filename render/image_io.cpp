@@ -7,9 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <sstream>
 
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
@@ -211,8 +213,63 @@ std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffe
     return encodeImage(path, fb, metadata, false);
 }
 
+// TIFF has no free-form text attributes (OIIO's writer drops them), so the lakecast:*
+// entries travel inside ImageDescription, after the description, one "@@key" line before
+// each value; readImageMetadata unpacks them.
+constexpr const char *kTiffPackHeader = "\n\n-- lakecast metadata --\n";
+
+ImageMetadata packForTiff(const ImageMetadata &metadata) {
+    ImageMetadata out;
+    std::string description, packed;
+    for (const auto &kv : metadata) {
+        if (kv.first == "ImageDescription")
+            description = kv.second;
+        else if (kv.first.rfind("lakecast:", 0) == 0)
+            packed += "@@" + kv.first + "\n" + kv.second + "\n";
+        else
+            out.push_back(kv);
+    }
+    if (!packed.empty()) description += kTiffPackHeader + packed;
+    if (!description.empty()) out.emplace_back("ImageDescription", description);
+    return out;
+}
+
+ImageMetadata unpackFromTiff(ImageMetadata md) {
+    for (auto &kv : md) {
+        if (kv.first != "ImageDescription") continue;
+        const auto at = kv.second.find(kTiffPackHeader);
+        if (at == std::string::npos) return md;
+        const std::string packed = kv.second.substr(at + std::strlen(kTiffPackHeader));
+        kv.second.resize(at);
+        std::string key, value;
+        std::istringstream in(packed);
+        std::string line;
+        ImageMetadata extra;
+        auto flush = [&] {
+            if (key.empty()) return;
+            if (!value.empty()) value.pop_back();  // the newline packForTiff added
+            extra.emplace_back(key, value);
+        };
+        while (std::getline(in, line)) {
+            if (line.rfind("@@lakecast:", 0) == 0) {
+                flush();
+                key = line.substr(2);
+                value.clear();
+            } else {
+                value += line + "\n";
+            }
+        }
+        flush();
+        md.insert(md.end(), extra.begin(), extra.end());
+        return md;
+    }
+    return md;
+}
+
 std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffer &fb,
-                                       const ImageMetadata &metadata, bool forceModule) {
+                                       const ImageMetadata &metadataIn, bool forceModule) {
+    const bool tiffOut = lowerExtension(path) == ".tif" || lowerExtension(path) == ".tiff";
+    const ImageMetadata metadata = tiffOut ? packForTiff(metadataIn) : metadataIn;
     const std::string ext = lowerExtension(path);
     const bool png = ext == ".png", exr = ext == ".exr", tif = ext == ".tif" || ext == ".tiff";
     if (!png && !exr && !tif)
@@ -252,6 +309,17 @@ void writeImage(const std::string &path, const Framebuffer &fb, const ImageMetad
     const std::vector<unsigned char> bytes = encodeImage(path, fb, metadata);
     writeFileAtomically(
         path, std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size()));
+}
+
+ImageMetadata readImageMetadata(const std::string &path) {
+    std::vector<std::pair<std::string, std::string>> attributes;
+    std::string error;
+    if (!codec().readAttributes(path, &attributes, &error))
+        throw Error(path + ": cannot read image: " + error);
+    ImageMetadata md;
+    for (auto &kv : attributes) md.emplace_back(std::move(kv.first), std::move(kv.second));
+    const std::string ext = lowerExtension(path);
+    return ext == ".tif" || ext == ".tiff" ? unpackFromTiff(std::move(md)) : md;
 }
 
 Image8 readImage8(const std::string &path) {

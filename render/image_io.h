@@ -47,6 +47,10 @@ struct Image8 {
     int width = 0, height = 0, channels = 0;
     std::vector<std::uint8_t> pixels;
 };
+/// The text attributes stored in an image (what writeImage's metadata became: PNG tEXt,
+/// EXR / TIFF attributes). Throws lakecast::Error if the file cannot be read as an image.
+ImageMetadata readImageMetadata(const std::string &path);
+
 /// Reads any image OIIO can read as 8-bit samples. Throws lakecast::Error on failure.
 Image8 readImage8(const std::string &path);
 

@@ -19,7 +19,6 @@ add_library(lakecast_io STATIC
     html_report.cpp
     scene_cli.cpp
     pipeline.cpp
-    sha256.cpp
     io/transect_input.cpp
     section_plot.cpp
 )

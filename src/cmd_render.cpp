@@ -2,10 +2,12 @@
 // and the hidden 'lakecast scene-keys' (the scene-key table for the README).
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "geometry/error.h"
+#include "geometry/sha256.h"
 #include "render/image_io.h"
 #include "src/commands.h"
 #include "src/pipeline.h"
@@ -14,6 +16,47 @@
 #include "src/scene_cli.h"
 
 namespace lakecast {
+
+namespace {
+
+/// The scene an image embeds (lakecast:scene), with the flags given over it. Refuses an
+/// image without one, a data file whose SHA-256 is not the one the image was made from,
+/// and an output that would overwrite the image itself.
+SceneConfig sceneFromImage(const std::string &image, const SceneFlags &flags) {
+    namespace fs = std::filesystem;
+    if (!fs::is_regular_file(image)) throw UsageError("--from-image " + image + ": file not found");
+    if (!flags.sceneFile().empty())
+        throw UsageError("--from-image " + image + " and the scene file " + flags.sceneFile() +
+                         ": give one scene");
+    std::string text, sha;
+    for (const auto &kv : readImageMetadata(image)) {
+        if (kv.first == "lakecast:scene") text = kv.second;
+        if (kv.first == "lakecast:data_sha256") sha = kv.second;
+    }
+    if (text.empty())
+        throw UsageError("--from-image " + image +
+                         ": expected an image written by lakecast render (PNG or EXR with "
+                         "lakecast:scene metadata), found no lakecast:scene in it");
+    const SceneConfig embedded = parseSceneText(text, image + " (lakecast:scene)");
+    const SceneConfig scene = flags.resolve(embedded);
+    if (!sha.empty() && scene.dataPath == embedded.dataPath) {
+        if (!fs::is_regular_file(scene.dataPath))
+            throw UsageError("--from-image " + image + ": the data file it was made from, " +
+                             scene.dataPath + ", is not there");
+        const std::string now = sha256File(scene.dataPath);
+        if (now != sha)
+            throw UsageError("--from-image " + image + ": " + scene.dataPath +
+                             " is not the file the image was made from (SHA-256 expected " + sha +
+                             ", found " + now + ")");
+    }
+    std::error_code ec;
+    if (fs::exists(scene.output) && fs::equivalent(scene.output, image, ec))
+        throw UsageError("--from-image " + image + ": -o " + scene.output +
+                         " would overwrite the image it reads; give -o NEW.png");
+    return scene;
+}
+
+}  // namespace
 
 void addRenderCommand(CLI::App &app) {
     auto *cmd = app.add_subcommand(
@@ -36,13 +79,18 @@ void addRenderCommand(CLI::App &app) {
         },
         "print every scene key (type, default, allowed values, flag) and exit");
     cmd->add_flag("-q,--quiet", *quiet, "print nothing but errors");
+    auto fromImage = std::make_shared<std::string>();
+    cmd->add_option("--from-image", *fromImage,
+                    "render again the scene embedded in an image lakecast wrote (PNG or EXR: "
+                    "its lakecast:scene metadata); other flags override it; give -o");
     auto section = std::make_shared<SectionRequest>();
     addSectionOptions(*cmd, *section);
     cmd->footer(
         "\nA scene file (TOML) can hold every flag's value; flags override it. 'lakecast render "
         "--help-scene' lists the keys.");
-    cmd->callback([flags, dump, quiet, trace, section] {
-        const SceneConfig scene = flags->resolve();
+    cmd->callback([flags, dump, quiet, trace, section, fromImage] {
+        const SceneConfig scene =
+            fromImage->empty() ? flags->resolve() : sceneFromImage(*fromImage, *flags);
         if (*dump) {
             // Resolved: the data read, the shell built, every automatic choice made
             const ScenePipeline pipeline(scene, nullptr);

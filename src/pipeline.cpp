@@ -11,6 +11,7 @@
 
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
+#include "geometry/sha256.h"
 #include "geometry/shell_scene.h"
 #include "render/overlay_layout.h"
 #include "render/palette.h"
@@ -19,7 +20,6 @@
 #include "src/app_paths.h"
 #include "src/io/dataset.h"
 #include "src/io/lake_shell.h"
-#include "src/sha256.h"
 #include "src/tf_setup.h"
 #include "src/version.h"
 
@@ -417,9 +417,9 @@ SceneConfig ScenePipeline::resolvedScene(const SceneConfig &scene) const {
         return p.empty() ? p : fs::absolute(fs::path(p)).lexically_normal().string();
     };
     SceneConfig r = scene;
-    r.shorelinePath = absolute(scene.shorelinePath.empty() && scene.dataPath.empty()
-                                   ? demoShorelinePath()
-                                   : scene.shorelinePath);
+    r.shorelinePath =
+        absolute(scene.shorelinePath.empty() && scene.dataPath.empty() ? demoShorelinePath()
+                                                                       : scene.shorelinePath);
     r.dataPath = absolute(m.dataPath);
     r.variable = m.data.variable().name;
     r.bathymetryPath = absolute(scene.bathymetryPath);
@@ -449,15 +449,14 @@ std::string ScenePipeline::resolvedSceneToml(const SceneConfig &scene) const {
        << "# data: " << r.dataPath << ", " << size << " bytes, sha256 " << sha << "\n"
        << "# variable: " << m.data.variable().name << ", time step " << r.timeStep << " of "
        << m.data.timeCount() << " = " << currentTimeLabel() << "\n"
-       << "# tf: " << r.tf << ", range " << m.tf.histogram.lo << " .. " << m.tf.histogram.hi
-       << " (" << r.range << ", scope " << r.scope << "), " << r.bins << " bins, k_d "
-       << r.depthK << " per m\n"
+       << "# tf: " << r.tf << ", range " << m.tf.histogram.lo << " .. " << m.tf.histogram.hi << " ("
+       << r.range << ", scope " << r.scope << "), " << r.bins << " bins, k_d " << r.depthK
+       << " per m\n"
        << "# camera: " << (cam.orthographic ? "orthographic" : "perspective") << ", position "
        << v3(cam.position) << ", target " << v3(cam.target) << ", up " << v3(cam.up)
        << (cam.orthographic ? ", view height " : ", fov ")
-       << (cam.orthographic ? cam.orthoHeight : cam.fovDegrees)
-       << (cam.orthographic ? "" : " deg") << " (render space: lake-local m, z x "
-       << r.exaggeration << ")\n";
+       << (cam.orthographic ? cam.orthoHeight : cam.fovDegrees) << (cam.orthographic ? "" : " deg")
+       << " (render space: lake-local m, z x " << r.exaggeration << ")\n";
     os << sceneToToml(r, /*withOutput=*/false);
     return os.str();
 }

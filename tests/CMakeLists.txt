@@ -4,7 +4,6 @@ add_executable(lakecast_tests
     render/test_image_io.cpp
     test_scene.cpp
     test_scene_cli.cpp
-    test_sha256.cpp
     # -- io (dataset reader, synth, info)
     io/test_cf_time.cpp
     io/test_dataset.cpp
@@ -20,6 +19,7 @@ add_executable(lakecast_tests
     geometry/test_shell_scene.cpp
     geometry/test_lake_shell.cpp
     geometry/test_shell_cache.cpp
+    geometry/test_sha256.cpp
     # -- transfer functions
     render/test_histogram.cpp
     render/test_value_table.cpp
@@ -42,6 +42,7 @@ add_executable(lakecast_tests
     pipeline/test_framing.cpp
     # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
     pipeline/test_pipeline.cpp
+    pipeline/test_reproducible.cpp
     # -- reliability (output writer, bad-input corpus)
     reliability/test_atomic_file.cpp
     reliability/test_bad_inputs.cpp

@@ -16,7 +16,7 @@
 namespace lakecast::detail {
 
 /// The version of this table; the loader refuses a module of another version.
-constexpr int kImageCodecApiVersion = 1;
+constexpr int kImageCodecApiVersion = 2;
 
 struct ImageCodecApi {
     int version;
@@ -33,6 +33,11 @@ struct ImageCodecApi {
     /// false: *floats) or as 8-bit (*bytes). Returns false and sets *error on failure.
     bool (*read)(const std::string &path, bool asUint8, int *width, int *height, int *channels,
                  std::vector<float> *floats, std::vector<std::uint8_t> *bytes, std::string *error);
+    /// Reads an image's text attributes (PNG tEXt, EXR/TIFF string attributes) without its
+    /// pixels. Returns false and sets *error if the file cannot be opened as an image.
+    bool (*readAttributes)(const std::string &path,
+                           std::vector<std::pair<std::string, std::string>> *attributes,
+                           std::string *error);
 };
 
 }  // namespace lakecast::detail
