@@ -50,4 +50,8 @@ bool isTransectFile(const std::string &spec);
 Transect resolveTransect(const std::string &spec, const GridGeometry &grid, bool geographicGrid,
                          TransectCrs mode = TransectCrs::Auto);
 
+/// The lon/lat box of the grid's water columns ("lon 117.3 .. 117.9, lat 31.4 .. 31.7"), for
+/// messages; "" when the grid has no CRS or the box cannot be transformed.
+std::string waterLonLatExtent(const GridGeometry &grid);
+
 }  // namespace lakecast
