@@ -392,7 +392,7 @@ SectionPlot plotSection(const Volume &volume, const std::vector<glm::dvec2> &pol
     probe.layers = o.layers;
     const Section bedOnly = sampleSection(volume, polyline, probe);
     const double maxBed = std::max(double(bedOnly.maxBed()), 1e-3);
-    const double yStep = niceStep(maxBed, 5);
+    const double yStep = niceStep(maxBed, 7);
     const double depthMax = std::ceil(maxBed / yStep - 1e-9) * yStep;
     SectionSampling sampling = probe;
     sampling.rows = a.plot.h;
@@ -557,7 +557,7 @@ SlicePlot plotSlice(const Volume &volume, const SliceSampling &sampling, const T
     // Axes in the grid's CRS: eastings / northings
     const glm::dvec2 clo = lo + o.crsOrigin, chi = hi + o.crsOrigin;
     a.unit = axisUnit(std::max(chi.x - clo.x, chi.y - clo.y));
-    const double step = niceStep(std::max(chi.x - clo.x, chi.y - clo.y) / a.unit, 6) * a.unit;
+    const double step = niceStep(std::max(chi.x - clo.x, chi.y - clo.y) / a.unit, 9) * a.unit;
     a.xLeft = clo.x;
     a.xRight = chi.x;
     a.yTop = chi.y;

@@ -247,3 +247,58 @@ TEST_CASE("the section plot: axes extent, colours where the values fall", "[rend
         {50.0, 500.0}, {1950.0, 500.0}, {1950.0, 100.0}, {1350.0, 100.0}};
     CHECK(plotSection(vol, longer, tf, font, o).axes.unit == 1000.0);
 }
+
+TEST_CASE("z-level sections: layers at fixed depths, blank below the bed", "[render][section]") {
+    // Levels at 1, 3, 5, 7 m; the bed deepens eastwards, H = 2 + i (i = 0..5)
+    const GridGeometry g =
+        test::makeGrid(6, 3, 4, 100.f, 100.f, [](int i, int) { return 2.f + float(i); },
+                       VerticalKind::ZLevel, {1.f, 3.f, 5.f, 7.f});
+    Volume vol(g, 10.f);
+    // value = the level's depth where the level is above the bed (a z-level reader blanks
+    // the levels below it)
+    vol.setValues(test::fillValues(g, [&](int i, int j, int k) {
+        return g.levels[k] <= g.depth[g.columnIndex(i, j)] ? g.levels[k] : nan();
+    }));
+    const std::vector<glm::dvec2> line{{0.0, 150.0}, {600.0, 150.0}};
+    SectionSampling s;
+    s.columns = 6;  // column c at x = 100 c + 50: cell c's centre
+    s.rows = 70;
+    const Section sec = sampleSection(vol, line, s);
+    CHECK(sec.depthMax == Approx(7.0));
+    // interfaces half-way between the levels, where above the bed
+    REQUIRE(sec.interfaceDepth.size() == 3);
+    CHECK(std::isnan(sec.interfaceDepth[0][0]));  // H = 2: the interface at 2 m is not above it
+    CHECK(sec.interfaceDepth[0][1] == Approx(2.0));
+    CHECK(std::isnan(sec.interfaceDepth[1][0]));
+    CHECK(sec.interfaceDepth[1][5] == Approx(4.0));
+    CHECK(sec.interfaceDepth[2][5] == Approx(6.0));
+    CHECK(std::isnan(sec.layerDepth[3][4]));  // 7 m below the bed of 6 m
+    CHECK(sec.layerDepth[3][5] == Approx(7.0));
+    for (int c = 0; c < 6; ++c)
+        for (int r = 0; r < sec.rows; ++r) {
+            const double d = (r + 0.5) / sec.rows * sec.depthMax;
+            CAPTURE(c, r, d);
+            if (d > 2.0 + c) {
+                CHECK(std::isnan(sec.value(r, c)));
+            } else if (d >= 1.0 && d <= std::min(7.0, 2.0 + c)) {
+                // between level centres that both exist the value is the depth itself
+                const double deepest = c >= 5 ? 7.0 : (c >= 3 ? 5.0 : (c >= 1 ? 3.0 : 1.0));
+                if (d <= deepest) CHECK(sec.value(r, c) == Approx(d).margin(1e-4));
+            }
+        }
+}
+
+TEST_CASE("section colours: the TF's colour of the value; log values are mapped back",
+          "[render][section]") {
+    Histogram h = histogramOver(1.0, 100.0);
+    const TransferFunction lin(TfKind::Linear, h, builtinPalette("paper"));
+    CHECK(sectionColour(lin, 50.f, false) == lin.colour(lin.normalise(50.0)));
+    h.scale = ValueScale::Log;
+    const TransferFunction lg(TfKind::Linear, h, builtinPalette("paper"));
+    const glm::dvec3 a = sectionColour(lg, float(std::log(10.0)), true);
+    const glm::dvec3 b = lg.colour(lg.normalise(10.0));
+    CHECK(a.r == Approx(b.r));
+    CHECK(a.g == Approx(b.g));
+    CHECK(a.b == Approx(b.b));
+    CHECK(lg.normalise(10.0) == Approx(0.5));
+}
