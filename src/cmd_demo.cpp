@@ -531,10 +531,15 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
             " of the layer pairs, at the ends of the section around the plume): there the mean "
             "difference is segment " +
             fmt(deTop[0]) + ", linear " + fmt(deTop[1]) + ", frequency " + fmt(deTop[2]) +
-            (freqWinsTop ? " -- (a) paints those layers one colour, (b) nearly one, while (c) "
-                           "gives each its own colour: the paper's claim holds in the range the "
-                           "frequency TF is built for"
-                         : "") +
+            (freqWinsTop
+                 ? std::string(" -- (a) paints those layers ") +
+                       (deTop[0] < 1.0 ? "one colour" : "in few colours") + ", (b) " +
+                       (deTop[1] < 2.3 ? "nearly one (a difference of about 2.3 is just "
+                                         "noticeable)"
+                                       : "in close shades") +
+                       ", while (c) gives each its own colour: the paper's claim holds in the "
+                       "range the frequency TF is built for"
+                 : std::string()) +
             ". Below: the earlier 3-D view of the lake cut open at mid-lake (--clip " +
             c.fig4Scene(0).clip +
             "), where (c) also applies the depth attenuation exp(-k_d d), k_d = ln 4 / H_max = " +

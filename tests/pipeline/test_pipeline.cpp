@@ -288,6 +288,19 @@ TEST_CASE("demo: every file index.html links is written, every written file is l
         if (e.path().filename() != "index.html") written.insert(e.path().filename().string());
     CHECK(linked == written);
     CHECK(written.count("metrics.json") == 1);
+    {
+        // Fig. 4's layer contrast per TF (docs/method.md §8), next to the other metrics
+        std::ifstream mj(out + "/metrics.json");
+        std::stringstream metrics;
+        metrics << mj.rdbuf();
+        const std::string m = metrics.str();
+        std::size_t n = 0;
+        for (auto p = m.find("\"mean_delta_e76_layers\": "); p != std::string::npos;
+             p = m.find("\"mean_delta_e76_layers\": ", p + 1))
+            ++n;
+        CHECK(n == 4);  // its definition and one per TF
+        CHECK(written.count("montage_fig4_clip.png") == 1);
+    }
     CHECK(written.count("fig5_frequency.png") == 1);
     // Captions come from the data: the demo lake's grid and time steps
     CHECK_THAT(text, Catch::Contains("330 x 66 x 5 sigma grid"));
