@@ -81,8 +81,8 @@ void addRenderCommand(CLI::App &app) {
     cmd->add_flag("-q,--quiet", *quiet, "print nothing but errors");
     auto fromImage = std::make_shared<std::string>();
     cmd->add_option("--from-image", *fromImage,
-                    "render again the scene embedded in an image lakecast wrote (PNG or EXR: "
-                    "its lakecast:scene metadata); other flags override it; give -o");
+                    "render again the scene embedded in an image lakecast wrote (PNG, EXR or "
+                    "TIFF: its lakecast:scene metadata); other flags override it; give -o");
     auto section = std::make_shared<SectionRequest>();
     addSectionOptions(*cmd, *section);
     cmd->footer(

@@ -79,7 +79,7 @@ void addSectionOptions(CLI::App &cmd, SectionRequest &r) {
         ->group("Sections and slices");
 }
 
-void runSectionRequest(const SceneConfig &scene, const SectionRequest &r, bool quiet) {
+void runSectionRequest(const SceneConfig &requested, const SectionRequest &r, bool quiet) {
     const int kinds = int(!r.transect.empty()) + int(bool(r.sliceDepth)) + int(bool(r.sliceLayer));
     if (kinds > 1)
         throw Error("--transect, --slice-depth and --slice-layer: give one of them, found " +
@@ -89,15 +89,16 @@ void runSectionRequest(const SceneConfig &scene, const SectionRequest &r, bool q
         parseTransectText(r.transect);  // bad numbers fail before the data is read
     if (r.sliceDepth && !(std::isfinite(*r.sliceDepth) && *r.sliceDepth >= 0.0))
         throw Error("--slice-depth: expected a depth >= 0 in metres, found " + fmt(*r.sliceDepth));
-    if (scene.width < 320 || scene.height < 200)
+    if (requested.width < 320 || requested.height < 200)
         throw Error(
             "render.width / height: a section or slice plot needs at least 320 x 200 "
             "pixels, found " +
-            std::to_string(scene.width) + " x " + std::to_string(scene.height));
-    checkImagePath(scene.output);
+            std::to_string(requested.width) + " x " + std::to_string(requested.height));
+    checkImagePath(requested.output);
 
     const auto t0 = std::chrono::steady_clock::now();
-    ScenePipeline pipeline(scene, quiet ? nullptr : &std::cerr);
+    ScenePipeline pipeline(requested, quiet ? nullptr : &std::cerr);
+    const SceneConfig &scene = pipeline.scene();  // the time step resolved
     const Volume &volume = pipeline.volume();
     const GridGeometry &grid = volume.grid();
     const TransferFunction tf = pipeline.transferFunction(scene);
@@ -131,10 +132,12 @@ void runSectionRequest(const SceneConfig &scene, const SectionRequest &r, bool q
             std::string verts;
             for (std::size_t i = 0; i < t.given.size() && i < 6; ++i)
                 verts += (i ? "; " : "") + fmt(t.given[i].x, 9) + "," + fmt(t.given[i].y, 9);
+            const std::string ll = waterLonLatExtent(grid);
+            const std::string lonLat = ll.empty() ? std::string() : " (" + ll + ")";
             throw Error("--transect '" + r.transect +
                         "': the transect does not cross the water "
                         "(vertices read " +
-                        t.how + ": " + verts + "); " + waterExtentText(grid));
+                        t.how + ": " + verts + "); " + waterExtentText(grid) + lonLat);
         }
         const SectionPlot plot = plotSection(volume, t.local, tf, font, o);
         image = plot.image;

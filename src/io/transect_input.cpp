@@ -291,4 +291,37 @@ Transect resolveTransect(const std::string &spec, const GridGeometry &grid, bool
     return t;
 }
 
+std::string waterLonLatExtent(const GridGeometry &grid) {
+    registerGdalOnce();
+    GdalQuiet quiet;
+    if (grid.crsWkt.empty()) return "";
+    std::unique_ptr<OGRSpatialReference> dst;
+    try {
+        dst = gridSrs(grid, "grid");
+    } catch (const Error &) {
+        return "";
+    }
+    OGRSpatialReference wgs84;
+    wgs84.importFromEPSG(4326);
+    wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    std::unique_ptr<OGRCoordinateTransformation, TransformDeleter> ct(
+        OGRCreateCoordinateTransformation(dst.get(), &wgs84));
+    if (!ct) return "";
+    double lon0 = 1e300, lon1 = -1e300, lat0 = 1e300, lat1 = -1e300;
+    for (int j = 0; j < grid.ny; ++j)
+        for (int i = 0; i < grid.nx; ++i) {
+            const float h = grid.depth[grid.columnIndex(i, j)];
+            if (!(std::isfinite(h) && h > 0.f)) continue;
+            double x = grid.originX + grid.x0 + i * double(grid.dx);
+            double y = grid.originY + grid.y0 + j * double(grid.dy);
+            if (!ct->Transform(1, &x, &y) || !std::isfinite(x) || !std::isfinite(y)) continue;
+            lon0 = std::min(lon0, x), lon1 = std::max(lon1, x);
+            lat0 = std::min(lat0, y), lat1 = std::max(lat1, y);
+        }
+    if (lon0 > lon1) return "";
+    char b[160];
+    std::snprintf(b, sizeof b, "lon %.4f .. %.4f, lat %.4f .. %.4f", lon0, lon1, lat0, lat1);
+    return b;
+}
+
 }  // namespace lakecast
