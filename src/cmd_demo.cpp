@@ -15,7 +15,13 @@
 //   fig4_{tf}.png             perspective view of the lake cut open at mid-lake (the cut face
 //                             shows the layers); segment / linear map the value linearly to
 //                             opacity, the frequency TF adds the depth term exp(-k_d d) (Fig. 4)
-//   fig5_{tf}.png             every time step (Fig. 5)
+//   fig5_{tf}.png             every time step, each panel labelled by its date, one colour
+//                             bar for all (TF scope series: one scale) (Fig. 5)
+//   demo.mp4                  the Fig. 5 steps linearly interpolated in time (frequency TF,
+//                             oblique view, half a second per step at 24 fps, H.264 through
+//                             src/movie); without ffmpeg on PATH a note, and no video
+// The folder is staged (StagedFolder): it appears, or an existing one changes, only once
+// every file is complete.
 //   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency side by side
 //   metrics.json              colour-discrimination metrics of the three TFs
 #include <stdlib.h>

@@ -79,9 +79,8 @@ set_tests_properties(debian_package PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:
 # TSan build then compiles only the render and geometry libraries. Not built by default
 # and not registered with ctest (lakecast_tests holds the same tests).
 add_executable(lakecast_thread_tests EXCLUDE_FROM_ALL
-    reliability/test_render_threads.cpp
-    render/test_render_frame.cpp)
+    reliability/test_render_threads.cpp)
 target_link_libraries(lakecast_thread_tests PRIVATE lakecast_render lakecast_geometry
-    Catch2::Catch2WithMain OpenImageIO::OpenImageIO lakecast_warnings)
+    Catch2::Catch2WithMain OpenImageIO::OpenImageIO TBB::tbb lakecast_warnings)
 target_compile_definitions(lakecast_thread_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

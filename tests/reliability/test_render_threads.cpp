@@ -15,6 +15,18 @@
 
 using namespace lakecast;
 
+#if defined(__SANITIZE_THREAD__)
+#include <oneapi/tbb/global_control.h>
+namespace {
+// Under ThreadSanitizer (scripts/tsan-tests.sh) TBB runs without worker threads: libtbb is
+// not instrumented, so the hand-off of a parallel_for body to a worker (ordered by an
+// atomic inside libtbb) is invisible to TSan and every captured variable would be reported
+// as a race. The threads under test are then exactly the std::threads below (created and
+// joined through intercepted pthread calls), each running renderFrame on shared data.
+const tbb::global_control kNoWorkers(tbb::global_control::max_allowed_parallelism, 1);
+}  // namespace
+#endif
+
 TEST_CASE("renderFrame from two threads at once equals sequential calls", "[render][threads]") {
     const GridGeometry grid = test::islandLake(40, 28, 5, 40.f, 5.f);
     Volume volume(grid, 40.f);
