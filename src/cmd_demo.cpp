@@ -17,10 +17,16 @@
 //                             TF, so the layers' colours can be compared (Fig. 4)
 //   montage_fig4_clip.png     the 3-D view of the lake cut open at mid-lake, per TF (the earlier
 //                             Fig. 4; segment / linear without, frequency with exp(-k_d d))
-//   fig5_{tf}.png             every time step (Fig. 5)
+//   fig5_{tf}.png             every time step, each panel labelled by its date, one colour
+//                             bar for all (TF scope series: one scale) (Fig. 5)
+//   demo.mp4                  the Fig. 5 steps linearly interpolated in time (frequency TF,
+//                             oblique view, half a second per step at 24 fps, H.264 through
+//                             src/movie); without ffmpeg on PATH a note, and no video
 //   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency together
 //   metrics.json              colour-discrimination metrics of the three TFs (with the mean
 //                             Delta-E between adjacent layers of the Fig. 4 section)
+// The folder is staged (StagedFolder): it appears, or an existing one changes, only once
+// every file is complete.
 #include <stdlib.h>
 #include <unistd.h>
 
