@@ -73,9 +73,14 @@ bool encode(const std::string &path, int width, int height, int sampleType, cons
         *error = "cannot name the temporary TIFF file";
         return false;
     }
+    errno = 0;
     const bool ok = writer->open(tmp, spec) && writer->write_image(OIIO::TypeDesc::FLOAT, pixels) &&
                     writer->close();
-    if (!ok) *error = "cannot encode image: " + writer->geterror();
+    if (!ok) {
+        const int err = errno;
+        *error = "cannot encode image: " + writer->geterror();
+        if (err != 0) *error += std::string(" (") + std::strerror(err) + ")";
+    }
     if (ok) {
         std::ifstream in(tmp, std::ios::binary);
         out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

@@ -297,6 +297,9 @@ std::vector<unsigned char> encodeImage(const std::string &path, const Framebuffe
 
     std::vector<unsigned char> bytes;
     std::string error;
+    // TIFF is encoded through a temporary file: a file-size limit must fail that write
+    // (EFBIG, reported), not kill the process with SIGXFSZ
+    if (tiffOut) installOutputSignalHandlers();
     if (!codec().encode(path, fb.width, fb.height, exr ? 2 : (png ? 0 : 1), pixels.data(), metadata,
                         exr ? "Linear" : "sRGB", &bytes, &error))
         throw Error(path + ": " + error);
