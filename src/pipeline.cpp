@@ -42,6 +42,7 @@ struct ScenePipeline::Impl {
     // from concurrent const calls.
     mutable std::once_flag shellSceneAllOnce;
     mutable std::once_flag shaOnce;
+    std::string shorelineUsed;  // the shoreline file the shell was built from ("" = grid mask)
     mutable std::string dataSha;
     mutable std::uint64_t dataSize = 0;
     mutable std::unique_ptr<ShellScene> shellSceneAll;
@@ -59,6 +60,26 @@ struct ScenePipeline::Impl {
 };
 
 namespace {
+
+/// The shoreline a dataset names in its global attribute lakecast_shoreline (a path
+/// relative to the data file's folder, or absolute); "" if none. A named file that is
+/// missing is warned about and ignored (the grid's water mask is used).
+std::string datasetShoreline(const Dataset &data, const std::string &dataPath) {
+    namespace fs = std::filesystem;
+    for (const auto &a : data.globalAttributes()) {
+        if (a.name != "lakecast_shoreline" || a.value.empty()) continue;
+        fs::path p(a.value);
+        if (p.is_relative()) p = fs::path(dataPath).parent_path() / p;
+        std::error_code ec;
+        if (fs::is_regular_file(p, ec)) return p.lexically_normal().string();
+        std::fprintf(stderr,
+                     "lakecast: warning: %s: its lakecast_shoreline attribute names %s, which is "
+                     "not there; the grid's water mask outlines the lake\n",
+                     dataPath.c_str(), p.string().c_str());
+        return "";
+    }
+    return "";
+}
 
 std::string resolvedDataPath(const SceneConfig &scene) {
     return scene.dataPath.empty() ? demoDatasetPath() : scene.dataPath;
@@ -124,6 +145,15 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
     shellOptions.shorelinePath = scene.shorelinePath;
     if (shellOptions.shorelinePath.empty() && scene.dataPath.empty())
         shellOptions.shorelinePath = demoShorelinePath();
+    if (shellOptions.shorelinePath.empty()) {
+        // The dataset may name its shoreline (global attribute lakecast_shoreline, a path
+        // relative to the file), so it renders the same however it is given
+        shellOptions.shorelinePath = datasetShoreline(m.data, m.dataPath);
+        if (!shellOptions.shorelinePath.empty() && log)
+            *log << "shoreline " << shellOptions.shorelinePath
+                 << " (named by the file's lakecast_shoreline attribute)\n";
+    }
+    m.shorelineUsed = shellOptions.shorelinePath;
     shellOptions.feature = scene.feature;
     shellOptions.bathymetryPath = scene.bathymetryPath;
     shellOptions.conventions = makeBathymetryConventions(scene.bathymetrySign, scene.landValue,
@@ -417,9 +447,7 @@ SceneConfig ScenePipeline::resolvedScene(const SceneConfig &scene) const {
         return p.empty() ? p : fs::absolute(fs::path(p)).lexically_normal().string();
     };
     SceneConfig r = scene;
-    r.shorelinePath =
-        absolute(scene.shorelinePath.empty() && scene.dataPath.empty() ? demoShorelinePath()
-                                                                       : scene.shorelinePath);
+    r.shorelinePath = absolute(m.shorelineUsed);
     r.dataPath = absolute(m.dataPath);
     r.variable = m.data.variable().name;
     r.bathymetryPath = absolute(scene.bathymetryPath);

@@ -532,6 +532,8 @@ SynthReport writeDemoData(const SynthOptions &o) {
                "smooth noise and a plume entering at the west shore, spreading east, richer at the "
                "surface. See data/README.md.");
         w.text(G, "license", "outline CC0 1.0 (Natural Earth); synthetic fields CC0 1.0");
+        // The shoreline written beside the file (lakecast reads it for this file)
+        w.text(G, "lakecast_shoreline", "chaohu_shoreline.geojson");
         w.check(nc_put_att_ulonglong(w.id, G, "lakecast_seed", NC_UINT64, 1,
                                      reinterpret_cast<const unsigned long long *>(&o.seed)),
                 "seed");

@@ -107,3 +107,24 @@ TEST_CASE("render --from-image renders the embedded scene again, pixel for pixel
                                metadataValue(c, "lakecast:data_sha256")) != std::string::npos);
     }
 }
+
+TEST_CASE("the dataset names its shoreline: the demo file renders the same however it is given",
+          "[pipeline][cli][reproducible]") {
+    TempDir dir("named_shoreline");
+    const std::string bare = dir.file("bare.png"), named = dir.file("named.png");
+    REQUIRE(runLakecast("render --size 320x180 -q -o " + bare).status == 0);
+    const auto r = runLakecast("render " + kDemo + " --size 320x180 -o " + named);
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("named by the file's lakecast_shoreline attribute") != std::string::npos);
+    CHECK(readImage8(bare).pixels == readImage8(named).pixels);
+
+    // A copy without its shoreline beside it: warned about, the grid's water mask is used
+    const std::string lone = dir.file("lone.nc");
+    fs::copy_file(kDemo, lone);
+    const auto w = runLakecast("render " + lone + " --size 320x180 -o " + dir.file("lone.png"));
+    INFO(w.out);
+    CHECK(w.status == 0);
+    CHECK(w.out.find("its lakecast_shoreline attribute names") != std::string::npos);
+    CHECK(w.out.find("the grid's water mask outlines the lake") != std::string::npos);
+}
