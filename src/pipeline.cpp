@@ -123,9 +123,13 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
         *log << "data      " << m.dataPath << ": " << m.data.variable().name << " on " << grid.nx
              << " x " << grid.ny << " x " << grid.nk << ", " << m.data.timeCount()
              << " time steps\n";
-    // Sigma layers without a depth: no geometry to draw (not a nominal 1 m "certified" lake)
-    requireWaterDepth(m.data, "--depth VAR (data.depth)",
-                      "--assume-depth METRES (data.assume_depth)");
+    // Sigma layers without a depth: no geometry to draw (not a nominal 1 m "certified" lake),
+    // unless a bathymetry raster gives the bed (the volume then takes its depth, see
+    // gridWithShellBed)
+    if (sceneIn.bathymetryPath.empty())
+        requireWaterDepth(m.data, "--depth VAR (data.depth)",
+                          "--bathymetry FILE (a raster gives the bed) or --assume-depth METRES "
+                          "(data.assume_depth)");
     printDatasetWarnings(m.data, std::cerr);  // approximations: always, even when quiet
     m.base = resolveSceneForDataset(sceneIn, m.data, log);  // cheap checks before building
     const SceneConfig &scene = m.base;

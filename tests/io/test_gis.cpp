@@ -248,6 +248,18 @@ TEST_CASE("one lakebed: with a raster the volume's columns take the shell's bed"
     CHECK(worst < 0.6);
     CHECK(g.maxDepth() == Approx(s.bathymetry.maxDepth()).margin(0.3));
     CHECK(g.maxDepth() > 9.5f);  // not the grid's nominal 1 m
+
+    // Through the binary: sigma layers without a depth variable render once the raster
+    // gives the bed (and are refused without it)
+    const std::string png = dir.file("onebed.png");
+    const auto r = test::runLakecast("render " + nc + " --bathymetry " + tif +
+                                     " --land-value 0 --size 160x90 -o " + png);
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("comes from the raster"));
+    const auto refused = test::runLakecast("render " + nc + " --size 160x90 -o " + png + "2.png");
+    CHECK(refused.status == 2);
+    CHECK_THAT(refused.out, Catch::Contains("--bathymetry FILE"));
 }
 
 TEST_CASE("bathymetry conventions: sign, land value, datum offset", "[io][gis]") {
