@@ -568,18 +568,19 @@ TEST_CASE("disk full (file-size limit): an error, the earlier output kept, no te
             {"shell PLY", "shell -o s.ply", 2, {"s.ply", "File too large"}, 8},
             {"shell OBJ", "shell -o s.obj", 2, {"s.obj", "File too large"}, 8},
             {"demo", "demo -o .", 2, {"File too large"}, 8},
-            // 200 blocks = 100 KiB: the histogram, bands and LUTs fit, the Fig. 4 section
-            // montage does not -- the demo fails half-way and must leave no folder or file.
+            // 200 blocks = 100 KiB: the histogram, bands and LUTs fit, the montages do not --
+            // the demo fails half-way and must leave no folder or file. (Which figure is the
+            // first too large depends on the figures' sizes, so it is not named here.)
             {"demo half-way, new folder",
              "demo -q --size 320x180 --spp 1 -o new/sub",
              2,
-             {"demo -o new/sub: montage_fig4.png could not be made, so no output was kept",
+             {"demo -o new/sub: montage_fig", "could not be made, so no output was kept",
               "File too large"},
              200},
             {"demo half-way, existing folder",
              "demo -q --size 320x180 --spp 1 -o .",
              2,
-             {"montage_fig4.png could not be made", "File too large"},
+             {"could not be made, so no output was kept", "File too large"},
              200},
         });
 }
