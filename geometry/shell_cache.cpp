@@ -1,6 +1,7 @@
 // shell_cache.cpp -- SHA-256, the shell cache key, the entry format and the cached build.
 #include "geometry/shell_cache.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -339,6 +340,68 @@ ShellMesh buildLakeShellCached(const Shoreline &shoreline, const Bathymetry &bat
         setResult(ShellCacheResult::StoreFailed);
     }
     return mesh;
+}
+
+// ---------------------------------------------------------------------------------
+// Cached file digests
+
+namespace {
+
+/// What identifies one version of a file: its absolute path and its stat fields.
+bool fileIdentity(const std::string &path, std::string &identity, std::uint64_t &size) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
+    std::error_code ec;
+    const fs::path abs = fs::absolute(path, ec);
+    std::ostringstream os;
+    os << "lakecast file digest v1\n"
+       << (ec ? path : abs.lexically_normal().string()) << '\n'
+       << st.st_dev << ' ' << st.st_ino << ' ' << st.st_size << ' ' << st.st_mtim.tv_sec << '.'
+       << st.st_mtim.tv_nsec << ' ' << st.st_ctim.tv_sec << '.' << st.st_ctim.tv_nsec;
+    identity = os.str();
+    size = std::uint64_t(st.st_size);
+    return true;
+}
+
+bool isHexDigest(const std::string &s) {
+    return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) {
+               return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+           });
+}
+
+}  // namespace
+
+std::string sha256FileCached(const std::string &path, std::uint64_t *size,
+                             const std::string &dirArg) {
+    const std::string dir = dirArg.empty() ? shellCacheDir() : dirArg;
+    std::string identity;
+    std::uint64_t bytes = 0;
+    if (dir.empty() || !fileIdentity(path, identity, bytes)) return sha256File(path, size);
+    const fs::path entry = fs::path(dir) / ("digest-" + sha256Hex(identity) + ".txt");
+    std::string stored;
+    if (readWhole(entry, stored)) {
+        const std::string hex = stored.substr(0, stored.find('\n'));
+        if (isHexDigest(hex)) {
+            if (size) *size = bytes;
+            return hex;
+        }
+    }
+    std::uint64_t hashed = 0;
+    const std::string hex = sha256File(path, &hashed);
+    if (size) *size = hashed;
+    // Store only when the file did not change while it was read.
+    std::string after;
+    std::uint64_t afterSize = 0;
+    if (fileIdentity(path, after, afterSize) && after == identity && afterSize == hashed) {
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        try {
+            writeFileAtomically(entry.string(), hex + "\n" + identity + "\n");
+        } catch (const std::exception &) {
+            // A cache that cannot be written is not an error: the digest is still right.
+        }
+    }
+    return hex;
 }
 
 }  // namespace lakecast

@@ -54,4 +54,12 @@ ShellMesh buildLakeShellCached(const Shoreline &shoreline, const Bathymetry &bat
                                const ShellOptions &options, ShellReport *report,
                                ShellCacheResult *result = nullptr, const std::string &dir = "");
 
+/// sha256File(path, size) through the cache in `dir` ("" = shellCacheDir()): the digest of a
+/// file whose path, size, inode, modification and status-change times are those of a
+/// stored entry is read from that entry ("digest-KEY.txt") instead of hashing the whole
+/// file again (a model run can be many GB). Any change of the file (a write, a touch, a
+/// replacement) changes the key, so the file is hashed anew. Cache off: plain sha256File.
+std::string sha256FileCached(const std::string &path, std::uint64_t *size = nullptr,
+                             const std::string &dir = "");
+
 }  // namespace lakecast

@@ -8,6 +8,7 @@
 
 #include "geometry/error.h"
 #include "geometry/sha256.h"
+#include "geometry/shell_cache.h"
 #include "render/image_io.h"
 #include "src/commands.h"
 #include "src/pipeline.h"
@@ -43,7 +44,7 @@ SceneConfig sceneFromImage(const std::string &image, const SceneFlags &flags) {
         if (!fs::is_regular_file(scene.dataPath))
             throw UsageError("--from-image " + image + ": the data file it was made from, " +
                              scene.dataPath + ", is not there");
-        const std::string now = sha256File(scene.dataPath);
+        const std::string now = sha256FileCached(scene.dataPath);
         if (now != sha)
             throw UsageError("--from-image " + image + ": " + scene.dataPath +
                              " is not the file the image was made from (SHA-256 expected " + sha +

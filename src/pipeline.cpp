@@ -12,6 +12,7 @@
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
 #include "geometry/sha256.h"
+#include "geometry/shell_cache.h"
 #include "geometry/shell_scene.h"
 #include "render/overlay_layout.h"
 #include "render/palette.h"
@@ -439,7 +440,7 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
 
 const std::string &ScenePipeline::dataSha256(std::uint64_t *size) const {
     const Impl &m = *m_impl;
-    std::call_once(m.shaOnce, [&m] { m.dataSha = sha256File(m.dataPath, &m.dataSize); });
+    std::call_once(m.shaOnce, [&m] { m.dataSha = sha256FileCached(m.dataPath, &m.dataSize); });
     if (size) *size = m.dataSize;
     return m.dataSha;
 }

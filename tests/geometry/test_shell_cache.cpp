@@ -1,12 +1,15 @@
 // test_shell_cache.cpp -- SHA-256 vectors, the cache key, entry round trip, and that a
 // damaged entry is detected, never used, and rebuilt.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
+#include "geometry/error.h"
 #include "geometry/shell_cache.h"
 #include "tests/geometry/shell_fixtures.h"
 
@@ -179,5 +182,61 @@ TEST_CASE("shell cache: key, round trip, hit, and damaged entries rebuilt", "[ge
         else
             unsetenv("LAKECAST_CACHE_DIR");
     }
+    fs::remove_all(dir);
+}
+
+TEST_CASE("cached file digest: equals the full hash; read from the entry until the file changes",
+          "[geometry]") {
+    const fs::path dir = fs::temp_directory_path() / "lakecast_test_digest_cache";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path file = dir / "data.bin";
+    {
+        std::ofstream out(file, std::ios::binary);
+        out << std::string(300000, 'q') << "tail";
+    }
+    const fs::path cache = dir / "cache";
+    std::uint64_t size = 0, fullSize = 0;
+    const std::string full = sha256File(file.string(), &fullSize);
+    CHECK(sha256FileCached(file.string(), &size, cache.string()) == full);
+    CHECK(size == fullSize);
+
+    std::vector<fs::path> entries;
+    for (const auto &e : fs::directory_iterator(cache))
+        if (e.path().filename().string().rfind("digest-", 0) == 0) entries.push_back(e.path());
+    REQUIRE(entries.size() == 1);
+
+    // The second call reads the entry, not the file: a planted digest comes back.
+    const std::string planted(64, 'a');
+    {
+        std::ofstream out(entries[0], std::ios::binary | std::ios::trunc);
+        out << planted << "\n";
+    }
+    CHECK(sha256FileCached(file.string(), &size, cache.string()) == planted);
+
+    // A damaged entry is not used.
+    {
+        std::ofstream out(entries[0], std::ios::binary | std::ios::trunc);
+        out << "not a digest\n";
+    }
+    CHECK(sha256FileCached(file.string(), &size, cache.string()) == full);
+
+    // Any change of the file (here: a new modification time and a new byte) changes the key.
+    {
+        std::ofstream out(entries[0], std::ios::binary | std::ios::trunc);
+        out << planted << "\n";
+    }
+    {
+        std::ofstream out(file, std::ios::binary | std::ios::app);
+        out << "!";
+    }
+    fs::last_write_time(file, fs::last_write_time(file) + std::chrono::seconds(5));
+    const std::string changed = sha256File(file.string());
+    CHECK(changed != full);
+    CHECK(sha256FileCached(file.string(), &size, cache.string()) == changed);
+    CHECK(size == fullSize + 1);
+
+    // A missing file is the error sha256File gives.
+    CHECK_THROWS_AS(sha256FileCached((dir / "absent.nc").string(), &size, cache.string()), Error);
     fs::remove_all(dir);
 }
