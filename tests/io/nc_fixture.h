@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lakecast::test {
@@ -58,6 +59,37 @@ struct NcOut {
     }
     void att(int var, const char *name, nc_type type, std::vector<double> values) {
         ncCheck(nc_put_att_double(id, var, name, type, values.size(), values.data()));
+    }
+    /// The time coordinate variable on `dim` with CF `units`.
+    int timeVar(int dim, const std::string &units) {
+        const int v = var("time", NC_DOUBLE, {dim});
+        text(v, "units", units);
+        return v;
+    }
+    /// A CF sigma layer coordinate (`positive = up`) named `name` on `dim`.
+    int sigmaVar(const char *name, int dim) {
+        const int v = var(name, NC_DOUBLE, {dim});
+        text(v, "standard_name", "ocean_sigma_coordinate");
+        text(v, "positive", "up");
+        return v;
+    }
+    /// A z-level coordinate in metres, positive down, named `name` on `dim`.
+    int depthLevelsVar(const char *name, int dim) {
+        const int v = var(name, NC_DOUBLE, {dim});
+        text(v, "standard_name", "depth");
+        text(v, "positive", "down");
+        text(v, "units", "m");
+        return v;
+    }
+    /// Projected x / y coordinate variables in metres on `dx` / `dy`; returns {y, x}.
+    std::pair<int, int> projectedXY(int dy, int dx) {
+        const int vy = var("y", NC_DOUBLE, {dy});
+        text(vy, "standard_name", "projection_y_coordinate");
+        text(vy, "units", "m");
+        const int vx = var("x", NC_DOUBLE, {dx});
+        text(vx, "standard_name", "projection_x_coordinate");
+        text(vx, "units", "m");
+        return {vy, vx};
     }
     void endDef() { ncCheck(nc_enddef(id)); }
     void put(int var, const std::vector<double> &values) {

@@ -55,18 +55,10 @@ void writeLake(const std::string &path) {
     NcOut f(path);
     const int dt = f.dim("time", kT), dk = f.dim("sigma", kK), dy = f.dim("y", kY),
               dx = f.dim("x", kX);
-    const int vt = f.var("time", NC_DOUBLE, {dt});
-    f.text(vt, "units", "days since 2021-06-01 00:00:00");
+    const int vt = f.timeVar(dt, "days since 2021-06-01 00:00:00");
     f.text(vt, "calendar", "standard");
-    const int vk = f.var("sigma", NC_DOUBLE, {dk});
-    f.text(vk, "standard_name", "ocean_sigma_coordinate");
-    f.text(vk, "positive", "up");
-    const int vy = f.var("y", NC_DOUBLE, {dy});
-    f.text(vy, "standard_name", "projection_y_coordinate");
-    f.text(vy, "units", "m");
-    const int vx = f.var("x", NC_DOUBLE, {dx});
-    f.text(vx, "standard_name", "projection_x_coordinate");
-    f.text(vx, "units", "m");
+    const int vk = f.sigmaVar("sigma", dk);
+    const auto [vy, vx] = f.projectedXY(dy, dx);
     const int vcrs = f.var("crs", NC_INT, {});
     f.text(vcrs, "grid_mapping_name", "transverse_mercator");
     f.text(vcrs, "epsg_code", "EPSG:32650");

@@ -85,22 +85,9 @@ void writeGrid(const std::string &path, const GridSpec &g) {
     const char *layer = g.zLevels ? "z" : "sigma";
     const int dt = f.dim("time", std::size_t(g.nt)), dk = f.dim(layer, std::size_t(g.nk));
     const int dy = f.dim("y", std::size_t(g.ny)), dx = f.dim("x", std::size_t(g.nx));
-    const int vt = f.var("time", NC_DOUBLE, {dt});
-    f.text(vt, "units", g.timeUnits);
-    const int vk = f.var(layer, NC_DOUBLE, {dk});
-    if (g.zLevels) {
-        f.text(vk, "units", "m");
-        f.text(vk, "positive", "down");
-    } else {
-        f.text(vk, "standard_name", "ocean_sigma_coordinate");
-        f.text(vk, "positive", "up");
-    }
-    const int vy = f.var("y", NC_DOUBLE, {dy});
-    f.text(vy, "standard_name", "projection_y_coordinate");
-    f.text(vy, "units", "m");
-    const int vx = f.var("x", NC_DOUBLE, {dx});
-    f.text(vx, "standard_name", "projection_x_coordinate");
-    f.text(vx, "units", "m");
+    const int vt = f.timeVar(dt, g.timeUnits);
+    const int vk = g.zLevels ? f.depthLevelsVar(layer, dk) : f.sigmaVar(layer, dk);
+    const auto [vy, vx] = f.projectedXY(dy, dx);
     int vh = -1;
     if (g.depth) {
         vh = f.var("h", NC_FLOAT, {dy, dx});
