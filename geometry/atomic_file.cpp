@@ -25,30 +25,35 @@ namespace {
 // --- registry of live temporaries, read by the signal handler -------------------------
 // Fixed storage so the handler touches no heap and calls only unlink() (async-signal-safe).
 constexpr int kSlots = 128;
-constexpr int kFree = 0, kBusy = 1, kLive = 2;
+constexpr int kFree = 0, kBusy = 1, kLive = 2, kLiveFolder = 3;
 std::atomic<int> g_state[kSlots];
 char g_paths[kSlots][PATH_MAX];
 
-int registerTemp(const std::string &tmp) {
+int registerPath(const std::string &tmp, int kind) {
     if (tmp.size() >= PATH_MAX) return -1;
     for (int i = 0; i < kSlots; ++i) {
         int expected = kFree;
         if (g_state[i].compare_exchange_strong(expected, kBusy)) {
             std::memcpy(g_paths[i], tmp.c_str(), tmp.size() + 1);
-            g_state[i].store(kLive);
+            g_state[i].store(kind);
             return i;
         }
     }
     return -1;  // more than kSlots temporaries at once: still written, just not signal-cleaned
 }
 
+int registerTemp(const std::string &tmp) { return registerPath(tmp, kLive); }
+
 void unregisterTemp(int slot) {
     if (slot >= 0) g_state[slot].store(kFree);
 }
 
 extern "C" void removeTempsAndReraise(int sig) {
+    // Files first, then the (now empty) staging folders, the last registered first.
     for (int i = 0; i < kSlots; ++i)
         if (g_state[i].load() == kLive) ::unlink(g_paths[i]);
+    for (int i = kSlots - 1; i >= 0; --i)
+        if (g_state[i].load() == kLiveFolder) ::rmdir(g_paths[i]);
     ::signal(sig, SIG_DFL);
     ::raise(sig);
 }
@@ -297,6 +302,23 @@ void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>
         files.back()->finish();
     }
     for (auto &f : files) f->rename();
+}
+
+SignalCleanup::~SignalCleanup() { release(); }
+
+void SignalCleanup::addFile(const std::string &path) {
+    installOutputSignalHandlers();
+    m_slots.push_back(registerPath(path, kLive));
+}
+
+void SignalCleanup::addFolder(const std::string &path) {
+    installOutputSignalHandlers();
+    m_slots.push_back(registerPath(path, kLiveFolder));
+}
+
+void SignalCleanup::release() noexcept {
+    for (int slot : m_slots) unregisterTemp(slot);
+    m_slots.clear();
 }
 
 }  // namespace lakecast

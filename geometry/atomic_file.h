@@ -83,6 +83,25 @@ void writeFileAtomically(const std::string &path, const std::function<void(std::
 /// the targets is touched (so a failing --csv does not replace the earlier -o image).
 void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>> &pathAndBytes);
 
+/// Paths removed by the SIGINT/SIGTERM/SIGHUP handler of AtomicFile if the process is
+/// killed while this object lives: the files (unlink), then the folders (rmdir, so a
+/// folder goes only once the files in it are gone; the last added first). For a staging
+/// folder whose files are complete but not yet moved into place (the demo's output).
+/// release() (or the destructor) takes the paths off the list; nothing is removed then.
+class SignalCleanup {
+  public:
+    SignalCleanup() = default;
+    ~SignalCleanup();
+    SignalCleanup(const SignalCleanup &) = delete;
+    SignalCleanup &operator=(const SignalCleanup &) = delete;
+    void addFile(const std::string &path);
+    void addFolder(const std::string &path);
+    void release() noexcept;
+
+  private:
+    std::vector<int> m_slots;
+};
+
 /// Installs the signal handling described at AtomicFile for every signal whose
 /// disposition is the default (AtomicFile calls it each time; other handlers are left alone).
 void installOutputSignalHandlers();

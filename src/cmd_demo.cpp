@@ -44,6 +44,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "geometry/atomic_file.h"
@@ -806,6 +807,7 @@ class StagedFolder {
             throw Error("-o " + target + ": cannot create the output folder in '" + base.string() +
                         "': " + std::strerror(errno));
         m_stage = buf.data();
+        m_cleanup.addFolder(m_stage);  // Ctrl-C / kill: the staging folder goes too
     }
     ~StagedFolder() {
         if (m_committed) return;
@@ -816,8 +818,10 @@ class StagedFolder {
     StagedFolder &operator=(const StagedFolder &) = delete;
 
     /// Where a file is written now.
-    std::string stagePath(const std::string &name) const {
-        return (std::filesystem::path(m_stage) / name).string();
+    std::string stagePath(const std::string &name) {
+        const std::string p = (std::filesystem::path(m_stage) / name).string();
+        if (m_registered.insert(name).second) m_cleanup.addFile(p);
+        return p;
     }
     /// Where it ends up.
     std::string finalPath(const std::string &name) const {
@@ -846,11 +850,14 @@ class StagedFolder {
             fs::remove(m_stage, ec);
         }
         m_committed = true;
+        m_cleanup.release();
     }
 
   private:
     std::string m_target, m_stage;
     bool m_exists = false, m_committed = false;
+    std::set<std::string> m_registered;
+    SignalCleanup m_cleanup;  // files before the folder: declared last, released first
 };
 
 void runDemo(const DemoOptions &o) {

@@ -7,10 +7,14 @@
 // GeoJSON, ASCII grids, palettes, scenes) in a fixtures folder outside the run folder.
 // "Disk full" is a file-size limit (ulimit -f) on the child; concurrency is two writers.
 #include <netcdf.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -661,5 +665,67 @@ TEST_CASE("demo: demo.mp4 with ffmpeg, a note and every other file without it",
     std::vector<std::string> names;
     for (const auto &e : fs::directory_iterator(dir)) names.push_back(e.path().filename());
     CHECK(names == std::vector<std::string>{"out"});
+    fs::remove_all(dir);
+}
+
+TEST_CASE("demo: Ctrl-C or kill half-way leaves no staging folder and no output",
+          "[reliability][cli][demo]") {
+    const fs::path dir =
+        fs::temp_directory_path() / ("lakecast_badinput_demosignal_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir / "existing");
+    const std::string earlier = "an earlier demo's metrics";
+    {
+        std::ofstream out(dir / "existing" / "metrics.json", std::ios::binary);
+        out << earlier;
+    }
+    // Both staging forms: a new folder (staged as .new.XXXXXX beside it) and an existing
+    // one (staged inside it as .lakecast-demo.XXXXXX).
+    for (const std::string target : {"new", "existing"}) {
+        for (int sig : {SIGINT, SIGTERM}) {
+            CAPTURE(target, sig);
+            const fs::path stageParent = target == "new" ? dir : dir / target;
+            const std::string cmd = std::string("cd \"") + dir.string() + "\" && exec \"" +
+                                    LAKECAST_BINARY_PATH + "\" demo -q --size 320x180 --spp 1 -o " +
+                                    target + " >/dev/null 2>&1";
+            const pid_t pid = fork();
+            REQUIRE(pid >= 0);
+            if (pid == 0) {
+                for (int s : {SIGINT, SIGTERM}) ::signal(s, SIG_DFL);
+                execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char *>(nullptr));
+                _exit(127);
+            }
+            // Wait until the staging folder holds a finished figure, then signal.
+            auto stagedFiles = [&] {
+                int n = 0;
+                std::error_code ec;
+                for (const auto &e : fs::directory_iterator(stageParent, ec)) {
+                    const std::string name = e.path().filename().string();
+                    if (e.is_directory() && name.size() > 1 && name[0] == '.')
+                        for (const auto &f : fs::directory_iterator(e.path(), ec))
+                            if (f.path().filename().string()[0] != '.') ++n;
+                }
+                return n;
+            };
+            const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+            while (stagedFiles() < 2 && std::chrono::steady_clock::now() < deadline)
+                std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            ::kill(pid, sig);
+            int status = 0;
+            ::waitpid(pid, &status, 0);
+            // The demo was stopped half-way (it had not finished when the signal came).
+            REQUIRE(WIFSIGNALED(status));
+            CHECK(WTERMSIG(status) == sig);
+            std::vector<std::string> names;
+            for (const auto &e : fs::directory_iterator(dir)) names.push_back(e.path().filename());
+            std::sort(names.begin(), names.end());
+            CHECK(names == std::vector<std::string>{"existing"});
+            std::vector<std::string> inside;
+            for (const auto &e : fs::directory_iterator(dir / "existing"))
+                inside.push_back(e.path().filename());
+            CHECK(inside == std::vector<std::string>{"metrics.json"});
+            CHECK(slurp(dir / "existing" / "metrics.json") == earlier);
+        }
+    }
     fs::remove_all(dir);
 }
