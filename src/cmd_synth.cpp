@@ -28,7 +28,31 @@ void addSynthCommand(CLI::App &app) {
                     "N: an N x N finer horizontal grid (N^2 times the columns; benchmarks)")
         ->check(CLI::Range(1, 16))
         ->capture_default_str();
-    cmd->callback([opts, refine] {
+    auto si3d = std::make_shared<Si3dLakeOptions>();
+    cmd->add_option("--si3d", si3d->si3dPath,
+                    "instead of the demo: a Si3D ASCII bathymetry (dm, -99 = land) becomes a "
+                    "lake -- OUT/si3d_lake.nc with its depth, mask and a synthetic temperature");
+    cmd->add_option("--georef", si3d->georef,
+                    "with --si3d: [CRS,]XMIN,YMIN,CELL, the grid's south-west corner and cell "
+                    "size (e.g. EPSG:32610,745750,4314940,100); without it local metres, no CRS");
+    cmd->add_option("--margin", si3d->margin,
+                    "with --si3d: land cells added on every side, so that a shoreline file "
+                    "reaching a little past the Si3D grid still fits")
+        ->capture_default_str();
+    cmd->callback([opts, refine, si3d] {
+        if (!si3d->si3dPath.empty()) {
+            si3d->outDir = opts->outDir.empty() ? "." : opts->outDir;
+            const Si3dLakeReport r = writeSi3dLake(*si3d);
+            std::printf("wrote     %s\n", r.datasetPath.c_str());
+            std::printf(
+                "grid      %d x %d cells of %.1f m, %d z-levels, %d steps, CRS %s\n", r.nx, r.ny,
+                r.cell, r.nk, si3d->nt,
+                r.crsName.empty() ? "none (local metres; give --georef)" : r.crsName.c_str());
+            std::printf("water     %zu columns, depth up to %.2f m\n", r.waterColumns, r.maxDepth);
+            std::printf("temp      %.3f .. %.3f degC (synthetic)\n", r.minValue, r.maxValue);
+            return;
+        }
+        if (!si3d->georef.empty()) throw Error("synth: --georef is for --si3d FILE");
         opts->nx *= *refine;
         opts->ny *= *refine;
         const auto t0 = std::chrono::steady_clock::now();

@@ -136,7 +136,9 @@ struct Dataset::Impl {
     TimeCoord time;
     std::vector<unsigned char> water;  // per column, grid order
     bool blankBelowBed = false;
-    SlabIndex stepIndex;                     // grid (i, j, k) -> offset in one step's slab
+    SCoordinate scoord;           // ROMS: each column resampled per step (vtransform != 0)
+    const NcVar *zeta = nullptr;  // its free surface on the field's columns, if any
+    SlabIndex stepIndex;          // grid (i, j, k) -> offset in one step's slab
     std::vector<std::size_t> start, count;   // one step's hyperslab (start[time] = t)
     std::size_t timeAxis = std::size_t(-1);  // index of the time dim in the field's dims
     std::size_t slabValues = 0;
@@ -286,6 +288,24 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     l.flippedK = vc.flipK;
     l.verticalDescription = vc.description;
     m.blankBelowBed = vc.blankBelowBed;
+    m.scoord = vc.scoord;
+    if (m.scoord.vtransform != 0 && !m.scoord.zetaVariable.empty()) {
+        const NcVar *z = f.find(m.scoord.zetaVariable);
+        // (time, y, x) or (y, x): on the field's columns, one value per step or fixed.
+        int onCols = 0;
+        bool fits = true;
+        for (std::size_t d = 0; d < z->dims.size(); ++d) {
+            if (z->dims[d] == l.yDim || z->dims[d] == l.xDim)
+                ++onCols;
+            else if (z->dims[d] != l.timeDim && z->shape[d] != 1)
+                fits = false;
+        }
+        if (fits && onCols == 2)
+            m.zeta = z;
+        else
+            m.warn({"free surface '" + z->name + "' " + joinDims(z->dims) +
+                    " is not on the field's columns: zeta taken as 0"});
+    }
     m.inform(vc.info);
     m.warn(vc.notes);
     if (l.depthVariable.empty()) {
@@ -380,6 +400,24 @@ void Dataset::readStep(int t, std::vector<float> &out) const {
         std::vector<double> raw(m.slabValues);
         m.file->readRaw(m.field(), start, m.count, raw.data(), what);
         fill(raw);
+    }
+    if (m.scoord.vtransform != 0) {
+        // ROMS: each column's layers at their own depths (h, zeta of this step).
+        std::vector<float> zeta;
+        if (m.zeta) {
+            const ColumnFrame frame{m.file.get(), m.layout.yDim,     m.layout.xDim,    g.nx,
+                                    g.ny,         m.layout.flippedX, m.layout.flippedY};
+            zeta = frame.read(*m.zeta, m.layout.timeDim, std::size_t(t));
+        }
+        const std::size_t stride = g.columnCount();
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                const std::size_t col = g.columnIndex(i, j);
+                if (!m.water[col]) continue;
+                const float z = zeta.empty() || !std::isfinite(zeta[col]) ? 0.f : zeta[col];
+                resampleColumn(m.scoord, g.levels, g.depth[col], z, &out[g.voxelIndex(i, j, 0)],
+                               stride);
+            }
     }
 }
 

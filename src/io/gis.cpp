@@ -13,6 +13,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <memory>
@@ -371,6 +372,34 @@ std::vector<float> readSi3d(const std::string &path, int &nx, int &ny) {
 
 }  // namespace
 
+bool isSi3dBathymetry(const std::string &path) { return looksLikeSi3d(path); }
+
+GeorefSpec parseGeorefSpec(const std::string &text) {
+    const Georef g = parseGeoref(text);
+    return {g.crs, g.xmin, g.ymin, g.cell};
+}
+
+Si3dGrid readSi3dGrid(const std::string &path) {
+    if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
+    if (!looksLikeSi3d(path))
+        throw Error(path +
+                    ": expected a Si3D ASCII bathymetry (a title line naming imx and jmx, then a "
+                    "line starting with HV), found something else");
+    Si3dGrid g;
+    g.depth = readSi3d(path, g.nx, g.ny);
+    std::ifstream in(path);
+    std::string title;
+    std::getline(in, title);
+    title = lower(title);
+    const auto dp = title.find("dx");
+    if (dp != std::string::npos) {
+        const auto eq = title.find('=', dp);
+        if (eq != std::string::npos && eq < dp + 4) g.cell = std::atof(title.c_str() + eq + 1);
+    }
+    if (!(g.cell > 0)) g.cell = 0.0;
+    return g;
+}
+
 BathymetrySign parseBathymetrySign(const std::string &text) {
     const std::string t = lower(trimQuotes(text));
     if (t.empty() || t == "auto") return BathymetrySign::Auto;
@@ -705,9 +734,9 @@ void checkRasterOverlap(const Bathymetry &raster, const GridGeometry &grid, cons
     m.precision(0);
     m << path << ": the bathymetry raster covers " << std::setprecision(1) << 100.0 * f
       << " % of the grid's " << water << " water columns; expected at least "
-      << std::setprecision(0) << 100.0 * minFraction << " %. Raster extent x " << rb.x0
-      << " .. " << rb.x1 << ", y " << rb.y0 << " .. " << rb.y1 << " m; grid water columns x "
-      << wb.x0 << " .. " << wb.x1 << ", y " << wb.y0 << " .. " << wb.y1 << " m (lake-local, origin "
+      << std::setprecision(0) << 100.0 * minFraction << " %. Raster extent x " << rb.x0 << " .. "
+      << rb.x1 << ", y " << rb.y0 << " .. " << rb.y1 << " m; grid water columns x " << wb.x0
+      << " .. " << wb.x1 << ", y " << wb.y0 << " .. " << wb.y1 << " m (lake-local, origin "
       << grid.originX << ", " << grid.originY
       << " in the grid's CRS). Is it the right raster, and in the grid's CRS?";
     throw Error(m.str());

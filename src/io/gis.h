@@ -83,6 +83,26 @@ Bathymetry readBathymetry(const std::string &path, const LakeFrame &frame,
                           const BathymetryConventions &conventions = {},
                           std::vector<std::string> *notes = nullptr);
 
+/// A Si3D ASCII bathymetry file (title line with imx/jmx and "dx= 100m", an HV line,
+/// column indices, then rows north first: decimetres, -99 = land).
+struct Si3dGrid {
+    int nx = 0, ny = 0;
+    double cell = 0.0;         // metres, from the title's "dx="; 0 = not stated
+    std::vector<float> depth;  // metres positive down, row 0 = north, NaN = land
+};
+
+/// --georef "[CRS,]XMIN,YMIN,CELL" parsed (crs "" = none given); throws lakecast::Error.
+struct GeorefSpec {
+    std::string crs;
+    double xmin = 0.0, ymin = 0.0, cell = 0.0;
+};
+GeorefSpec parseGeorefSpec(const std::string &text);
+
+/// True if the file starts like a Si3D bathymetry.
+bool isSi3dBathymetry(const std::string &path);
+/// Reads it; throws lakecast::Error naming the file and the line that does not fit.
+Si3dGrid readSi3dGrid(const std::string &path);
+
 struct GridGeometry;
 
 /// The fraction of the grid's water columns (finite depth > 0; every column when the grid

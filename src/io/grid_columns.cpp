@@ -1,6 +1,7 @@
 // grid_columns.cpp -- 2D variables on the field's columns.
 #include "src/io/grid_columns.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "geometry/error.h"
@@ -19,7 +20,10 @@ bool ColumnFrame::onGrid(const NcVar &v) const {
     return n == 2;
 }
 
-std::vector<float> ColumnFrame::read(const NcVar &v) const {
+std::vector<float> ColumnFrame::read(const NcVar &v) const { return read(v, "", 0); }
+
+std::vector<float> ColumnFrame::read(const NcVar &v, const std::string &dim,
+                                     std::size_t index) const {
     int yi = -1, xi = -1;
     for (std::size_t d = 0; d < v.dims.size(); ++d) {
         if (v.dims[d] == yDim) yi = int(d);
@@ -29,6 +33,8 @@ std::vector<float> ColumnFrame::read(const NcVar &v) const {
         throw Error(file->where(v.name) + ": expected dims (" + yDim + ", " + xDim + "), found " +
                     joinDims(v.dims));
     std::vector<std::size_t> start(v.dims.size(), 0), count(v.dims.size(), 1);
+    for (std::size_t d = 0; d < v.dims.size(); ++d)
+        if (!dim.empty() && v.dims[d] == dim) start[d] = std::min(index, v.shape[d] - 1);
     count[yi] = v.shape[yi];
     count[xi] = v.shape[xi];
     const auto raw = file->readUnpacked(v, start, count);

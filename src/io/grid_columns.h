@@ -40,6 +40,8 @@ struct ColumnFrame {
     /// A variable with the (y, x) dims (any others: index 0), in grid order (x fastest,
     /// j northward). Throws lakecast::Error when v lacks them.
     std::vector<float> read(const NcVar &v) const;
+    /// The same with dimension `dim` (e.g. time) at `index` instead of 0.
+    std::vector<float> read(const NcVar &v, const std::string &dim, std::size_t index) const;
     /// A 2D variable on a neighbouring (staggered, e.g. ROMS rho vs u/v) grid: used as is
     /// when of the same shape, averaged over neighbours when one row or column larger.
     /// False (out untouched) when it does not fit; how says what was done.

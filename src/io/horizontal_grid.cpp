@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "geometry/error.h"
@@ -84,6 +85,141 @@ bool degenerate(const std::vector<float> &v) {
     return !(hi > lo);
 }
 
+/// Below this rotation (degrees) a curvilinear grid keeps the north-up local frame.
+constexpr double kMinRotationDeg = 0.5;
+
+/// lon/lat (degrees) of every cell -> x/y in the CRS `wkt` (false if OSR fails).
+bool projectLonLat(const std::vector<float> &lon, const std::vector<float> &lat,
+                   const std::string &wkt, std::vector<double> &x, std::vector<double> &y) {
+    OGRSpatialReferenceH src = OSRNewSpatialReference(nullptr);
+    OGRSpatialReferenceH dst = OSRNewSpatialReference(nullptr);
+    OSRSetAxisMappingStrategy(src, OAMS_TRADITIONAL_GIS_ORDER);
+    OSRSetAxisMappingStrategy(dst, OAMS_TRADITIONAL_GIS_ORDER);
+    char proj[160];
+    std::snprintf(proj, sizeof proj, "+proj=longlat +R=%.1f +no_defs", kEarthRadius);
+    bool ok = OSRImportFromProj4(src, proj) == OGRERR_NONE;
+    if (ok) {
+        if (wkt.size() > 0 && wkt[0] == '+')
+            ok = OSRImportFromProj4(dst, wkt.c_str()) == OGRERR_NONE;
+        else {
+            char *w = const_cast<char *>(wkt.c_str());
+            ok = OSRImportFromWkt(dst, &w) == OGRERR_NONE;
+        }
+    }
+    OGRCoordinateTransformationH ct = ok ? OCTNewCoordinateTransformation(src, dst) : nullptr;
+    ok = ct != nullptr;
+    if (ok) {
+        x.assign(lon.begin(), lon.end());
+        y.assign(lat.begin(), lat.end());
+        std::vector<int> success(x.size(), 0);
+        OCTTransformEx(ct, int(x.size()), x.data(), y.data(), nullptr, success.data());
+        for (std::size_t c = 0; c < x.size(); ++c)
+            if (!success[c] || !std::isfinite(x[c]) || !std::isfinite(y[c]))
+                x[c] = y[c] = std::numeric_limits<double>::quiet_NaN();
+    }
+    if (ct) OCTDestroyCoordinateTransformation(ct);
+    OSRDestroySpatialReference(src);
+    OSRDestroySpatialReference(dst);
+    return ok;
+}
+
+/// The largest distance (m) between a cell's lon/lat, projected into `wkt`, and its centre
+/// on the regular grid h (grid order: h.flipY reverses j). angleOut: the direction of the
+/// grid's x axis in that CRS (degrees from its +x), when given. Sets h.originX/Y to the mean
+/// of the projected centres (the best-fitting regular grid's centre).
+double regularFitError(HorizontalGrid &h, const std::vector<float> &lon,
+                       const std::vector<float> &lat, const std::string &wkt, double *angleOut) {
+    std::vector<double> x, y;
+    if (!projectLonLat(lon, lat, wkt, x, y)) return std::numeric_limits<double>::infinity();
+    const int nx = h.nx, ny = h.ny;
+    double mx = 0, my = 0, ax = 0, ay = 0;
+    std::size_t n = 0;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const std::size_t c = std::size_t(j) * nx + i;
+            if (!std::isfinite(x[c])) continue;
+            mx += x[c];
+            my += y[c];
+            ++n;
+            if (i + 1 < nx && std::isfinite(x[c + 1])) {
+                ax += x[c + 1] - x[c];
+                ay += y[c + 1] - y[c];
+            }
+        }
+    if (n == 0) return std::numeric_limits<double>::infinity();
+    mx /= double(n);
+    my /= double(n);
+    if (angleOut) *angleOut = std::atan2(ay, ax) * 180.0 / kPi;
+    double worst = 0;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const std::size_t c = std::size_t(j) * nx + i;
+            if (!std::isfinite(x[c])) continue;
+            const int gj = h.flipY ? ny - 1 - j : j;
+            const double gx = mx + h.x0 + i * double(h.dx), gy = my + h.y0 + gj * double(h.dy);
+            worst = std::max(worst, std::hypot(x[c] - gx, y[c] - gy));
+        }
+    h.originX = mx;
+    h.originY = my;
+    return worst;
+}
+
+/// A lake-local frame whose x axis runs along a grid rotated `angle` degrees from east:
+/// Hotine oblique Mercator (scale 1 on its centre line) about (lon0, lat0). PROJ's sense
+/// of the azimuth depends on its sign, so both candidates are tried and the one in which
+/// the grid's x axis runs along +x (within 0.1 deg) is kept. False: none fits.
+bool rotatedFrame(HorizontalGrid &h, const std::vector<float> &lon, const std::vector<float> &lat,
+                  double lon0, double lat0, double angle) {
+    for (const double alpha : {-angle, angle, 180.0 - angle, angle - 180.0}) {
+        char proj[320];
+        std::snprintf(proj, sizeof proj,
+                      "+proj=omerc +lat_0=%.8f +lonc=%.8f +alpha=%.8f +gamma=0 +k_0=1 +x_0=0 "
+                      "+y_0=0 +R=%.1f +units=m +no_defs",
+                      lat0, lon0, alpha, kEarthRadius);
+        OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+        char *wkt = nullptr;
+        std::string text;
+        if (OSRImportFromProj4(srs, proj) == OGRERR_NONE &&
+            OSRExportToWkt(srs, &wkt) == OGRERR_NONE && wkt)
+            text = wkt;
+        if (wkt) CPLFree(wkt);
+        OSRDestroySpatialReference(srs);
+        if (text.empty()) continue;
+        HorizontalGrid trial = h;
+        double residual = 0;
+        const double err = regularFitError(trial, lon, lat, text, &residual);
+        if (!std::isfinite(err) || std::abs(residual) > 0.1) continue;
+        trial.fitError = err;
+        trial.crsWkt = text;
+        trial.crsName = "oblique Mercator about lon " + fmtNum(lon0) + ", lat " + fmtNum(lat0) +
+                        ", x along the grid (rotated " + fmtNum(angle) + " deg from east)";
+        trial.rotationDeg = angle;
+        h = trial;
+        return true;
+    }
+    return false;
+}
+
+/// ROMS `angle` (angle between the XI axis and east, radians) compared with the direction
+/// the lon/lat give; "" when the file has none on the grid.
+std::string romsAngleNote(const NcFile &f, const HorizontalGrid &h) {
+    const NcVar *a = f.find("angle");
+    if (!a || a->dims.size() != 2 || a->shape[0] * a->shape[1] != std::size_t(h.nx) * h.ny)
+        return "";
+    const auto v = f.readAll(*a);
+    double sum = 0;
+    std::size_t n = 0;
+    for (double x : v)
+        if (std::isfinite(x)) {
+            sum += x;
+            ++n;
+        }
+    if (n == 0) return "";
+    const std::string u = lowerCase(f.attText(*a, "units"));
+    const double deg = sum / double(n) * (startsWith(u, "deg") ? 1.0 : 180.0 / kPi);
+    return " (the file's '" + a->name + "' says " + fmtNum(deg) + " deg on average)";
+}
+
 /// lon, lat in grid order (no flips).
 void curvilinear(const NcFile &f, HorizontalGrid &h, const std::vector<float> &lon,
                  const std::vector<float> &lat, const std::string &lonName,
@@ -136,14 +272,29 @@ void curvilinear(const NcFile &f, HorizontalGrid &h, const std::vector<float> &l
     h.dy = float(dy);
     h.x0 = float(-0.5 * (nx - 1) * dx);
     h.y0 = float(-0.5 * (ny - 1) * dy);
-    setLocalEquirectangular(h, lon0, lat0);
     h.curvilinear = true;
     h.description = "curvilinear 2D lon/lat ('" + lonName + "', '" + latName + "')";
+    const std::string angleNote = romsAngleNote(f, h);
+    if (std::abs(angle) >= kMinRotationDeg && rotatedFrame(h, lon, lat, lon0, lat0, angle)) {
+        h.notes.push_back(
+            "curvilinear lon/lat grid rotated " + fmtNum(angle) +
+            " deg from east: the lake-local frame is an oblique Mercator projection about lon " +
+            fmtNum(lon0) + ", lat " + fmtNum(lat0) +
+            " whose x axis runs along the grid's x axis (shorelines and rasters are "
+            "reprojected into it, so +y is not north); cells drawn as a regular grid of mean "
+            "spacing dx = " +
+            fmtNum(h.dx) + " m, dy = " + fmtNum(h.dy) + " m, cell centres within " +
+            fmtNum(h.fitError) + " m of their lon/lat" + angleNote);
+        return;
+    }
+    setLocalEquirectangular(h, lon0, lat0);
+    h.fitError = regularFitError(h, lon, lat, h.crsWkt, nullptr);
     h.notes.push_back(
         "curvilinear lon/lat grid approximated by a regular grid of mean spacing dx = " +
         fmtNum(dx) + " m, dy = " + fmtNum(dy) + " m (local equirectangular projection about lon " +
         fmtNum(lon0) + ", lat " + fmtNum(lat0) + "); the grid's x axis runs " + fmtNum(angle) +
-        " deg from east, drawn as if it ran east; cell sizes that vary are not represented");
+        " deg from east" + (std::abs(angle) >= kMinRotationDeg ? ", drawn as if it ran east" : "") +
+        "; cell centres within " + fmtNum(h.fitError) + " m of their lon/lat" + angleNote);
 }
 
 /// 1D x/y (metres) or lon/lat coordinates; false if the coordinates are not usable.

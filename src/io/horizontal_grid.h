@@ -21,7 +21,11 @@ struct HorizontalGrid {
     std::string description;  // e.g. "projected x/y ('x', 'y', m)"
     bool curvilinear = false, geographic = false;
     bool flipX = false, flipY = false;  // file rows/columns run west / south-to-north reversed
-    std::vector<std::string> notes;     // approximations, for the user
+    /// Curvilinear grids: the grid's x axis is this many degrees counter-clockwise from east,
+    /// and the lake-local frame (crsWkt) is rotated with it (0 = north-up frame).
+    double rotationDeg = 0.0;
+    double fitError = 0.0;  // curvilinear: worst distance (m) of a cell centre from its lon/lat
+    std::vector<std::string> notes;  // approximations, for the user
 };
 
 /// The horizontal grid of a field whose (y, x) dimensions are yDim, xDim (sizes ny, nx).

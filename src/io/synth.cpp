@@ -20,6 +20,7 @@
 #include "geometry/error.h"
 #include "geometry/math_constants.h"
 #include "src/app_paths.h"
+#include "src/io/gis.h"
 
 namespace lakecast {
 namespace {
@@ -559,6 +560,229 @@ SynthReport writeDemoData(const SynthOptions &o) {
         const std::size_t cC[4] = {std::size_t(nt), std::size_t(nk), std::size_t(ny),
                                    std::size_t(nx)};
         w.check(nc_put_vara_float(w.id, vChl, s0, cC, chla.data()), "chla");
+        w.check(nc_close(w.id), "close");
+        w.id = -1;
+    }
+    file.commit(8);
+    return rep;
+}
+
+namespace {
+
+/// Synthetic summer temperature (deg C) at depth d (m) under an upwelling event: a warm
+/// epilimnion over a cold hypolimnion, the thermocline raised towards the west shore as the
+/// event grows (u = 0 .. 1 across the lake west to east, e = 0 .. 1 over the event).
+double upwellingTemperature(double d, double u, double v, double e) {
+    const double thermocline = 18.0 - 14.0 * e * (1.0 - u) * (1.0 - u) + 3.0 * e * u;
+    const double surface = 19.0 - 4.0 * e * (1.0 - u) * (1.0 - u) - 0.5 * v;
+    const double deep = 5.0;
+    return deep + (surface - deep) / (1.0 + std::exp((d - std::max(thermocline, 2.0)) / 2.5)) +
+           0.6 * std::exp(-d / 60.0) * (1.0 - std::exp(-d / 8.0));
+}
+
+}  // namespace
+
+Si3dLakeReport writeSi3dLake(const Si3dLakeOptions &o) {
+    if (o.nt < 1) throw Error("synth --si3d: expected at least 1 time step");
+    const Si3dGrid si = readSi3dGrid(o.si3dPath);
+    Si3dLakeReport rep;
+    rep.nx = si.nx;
+    rep.ny = si.ny;
+    double cell = si.cell > 0 ? si.cell : 0.0;
+    double xmin = 0.0, ymin = 0.0;
+    std::string wkt, crsText;
+    if (!o.georef.empty()) {
+        const GeorefSpec g = parseGeorefSpec(o.georef);
+        if (si.cell > 0 && std::abs(g.cell - si.cell) > 1e-6 * si.cell)
+            throw Error("--georef '" + o.georef + "': cell size " + shortest(g.cell) +
+                        " differs from the " + shortest(si.cell) + " m the Si3D file states (" +
+                        o.si3dPath + ")");
+        cell = g.cell;
+        xmin = g.xmin;
+        ymin = g.ymin;
+        crsText = g.crs;
+        if (!g.crs.empty()) {
+            OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+            char *w = nullptr;
+            const bool ok = OSRSetFromUserInput(srs, g.crs.c_str()) == OGRERR_NONE &&
+                            OSRExportToWkt(srs, &w) == OGRERR_NONE && w;
+            if (ok) {
+                wkt = w;
+                const char *n = OSRGetName(srs);
+                rep.crsName = n ? n : g.crs;
+            }
+            const bool geographic = ok && OSRIsGeographic(srs);
+            if (w) CPLFree(w);
+            OSRDestroySpatialReference(srs);
+            if (!ok) throw Error("--georef: cannot parse the CRS '" + g.crs + "'");
+            if (geographic)
+                throw Error("--georef '" + o.georef +
+                            "': expected a projected CRS in metres (the Si3D cells are square "
+                            "metres), found the geographic " +
+                            rep.crsName);
+        }
+    }
+    if (!(cell > 0))
+        throw Error(o.si3dPath +
+                    ": the Si3D title states no cell size (dx=); give it with --georef "
+                    "[CRS,]XMIN,YMIN,CELL");
+    rep.cell = cell;
+    if (o.margin < 0 || o.margin > 1000)
+        throw Error("synth --margin " + std::to_string(o.margin) + ": expected 0 .. 1000 cells");
+    const int pad = o.margin;
+    const int nx = si.nx + 2 * pad, ny = si.ny + 2 * pad;
+    rep.nx = nx;
+    rep.ny = ny;
+    xmin -= pad * cell;
+    ymin -= pad * cell;
+    const std::size_t ncol = std::size_t(nx) * ny;
+    // Grid order: j = 0 at the south (the file's last row), `pad` land cells around.
+    std::vector<float> h(ncol, kFill);
+    double hmax = 0.0;
+    for (int j = pad; j < ny - pad; ++j)
+        for (int i = pad; i < nx - pad; ++i) {
+            const float d = si.depth[std::size_t(si.ny - 1 - (j - pad)) * si.nx + (i - pad)];
+            if (std::isfinite(d) && d > 0.f) {
+                h[std::size_t(j) * nx + i] = d;
+                hmax = std::max(hmax, double(d));
+                ++rep.waterColumns;
+            }
+        }
+    if (rep.waterColumns == 0) throw Error(o.si3dPath + ": Si3D bathymetry has no water cells");
+    rep.maxDepth = hmax;
+    // z-levels: fine in the top 30 m (the thermocline), coarser to the deepest cell.
+    std::vector<double> z = {0.5, 1.5, 3, 5, 7.5, 10, 12.5, 15, 17.5, 20, 25, 30, 40, 60, 90};
+    for (double d = 130; d < hmax; d += 60) z.push_back(d);
+    const int nk = int(z.size());
+    rep.nk = nk;
+    std::vector<double> xs(nx), ys(ny);
+    for (int i = 0; i < nx; ++i) xs[i] = xmin + (i + 0.5) * cell;
+    for (int j = 0; j < ny; ++j) ys[j] = ymin + (j + 0.5) * cell;
+    // Lake extent (for the synthetic field's west-east / south-north coordinates).
+    int i0 = nx, i1 = -1, j0 = ny, j1 = -1;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i)
+            if (h[std::size_t(j) * nx + i] > 0.f) {
+                i0 = std::min(i0, i);
+                i1 = std::max(i1, i);
+                j0 = std::min(j0, j);
+                j1 = std::max(j1, j);
+            }
+    const int nt = o.nt;
+    std::vector<float> temp(std::size_t(nt) * nk * ncol, kFill);
+    rep.minValue = std::numeric_limits<double>::infinity();
+    rep.maxValue = -rep.minValue;
+    for (int t = 0; t < nt; ++t) {
+        const double e = nt > 1 ? double(t) / (nt - 1) : 0.0;
+        for (int k = 0; k < nk; ++k)
+            for (int j = 0; j < ny; ++j)
+                for (int i = 0; i < nx; ++i) {
+                    const std::size_t c = std::size_t(j) * nx + i;
+                    if (!(h[c] > 0.f) || z[k] > h[c]) continue;
+                    const double u = double(i - i0) / std::max(1, i1 - i0);
+                    const double v = double(j - j0) / std::max(1, j1 - j0);
+                    const float x =
+                        float(std::round(upwellingTemperature(z[k], u, v, e) * 1000.0) / 1000.0);
+                    temp[(std::size_t(t) * nk + k) * ncol + c] = x;
+                    rep.minValue = std::min(rep.minValue, double(x));
+                    rep.maxValue = std::max(rep.maxValue, double(x));
+                }
+    }
+    std::error_code ec;
+    fs::create_directories(o.outDir.empty() ? "." : o.outDir, ec);
+    rep.datasetPath = (fs::path(o.outDir.empty() ? "." : o.outDir) / "si3d_lake.nc").string();
+    AtomicFile file(rep.datasetPath);
+    {
+        NcWriter w;
+        w.path = rep.datasetPath;
+        w.check(nc_create(file.tempPath().c_str(), NC_NETCDF4 | NC_CLOBBER, &w.id), "create");
+        int dT, dK, dY, dX;
+        w.check(nc_def_dim(w.id, "time", NC_UNLIMITED, &dT), "dim time");
+        w.check(nc_def_dim(w.id, "z", std::size_t(nk), &dK), "dim z");
+        w.check(nc_def_dim(w.id, "y", std::size_t(ny), &dY), "dim y");
+        w.check(nc_def_dim(w.id, "x", std::size_t(nx), &dX), "dim x");
+        int vT, vK, vY, vX, vCrs = -1, vH, vMask, vTemp;
+        w.check(nc_def_var(w.id, "time", NC_DOUBLE, 1, &dT, &vT), "var time");
+        w.text(vT, "standard_name", "time");
+        w.text(vT, "units", "hours since 2018-07-01 00:00:00");
+        w.text(vT, "calendar", "standard");
+        w.check(nc_def_var(w.id, "z", NC_DOUBLE, 1, &dK, &vK), "var z");
+        w.text(vK, "standard_name", "depth");
+        w.text(vK, "long_name", "depth of the layer centre below the lake surface");
+        w.text(vK, "units", "m");
+        w.text(vK, "positive", "down");
+        w.text(vK, "axis", "Z");
+        w.check(nc_def_var(w.id, "y", NC_DOUBLE, 1, &dY, &vY), "var y");
+        w.text(vY, "standard_name", "projection_y_coordinate");
+        w.text(vY, "units", "m");
+        w.text(vY, "axis", "Y");
+        w.check(nc_def_var(w.id, "x", NC_DOUBLE, 1, &dX, &vX), "var x");
+        w.text(vX, "standard_name", "projection_x_coordinate");
+        w.text(vX, "units", "m");
+        w.text(vX, "axis", "X");
+        if (!wkt.empty()) {
+            w.check(nc_def_var(w.id, "crs", NC_INT, 0, nullptr, &vCrs), "var crs");
+            w.text(vCrs, "crs_wkt", wkt);
+            w.text(vCrs, "spatial_ref", wkt);
+        } else {
+            w.text(vX, "long_name", "metres east of the Si3D grid's south-west corner (no CRS)");
+            w.text(vY, "long_name", "metres north of the Si3D grid's south-west corner (no CRS)");
+        }
+        const int dYX[2] = {dY, dX};
+        w.check(nc_def_var(w.id, "h", NC_FLOAT, 2, dYX, &vH), "var h");
+        w.check(nc_def_var_fill(w.id, vH, 0, &kFill), "fill h");
+        w.check(nc_def_var_deflate(w.id, vH, 1, 1, 5), "deflate h");
+        w.text(vH, "standard_name", "sea_floor_depth_below_geoid");
+        w.text(vH, "long_name", "water depth (Si3D bathymetry, decimetres converted to m)");
+        w.text(vH, "units", "m");
+        w.text(vH, "positive", "down");
+        if (vCrs >= 0) w.text(vH, "grid_mapping", "crs");
+        w.check(nc_def_var(w.id, "mask", NC_BYTE, 2, dYX, &vMask), "var mask");
+        w.text(vMask, "long_name", "water mask (Si3D: -99 = land)");
+        w.text(vMask, "flag_meanings", "land water");
+        w.check(nc_def_var_deflate(w.id, vMask, 1, 1, 5), "deflate mask");
+        const int dTKYX[4] = {dT, dK, dY, dX};
+        w.check(nc_def_var(w.id, "temp", NC_FLOAT, 4, dTKYX, &vTemp), "var temp");
+        const std::size_t chunk[4] = {1, std::size_t(nk), std::size_t(ny), std::size_t(nx)};
+        w.check(nc_def_var_chunking(w.id, vTemp, NC_CHUNKED, chunk), "chunk temp");
+        w.check(nc_def_var_fill(w.id, vTemp, 0, &kFill), "fill temp");
+        w.check(nc_def_var_deflate(w.id, vTemp, 1, 1, 6), "deflate temp");
+        w.text(vTemp, "standard_name", "sea_water_temperature");
+        w.text(vTemp, "long_name", "water temperature (synthetic upwelling event)");
+        w.text(vTemp, "units", "degC");
+        if (vCrs >= 0) w.text(vTemp, "grid_mapping", "crs");
+        const int G = NC_GLOBAL;
+        w.text(G, "Conventions", "CF-1.8");
+        w.text(G, "title", "Si3D bathymetry grid with a synthetic temperature field");
+        w.text(G, "source",
+               "lakecast synth --si3d: bathymetry and land mask from " +
+                   fs::path(o.si3dPath).filename().string() +
+                   " (Si3D ASCII, decimetres, -99 = land); temperature synthetic (not model "
+                   "output): a summer thermocline raised towards the west shore over the event");
+        w.text(G, "history",
+               "lakecast synth --si3d " + o.si3dPath +
+                   (o.georef.empty() ? std::string() : " --georef " + o.georef));
+        if (!o.georef.empty()) w.text(G, "lakecast_georef", o.georef);
+        w.check(nc_enddef(w.id), "enddef");
+        std::vector<double> tv(nt);
+        for (int t = 0; t < nt; ++t) tv[t] = t * o.stepHours;
+        const std::size_t s0[4] = {0, 0, 0, 0};
+        const std::size_t cT[1] = {std::size_t(nt)};
+        w.check(nc_put_vara_double(w.id, vT, s0, cT, tv.data()), "time");
+        w.check(nc_put_var_double(w.id, vK, z.data()), "z");
+        w.check(nc_put_var_double(w.id, vY, ys.data()), "y");
+        w.check(nc_put_var_double(w.id, vX, xs.data()), "x");
+        if (vCrs >= 0) {
+            const int crsValue = 0;
+            w.check(nc_put_var_int(w.id, vCrs, &crsValue), "crs");
+        }
+        w.check(nc_put_var_float(w.id, vH, h.data()), "h");
+        std::vector<signed char> mask(ncol);
+        for (std::size_t c = 0; c < ncol; ++c) mask[c] = h[c] > 0.f ? 1 : 0;
+        w.check(nc_put_var_schar(w.id, vMask, mask.data()), "mask");
+        const std::size_t cC[4] = {std::size_t(nt), std::size_t(nk), std::size_t(ny),
+                                   std::size_t(nx)};
+        w.check(nc_put_vara_float(w.id, vTemp, s0, cC, temp.data()), "temp");
         w.check(nc_close(w.id), "close");
         w.id = -1;
     }

@@ -31,4 +31,29 @@ std::string defaultOutlineSource();
 /// temporary name first, then renamed). Throws lakecast::Error on bad input.
 SynthReport writeDemoData(const SynthOptions &options);
 
+/// `lakecast synth --si3d FILE`: a Si3D bathymetry grid (no model output) as a lake.
+struct Si3dLakeOptions {
+    std::string si3dPath;  // the Si3D ASCII bathymetry (dm, -99 = land)
+    std::string outDir;    // where si3d_lake.nc goes (created if missing)
+    /// "[CRS,]XMIN,YMIN,CELL" (south-west corner, cell size): the grid's georeference;
+    /// "" = local metres from the south-west corner, no CRS (no shoreline file can be paired).
+    std::string georef;
+    int margin = 10;  // land cells added on every side (outlines that reach past the grid)
+    int nt = 4;       // daily steps of the synthetic upwelling event
+    double stepHours = 24.0;
+};
+
+struct Si3dLakeReport {
+    std::string datasetPath, crsName;  // crsName "" = no CRS
+    int nx = 0, ny = 0, nk = 0;
+    double cell = 0, maxDepth = 0, minValue = 0, maxValue = 0;
+    std::size_t waterColumns = 0;
+};
+
+/// Writes OUT/si3d_lake.nc: the Si3D grid's cells as columns (land = -99 masked), its depth
+/// as the bathymetry `h`, z-levels to the deepest cell and a synthetic temperature series
+/// (a summer thermocline tilted by a west-shore upwelling; docs/method.md §6). Throws
+/// lakecast::Error on bad input.
+Si3dLakeReport writeSi3dLake(const Si3dLakeOptions &options);
+
 }  // namespace lakecast

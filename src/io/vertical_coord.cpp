@@ -114,11 +114,26 @@ VerticalCoord verticalCoord(const NcFile &f, const VerticalTerms &t, int nk, flo
             out.description = sn.empty() ? "ROMS s-coordinate" : sn;
             out.description += " '" + c->name + "', Vtransform " + std::to_string(g) + ", " +
                                std::to_string(nk) + " levels";
-            out.notes.push_back(
+            SCoordinate &sc = out.scoord;
+            sc.vtransform = g;
+            sc.hc = hc;
+            sc.s.assign(vals.begin(), vals.begin() + nk);
+            sc.C.assign(C.begin(), C.begin() + nk);
+            const auto eta = t.formulaTerms.find("eta");
+            const std::string zeta = eta != t.formulaTerms.end() ? eta->second : "zeta";
+            if (f.find(zeta)) sc.zetaVariable = zeta;
+            out.info.push_back(
                 "s-coordinate (Vtransform " + std::to_string(g) + ", hc = " + fmtNum(hc) +
-                " m): layer depth fractions computed at the median water depth H = " + fmtNum(H) +
-                " m with zeta = 0 and used for every column (approximation: the true fractions "
-                "vary with H)");
+                " m): each column's layer depths come from its own depth and " +
+                (sc.zetaVariable.empty()
+                     ? std::string("a free surface of 0 (no 'zeta' found)")
+                     : "the free surface '" + sc.zetaVariable + "' of each time step") +
+                "; its values are interpolated (linear in depth) onto the drawn layers, the "
+                "depth fractions at the median depth H = " +
+                fmtNum(H) + " m");
+            if (sc.zetaVariable.empty())
+                out.notes.push_back("s-coordinate: no free-surface variable '" + zeta +
+                                    "': zeta taken as 0");
         }
     } else if (c && allFinite &&
                (sn == "ocean_sigma_coordinate" ||
@@ -161,6 +176,8 @@ VerticalCoord verticalCoord(const NcFile &f, const VerticalTerms &t, int nk, flo
     if (nk > 1 && frac.front() > frac.back()) {
         out.flipK = true;
         std::reverse(frac.begin(), frac.end());
+        std::reverse(out.scoord.s.begin(), out.scoord.s.end());
+        std::reverse(out.scoord.C.begin(), out.scoord.C.end());
     }
     out.levels.assign(frac.begin(), frac.end());
     if (out.kind == VerticalKind::Sigma)
@@ -173,6 +190,56 @@ VerticalCoord verticalCoord(const NcFile &f, const VerticalTerms &t, int nk, flo
                         " (from the surface) both at depth fraction " + fmtNum(out.levels[k]) +
                         " (sigma values closer to 0 than 1e-6?)");
     return out;
+}
+
+double SCoordinate::z(int k, double h, double zeta) const {
+    if (vtransform == 1) {
+        const double z0 = hc * s[k] + (h - hc) * C[k];
+        return z0 + zeta * (1.0 + z0 / h);
+    }
+    const double z0 = (hc * s[k] + h * C[k]) / (hc + h);
+    return zeta + (zeta + h) * z0;
+}
+
+void resampleColumn(const SCoordinate &sc, const std::vector<float> &levels, double h, double zeta,
+                    float *values, std::size_t stride) {
+    const int nk = int(levels.size());
+    if (nk == 0 || !(h > 0)) return;
+    // The valid layers at their true depths (positive down), increasing with k.
+    double depth[512], value[512];
+    std::vector<double> depthBig, valueBig;
+    double *d = depth, *v = value;
+    if (nk > 512) {
+        depthBig.resize(std::size_t(nk));
+        valueBig.resize(std::size_t(nk));
+        d = depthBig.data();
+        v = valueBig.data();
+    }
+    int n = 0;
+    for (int k = 0; k < nk; ++k) {
+        const float x = values[std::size_t(k) * stride];
+        if (std::isnan(x)) continue;
+        d[n] = -sc.z(k, h, zeta);
+        v[n] = x;
+        ++n;
+    }
+    if (n == 0) return;
+    int q = 0;
+    for (int k = 0; k < nk; ++k) {
+        const double at = double(levels[k]) * h;
+        float r;
+        if (at <= d[0])
+            r = float(v[0]);
+        else if (at >= d[n - 1])
+            r = float(v[n - 1]);
+        else {
+            while (q + 1 < n - 1 && d[q + 1] < at) ++q;
+            while (q > 0 && d[q] > at) --q;
+            const double w = (at - d[q]) / (d[q + 1] - d[q]);
+            r = float(v[q] + w * (v[q + 1] - v[q]));
+        }
+        values[std::size_t(k) * stride] = r;
+    }
 }
 
 float nominalDepth(const VerticalCoord &v) {
