@@ -14,6 +14,7 @@ add_executable(lakecast_tests
     io/test_crs.cpp
     io/test_roms.cpp
     io/test_si3d.cpp
+    io/test_conventions.cpp
     # -- geometry (shoreline, shell, intervals, Embree)
     geometry/test_shoreline.cpp
     geometry/test_shell_builder.cpp

@@ -5,6 +5,7 @@
 #include <cctype>
 
 #include "geometry/error.h"
+#include "src/io/horizontal_grid.h"
 
 namespace lakecast {
 
@@ -189,6 +190,7 @@ std::string availableFields(const NcFile &f) {
 }
 
 std::string unstructuredMesh(const NcFile &f) {
+    if (std::string named = namedUnsupportedMesh(f); !named.empty()) return named;
     for (const auto &v : f.variables())
         if (f.attLower(v, "cf_role") == "mesh_topology")
             return "an unstructured UGRID mesh ('" + v.name + "', topology_dimension " +

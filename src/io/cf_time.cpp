@@ -137,9 +137,19 @@ CfTimeAxis::CfTimeAxis(const std::string &units, const std::string &calendar,
         m_unitSeconds = 86400.0;
     else if (unit == "ms" || unit == "millisecond" || unit == "milliseconds")
         m_unitSeconds = 1e-3;
+    else if (unit == "month" || unit == "months" || unit == "mon" || unit == "mons")
+        m_unitMonths = 1;
+    else if (unit == "year" || unit == "years" || unit == "yr" || unit == "yrs")
+        m_unitMonths = 12;
     else
         throw Error(what + ": unsupported time unit '" + unit + "' in '" + units +
-                    "' (expected seconds, minutes, hours or days)");
+                    "' (expected seconds, minutes, hours, days, months or years)");
+    if (m_unitMonths > 0) {
+        // 360_day: exact. Otherwise the mean (for unitSeconds() only; dates count months).
+        m_unitSeconds =
+            m_unitMonths * 86400.0 * (m_calendar == Calendar::Day360 ? 30.0 : 30.436875);
+        if (m_calendar == Calendar::Day360) m_unitMonths = 0;
+    }
 
     // Reference date: YYYY-M-D[(T| )hh[:mm[:ss[.fff]]]][Z| UTC| +hh[:mm]| -hh[:mm]]
     std::string ref = trim(units.substr(pos + 7));
@@ -201,16 +211,40 @@ CfTimeAxis::CfTimeAxis(const std::string &units, const std::string &calendar,
     m_refSecond = hh * 3600.0 + mi * 60.0 + ss - tzSeconds;
 }
 
+namespace {
+
+/// Days in month (year, month) of calendar c.
+long long monthLength(Calendar c, int year, int month) {
+    const int ny = month == 12 ? year + 1 : year, nm = month == 12 ? 1 : month + 1;
+    return calendarDayNumber(c, ny, nm, 1) - calendarDayNumber(c, year, month, 1);
+}
+
+}  // namespace
+
 CalendarDateTime CfTimeAxis::dateOf(double value) const {
+    long long baseDay = m_refDay;
+    double total = m_refSecond + value * m_unitSeconds;
+    if (m_unitMonths > 0) {
+        // Calendar months: whole months from the reference date, then a fraction of the next.
+        const double months = value * m_unitMonths;
+        const double whole = std::floor(months + 1e-9);
+        int y, mo, d;
+        calendarDate(m_calendar, m_refDay, y, mo, d);
+        const long long idx = (long long)y * 12 + (mo - 1) + (long long)whole;
+        y = int(floorDiv(idx, 12));
+        mo = int(idx - (long long)y * 12) + 1;
+        const long long len = monthLength(m_calendar, y, mo);
+        baseDay = calendarDayNumber(m_calendar, y, mo, int(std::min<long long>(d, len)));
+        total = m_refSecond + std::max(0.0, months - whole) * double(len) * 86400.0;
+    }
     // Split into whole days and seconds within the day, rounding to the millisecond.
-    const double total = m_refSecond + value * m_unitSeconds;
     const double ms = std::round(total * 1000.0);
     const long long msl = (long long)ms;
     const long long dayMs = 86400000LL;
     const long long dayOff = floorDiv(msl, dayMs);
     const long long inDay = msl - dayOff * dayMs;
     CalendarDateTime r;
-    calendarDate(m_calendar, m_refDay + dayOff, r.year, r.month, r.day);
+    calendarDate(m_calendar, baseDay + dayOff, r.year, r.month, r.day);
     r.hour = int(inDay / 3600000);
     r.minute = int((inDay / 60000) % 60);
     r.second = double(inDay % 60000) / 1000.0;

@@ -17,7 +17,10 @@ struct CalendarDateTime {
 class CfTimeAxis {
   public:
     /// Throws lakecast::Error naming `what` (e.g. "file.nc: variable 'time'") for units that
-    /// are not "<unit> since <date>" or a calendar that is not supported.
+    /// are not "<unit> since <date>" or a calendar that is not supported. "months since" and
+    /// "years since" count calendar months / years (whole units land on the reference day of
+    /// the month, clamped to the month's length; a fraction is that part of the month or
+    /// year); in the 360_day calendar a month is exactly 30 days, a year 360.
     CfTimeAxis(const std::string &units, const std::string &calendar, const std::string &what);
 
     /// Calendar date of a coordinate value, in the file's calendar.
@@ -34,6 +37,7 @@ class CfTimeAxis {
   private:
     Calendar m_calendar = Calendar::Standard;
     double m_unitSeconds = 1.0;
+    int m_unitMonths = 0;      // "months"/"years" since: calendar months per unit (0 = fixed)
     long long m_refDay = 0;    // reference date as a day number in m_calendar
     double m_refSecond = 0.0;  // seconds into that day (timezone applied)
 };

@@ -85,6 +85,38 @@ bool degenerate(const std::vector<float> &v) {
     return !(hi > lo);
 }
 
+/// Longitudes continuous across the antimeridian / 0-360 seam, centred on (-180, 180]:
+/// true if any value changed (a note for `info`).
+bool unwrapLongitudes(std::vector<double> &lon) {
+    double ref = NAN;
+    for (double v : lon)
+        if (std::isfinite(v)) {
+            ref = v;
+            break;
+        }
+    if (!std::isfinite(ref)) return false;
+    bool changed = false;
+    for (double &v : lon) {
+        if (!std::isfinite(v)) continue;
+        const double w = v - 360.0 * std::round((v - ref) / 360.0);
+        changed |= w != v;
+        v = w;
+    }
+    double sum = 0;
+    std::size_t n = 0;
+    for (double v : lon)
+        if (std::isfinite(v)) {
+            sum += v;
+            ++n;
+        }
+    const double shift = 360.0 * std::round((sum / double(n)) / 360.0);
+    if (shift != 0.0) {
+        for (double &v : lon) v -= shift;
+        changed = true;
+    }
+    return changed;
+}
+
 /// Below this rotation (degrees) a curvilinear grid keeps the north-up local frame.
 constexpr double kMinRotationDeg = 0.5;
 
@@ -317,7 +349,13 @@ bool fromCoordinates(const NcFile &f, HorizontalGrid &h, const NcVar &cx, const 
     }
     if (isDegreesEast(ux) || isDegreesNorth(uy) || f.attLower(cx, "standard_name") == "longitude") {
         // Regular lon/lat: local equirectangular about the grid centre.
-        const auto xs = f.readAll(cx), ys = f.readAll(cy);
+        auto xs = f.readAll(cx);
+        const auto ys = f.readAll(cy);
+        if (unwrapLongitudes(xs))
+            h.notes.push_back("longitudes '" + cx.name + "' (" + fmtNum(f.readAll(cx).front()) +
+                              " .. " + fmtNum(f.readAll(cx).back()) + ") read as " +
+                              fmtNum(xs.front()) + " .. " + fmtNum(xs.back()) +
+                              " (0-360 or across the antimeridian)");
         const double lon0 = 0.5 * (xs.front() + xs.back());
         const double lat0 = 0.5 * (ys.front() + ys.back());
         const double k = kPi / 180.0 * kEarthRadius;
@@ -337,6 +375,26 @@ bool fromCoordinates(const NcFile &f, HorizontalGrid &h, const NcVar &cx, const 
 }
 
 }  // namespace
+
+std::string namedUnsupportedMesh(const NcFile &f) {
+    const auto dimLength = [&](const char *name) -> long {
+        for (const NcDim &d : f.dimensions())
+            if (d.name == name) return long(d.length);
+        return -1;
+    };
+    const long cells = dimLength("nCells");
+    if (cells >= 0 && (f.find("lonCell") || f.find("latCell") || f.find("verticesOnCell") ||
+                       f.find("cellsOnCell")))
+        return "an MPAS unstructured Voronoi (hexagonal) mesh: 'nCells' = " +
+               std::to_string(cells) + " cells, positions 'lonCell'/'latCell'";
+    const NcVar *clon = f.find("clon");
+    if (clon && f.find("clat") && clon->dims.size() == 1) {
+        const long n = long(clon->shape[0]);
+        return "an ICON unstructured triangular mesh: '" + clon->dims[0] +
+               "' = " + std::to_string(n) + " cells, positions 'clon'/'clat'";
+    }
+    return {};
+}
 
 HorizontalGrid horizontalGrid(const NcFile &f, const NcVar &field, const std::string &yDim,
                               const std::string &xDim, int ny, int nx) {
@@ -369,7 +427,15 @@ HorizontalGrid horizontalGrid(const NcFile &f, const NcVar &field, const std::st
                 lat = v;
         }
         if (lon && lat) {
-            const auto lo = frame.read(*lon), la = frame.read(*lat);
+            auto lo = frame.read(*lon);
+            const auto la = frame.read(*lat);
+            std::vector<double> lod(lo.begin(), lo.end());
+            if (unwrapLongitudes(lod)) {
+                lo.assign(lod.begin(), lod.end());
+                h.notes.push_back("longitudes '" + lon->name +
+                                  "' shifted by multiples of 360 deg into one range about " +
+                                  fmtNum(lod.front()) + " (0-360 or across the antimeridian)");
+            }
             if (!degenerate(lo) && !degenerate(la)) {
                 curvilinear(f, h, lo, la, lon->name, lat->name);
                 done = true;

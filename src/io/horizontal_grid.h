@@ -28,6 +28,11 @@ struct HorizontalGrid {
     std::vector<std::string> notes;  // approximations, for the user
 };
 
+/// Mesh types lakecast does not read, named from their own conventions (MPAS Voronoi cells,
+/// ICON triangles): e.g. "an MPAS unstructured Voronoi (hexagonal) mesh: 'nCells' = 12
+/// cells"; "" for anything else.
+std::string namedUnsupportedMesh(const NcFile &file);
+
 /// The horizontal grid of a field whose (y, x) dimensions are yDim, xDim (sizes ny, nx).
 /// Throws lakecast::Error for coordinates that are not finite or not strictly monotonic.
 HorizontalGrid horizontalGrid(const NcFile &file, const NcVar &field, const std::string &yDim,

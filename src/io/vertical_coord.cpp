@@ -141,10 +141,22 @@ VerticalCoord verticalCoord(const NcFile &f, const VerticalTerms &t, int nk, flo
                  inNames(lowerCase(c->name), {"sigma", "sig", "siglay", "sigma_layers"})))) {
         const bool neg = std::all_of(vals.begin(), vals.end(), [](float v) { return v <= 0.f; });
         requireRange(f, *c, vals, neg ? -1.0 : 0.0, neg ? 0.0 : 1.0, "sigma");
-        for (int k = 0; k < nk; ++k) frac[k] = neg ? -vals[k] : vals[k];
+        // Sigma in [0, 1] with positive = "up" grows upwards: counted from the bed (EFDC).
+        const bool fromBed = !neg && t.positive == "up";
+        for (int k = 0; k < nk; ++k) frac[k] = neg ? -vals[k] : fromBed ? 1.0 - vals[k] : vals[k];
         out.kind = VerticalKind::Sigma;
         out.description =
             "ocean_sigma_coordinate '" + c->name + "', " + std::to_string(nk) + " layers";
+        if (fromBed) {
+            out.description += ", counted from the bed";
+            out.info.push_back("sigma '" + c->name +
+                               "' in [0, 1] with positive = \"up\": counted from the bed (0 = "
+                               "bed, 1 = surface, as EFDC writes it): depth fraction = 1 - sigma");
+        } else if (!neg) {
+            out.info.push_back("sigma '" + c->name +
+                               "' in [0, 1] counted from the surface (0 = surface, 1 = bed); a "
+                               "file counting from the bed says positive = \"up\"");
+        }
         const auto eta = t.formulaTerms.find("eta");
         if (eta != t.formulaTerms.end())
             out.info.push_back("sigma: the free surface '" + eta->second +
