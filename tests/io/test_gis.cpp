@@ -188,6 +188,20 @@ TEST_CASE("a WGS84 GeoTIFF (land = 0, elevations) under a lon/lat grid: reprojec
     const LakeShell s = buildLakeShellForGrid(ds.grid(), o);
     checkBowlShell(s, {0.0, 0.0});  // the grid is centred on the lake
 
+    SECTION("through the binary: shell certified, info names the CRS and its source") {
+        const std::string ply = dir.file("lonlat.ply");
+        const auto r = test::runLakecast("shell " + nc + " --bathymetry " + tif +
+                                         " --land-value 0 --json -o " + ply);
+        INFO(r.out);
+        REQUIRE(r.status == 0);
+        CHECK_THAT(r.out, Catch::Contains("\"certified\": true") &&
+                              Catch::Contains("reprojected from WGS 84") &&
+                              Catch::Contains("sign: elevation"));
+        const auto i = test::runLakecast("info " + nc);
+        INFO(i.out);
+        CHECK_THAT(i.out, Catch::Contains("CRS: local equirectangular") &&
+                              Catch::Contains("CRS of the file: WGS 84 (EPSG:4326), from"));
+    }
     SECTION("without --land-value, land is a valid depth of 0 m: the lake is the raster") {
         LakeShellOptions p;
         p.bathymetryPath = tif;
