@@ -9,12 +9,12 @@ add_executable(lakecast_tests
     io/test_dataset.cpp
     io/test_synth.cpp
     io/test_cli_io.cpp
-    io/test_gis.cpp
-    io/test_bad_files.cpp
-    io/test_crs.cpp
     io/test_roms.cpp
     io/test_si3d.cpp
     io/test_conventions.cpp
+    io/test_gis.cpp
+    io/test_bad_files.cpp
+    io/test_crs.cpp
     # -- geometry (shoreline, shell, intervals, Embree)
     geometry/test_shoreline.cpp
     geometry/test_shell_builder.cpp
