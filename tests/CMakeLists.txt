@@ -9,6 +9,9 @@ add_executable(lakecast_tests
     io/test_dataset.cpp
     io/test_synth.cpp
     io/test_cli_io.cpp
+    io/test_roms.cpp
+    io/test_si3d.cpp
+    io/test_conventions.cpp
     io/test_gis.cpp
     io/test_bad_files.cpp
     io/test_crs.cpp
