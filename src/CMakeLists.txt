@@ -12,6 +12,8 @@ add_library(lakecast_io STATIC
     io/vertical_coord.cpp
     io/time_coord.cpp
     io/dataset.cpp
+    io/unstructured_mesh.cpp
+    io/unstructured_field.cpp
     io/synth.cpp
     io/gis.cpp
     io/lake_shell.cpp

@@ -269,9 +269,7 @@ void printFileOnly(const FileSummary &f, const std::string &why, const InfoOptio
     for (const auto &d : f.dimensions)
         out << "  " << d.name << " = " << d.length << (d.unlimited ? " (unlimited)" : "") << "\n";
     if (!f.unsupportedGrid.empty())
-        out << "\nfield\n  none: this file is " << f.unsupportedGrid
-            << "; not supported yet: lakecast renders structured 3D/4D fields (time?, layer, "
-               "y, x)\n";
+        out << "\nfield\n  none: " << why << "\n";
     else
         out << "\nfield\n  none: lakecast renders 3D/4D fields (time?, layer, y, x); this file "
                "has none\n";

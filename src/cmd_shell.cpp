@@ -86,6 +86,7 @@ void addShellCommand(CLI::App &app) {
         if (opt.bathymetryPath.empty())
             requireWaterDepth(ds, "--depth VAR", "--assume-depth METRES");
         printDatasetWarnings(ds, std::cerr);
+        opt.meshShoreline = ds.meshShoreline();
         const LakeShell shell = buildLakeShellForGrid(ds.grid(), opt);
         writeShellMesh(a->output, shell.mesh);
         for (const auto &note : shell.bathymetryNotes)

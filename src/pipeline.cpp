@@ -163,6 +163,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
     shellOptions.conventions = makeBathymetryConventions(scene.bathymetrySign, scene.landValue,
                                                          scene.datumOffset, scene.georef);
     shellOptions.exaggeration = m.exaggeration;
+    shellOptions.meshShoreline = m.data.meshShoreline();
     m.shell = buildLakeShellForGrid(grid, shellOptions);
     for (const auto &note : m.shell.bathymetryNotes)
         std::fprintf(stderr, "lakecast: bathymetry %s: %s\n", m.shell.bathymetrySource.c_str(),

@@ -20,6 +20,7 @@
 #include "src/io/horizontal_grid.h"
 #include "src/io/netcdf_file.h"
 #include "src/io/time_coord.h"
+#include "src/io/unstructured_field.h"
 #include "src/io/vertical_coord.h"
 #include "src/io/water_columns.h"
 
@@ -140,6 +141,7 @@ struct Dataset::Impl {
     std::vector<std::size_t> start, count;   // one step's hyperslab (start[time] = t)
     std::size_t timeAxis = std::size_t(-1);  // index of the time dim in the field's dims
     std::size_t slabValues = 0;
+    std::unique_ptr<UnstructuredField> mesh;  // a field on an unstructured mesh, resampled
 
     const NcVar &field() const { return *choice.field; }
     void warn(const std::vector<std::string> &w) {
@@ -151,6 +153,7 @@ struct Dataset::Impl {
     }
     void checkSizes() const;
     void setUpStepIndex();
+    void openUnstructured(const DatasetOptions &options);
 };
 
 void Dataset::Impl::checkSizes() const {
@@ -216,6 +219,41 @@ void Dataset::Impl::setUpStepIndex() {
     slabValues = stride;
 }
 
+/// A field on an unstructured mesh: resampled onto a regular grid (unstructured_field.h).
+void Dataset::Impl::openUnstructured(const DatasetOptions &options) {
+    Impl &m = *this;
+    const NcFile &f = *m.file;
+    UnstructuredLayout u;
+    m.mesh = UnstructuredField::open(f, options, m.grid, u);
+    const NcVar &v = m.mesh->field();
+    m.choice.field = &v;
+    m.summary = summarize(f, v);
+    m.pack = f.packing(v);
+    FieldLayout &l = m.layout;
+    if (!m.pack.note.empty()) m.warn({"'" + v.name + "': " + m.pack.note});
+    l.timeDim = u.timeDim;
+    l.layerDim = u.layerDim;
+    l.xDim = u.pointDim;
+    l.yDim = "(mesh)";
+    l.depthVariable = u.depthVariable;
+    l.horizontalDescription = u.horizontalDescription;
+    l.verticalDescription = u.verticalDescription;
+    l.crsName = u.crsName;
+    l.fileCrsName = u.fileCrsName;
+    l.crsSource = u.crsSource;
+    l.geographic = u.geographic;
+    m.inform(u.notes);
+    m.warn(u.warnings);
+    m.water.assign(m.grid.columnCount(), 0);
+    for (std::size_t c = 0; c < m.water.size(); ++c) m.water[c] = std::isfinite(m.grid.depth[c]);
+    m.nt = m.mesh->timeCount();
+    m.time = timeCoord(f, l.timeDim, m.nt);
+    l.timeUnits = m.time.units;
+    l.calendar = m.time.calendar;
+    m.warn(m.time.notes);
+    f.limitChunkCache(v);
+}
+
 // ---- Dataset --------------------------------------------------------------------------
 
 Dataset::Dataset() : m_impl(std::make_unique<Impl>()) {}
@@ -230,6 +268,10 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     const NcFile &f = *m.file;
     for (const NcDim &d : f.dimensions()) m.dims.push_back({d.name, d.length, d.unlimited});
     for (const NcAttribute &a : f.globalAttributes()) m.globals.push_back({a.name, a.value});
+    if (UnstructuredField::detect(f)) {
+        m.openUnstructured(options);
+        return ds;
+    }
     m.choice = chooseField(f, options.variable);
     const NcVar &v = m.field();
     m.summary = summarize(f, v);
@@ -321,6 +363,9 @@ const GridGeometry &Dataset::grid() const { return m_impl->grid; }
 int Dataset::timeCount() const { return m_impl->nt; }
 const FieldLayout &Dataset::layout() const { return m_impl->layout; }
 const std::vector<std::string> &Dataset::warnings() const { return m_impl->layout.warnings; }
+const Shoreline *Dataset::meshShoreline() const {
+    return m_impl->mesh ? &m_impl->mesh->shoreline() : nullptr;
+}
 const std::vector<DimensionSummary> &Dataset::dimensions() const { return m_impl->dims; }
 const std::vector<AttributeSummary> &Dataset::globalAttributes() const { return m_impl->globals; }
 
@@ -357,6 +402,10 @@ void Dataset::readStep(int t, std::vector<float> &out) const {
     if (m.timeAxis != std::size_t(-1)) start[m.timeAxis] = std::size_t(t);
     const std::string what =
         "reading variable '" + m.field().name + "' at time step " + std::to_string(t);
+    if (m.mesh) {
+        m.mesh->readStep(t, out);
+        return;
+    }
     const GridGeometry &g = m.grid;
     out.assign(g.voxelCount(), kNaN);
     const auto fill = [&](const auto &raw) {

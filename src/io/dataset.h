@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/shoreline.h"
 #include "render/volume_grid.h"
 
 namespace lakecast {
@@ -116,6 +117,10 @@ class Dataset {
     /// coordinates found: unit spacing (1 m) assumed", ...): commands print them as
     /// warnings (printDatasetWarnings); `info` lists every note of layout().
     const std::vector<std::string> &warnings() const;
+    /// For a field on an unstructured mesh (FVCOM, UGRID, SCHISM): the mesh's boundary
+    /// (outer rings and islands) in the grid's lake-local frame, the lake shell's default
+    /// shoreline; nullptr for structured grids.
+    const Shoreline *meshShoreline() const;
 
     // -- what `lakecast info` reports --
     const FieldLayout &layout() const;

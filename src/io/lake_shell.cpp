@@ -130,6 +130,9 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
                 throw Error(options.bathymetryPath +
                             ": the raster's valid cells form no lake outline; give --shoreline");
             checkInsideGrid(out.shoreline, grid, out.shorelineSource);
+        } else if (options.meshShoreline) {
+            out.shoreline = *options.meshShoreline;
+            out.shorelineSource = "boundary of the unstructured mesh";
         } else {
             out.shoreline = shorelineFromGrid(grid, options.smoothing);
             out.shorelineSource = "water mask of the grid";

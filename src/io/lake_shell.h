@@ -21,6 +21,9 @@ struct LakeShellOptions {
     float exaggeration = 0.f;           // 0 = automaticExaggeration(grid)
     double maxEdge = 0.0;               // metres; 0 = one cell's size, sqrt(dx * dy)
     int smoothing = 3;                  // Chaikin rounds for the water-mask outline
+    /// An unstructured mesh's boundary (Dataset::meshShoreline()): without a shoreline file
+    /// it is the shoreline, exactly (no smoothing). nullptr for structured grids.
+    const Shoreline *meshShoreline = nullptr;
 };
 
 struct LakeShell {

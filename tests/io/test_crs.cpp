@@ -218,15 +218,18 @@ TEST_CASE("unstructured meshes are named as such, not 'no field'", "[io][crs]") 
     CHECK(r.status == 2);
     CHECK(r.out.find("ugrid.nc") != std::string::npos);
     CHECK(r.out.find("unstructured UGRID mesh ('Mesh2'") != std::string::npos);
-    CHECK(r.out.find("not supported yet") != std::string::npos);
+    // What is missing to read it: the mesh's node coordinates and connectivity.
+    CHECK(r.out.find("node_coordinates") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir.file("m.png")));
     const auto i = lakecast::test::runLakecast("info \"" + p + "\"");
     CHECK(i.status == 0);
-    CHECK(i.out.find("none: this file is an unstructured UGRID mesh") != std::string::npos);
+    CHECK(i.out.find("none: ") != std::string::npos);
+    CHECK(i.out.find("unstructured UGRID mesh ('Mesh2'") != std::string::npos);
 }
 
-TEST_CASE("realdata: FVCOM says unstructured mesh; ROMS lon/lat is geographic (needs realdata)",
-          "[io][crs][realdata]") {
+TEST_CASE(
+    "realdata: FVCOM is read as an unstructured mesh; ROMS lon/lat is geographic (needs realdata)",
+    "[io][crs][realdata]") {
     const std::string fvcom = "/work/shared/realdata/fvcom-leofs-lake-erie/test_leofs_fvcom.nc";
     const std::string roms = "/work/shared/realdata/roms-nordic4km-sigma/Nordic_subset.nc";
     if (!std::filesystem::exists(fvcom) || !std::filesystem::exists(roms)) {
@@ -236,19 +239,10 @@ TEST_CASE("realdata: FVCOM says unstructured mesh; ROMS lon/lat is geographic (n
         return;
     }
     TempDir dir("fvcom");
-    const std::string png = dir.file("x.png");
-    const auto r = lakecast::test::runLakecast("render --data " + fvcom + " -o " + png);
-    INFO(r.out);
-    CHECK(r.status == 2);
-    CHECK(r.out.find("unstructured (triangular, FVCOM) mesh") != std::string::npos);
-    CHECK(r.out.find("per 'node'") != std::string::npos);
-    CHECK(r.out.find("not supported yet") != std::string::npos);
-    const auto t = lakecast::test::runLakecast("render --data " + fvcom + " --var temp -o " + png);
-    INFO(t.out);
-    CHECK(t.status == 2);
-    CHECK(t.out.find("variable 'temp'") != std::string::npos);
-    CHECK(t.out.find("unstructured (triangular, FVCOM) mesh") != std::string::npos);
-    CHECK_FALSE(std::filesystem::exists(png));
+    // FVCOM: read as an unstructured mesh (tests/io/test_unstructured.cpp renders it).
+    const Dataset fv = Dataset::open(fvcom, DatasetOptions{"temp", {}, {}, 0.0});
+    CHECK(fv.layout().horizontalDescription.find("unstructured FVCOM mesh") == 0);
+    CHECK(fv.layout().fileCrsName.find("WGS 84") == 0);
     const Dataset ds = Dataset::open(roms);
     CHECK(ds.layout().fileCrsName.find("WGS 84") == 0);
     CHECK(ds.layout().crsSource.find("longitude/latitude") == 0);

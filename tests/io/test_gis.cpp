@@ -535,19 +535,17 @@ TEST_CASE("every realdata file renders or fails naming what is unsupported (need
         CHECK_THAT(r.out, Catch::Contains("Si3D ASCII bathymetry"));
         CHECK_THAT(r.out, Catch::Contains("certified closed"));
     }
-    SECTION("FVCOM and SCHISM unstructured meshes: refused, naming the mesh") {
+    SECTION("FVCOM and SCHISM unstructured meshes: rendered, the mesh boundary as shoreline") {
         for (const char *f : {"/fvcom-leofs-lake-erie/test_leofs_fvcom.nc",
                               "/schism-baydelta-carquinez/salinity_1.nc"}) {
             const std::string nc = root + f;
             if (!std::filesystem::exists(nc)) continue;
             const auto r = test::runLakecast("render --data " + nc + small);
             INFO(r.out);
-            CHECK(r.status == 2);
-            // One message naming the file and why: no (time, layer, y, x) field, or the mesh.
-            CHECK_THAT(r.out, Catch::Contains(nc) && (Catch::Contains("unstructured") ||
-                                                      Catch::Contains("no 3D or 4D field")));
-            CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
-            CHECK(!std::filesystem::exists(png));
+            CHECK(r.status == 0);
+            CHECK_THAT(r.out, Catch::Contains("certified closed"));
+            CHECK(std::filesystem::file_size(png) > 1000);
+            std::filesystem::remove(png);
         }
     }
 }
