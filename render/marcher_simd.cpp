@@ -1,13 +1,16 @@
 // marcher_simd.cpp -- the Highway marcher: Lanes() rays marched together as SoA, with runtime
-// dispatch over every target Highway compiles (foreach_target). Each step, the per-lane
-// bookkeeping (SampleCursor, shared with the scalar marcher) picks the next (t, ds) of each
-// lane's ray; a lane whose ray is done (spans exhausted or alpha >= earlyExit) writes its
-// result and takes the next ray of the batch. The vector part samples, classifies and
-// composites exactly as marchScalar does; only the rounding of exp/log and of fused
-// multiply-adds differs (bounded by kSimdTolerance, tested per target).
+// dispatch over every target Highway compiles (foreach_target). The spans of the batch are
+// first flattened into tasks (their first grid sample found once, as SampleCursor finds it);
+// the lane state (position, direction, span, colour) stays in vector registers while the lanes
+// step, and only when a lane's span is done is it spilled: the lane takes its ray's next span,
+// or writes its ray's result (spans exhausted or alpha >= earlyExit) and takes the next ray.
+// The vector part samples, classifies and composites exactly as marchScalar does; only the
+// rounding of exp/log and of fused multiply-adds differs (bounded by kSimdTolerance, tested
+// per target).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -129,6 +132,9 @@ HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
     const DF df;
     const DI di;
     const VF zero = hn::Zero(df);
+#ifdef LC_EXP_FAKE
+    if (v.nx > 0) return hn::Add(hn::Mul(x, hn::Set(df, 1e-4f)), hn::Set(df, 20.f));
+#endif
     const VF nan = hn::Set(df, nanValue());
     // Box, then the land column under the point
     MF ok = hn::And(hn::And(x >= hn::Set(df, v.boxLo[0]), x <= hn::Set(df, v.boxHi[0])),
@@ -226,131 +232,181 @@ HWY_INLINE VF CentralDifference(VF vm, VF v, VF vp, float h) {
                           hn::IfThenElse(okP, onlyP, hn::IfThenElseZero(okM, onlyM)));
 }
 
+/// The spans of a batch flattened into "tasks" (one per span that yields a sample), in SoA so
+/// that lanes refill from them with plain loads. A task's first sample index n0 is found once,
+/// as SampleCursor does it; a span too short for a grid point is a `single` task (one sample
+/// at its middle, of length b - a); a span that yields no sample is dropped.
+struct MarchTasks {
+    std::vector<float> f;            // kFields floats per task
+    std::vector<int> ray;            // ray of each task
+    std::vector<std::uint8_t> last;  // the last task of its ray
+    std::vector<int> firstOfRay;     // first task of each ray that has one, in ray order
+    enum { kOx, kOy, kOz, kDx, kDy, kDz, kTg, kJit, kA, kB, kN0, kSingle, kFields };
+};
+
+void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult *out,
+                  MarchTasks &tk) {
+    tk.f.clear();
+    tk.ray.clear();
+    tk.last.clear();
+    tk.firstOfRay.clear();
+    for (int r = 0; r < n; ++r) {
+        const MarchRay &ray = rays[r];
+        const std::size_t before = tk.ray.size();
+        if (ray.a < p.earlyExit) {
+            for (int s = 0; s < ray.spanCount; ++s) {
+                const float a = ray.spans[s].t0, b = ray.spans[s].t1;
+                int n0 = int(std::ceil((a - ray.tGrid) / p.dt - ray.jitter));
+                if (ray.tGrid + (float(n0) + ray.jitter) * p.dt < a) ++n0;
+                const float tFirst = ray.tGrid + (float(n0) + ray.jitter) * p.dt;
+                const bool single = !(tFirst < b);
+                if (single && !(b > a)) continue;  // no sample in this span
+                const float v[MarchTasks::kFields] = {
+                    ray.o.x,   ray.o.y,    ray.o.z, ray.d.x, ray.d.y,   ray.d.z,
+                    ray.tGrid, ray.jitter, a,       b,       float(n0), single ? 1.f : 0.f};
+                tk.f.insert(tk.f.end(), v, v + MarchTasks::kFields);
+                tk.ray.push_back(r);
+                tk.last.push_back(0);
+            }
+        }
+        if (tk.ray.size() == before) {  // nothing to march: the result is what is in front
+            out[r].c = ray.c;
+            out[r].a = ray.a;
+            out[r].samples = 0;
+            continue;
+        }
+        tk.last.back() = 1;
+        tk.firstOfRay.push_back(int(before));
+    }
+}
+
+/// The state of every lane, spilled to memory only when lanes change rays.
+struct LaneState {
+    HWY_ALIGN float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes];
+    HWY_ALIGN float dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
+    HWY_ALIGN float tg[kMaxLanes], jit[kMaxLanes], a[kMaxLanes], b[kMaxLanes], n[kMaxLanes];
+    HWY_ALIGN float single[kMaxLanes];
+    HWY_ALIGN float cr[kMaxLanes], cg[kMaxLanes], cb[kMaxLanes], ca[kMaxLanes];
+    HWY_ALIGN std::int32_t samples[kMaxLanes], task[kMaxLanes];
+};
+
 void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p,
                    const MarchRay *rays, int n, MarchResult *out) {
     const DF df;
     const DI di;
     const std::size_t lanes = hn::Lanes(df);
-    HWY_ALIGN float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes];
-    HWY_ALIGN float dxs[kMaxLanes], dys[kMaxLanes], dzs[kMaxLanes];
-    HWY_ALIGN float ts[kMaxLanes], dss[kMaxLanes];
-    HWY_ALIGN float cr[kMaxLanes], cg[kMaxLanes], cb[kMaxLanes], ca[kMaxLanes];
-    // The sample grid of each lane's current span, for the vector fast path: while a lane is
-    // `regular` (regF = 1) its next sample is t = tg + (n + jit) dt inside [a, b).
-    HWY_ALIGN float tgA[kMaxLanes], jitA[kMaxLanes], nA[kMaxLanes], aA[kMaxLanes], bA[kMaxLanes];
-    HWY_ALIGN float regF[kMaxLanes];
-    HWY_ALIGN std::int32_t samples[kMaxLanes];
-    int rayOf[kMaxLanes];
-    SampleCursor cursor[kMaxLanes];
+    thread_local MarchTasks tasks;
+    PrepareTasks(p, rays, n, out, tasks);
+    const float *tf_ = tasks.f.data();
+    const int rayCount = int(tasks.firstOfRay.size());
     int nextRay = 0;
 
-    auto assign = [&](std::size_t l) {
-        if (nextRay >= n) {
-            rayOf[l] = -1;
-            regF[l] = 0.f;
-            ox[l] = oy[l] = oz[l] = dxs[l] = dys[l] = dzs[l] = 0.f;
-            ts[l] = dss[l] = 0.f;
-            cr[l] = cg[l] = cb[l] = ca[l] = 0.f;
-            samples[l] = 0;
-            return;
-        }
-        const MarchRay &r = rays[nextRay];
-        rayOf[l] = nextRay++;
-        regF[l] = 0.f;
-        ox[l] = r.o.x;
-        oy[l] = r.o.y;
-        oz[l] = r.o.z;
-        dxs[l] = r.d.x;
-        dys[l] = r.d.y;
-        dzs[l] = r.d.z;
-        cr[l] = r.c.r;
-        cg[l] = r.c.g;
-        cb[l] = r.c.b;
-        ca[l] = r.a;
-        samples[l] = 0;
-        cursor[l] = SampleCursor{};
-    };
-    for (std::size_t l = 0; l < lanes; ++l) {
-        tgA[l] = jitA[l] = nA[l] = aA[l] = bA[l] = 0.f;
-        assign(l);
-    }
+    // Lane state, in registers between refills
+    HWY_ALIGN LaneState st;
+    const VF zero = hn::Zero(df), oneF = hn::Set(df, 1.f);
+    VF ox = zero, oy = zero, oz = zero, dX = zero, dY = zero, dZ = zero;
+    VF tg = zero, jit = zero, spanA = zero, spanB = zero, nv = zero, singleF = zero;
+    VF cr = zero, cg = zero, cb = zero, ca = zero;
+    VI samples = hn::Zero(di), task = hn::Set(di, -1);
 
     // Constants of the sampling and the shading
     const VF lo = hn::Set(df, tf.lo);
-    const VF zero = hn::Zero(df), oneF = hn::Set(df, 1.f);
     const VF invE = hn::Set(df, vol.invExaggeration);
     const VF dtV = hn::Set(df, p.dt), halfDtV = hn::Set(df, 0.5f * p.dt);
     const VF earlyExitV = hn::Set(df, p.earlyExit);
+    const VF negInf = hn::Set(df, -std::numeric_limits<float>::infinity());
     const VF hx = hn::Set(df, p.gradH[0]), hy = hn::Set(df, p.gradH[1]),
              hz = hn::Set(df, p.gradH[2]);
 
     for (;;) {
-        // Next sample of every lane. Fast path (vector): the next grid point of a regular lane
-        // inside its current span, the same arithmetic as SampleCursor::next.
-        const VF nv = hn::Load(df, nA), bv = hn::Load(df, bA), spanA = hn::Load(df, aA);
-        const VF tFast = hn::Add(hn::Load(df, tgA), hn::Mul(hn::Add(nv, hn::Load(df, jitA)), dtV));
-        const MF fast =
-            hn::And(hn::And(hn::Load(df, regF) > zero, tFast < bv), hn::Load(df, ca) < earlyExitV);
+        // Next sample of every lane: the next grid point of its span, or the single sample of
+        // a short span (the same arithmetic as SampleCursor::next)
+        VF tFast = hn::Add(tg, hn::Mul(hn::Add(nv, jit), dtV));
+        MF live = hn::RebindMask(df, task > hn::Set(di, -1));
+        MF go = hn::And(hn::And(live, ca < earlyExitV), hn::Or(singleF > zero, tFast < spanB));
+        if (!hn::AllTrue(df, go)) {
+            // Refill: a lane whose span is done takes its ray's next span, or, when the ray is
+            // done (last span or early exit), writes the result and takes the next ray.
+            const MF need = hn::AndNot(go, live);
+            hn::Store(task, di, st.task);
+            if (!hn::AllFalse(df, need) || nextRay < rayCount) {
+                hn::Store(ox, df, st.ox), hn::Store(oy, df, st.oy), hn::Store(oz, df, st.oz);
+                hn::Store(dX, df, st.dx), hn::Store(dY, df, st.dy), hn::Store(dZ, df, st.dz);
+                hn::Store(tg, df, st.tg), hn::Store(jit, df, st.jit);
+                hn::Store(spanA, df, st.a), hn::Store(spanB, df, st.b), hn::Store(nv, df, st.n);
+                hn::Store(singleF, df, st.single);
+                hn::Store(cr, df, st.cr), hn::Store(cg, df, st.cg), hn::Store(cb, df, st.cb);
+                hn::Store(ca, df, st.ca);
+                hn::Store(samples, di, st.samples);
+                HWY_ALIGN std::uint8_t goBits[(kMaxLanes + 7) / 8 + 8] = {};
+                hn::StoreMaskBits(df, go, goBits);
+                std::uint64_t todo = 0;
+                for (std::size_t byte = 0; byte < (lanes + 7) / 8; ++byte)
+                    todo |= std::uint64_t(goBits[byte]) << (8 * byte);
+                todo = ~todo & (lanes >= 64 ? ~0ull : ((1ull << lanes) - 1));
+                for (; todo != 0; todo &= todo - 1) {
+                    const std::size_t l = std::size_t(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
+                    int k = st.task[l];
+                    if (k >= 0 && (tasks.last[k] || !(st.ca[l] < p.earlyExit))) {
+                        MarchResult &res = out[tasks.ray[k]];
+                        res.c = glm::vec3(st.cr[l], st.cg[l], st.cb[l]);
+                        res.a = st.ca[l];
+                        res.samples = std::uint32_t(st.samples[l]);
+                        k = -1;
+                    } else if (k >= 0) {
+                        ++k;  // the ray's next span; the composited colour carries on
+                    }
+                    if (k < 0 && nextRay < rayCount) {
+                        k = tasks.firstOfRay[nextRay++];
+                        const MarchRay &r = rays[tasks.ray[k]];
+                        st.cr[l] = r.c.r, st.cg[l] = r.c.g, st.cb[l] = r.c.b, st.ca[l] = r.a;
+                        st.samples[l] = 0;
+                    }
+                    st.task[l] = k;
+                    if (k < 0) continue;
+                    const float *f = tf_ + std::size_t(k) * MarchTasks::kFields;
+                    st.ox[l] = f[MarchTasks::kOx], st.oy[l] = f[MarchTasks::kOy];
+                    st.oz[l] = f[MarchTasks::kOz], st.dx[l] = f[MarchTasks::kDx];
+                    st.dy[l] = f[MarchTasks::kDy], st.dz[l] = f[MarchTasks::kDz];
+                    st.tg[l] = f[MarchTasks::kTg], st.jit[l] = f[MarchTasks::kJit];
+                    st.a[l] = f[MarchTasks::kA], st.b[l] = f[MarchTasks::kB];
+                    st.n[l] = f[MarchTasks::kN0], st.single[l] = f[MarchTasks::kSingle];
+                }
+                ox = hn::Load(df, st.ox), oy = hn::Load(df, st.oy), oz = hn::Load(df, st.oz);
+                dX = hn::Load(df, st.dx), dY = hn::Load(df, st.dy), dZ = hn::Load(df, st.dz);
+                tg = hn::Load(df, st.tg), jit = hn::Load(df, st.jit);
+                spanA = hn::Load(df, st.a), spanB = hn::Load(df, st.b), nv = hn::Load(df, st.n);
+                singleF = hn::Load(df, st.single);
+                cr = hn::Load(df, st.cr), cg = hn::Load(df, st.cg), cb = hn::Load(df, st.cb);
+                ca = hn::Load(df, st.ca);
+                samples = hn::Load(di, st.samples), task = hn::Load(di, st.task);
+                tFast = hn::Add(tg, hn::Mul(hn::Add(nv, jit), dtV));
+                live = hn::RebindMask(df, task > hn::Set(di, -1));
+                go = hn::And(live, hn::Or(singleF > zero, tFast < spanB));
+            }
+            if (hn::AllFalse(df, live)) break;
+        }
+
+        // (t, ds) of the lanes that march: a grid point's stretch is cut at the span ends; a
+        // single sample stands for the whole span
+        const MF single = singleF > zero;
         const VF lower =
             hn::IfThenElse(hn::Sub(tFast, dtV) < spanA, spanA, hn::Sub(tFast, halfDtV));
-        const VF upper = hn::IfThenElse(hn::Add(tFast, dtV) >= bv, bv, hn::Add(tFast, halfDtV));
-        hn::Store(hn::IfThenElse(fast, tFast, hn::Load(df, ts)), df, ts);
-        hn::Store(hn::IfThenElse(fast, hn::Sub(upper, lower), hn::Load(df, dss)), df, dss);
-        hn::Store(hn::Add(nv, hn::IfThenElseZero(fast, oneF)), df, nA);
-        const auto fastI = hn::RebindMask(di, fast);
-        hn::Store(hn::Add(hn::Load(di, samples), hn::IfThenElseZero(fastI, hn::Set(di, 1))), di,
-                  samples);
-        bool any = !hn::AllFalse(df, fast);
-        if (!hn::AllTrue(df, fast)) {
-            // Slow path (scalar): span changes, spans too short for a grid point, early exit;
-            // a finished ray writes its result and the lane takes the next ray. Only the
-            // lanes off the fast path are visited (a bit mask of them).
-            HWY_ALIGN std::uint8_t fastBits[(kMaxLanes + 7) / 8 + 8] = {};
-            hn::StoreMaskBits(df, fast, fastBits);
-            std::uint64_t slow = 0;
-            for (std::size_t byte = 0; byte < (lanes + 7) / 8; ++byte)
-                slow |= std::uint64_t(fastBits[byte]) << (8 * byte);
-            slow = ~slow & (lanes >= 64 ? ~0ull : ((1ull << lanes) - 1));
-            for (; slow != 0; slow &= slow - 1) {
-                const std::size_t l = std::size_t(hwy::Num0BitsBelowLS1Bit_Nonzero64(slow));
-                if (regF[l] != 0.f) cursor[l].n = int(nA[l]);
-                while (rayOf[l] >= 0) {
-                    const MarchRay &ray = rays[rayOf[l]];
-                    float t, ds;
-                    if (ca[l] < p.earlyExit && cursor[l].next(ray, p.dt, t, ds)) {
-                        ts[l] = t;
-                        dss[l] = ds;
-                        ++samples[l];
-                        any = true;
-                        if (!cursor[l].fresh) {  // a grid point: the fast path continues
-                            regF[l] = 1.f;
-                            nA[l] = float(cursor[l].n);
-                            aA[l] = ray.spans[cursor[l].span].t0;
-                            bA[l] = ray.spans[cursor[l].span].t1;
-                            tgA[l] = ray.tGrid;
-                            jitA[l] = ray.jitter;
-                        } else {
-                            regF[l] = 0.f;
-                        }
-                        break;
-                    }
-                    MarchResult &res = out[rayOf[l]];
-                    res.c = glm::vec3(cr[l], cg[l], cb[l]);
-                    res.a = ca[l];
-                    res.samples = std::uint32_t(samples[l]);
-                    assign(l);
-                }
-                if (rayOf[l] < 0) dss[l] = 0.f;
-            }
-        }
-        if (!any) break;
+        const VF upper =
+            hn::IfThenElse(hn::Add(tFast, dtV) >= spanB, spanB, hn::Add(tFast, halfDtV));
+        const VF t =
+            hn::IfThenElse(single, hn::Mul(hn::Set(df, 0.5f), hn::Add(spanA, spanB)), tFast);
+        const VF ds = hn::IfThenElseZero(
+            go, hn::IfThenElse(single, hn::Sub(spanB, spanA), hn::Sub(upper, lower)));
+        nv = hn::Add(nv, hn::IfThenElseZero(go, oneF));
+        samples = hn::Add(samples, hn::IfThenElseZero(hn::RebindMask(di, go), hn::Set(di, 1)));
+        spanB = hn::IfThenElse(single, negInf, spanB);  // a single span is done after its sample
+        singleF = zero;
 
         // Sample at o + t d, then classify (post-classification)
-        const VF t = hn::Load(df, ts), ds = hn::Load(df, dss);
-        const VF dX = hn::Load(df, dxs), dY = hn::Load(df, dys), dZ = hn::Load(df, dzs);
-        const VF x = hn::Add(hn::Load(df, ox), hn::Mul(t, dX));
-        const VF y = hn::Add(hn::Load(df, oy), hn::Mul(t, dY));
-        const VF z = hn::Add(hn::Load(df, oz), hn::Mul(t, dZ));
+        const VF x = hn::Add(ox, hn::Mul(t, dX));
+        const VF y = hn::Add(oy, hn::Mul(t, dY));
+        const VF z = hn::Add(oz, hn::Mul(t, dZ));
         const VF v = SampleVolume(vol, x, y, z);
         const MF active = hn::And(ds > zero, hn::Not(hn::IsNaN(v)));
         if (hn::AllFalse(df, active)) continue;
@@ -388,12 +444,11 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
 
         // Opacity correction for the sample's length, then composite front to back
         const VF as = HWY_NAMESPACE::stepOpacityWith<SimdMath>(alpha, ds, tf.invRefLength);
-        const VF a = hn::Load(df, ca);
-        const VF wgt = hn::IfThenElseZero(active, hn::Mul(hn::Sub(oneF, a), as));
-        hn::Store(hn::Add(hn::Load(df, cr), hn::Mul(wgt, sr)), df, cr);
-        hn::Store(hn::Add(hn::Load(df, cg), hn::Mul(wgt, sg)), df, cg);
-        hn::Store(hn::Add(hn::Load(df, cb), hn::Mul(wgt, sb)), df, cb);
-        hn::Store(hn::Add(a, wgt), df, ca);
+        const VF wgt = hn::IfThenElseZero(active, hn::Mul(hn::Sub(oneF, ca), as));
+        cr = hn::Add(cr, hn::Mul(wgt, sr));
+        cg = hn::Add(cg, hn::Mul(wgt, sg));
+        cb = hn::Add(cb, hn::Mul(wgt, sb));
+        ca = hn::Add(ca, wgt);
     }
 }
 
