@@ -19,12 +19,10 @@ glm::vec3 safeSun(const RenderSettings &s) {
     return l > 0.f ? s.sunDirection / l : glm::vec3(0, 0, 1);
 }
 
-}  // namespace
-
-glm::vec3 bedNormal(const Volume &vol, float x, float y) {
+/// bedNormal for a known h = vol.depthAt(x, y).
+glm::vec3 bedNormalAt(const Volume &vol, float x, float y, float h) {
     const GridGeometry &g = vol.grid();
     const float hx = 0.5f * g.dx, hy = 0.5f * g.dy;
-    const float h = vol.depthAt(x, y);
     const float gx =
         detail::centralDifference(vol.depthAt(x - hx, y), h, vol.depthAt(x + hx, y), hx);
     const float gy =
@@ -34,9 +32,15 @@ glm::vec3 bedNormal(const Volume &vol, float x, float y) {
     return glm::normalize(glm::vec3(e * gx, e * gy, 1.f));
 }
 
+}  // namespace
+
+glm::vec3 bedNormal(const Volume &vol, float x, float y) {
+    return bedNormalAt(vol, x, y, vol.depthAt(x, y));
+}
+
 glm::vec3 shadeBed(const Volume &vol, const RenderSettings &s, glm::vec3 p, float footprint) {
-    const glm::vec3 n = bedNormal(vol, p.x, p.y);
     float depth = vol.depthAt(p.x, p.y);
+    const glm::vec3 n = bedNormalAt(vol, p.x, p.y, depth);
     if (depth != depth) depth = std::max(-p.z / vol.exaggeration(), 0.f);
     glm::vec3 base = kSand;
     if (!s.bedTintLinear.empty() && vol.maxDepth() > 0.f) {

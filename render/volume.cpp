@@ -211,12 +211,6 @@ void Volume::setValues(const std::vector<float> &values) {
 
 float Volume::sample(glm::vec3 p) const { return detail::sampleVolume(m_view, p.x, p.y, p.z); }
 
-float Volume::depthAt(float x, float y) const {
-    float fi, fj;
-    if (!detail::columnCoords(m_view, x, y, fi, fj)) return detail::nanValue();
-    return detail::bilinearDepth(m_view, fi, fj);
-}
-
 std::ostream &operator<<(std::ostream &os, const Volume &v) {
     return os << "Volume{" << v.grid() << ", E=" << v.exaggeration() << ", " << v.renderBounds()
               << ", dref=" << v.smallestSpacing() << "}";

@@ -1,4 +1,5 @@
-// volume.h -- one time step of a lake grid prepared for sampling in render space (docs/method.md §2).
+// volume.h -- one time step of a lake grid prepared for sampling in render space (docs/method.md
+// §2).
 #pragma once
 
 #include <cstdint>
@@ -80,5 +81,12 @@ class Volume {
 };
 
 std::ostream &operator<<(std::ostream &os, const Volume &v);
+
+// Inline: the bed shading calls it five times per bed pixel.
+inline float Volume::depthAt(float x, float y) const {
+    float fi, fj;
+    if (!detail::columnCoords(m_view, x, y, fi, fj)) return detail::nanValue();
+    return detail::bilinearDepth(m_view, fi, fj);
+}
 
 }  // namespace lakecast
