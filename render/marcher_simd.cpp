@@ -246,13 +246,18 @@ struct MarchTasks {
 
 void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult *out,
                   MarchTasks &tk) {
-    tk.f.clear();
-    tk.ray.clear();
-    tk.last.clear();
+    std::size_t most = 0;
+    for (int r = 0; r < n; ++r) most += std::size_t(std::max(rays[r].spanCount, 0));
+    if (tk.ray.size() < most) {
+        tk.f.resize(most * MarchTasks::kFields);
+        tk.ray.resize(most);
+        tk.last.resize(most);
+    }
     tk.firstOfRay.clear();
+    std::size_t count = 0;
     for (int r = 0; r < n; ++r) {
         const MarchRay &ray = rays[r];
-        const std::size_t before = tk.ray.size();
+        const std::size_t before = count;
         if (ray.a < p.earlyExit) {
             for (int s = 0; s < ray.spanCount; ++s) {
                 const float a = ray.spans[s].t0, b = ray.spans[s].t1;
@@ -261,24 +266,33 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
                 const float tFirst = ray.tGrid + (float(n0) + ray.jitter) * p.dt;
                 const bool single = !(tFirst < b);
                 if (single && !(b > a)) continue;  // no sample in this span
-                const float v[MarchTasks::kFields] = {
-                    ray.o.x,   ray.o.y,    ray.o.z, ray.d.x, ray.d.y,   ray.d.z,
-                    ray.tGrid, ray.jitter, a,       b,       float(n0), single ? 1.f : 0.f};
-                tk.f.insert(tk.f.end(), v, v + MarchTasks::kFields);
-                tk.ray.push_back(r);
-                tk.last.push_back(0);
+                float *f = tk.f.data() + count * MarchTasks::kFields;
+                f[MarchTasks::kOx] = ray.o.x, f[MarchTasks::kOy] = ray.o.y;
+                f[MarchTasks::kOz] = ray.o.z, f[MarchTasks::kDx] = ray.d.x;
+                f[MarchTasks::kDy] = ray.d.y, f[MarchTasks::kDz] = ray.d.z;
+                f[MarchTasks::kTg] = ray.tGrid, f[MarchTasks::kJit] = ray.jitter;
+                f[MarchTasks::kA] = a, f[MarchTasks::kB] = b, f[MarchTasks::kN0] = float(n0);
+                f[MarchTasks::kSingle] = single ? 1.f : 0.f;
+                tk.ray[count] = r;
+                tk.last[count] = 0;
+                ++count;
             }
         }
-        if (tk.ray.size() == before) {  // nothing to march: the result is what is in front
+        if (count == before) {  // nothing to march: the result is what is in front
             out[r].c = ray.c;
             out[r].a = ray.a;
             out[r].samples = 0;
             continue;
         }
-        tk.last.back() = 1;
+        tk.last[count - 1] = 1;
         tk.firstOfRay.push_back(int(before));
     }
 }
+
+#ifndef LC_REFILL_DIV
+#define LC_REFILL_DIV 8
+#endif
+constexpr std::size_t kRefillDiv = LC_REFILL_DIV;
 
 /// The state of every lane, spilled to memory only when lanes change rays.
 struct LaneState {
@@ -295,6 +309,7 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
     const DF df;
     const DI di;
     const std::size_t lanes = hn::Lanes(df);
+    const std::size_t refillAt = std::max<std::size_t>(1, lanes / kRefillDiv);
     thread_local MarchTasks tasks;
     PrepareTasks(p, rays, n, out, tasks);
     const float *tf_ = tasks.f.data();
@@ -324,7 +339,10 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         VF tFast = hn::Add(tg, hn::Mul(hn::Add(nv, jit), dtV));
         MF live = hn::RebindMask(df, task > hn::Set(di, -1));
         MF go = hn::And(hn::And(live, ca < earlyExitV), hn::Or(singleF > zero, tFast < spanB));
-        if (!hn::AllTrue(df, go)) {
+        // Refill once `refillAt` lanes are idle (or none marches): spilling the state costs
+        // about as much as a few idle lanes.
+        if (!hn::AllTrue(df, go) &&
+            (hn::CountTrue(df, go) + refillAt <= lanes || hn::AllFalse(df, go))) {
             // Refill: a lane whose span is done takes its ray's next span, or, when the ray is
             // done (last span or early exit), writes the result and takes the next ray.
             const MF need = hn::AndNot(go, live);
