@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -565,6 +566,8 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
     Framebuffer fb(s.width, s.height);
     tbb::enumerable_thread_specific<TileScratch> scratch;
     tbb::enumerable_thread_specific<WetRays> uncached;
+    const std::uint64_t tileCount = std::uint64_t(f.tilesX) * std::uint64_t(f.tilesY);
+    std::atomic<std::uint64_t> tilesDone{0};
     tbb::parallel_for(0, f.tilesX * f.tilesY, [&](int tileIndex) {
         TileScratch &ts = scratch.local();
         const TileRect t = tileRect(f, tileIndex);
@@ -585,6 +588,7 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         ts.marchMs += msSince(t1);
 
         shadeTile(f, t, wet, ts.results.data(), fb, ts);
+        if (s.progress) s.progress(++tilesDone, tileCount);
     });
     if (cached) cached->valid = true;
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <glm/vec3.hpp>
 #include <memory>
 #include <ostream>
@@ -49,6 +50,9 @@ struct RenderSettings {
     /// the other pixels get the background without a ray. Changes no pixel; off only to test
     /// that.
     bool cullTiles = true;
+    /// Called as tiles finish, with (tiles done, tiles in the frame), from the worker
+    /// threads (must be thread-safe; e.g. a progress bar). Changes no pixel.
+    std::function<void(std::uint64_t, std::uint64_t)> progress;
 };
 
 std::ostream &operator<<(std::ostream &os, const RenderSettings &s);

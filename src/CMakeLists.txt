@@ -19,6 +19,8 @@ add_library(lakecast_io STATIC
     html_report.cpp
     scene_cli.cpp
     pipeline.cpp
+    progress.cpp
+    geotiff_out.cpp
     io/transect_input.cpp
     section_plot.cpp
 )

@@ -62,6 +62,7 @@
 #include "src/movie/movie_renderer.h"
 #include "src/movie/movie_settings.h"
 #include "src/pipeline.h"
+#include "src/progress.h"
 #include "src/scene.h"
 #include "src/section_plot.h"
 #include "src/tf_setup.h"
@@ -879,6 +880,10 @@ void runDemo(const DemoOptions &o) {
 
     // Make every file of the table, in order, then the report that links the same files.
     const std::vector<DemoSection> table = demoSections(context);
+    std::size_t files = 1;  // index.html
+    for (const DemoSection &section : table) files += section.figures.size();
+    Progress progress("demo", "files", files, progressStyle(o.quiet), std::cerr);
+    progress.setLineInterval(5.0);  // the "made" lines already say what is done
     std::vector<ReportSection> report;
     for (const DemoSection &section : table) {
         ReportSection rs{section.title, section.text, {}, {}};
@@ -889,7 +894,8 @@ void runDemo(const DemoOptions &o) {
                 throw Error("demo -o " + o.outDir + ": " + f.file +
                             " could not be made, so no output was kept: " + e.what());
             }
-            if (log) *log << "made      " << out.finalPath(f.file) << "\n";
+            if (log) progress.note("made      " + out.finalPath(f.file));
+            progress.add();
             rs.figures.push_back({f.file, f.caption, f.wide});
         }
         if (!section.inlineFile.empty()) {
@@ -924,6 +930,8 @@ void runDemo(const DemoOptions &o) {
             std::to_string(int(pipeline.exaggeration() + 0.5f)) + ").",
         report);
     out.commit();
+    progress.add();
+    progress.finish();
     if (log) *log << "wrote     " << o.outDir << "/ (every file above and index.html)\n";
     if (log)
         *log << "demo      done in "

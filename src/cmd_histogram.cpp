@@ -12,6 +12,7 @@
 #include "render/image_io.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
+#include "src/progress.h"
 #include "src/scene_cli.h"
 #include "src/tf_setup.h"
 
@@ -21,6 +22,7 @@ namespace {
 
 struct HistogramArgs {
     std::string output, csv;
+    bool quiet = false;
     SceneFlags flags;
 };
 
@@ -31,9 +33,11 @@ void runHistogram(const HistogramArgs &a) {
     if (!a.csv.empty()) checkOutputPath(a.csv);
     if (!a.csv.empty() && a.csv == a.output)
         throw Error("--csv " + a.csv + ": the same file as -o; choose two names");
-    const TfCommandInput in = openTfCommand(a.flags, &std::cerr);
+    const TfCommandInput in = openTfCommand(a.flags, a.quiet ? nullptr : &std::cerr);
     const std::string &path = in.path;
-    const TfSetup setup = buildTfSetup(in.data, in.tf);
+    Progress progress("histogram", "time steps", 0, progressStyle(a.quiet), std::cerr);
+    const TfSetup setup = buildTfSetup(in.data, in.tf, progress.callback());
+    progress.finish();
     for (const auto &w : setup.warnings) std::fprintf(stderr, "lakecast: warning: %s\n", w.c_str());
     const Histogram &h = setup.histogram;
     const VariableSummary &v = setup.variable;
@@ -88,6 +92,8 @@ void addHistogramCommand(CLI::App &app) {
         "histogram", "frequency distribution of a variable (chart, CSV): the paper's Fig. 2");
     cmd->add_option("-o,--output", args->output, "chart image (.png, .tif, .exr)")->required();
     cmd->add_option("--csv", args->csv, "also write the bins as CSV");
+    cmd->add_flag("-q,--quiet", args->quiet,
+                  "print no progress or log lines on stderr (errors and warnings still)");
     addTfFlags(*cmd, args->flags, false);
     cmd->callback([args] { runHistogram(*args); });
 }

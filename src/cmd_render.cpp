@@ -10,7 +10,10 @@
 #include "geometry/sha256.h"
 #include "render/image_io.h"
 #include "src/commands.h"
+#include "src/geotiff_out.h"
+#include "src/io/dataset.h"
 #include "src/pipeline.h"
+#include "src/progress.h"
 #include "src/render_section.h"
 #include "src/scene.h"
 #include "src/scene_cli.h"
@@ -56,6 +59,58 @@ SceneConfig sceneFromImage(const std::string &image, const SceneFlags &flags) {
     return scene;
 }
 
+/// `render --geotiff`: the top view of the grid, orthographic, north up, square pixels
+/// over the grid's extent (the width given, the height from the grid's aspect), without
+/// overlays and with transparent land, written as a GeoTIFF with the grid's CRS.
+void renderGeoTiff(SceneConfig scene, bool quiet) {
+    if (!isTiffPath(scene.output))
+        throw UsageError("--geotiff: -o " + scene.output +
+                         ": expected a .tif or .tiff file (the GeoTIFF to write)");
+    if (scene.position || scene.target)
+        throw UsageError(
+            "--geotiff: the map is the top view of the grid; found an explicit camera "
+            "(camera.position / camera.target): leave it out");
+    checkImagePath(scene.output);
+    scene.view = "top";
+    scene.projection = "orthographic";
+    scene.colourBar = false;
+    scene.title.clear();
+    scene.timestamp = false;
+    scene.scaleBar = false;
+    if (scene.background == "gradient") scene.background = "transparent";
+    ScenePipeline pipeline(scene, quiet ? nullptr : &std::cerr);
+    const GridGeometry &grid = pipeline.dataset().grid();
+    const GeoMapFrame frame = geoMapFrame(grid, pipeline.volume().renderBounds(), scene.width);
+    SceneConfig s = pipeline.scene();
+    s.width = frame.width;
+    s.height = frame.height;
+    if (frame.crsWkt.empty())
+        std::fprintf(stderr,
+                     "lakecast: warning: --geotiff: %s has no known CRS; the GeoTIFF gets the "
+                     "geotransform in the file's x/y metres but no CRS\n",
+                     pipeline.dataset().path().c_str());
+    RenderStats stats;
+    Progress progress("render", "tiles", 0, progressStyle(quiet), std::cerr);
+    pipeline.setProgress(progress.callback());
+    const Framebuffer fb =
+        pipeline.renderVolume(s, pipeline.transferFunction(s), frame.camera, &stats);
+    pipeline.setProgress({});
+    progress.finish();
+    writeGeoTiff(s.output, fb, frame, pipeline.metadata(s, &stats));
+    if (!quiet) {
+        const auto &gt = frame.geoTransform;
+        std::fprintf(stderr,
+                     "geotiff   %d x %d pixels of %.6g m, west %.3f, north %.3f, east %.3f, "
+                     "south %.3f%s\nwrote     %s\n",
+                     frame.width, frame.height, gt[1], gt[0], gt[3], gt[0] + frame.width * gt[1],
+                     gt[3] + frame.height * gt[5],
+                     frame.crsWkt.empty()
+                         ? " (no CRS)"
+                         : (", CRS " + pipeline.dataset().layout().crsName).c_str(),
+                     s.output.c_str());
+    }
+}
+
 }  // namespace
 
 void addRenderCommand(CLI::App &app) {
@@ -83,18 +138,31 @@ void addRenderCommand(CLI::App &app) {
     cmd->add_option("--from-image", *fromImage,
                     "render again the scene embedded in an image lakecast wrote (PNG, EXR or "
                     "TIFF: its lakecast:scene metadata); other flags override it; give -o");
+    auto geotiff = std::make_shared<bool>(false);
+    cmd->add_flag("--geotiff,--georeferenced", *geotiff,
+                  "write -o MAP.tif as a GeoTIFF: the top view (orthographic, north up, square "
+                  "pixels over the grid's extent, the height from its aspect), no overlays, "
+                  "transparent land, with the grid's CRS and geotransform (lies on a basemap)");
     auto section = std::make_shared<SectionRequest>();
     addSectionOptions(*cmd, *section);
     cmd->footer(
         "\nA scene file (TOML) can hold every flag's value; flags override it. 'lakecast render "
         "--help-scene' lists the keys.");
-    cmd->callback([flags, dump, quiet, trace, section, fromImage] {
+    cmd->callback([flags, dump, quiet, trace, section, fromImage, geotiff] {
         const SceneConfig scene =
             fromImage->empty() ? flags->resolve() : sceneFromImage(*fromImage, *flags);
         if (*dump) {
             // Resolved: the data read, the shell built, every automatic choice made
             const ScenePipeline pipeline(scene, nullptr);
             std::cout << pipeline.resolvedSceneToml(pipeline.scene());
+            return;
+        }
+        if (*geotiff) {
+            if (section->active() || !trace->empty())
+                throw UsageError(
+                    "--geotiff: not available with --transect / --slice-* / "
+                    "--trace-pixel");
+            renderGeoTiff(scene, *quiet);
             return;
         }
         if (section->active()) {
@@ -118,7 +186,11 @@ void addRenderCommand(CLI::App &app) {
             return;
         }
         RenderStats stats;
+        Progress progress("render", "tiles", 0, progressStyle(*quiet), std::cerr);
+        pipeline.setProgress(progress.callback());
         const Framebuffer fb = pipeline.render(resolved, &stats);
+        pipeline.setProgress({});
+        progress.finish();
         writeImage(resolved.output, fb, pipeline.metadata(resolved, &stats));
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)

@@ -11,6 +11,7 @@
 #include "render/image_io.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
+#include "src/progress.h"
 #include "src/scene_cli.h"
 #include "src/tf_setup.h"
 
@@ -21,6 +22,7 @@ namespace {
 struct TfArgs {
     std::string output, json, metrics;
     bool noMetrics = false;
+    bool quiet = false;
     SceneFlags flags;
 };
 
@@ -32,9 +34,11 @@ void runTf(const TfArgs &a) {
     if ((!a.json.empty() && a.json == a.output) || (!a.metrics.empty() && a.metrics == a.output) ||
         (!a.json.empty() && a.json == a.metrics))
         throw Error("tf: -o, --json and --metrics name the same file; choose distinct names");
-    const TfCommandInput in = openTfCommand(a.flags, &std::cerr);
+    const TfCommandInput in = openTfCommand(a.flags, a.quiet ? nullptr : &std::cerr);
     const std::string &path = in.path;
-    const TfSetup setup = buildTfSetup(in.data, in.tf);
+    Progress progress("tf", "time steps", 0, progressStyle(a.quiet), std::cerr);
+    const TfSetup setup = buildTfSetup(in.data, in.tf, progress.callback());
+    progress.finish();
     for (const auto &w : setup.warnings) std::fprintf(stderr, "lakecast: warning: %s\n", w.c_str());
     const TransferFunction t = setup.makeTf();
 
@@ -87,6 +91,8 @@ void addTfCommand(CLI::App &app) {
     cmd->add_option("--metrics", args->metrics, "write the metrics of all three TFs as JSON");
     cmd->add_flag("--no-metrics", args->noMetrics,
                   "skip the colour metrics (3 more passes over the data)");
+    cmd->add_flag("-q,--quiet", args->quiet,
+                  "print no progress or log lines on stderr (errors and warnings still)");
     addTfFlags(*cmd, args->flags, true);
     cmd->callback([args] { runTf(*args); });
 }

@@ -51,6 +51,7 @@ struct ScenePipeline::Impl {
     int timeStep = 0;
     std::string frameLabel;  // set by setFrameValues; empty = the step's label
     std::vector<glm::vec3> bedTint;
+    std::function<void(std::uint64_t, std::uint64_t)> progress;  // RenderSettings::progress
 
     Impl(const SceneConfig &scene, std::string path)
         : base(scene),
@@ -370,6 +371,7 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
     const double depthK = scene.depthK >= 0 ? scene.depthK : defaultDepthK(m.volume->maxDepth());
     p.table = bakeTfTable(tf, depthK, m.volume->smallestSpacing());
     p.settings = renderSettingsFromScene(scene);
+    p.settings.progress = m.progress;
     if (scene.bedTint) p.settings.bedTintLinear = m.bedTint;
     if (const auto clip = parseClip(scene.clip)) {
         // Keep one side of the cut through the grid box; everything else (bed, walls and
@@ -394,6 +396,13 @@ Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const Transfer
                                         RenderStats *stats, FrameCache *cache) const {
     const Prepared p = prepare(scene, tf);
     return m_impl->renderWarned(p, stats, cache);
+}
+
+Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const TransferFunction &tf,
+                                        const Camera &camera, RenderStats *stats) const {
+    Prepared p = prepare(scene, tf);
+    p.camera = camera;
+    return m_impl->renderWarned(p, stats, nullptr);
 }
 
 std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) const {
@@ -435,6 +444,10 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
     Framebuffer fb = m_impl->renderWarned(p, stats, cache);
     drawOverlays(fb, scene, tf, p.camera);
     return fb;
+}
+
+void ScenePipeline::setProgress(std::function<void(std::uint64_t, std::uint64_t)> progress) {
+    m_impl->progress = std::move(progress);
 }
 
 const std::string &ScenePipeline::dataSha256(std::uint64_t *size) const {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,6 +68,10 @@ class ScenePipeline {
     /// unchanged), e.g. the frames of a fixed-camera movie over time steps.
     Framebuffer renderVolume(const SceneConfig &scene, const TransferFunction &tf,
                              RenderStats *stats = nullptr, FrameCache *cache = nullptr) const;
+    /// renderVolume with a camera of the caller's (e.g. a georeferenced map's) in place of
+    /// the scene's.
+    Framebuffer renderVolume(const SceneConfig &scene, const TransferFunction &tf,
+                             const Camera &camera, RenderStats *stats = nullptr) const;
     /// The ray, intervals, samples and colour of pixel (x, y) of renderVolume's image,
     /// as text (`lakecast render --trace-pixel X,Y`).
     std::string tracePixel(const SceneConfig &scene, int x, int y) const;
@@ -82,6 +87,9 @@ class ScenePipeline {
     /// numbers): what `render --dump-scene` prints and images embed as lakecast:scene, and
     /// what `render --from-image` renders again.
     std::string resolvedSceneToml(const SceneConfig &scene) const;
+    /// Reports the tiles of every frame rendered from now on (RenderSettings::progress);
+    /// empty = none.
+    void setProgress(std::function<void(std::uint64_t, std::uint64_t)> progress);
     /// SHA-256 of the data file (computed on first use) and its size in bytes.
     const std::string &dataSha256(std::uint64_t *size = nullptr) const;
     /// Metadata that says how an image was made (scene TOML, data, TF, version).

@@ -122,7 +122,8 @@ TransferFunction TfSetup::makeTf(TfKind k) const {
     return TransferFunction(k, histogram, palette, levels, opacity, minLevels);
 }
 
-TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
+TfSetup buildTfSetup(const Dataset &data, const TfSettings &s,
+                     const std::function<void(std::uint64_t, std::uint64_t)> &progress) {
     // Validate the settings first (the scene keys' checks): cheap, before any data is read
     validateScene(sceneFromTfSettings(s));
     const TfKind kind = parseTfKind(s.kind);
@@ -153,7 +154,17 @@ TfSetup buildTfSetup(const Dataset &data, const TfSettings &s) {
     // statistics, the range (percentiles included) and the histogram. A series with more
     // distinct values than the table holds falls back to the multi-pass functions, which
     // give the same numbers (tests/render/test_histogram.cpp).
-    const ValueTable table = ValueTable::scan(out.source);
+    ValueSource scanned = out.source;
+    if (progress) {
+        const auto read = out.source.read;
+        const std::uint64_t n = std::uint64_t(out.source.steps);
+        scanned.read = [read, &progress, n](int t) {
+            std::vector<float> v = read(t);
+            progress(std::uint64_t(t) + 1, n);
+            return v;
+        };
+    }
+    const ValueTable table = ValueTable::scan(scanned);
     out.stats = table.complete() ? table.stats() : scanValues(out.source);
     if (out.stats.valid == 0)
         throw Error(data.path() + ": variable '" + data.variable().name +

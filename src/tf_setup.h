@@ -2,6 +2,8 @@
 // scope of a Dataset -> TransferFunction, shared by histogram, tf, render and demo.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -82,8 +84,10 @@ struct TfSetup {
 /// Validates the settings, reads the scope (memory: one step at a time), resolves the
 /// range, builds the histogram. Throws lakecast::Error for bad settings and for a scope
 /// without any valid voxel (naming the file and the variable). Warnings (constant
-/// field) go to setup.warnings; the caller prints them.
-TfSetup buildTfSetup(const Dataset &data, const TfSettings &settings);
+/// field) go to setup.warnings; the caller prints them. `progress` (optional) gets
+/// (steps read, steps in the scope) as the scan reads each step.
+TfSetup buildTfSetup(const Dataset &data, const TfSettings &settings,
+                     const std::function<void(std::uint64_t, std::uint64_t)> &progress = {});
 
 /// Colour-discrimination metrics of the segment, linear and frequency TFs on the setup's
 /// histogram and scope (render/color_metrics.h), in that order.

@@ -4,6 +4,7 @@ add_executable(lakecast_tests
     render/test_image_io.cpp
     test_scene.cpp
     test_scene_cli.cpp
+    test_progress.cpp
     # -- io (dataset reader, synth, info)
     io/test_cf_time.cpp
     io/test_dataset.cpp
@@ -43,6 +44,7 @@ add_executable(lakecast_tests
     # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
     pipeline/test_pipeline.cpp
     pipeline/test_reproducible.cpp
+    pipeline/test_geotiff.cpp
     # -- reliability (output writer, bad-input corpus)
     reliability/test_atomic_file.cpp
     reliability/test_bad_inputs.cpp
