@@ -4,7 +4,10 @@
 # (vtkFixedPointVolumeRayCastMapper, bench/vtk_lake.py on the same NetCDF grid, value range,
 # image size, world step and opacity scale), interleaved in one run: ROUNDS rounds of
 #   lakecast bench (SIMD)  |  lakecast bench --cached (fixed-camera movie)  |  VTK
-# then the medians of the rounds and the ratios. Needs python3-vtk9, xvfb and xauth
+# then the medians of the rounds and the ratios, of wall time per frame and of CPU time per
+# frame (lakecast: process CPU during the frames; VTK: its process's CPU share during the
+# frames times the wall time per frame). On a loaded machine the CPU ratio is the steadier
+# one. Needs python3-vtk9, xvfb and xauth
 # (apt-get install -y python3-vtk9 xvfb xauth) and a built lakecast.
 #
 #   bench/compare_vtk.sh [ROUNDS] [FRAMES]        (defaults 3 and 20)
@@ -49,18 +52,29 @@ for r in $(seq 1 "$ROUNDS"); do
         >"$OUT/vtk_$r.txt" 2>&1 || { cat "$OUT/vtk_$r.txt" >&2; exit 1; }
     lc=$(field "$OUT/lc_$r.json" ms_per_frame_median)
     lcc=$(field "$OUT/lcc_$r.json" ms_per_frame_median)
+    lcCpu=$(field "$OUT/lc_$r.json" cpu_ms_per_frame_median)
+    lccCpu=$(field "$OUT/lcc_$r.json" cpu_ms_per_frame_median)
     vtk=$(sed -n 's/^vtk_fixedpoint_ms_per_frame=//p' "$OUT/vtk_$r.txt")
-    echo "round $r: lakecast ${lc} ms, lakecast cached ${lcc} ms, vtk ${vtk} ms"
-    echo "$lc $lcc $vtk" >>"$OUT/rounds.txt"
+    vtkBusy=$(sed -n 's/^vtk_fixedpoint_own_cpu_cores_busy=//p' "$OUT/vtk_$r.txt")
+    vtkCpu=$($PY -c "print('%.2f' % ($vtk * $vtkBusy))")
+    echo "round $r: wall: lakecast ${lc} ms, lakecast cached ${lcc} ms, vtk ${vtk} ms;" \
+        "cpu: lakecast ${lcCpu} ms, cached ${lccCpu} ms, vtk ${vtkCpu} ms" \
+        "(load $(cut -d' ' -f1 /proc/loadavg))"
+    echo "$lc $lcc $vtk $lcCpu $lccCpu $vtkCpu" >>"$OUT/rounds.txt"
 done
 echo "load_after=$(cut -d' ' -f1-3 /proc/loadavg)"
 $PY - "$OUT/rounds.txt" <<'PYEOF'
 import statistics, sys
 rows = [list(map(float, l.split())) for l in open(sys.argv[1]) if l.strip()]
-lc, lcc, vtk = (statistics.median(c) for c in zip(*rows))
+lc, lcc, vtk, lcCpu, lccCpu, vtkCpu = (statistics.median(c) for c in zip(*rows))
 print("median_lakecast_ms=%.2f" % lc)
 print("median_lakecast_cached_ms=%.2f" % lcc)
 print("median_vtk_fixedpoint_ms=%.2f" % vtk)
 print("ratio_vtk_over_lakecast=%.2f" % (vtk / lc))
 print("ratio_vtk_over_lakecast_cached=%.2f" % (vtk / lcc))
+print("median_lakecast_cpu_ms=%.2f" % lcCpu)
+print("median_lakecast_cached_cpu_ms=%.2f" % lccCpu)
+print("median_vtk_fixedpoint_cpu_ms=%.2f" % vtkCpu)
+print("cpu_ratio_vtk_over_lakecast=%.2f" % (vtkCpu / lcCpu))
+print("cpu_ratio_vtk_over_lakecast_cached=%.2f" % (vtkCpu / lccCpu))
 PYEOF
