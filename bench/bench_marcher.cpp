@@ -83,6 +83,20 @@ void runMarcher(benchmark::State &state, bool simd, bool shading) {
     state.SetLabel(simd ? simdTargetName() : "scalar");
 }
 
+/// The SIMD marcher restricted to one compiled target (state.range(0) = its bit), to compare
+/// e.g. AVX2 with AVX3 on the same CPU.
+void BM_MarchSimdTarget(benchmark::State &state) {
+    const std::int64_t target = state.range(0);
+    bool supported = false;
+    for (std::int64_t t : detail::supportedSimdTargets()) supported |= t == target;
+    if (!supported) {
+        state.SkipWithError("target not supported by this CPU");
+        return;
+    }
+    const detail::ScopedSimdTarget only(target);
+    runMarcher(state, true, false);
+}
+
 void BM_MarchScalar(benchmark::State &state) { runMarcher(state, false, false); }
 void BM_MarchSimd(benchmark::State &state) { runMarcher(state, true, false); }
 void BM_MarchScalarShaded(benchmark::State &state) { runMarcher(state, false, true); }
@@ -127,6 +141,12 @@ void BM_RenderFrameNoShell(benchmark::State &state) {
 
 BENCHMARK(BM_MarchScalar)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MarchSimd)->Unit(benchmark::kMillisecond);
+// Highway target bits: AVX3 = 1 << 8, AVX2 = 1 << 9, SSE4 = 1 << 11 (hwy/detect_targets.h)
+BENCHMARK(BM_MarchSimdTarget)
+    ->Arg(std::int64_t(1) << 8)
+    ->Arg(std::int64_t(1) << 9)
+    ->Arg(std::int64_t(1) << 11)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MarchScalarShaded)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MarchSimdShaded)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sample)->Unit(benchmark::kMicrosecond);
