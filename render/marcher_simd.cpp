@@ -339,8 +339,9 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         VF tFast = hn::Add(tg, hn::Mul(hn::Add(nv, jit), dtV));
         MF live = hn::RebindMask(df, task > hn::Set(di, -1));
         MF go = hn::And(hn::And(live, ca < earlyExitV), hn::Or(singleF > zero, tFast < spanB));
-        // Refill once `refillAt` lanes are idle (or none marches): spilling the state costs
-        // about as much as a few idle lanes.
+        // Refill once `refillAt` lanes are idle (or none marches), so the state is spilled
+        // less often; idle lanes only skip compositing (their ds is 0). The threshold was
+        // measured neutral against refilling at every idle lane (bench/README.md, round 3).
         if (!hn::AllTrue(df, go) &&
             (hn::CountTrue(df, go) + refillAt <= lanes || hn::AllFalse(df, go))) {
             // Refill: a lane whose span is done takes its ray's next span, or, when the ray is
