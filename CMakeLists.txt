@@ -33,6 +33,8 @@ find_package(toml11 REQUIRED)
 find_package(Freetype REQUIRED)
 find_package(Fontconfig REQUIRED)
 find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # vector figures (SVG, PDF)
 
 # Debian's OIIO config names /usr/include/opencv4 as an include directory even when
 # OpenCV is not installed; drop it so a machine without libopencv-core-dev configures.
@@ -66,7 +68,7 @@ set(LAKECAST_BUILD_TREE_MODULE_DIR "${PROJECT_BINARY_DIR}/modules")
 # against the built files) and the overlay font.
 set(LAKECAST_DEB_DEPENDS
     libc6 libgcc-s1 libstdc++6 libembree3-3 libopenimageio2.4 libnetcdf19 libgdal32
-    libtbb12 libhwy1 libfreetype6 libfontconfig1 libgmp10 libpng16-16 fonts-dejavu-core)
+    libtbb12 libhwy1 libfreetype6 libfontconfig1 libgmp10 libpng16-16 libcairo2 fonts-dejavu-core)
 
 # The version, in one place: project(VERSION) -> src/version.h (generated).
 configure_file(${PROJECT_SOURCE_DIR}/src/version.h.in

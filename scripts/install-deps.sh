@@ -9,7 +9,7 @@ PACKAGES=(
   libembree-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev libglm-dev
   libopenimageio-dev openimageio-tools libopencv-core-dev libpng-dev
   libtbb-dev libhwy-dev libnetcdf-dev netcdf-bin libgdal-dev gdal-bin
-  libcli11-dev libtoml11-dev libfreetype-dev fonts-dejavu-core libfontconfig-dev fonts-noto-cjk
+  libcli11-dev libtoml11-dev libcairo2-dev libfreetype-dev fonts-dejavu-core libfontconfig-dev fonts-noto-cjk
   catch2 libbenchmark-dev ffmpeg
 )
 if [ "${1:-}" = "--slurm" ]; then

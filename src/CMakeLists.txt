@@ -21,6 +21,7 @@ add_library(lakecast_io STATIC
     pipeline.cpp
     progress.cpp
     geotiff_out.cpp
+    figures_cairo.cpp
     io/transect_input.cpp
     section_plot.cpp
 )
@@ -31,7 +32,7 @@ target_compile_definitions(lakecast_io PRIVATE
     LAKECAST_BUILD_TREE_DATA_DIR="${LAKECAST_BUILD_TREE_DATA_DIR}")
 target_link_libraries(lakecast_io
     PUBLIC  lakecast_render lakecast_geometry
-    PRIVATE netCDF::netcdf GDAL::GDAL toml11::toml11 TBB::tbb CLI11::CLI11 lakecast_warnings)
+    PRIVATE netCDF::netcdf GDAL::GDAL PkgConfig::CAIRO toml11::toml11 TBB::tbb CLI11::CLI11 lakecast_warnings)
 
 # lakecast_movie: time-series movies (frame times, camera paths, ffmpeg encoder, frame folders).
 add_subdirectory(movie)

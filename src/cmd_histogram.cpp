@@ -12,6 +12,7 @@
 #include "render/image_io.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
+#include "src/figures_cairo.h"
 #include "src/progress.h"
 #include "src/scene_cli.h"
 #include "src/tf_setup.h"
@@ -29,7 +30,11 @@ struct HistogramArgs {
 void runHistogram(const HistogramArgs &a) {
     // Every output is checked before the work and written together at the end, so a bad
     // --csv never leaves -o replaced.
-    checkImagePath(a.output);
+    const bool vector = isVectorFigurePath(a.output);  // .svg / .pdf through Cairo
+    if (vector)
+        checkOutputPath(a.output);
+    else
+        checkImagePath(a.output);
     if (!a.csv.empty()) checkOutputPath(a.csv);
     if (!a.csv.empty() && a.csv == a.output)
         throw Error("--csv " + a.csv + ": the same file as -o; choose two names");
@@ -57,10 +62,16 @@ void runHistogram(const HistogramArgs &a) {
     o.yLabel = "Voxels (frequency F_i)";
     const Palette pal = setup.palette;
     o.barPalette = &pal;
-    const std::vector<unsigned char> png = encodeImage(a.output, drawHistogramChart(h, font, o),
-                                                       {{"lakecast:command", "histogram"},
-                                                        {"lakecast:data", path},
-                                                        {"lakecast:variable", v.name}});
+    std::string chart;
+    if (vector) {
+        chart = vectorHistogramChart(a.output, h, o);
+    } else {
+        const std::vector<unsigned char> png = encodeImage(a.output, drawHistogramChart(h, font, o),
+                                                           {{"lakecast:command", "histogram"},
+                                                            {"lakecast:data", path},
+                                                            {"lakecast:variable", v.name}});
+        chart.assign(png.begin(), png.end());
+    }
 
     // CSV and table
     std::ostringstream csv;
@@ -77,8 +88,7 @@ void runHistogram(const HistogramArgs &a) {
         std::printf("%4d %14.6g %14.6g %12llu %7.2f%%\n", i, h.binLo(i), h.binHi(i),
                     (unsigned long long)h.counts[i], 100.0 * frac);
     }
-    std::vector<std::pair<std::string, std::string>> files{
-        {a.output, std::string(png.begin(), png.end())}};
+    std::vector<std::pair<std::string, std::string>> files{{a.output, chart}};
     if (!a.csv.empty()) files.emplace_back(a.csv, csv.str());
     writeFilesAtomically(files);
     std::printf("wrote %s%s%s\n", a.output.c_str(), a.csv.empty() ? "" : " and ", a.csv.c_str());
@@ -90,7 +100,9 @@ void addHistogramCommand(CLI::App &app) {
     auto args = std::make_shared<HistogramArgs>();
     auto *cmd = app.add_subcommand(
         "histogram", "frequency distribution of a variable (chart, CSV): the paper's Fig. 2");
-    cmd->add_option("-o,--output", args->output, "chart image (.png, .tif, .exr)")->required();
+    cmd->add_option("-o,--output", args->output,
+                    "chart: image (.png, .tif, .exr) or vector figure (.svg, .pdf)")
+        ->required();
     cmd->add_option("--csv", args->csv, "also write the bins as CSV");
     cmd->add_flag("-q,--quiet", args->quiet,
                   "print no progress or log lines on stderr (errors and warnings still)");

@@ -59,6 +59,15 @@ SceneConfig sceneFromImage(const std::string &image, const SceneFlags &flags) {
     return scene;
 }
 
+/// Whether the scene's variable is a 2-D field (time?, y, x): bathymetry, surface elevation,
+/// a surface layer. Those render as a map (the one-layer slice plot), not as a volume.
+bool isMapField(const SceneConfig &scene) {
+    if (scene.variable.empty() || scene.dataPath.empty()) return false;
+    const Dataset data =
+        Dataset::open(scene.dataPath, {scene.variable, {}, scene.depthVariable, scene.assumeDepth});
+    return data.layout().layerDim.empty();
+}
+
 /// `render --geotiff`: the top view of the grid, orthographic, north up, square pixels
 /// over the grid's extent (the width given, the height from the grid's aspect), without
 /// overlays and with transparent land, written as a GeoTIFF with the grid's CRS.
@@ -163,6 +172,20 @@ void addRenderCommand(CLI::App &app) {
                     "--geotiff: not available with --transect / --slice-* / "
                     "--trace-pixel");
             renderGeoTiff(scene, *quiet);
+            return;
+        }
+        if (!section->active() && isMapField(scene)) {
+            // A 2-D field: a north-up map with the TF's colours and colour bar
+            if (!trace->empty())
+                throw UsageError("--trace-pixel: not available for a 2-D field (a map), " +
+                                 scene.variable + " has no layer dimension");
+            SectionRequest map;
+            map.sliceLayer = 0;
+            map.map2d = true;
+            if (!*quiet)
+                std::cerr << "map       " << scene.variable
+                          << " is a 2-D field (no layer dimension): drawn as a map\n";
+            runSectionRequest(scene, map, *quiet);
             return;
         }
         if (section->active()) {

@@ -8,9 +8,11 @@
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "render/chart.h"
+#include "render/colour_bar.h"
 #include "render/image_io.h"
 #include "src/app_paths.h"
 #include "src/commands.h"
+#include "src/figures_cairo.h"
 #include "src/progress.h"
 #include "src/scene_cli.h"
 #include "src/tf_setup.h"
@@ -20,7 +22,8 @@ namespace lakecast {
 namespace {
 
 struct TfArgs {
-    std::string output, json, metrics;
+    std::string output, json, metrics, colourBar;
+    bool barHorizontal = false;
     bool noMetrics = false;
     bool quiet = false;
     SceneFlags flags;
@@ -28,8 +31,19 @@ struct TfArgs {
 
 void runTf(const TfArgs &a) {
     // Every output is checked before the work and written together at the end.
-    checkImagePath(a.output);
-    for (const std::string *o : {&a.json, &a.metrics})
+    const bool vector = isVectorFigurePath(a.output);  // .svg / .pdf through Cairo
+    if (vector)
+        checkOutputPath(a.output);
+    else
+        checkImagePath(a.output);
+    if (!a.colourBar.empty() && !isVectorFigurePath(a.colourBar))
+        throw UsageError("--colour-bar " + a.colourBar + ": expected a .svg or .pdf file");
+    if (!a.colourBar.empty() &&
+        (a.colourBar == a.output || a.colourBar == a.json || a.colourBar == a.metrics))
+        throw Error(
+            "tf: --colour-bar names the same file as another output; choose distinct "
+            "names");
+    for (const std::string *o : {&a.json, &a.metrics, &a.colourBar})
         if (!o->empty()) checkOutputPath(*o);
     if ((!a.json.empty() && a.json == a.output) || (!a.metrics.empty() && a.metrics == a.output) ||
         (!a.json.empty() && a.json == a.metrics))
@@ -46,11 +60,27 @@ void runTf(const TfArgs &a) {
     BandImageOptions o;
     o.xLabel = variableTitle(setup.variable);
     if (t.kind() == TfKind::Frequency) o.xLabel += "   (marks: bin boundaries at S_i)";
-    const std::vector<unsigned char> band = encodeImage(
-        a.output, drawTfBandImage(t, font, o),
-        {{"lakecast:command", "tf"}, {"lakecast:tf", toString(t.kind())}, {"lakecast:data", path}});
-    std::vector<std::pair<std::string, std::string>> files{
-        {a.output, std::string(band.begin(), band.end())}};
+    std::string bandBytes;
+    if (vector) {
+        bandBytes = vectorTfBand(a.output, t, o);
+    } else {
+        const std::vector<unsigned char> band = encodeImage(a.output, drawTfBandImage(t, font, o),
+                                                            {{"lakecast:command", "tf"},
+                                                             {"lakecast:tf", toString(t.kind())},
+                                                             {"lakecast:data", path}});
+        bandBytes.assign(band.begin(), band.end());
+    }
+    std::vector<std::pair<std::string, std::string>> files{{a.output, bandBytes}};
+    if (!a.colourBar.empty()) {
+        // The labels of the overlay's colour bar, measured with its font at its size
+        ColourBarOptions bar;
+        bar.vertical = !a.barHorizontal;
+        bar.length = 320;
+        bar.fontPx = 14.f;
+        files.emplace_back(
+            a.colourBar, vectorColourBar(a.colourBar, t, colourBarTicks(t, font, bar),
+                                         colourBarLabel(setup.variable, "", ""), a.barHorizontal));
+    }
 
     std::printf("%s TF on %s, %s: range [%s, %s], N = %d, P = %d, palette %s\n",
                 toString(t.kind()).c_str(), variableTitle(setup.variable).c_str(),
@@ -85,8 +115,13 @@ void addTfCommand(CLI::App &app) {
     auto args = std::make_shared<TfArgs>();
     auto *cmd =
         app.add_subcommand("tf", "a transfer function's colour band (image) and LUT (JSON)");
-    cmd->add_option("-o,--output", args->output, "colour band image (.png, .tif, .exr)")
+    cmd->add_option("-o,--output", args->output,
+                    "colour band: image (.png, .tif, .exr) or vector figure (.svg, .pdf)")
         ->required();
+    cmd->add_option("--colour-bar", args->colourBar,
+                    "also write a stand-alone colour bar of the TF (.svg or .pdf)");
+    cmd->add_flag("--colour-bar-horizontal", args->barHorizontal,
+                  "the --colour-bar horizontal (low values at the left; default vertical)");
     cmd->add_option("--json", args->json, "write the TF as JSON (range, bins, LUT, metrics)");
     cmd->add_option("--metrics", args->metrics, "write the metrics of all three TFs as JSON");
     cmd->add_flag("--no-metrics", args->noMetrics,

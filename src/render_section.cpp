@@ -48,7 +48,8 @@ std::string defaultTitle(const ScenePipeline &p, const SceneConfig &scene) {
     if (!scene.title.empty()) return scene.title;
     const VariableSummary &v = p.tfSetup().variable;
     const std::string name = v.longName.empty() ? v.name : v.longName;
-    return name + ", " + p.currentTimeLabel() + ", " + scene.tf + " TF";
+    const std::string when = p.currentTimeLabel();
+    return name + (when.empty() ? "" : ", " + when) + ", " + scene.tf + " TF";
 }
 
 }  // namespace
@@ -116,6 +117,7 @@ void runSectionRequest(const SceneConfig &requested, const SectionRequest &r, bo
     o.colourBar = scene.colourBar;
     o.crsOrigin = glm::dvec2(grid.originX, grid.originY);
     o.crsName = pipeline.dataset().layout().crsName;
+    if (r.map2d) o.subtitle = "a 2-D field (" + pipeline.dataset().variable().name + "), north up";
 
     ImageMetadata md = pipeline.metadata(scene);
     Framebuffer image;

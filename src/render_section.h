@@ -22,6 +22,7 @@ struct SectionRequest {
     std::optional<int> sliceLayer;     // layer index, 0 = surface
     bool layerCells = false;           // one value per layer instead of interpolated
     bool noInterfaces = false;
+    bool map2d = false;  // the field is 2-D (time?, y, x): sliceLayer 0 is the map itself
     bool active() const { return !transect.empty() || sliceDepth || sliceLayer; }
 };
 

@@ -31,6 +31,7 @@ add_executable(lakecast_tests
     render/test_text.cpp
     render/test_colour_bar.cpp
     render/test_tf_cli.cpp
+    render/test_vector_figures.cpp
     # -- renderer
     render/test_volume.cpp
     render/test_camera.cpp
@@ -45,6 +46,7 @@ add_executable(lakecast_tests
     pipeline/test_pipeline.cpp
     pipeline/test_reproducible.cpp
     pipeline/test_geotiff.cpp
+    pipeline/test_map2d.cpp
     # -- reliability (output writer, bad-input corpus)
     reliability/test_atomic_file.cpp
     reliability/test_bad_inputs.cpp
@@ -97,3 +99,12 @@ target_link_libraries(lakecast_thread_tests PRIVATE lakecast_render lakecast_geo
     Catch2::Catch2WithMain OpenImageIO::OpenImageIO TBB::tbb lakecast_warnings)
 target_compile_definitions(lakecast_thread_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The demo's report in a real browser: every image and the movie load in headless Chromium
+# (skipped where Debian's chromium is not installed; scripts/install-deps.sh does not
+# install it).
+add_test(NAME report_in_browser
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_report.sh $<TARGET_FILE:lakecast>
+            ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_in_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS browser
+    ENVIRONMENT "LAKECAST_CACHE_DIR=${PROJECT_BINARY_DIR}/test_shell_cache")

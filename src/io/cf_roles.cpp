@@ -120,8 +120,11 @@ std::size_t FieldChoice::lenOf(Role role) const {
 
 namespace {
 
-/// Assigns (time, layer, y, x) to the dims of v; false (and why) if impossible.
-bool assignRoles(const NcFile &f, const NcVar &v, std::vector<Role> &r, std::string &why) {
+/// Assigns (time, layer, y, x) to the dims of v; false (and why) if impossible. With
+/// `allowMap`, a field without a layer dimension ((time?, y, x): bathymetry, surface
+/// elevation, a surface layer) is accepted too, as a map of one layer.
+bool assignRoles(const NcFile &f, const NcVar &v, std::vector<Role> &r, std::string &why,
+                 bool allowMap = false) {
     r.assign(v.dims.size(), Role::None);
     for (std::size_t d = 0; d < v.dims.size(); ++d) r[d] = roleOfDim(f, v.dims[d]);
     // Duplicates: keep the first, re-assign the others later.
@@ -136,6 +139,9 @@ bool assignRoles(const NcFile &f, const NcVar &v, std::vector<Role> &r, std::str
         if (r[d] == Role::None && v.shape[d] != 1) unassigned.push_back(d);
     if (unassigned.size() < missing.size() && !missing.empty() && missing[0] == Role::Time)
         missing.erase(missing.begin());
+    if (allowMap && unassigned.size() < missing.size() && !missing.empty() &&
+        missing[0] == Role::Layer)
+        missing.erase(missing.begin());
     if (unassigned.size() > missing.size()) {
         why = "dimension '" + v.dims[unassigned[0]] + "' is not time, layer, y or x";
         return false;
@@ -145,8 +151,9 @@ bool assignRoles(const NcFile &f, const NcVar &v, std::vector<Role> &r, std::str
     const std::size_t skip = missing.size() - unassigned.size();
     for (std::size_t q = 0; q < unassigned.size(); ++q) r[unassigned[q]] = missing[skip + q];
     const auto has = [&](Role x) { return std::find(r.begin(), r.end(), x) != r.end(); };
-    if (!has(Role::X) || !has(Role::Y) || !has(Role::Layer)) {
-        why = "expected a 3D or 4D field (time?, layer, y, x), found " +
+    if (!has(Role::X) || !has(Role::Y) || (!has(Role::Layer) && !allowMap)) {
+        why = std::string("expected a 3D or 4D field (time?, layer, y, x)") +
+              (allowMap ? " or a 2-D map (time?, y, x)" : "") + ", found " +
               std::to_string(v.dims.size()) + " dimension" + (v.dims.size() == 1 ? "" : "s") + " " +
               joinDims(v.dims);
         if (v.dims.size() >= 3 && !has(Role::Layer)) why += " with no layer dimension";
@@ -253,7 +260,7 @@ FieldChoice chooseField(const NcFile &f, const std::string &name) {
             throw Error(f.where(v->name) + ": expected a numeric field, found type " +
                         ncTypeName(v->type));
         std::string why;
-        if (!assignRoles(f, *v, c.roles, why)) {
+        if (!assignRoles(f, *v, c.roles, why, /*allowMap=*/true)) {
             const std::string mesh = unstructuredMesh(f);
             if (!mesh.empty())
                 why += "; the file is " + mesh +

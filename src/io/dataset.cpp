@@ -280,7 +280,15 @@ Dataset Dataset::open(const std::string &path, const DatasetOptions &options) {
     m.warn(w.notes);
     m.water = std::move(w.water);
     g.depth = std::move(w.depth);
-    const VerticalCoord vc = verticalCoord(f, terms, g.nk, medianDepth(g.depth));
+    VerticalCoord vc;
+    if (l.layerDim.empty()) {
+        // A 2-D field (time?, y, x): a map, one layer standing for the whole water column
+        vc.kind = VerticalKind::Sigma;
+        vc.levels = {0.5f};
+        vc.description = "none: a 2-D field (a map; one layer stands for the water column)";
+    } else {
+        vc = verticalCoord(f, terms, g.nk, medianDepth(g.depth));
+    }
     g.vertical = vc.kind;
     g.levels = vc.levels;
     l.flippedK = vc.flipK;

@@ -57,8 +57,15 @@ TEST_CASE("info: bad inputs give one message and exit status 2", "[io][cli]") {
         CHECK(r.out.find("h(y, x)") != std::string::npos);
     }
     SECTION("wrong rank") {
-        checkOneError(run("info " + kDemo + " --var h"), "found 2 dimensions (y, x)");
-        checkOneError(run("info " + kDemo + " --var zeta"), "no layer dimension");
+        checkOneError(run("info " + kDemo + " --var x"), "found 1 dimension (x)");
+        checkOneError(run("info " + kDemo + " --var x"), "or a 2-D map (time?, y, x)");
+        // 2-D fields (bathymetry, surface elevation) are maps of one layer
+        for (const char *v : {"h", "zeta"}) {
+            const auto r = run("info " + kDemo + " --var " + v);
+            INFO(r.out);
+            CHECK(r.status == 0);
+            CHECK(r.out.find("a 2-D field") != std::string::npos);
+        }
     }
 }
 
@@ -79,8 +86,11 @@ TEST_CASE("info describes a file without a 3D field instead of failing", "[io][c
     CHECK(r.status == 0);
     CHECK(r.out.find("none: lakecast renders 3D/4D fields") != std::string::npos);
     CHECK(r.out.find("h(y, x)  float  [m]  1 .. 6") != std::string::npos);
-    // Asking for that 2D variable as the field is still a wrong-rank error.
-    checkOneError(run("info " + p + " --var h"), "found 2 dimensions (y, x)");
+    // Asked for by name, that 2D variable is a field: a map of one layer
+    const Run m = run("info " + p + " --var h");
+    INFO(m.out);
+    CHECK(m.status == 0);
+    CHECK(m.out.find("a 2-D field") != std::string::npos);
 }
 
 TEST_CASE("info describes the demo dataset (text and JSON)", "[io][cli]") {

@@ -598,10 +598,18 @@ TEST_CASE("reader: bad inputs throw one clear lakecast::Error", "[io]") {
     CHECK(missing.find("'chl'") != std::string::npos);
     CHECK(missing.find("temp(time, sigma, y, x)") != std::string::npos);
     CHECK(missing.find("h(y, x)") != std::string::npos);
-    const std::string rank = message(dir.file("basic.nc"), field("h"));
-    CHECK(rank.find("variable 'h'") != std::string::npos);
+    const std::string rank = message(dir.file("basic.nc"), field("x"));
+    CHECK(rank.find("variable 'x'") != std::string::npos);
     CHECK(rank.find("expected a 3D or 4D field") != std::string::npos);
-    CHECK(rank.find("found 2 dimensions (y, x)") != std::string::npos);
+    CHECK(rank.find("found 1 dimension (x)") != std::string::npos);
+    {
+        // A 2-D field is a map: one layer, the whole water column
+        const Dataset map = Dataset::open(dir.file("basic.nc"), field("h"));
+        CHECK(map.grid().nk == 1);
+        CHECK(map.layout().layerDim.empty());
+        CHECK(map.timeCount() == 1);
+        CHECK(map.readStep(0).size() == map.grid().columnCount());
+    }
     DatasetOptions badMask;
     badMask.maskVariable = "mask_psi";
     CHECK(message(dir.file("basic.nc"), badMask).find("mask variable 'mask_psi' not found") !=
