@@ -105,6 +105,21 @@ void appendPolygons(const OGRGeometry *g, Shoreline &out) {
     }
 }
 
+/// The area of a polygon, multipolygon or collection of them (0 for anything else / null).
+double geometryArea(const OGRGeometry *g) {
+    if (!g) return 0.0;
+    const auto t = wkbFlatten(g->getGeometryType());
+    if (t == wkbPolygon) return g->toPolygon()->get_Area();
+    if (t == wkbMultiPolygon) return g->toMultiPolygon()->get_Area();
+    if (t == wkbGeometryCollection) {
+        double a = 0.0;
+        const auto *c = g->toGeometryCollection();
+        for (int i = 0; i < c->getNumGeometries(); ++i) a += geometryArea(c->getGeometryRef(i));
+        return a;
+    }
+    return 0.0;
+}
+
 bool isPolygonal(const OGRGeometry *g) {
     if (!g) return false;
     const auto t = wkbFlatten(g->getGeometryType());
@@ -155,8 +170,29 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
     int polygonFeatures = 0, matches = 0;
     bool keyFound = false;
     std::vector<std::string> fieldNames, seenValues;
+    double chosenOverlap = 0.0;
+    // Without --feature: the overlap of each polygon feature with the grid box, in the
+    // grid's CRS (the box shifted by the origin)
+    const auto boxCrs = key.empty() && frame.hasBox ? frameCrs(frame, path) : nullptr;
+    OGRPolygon box;
+    if (key.empty() && frame.hasBox) {
+        OGRLinearRing ring;
+        ring.addPoint(frame.originX + frame.boxX0, frame.originY + frame.boxY0);
+        ring.addPoint(frame.originX + frame.boxX1, frame.originY + frame.boxY0);
+        ring.addPoint(frame.originX + frame.boxX1, frame.originY + frame.boxY1);
+        ring.addPoint(frame.originX + frame.boxX0, frame.originY + frame.boxY1);
+        ring.closeRings();
+        box.addRing(&ring);
+    }
     for (OGRLayer *layer : ds->GetLayers()) {
         OGRFeatureDefn *defn = layer->GetLayerDefn();
+        std::unique_ptr<OGRCoordinateTransformation, TransformDeleter> toGrid;
+        std::unique_ptr<OGRSpatialReference> layerCrs;
+        if (boxCrs && layer->GetSpatialRef() && !layer->GetSpatialRef()->IsSame(boxCrs.get())) {
+            layerCrs.reset(layer->GetSpatialRef()->Clone());
+            layerCrs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+            toGrid.reset(OGRCreateCoordinateTransformation(layerCrs.get(), boxCrs.get()));
+        }
         const int fieldIndex = key.empty() ? -1 : defn->GetFieldIndex(key.c_str());
         if (fieldIndex >= 0) keyFound = true;
         for (int f = 0; f < defn->GetFieldCount(); ++f)
@@ -179,7 +215,16 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
                 area = g->toPolygon()->get_Area();
             else
                 area = g->toMultiPolygon()->get_Area();
-            if (area > chosenArea) {
+            double overlap = 0.0;
+            if (key.empty() && frame.hasBox) {
+                std::unique_ptr<OGRGeometry> inGrid(g->clone());
+                if (!toGrid || inGrid->transform(toGrid.get()) == OGRERR_NONE) {
+                    std::unique_ptr<OGRGeometry> common(inGrid->Intersection(&box));
+                    overlap = geometryArea(common.get());
+                }
+            }
+            if (overlap > chosenOverlap || (overlap == chosenOverlap && area > chosenArea)) {
+                chosenOverlap = overlap;
                 chosenArea = area;
                 chosen = std::move(feat);
                 srcCrs = layer->GetSpatialRef();
@@ -254,6 +299,48 @@ Shoreline readShoreline(const std::string &path, const std::string &feature,
     }
     validateShoreline(s, path.c_str());
     return s;
+}
+
+Shoreline clipShorelineToBox(const Shoreline &s, double x0, double y0, double x1, double y1,
+                             const std::string &what) {
+    registerGdal();
+    QuietGdal quiet;
+    OGRMultiPolygon all;
+    for (const auto &p : s.polygons) {
+        OGRPolygon poly;
+        for (int h = -1; h < int(p.holes.size()); ++h) {
+            const Ring &r = h < 0 ? p.outer : p.holes[h];
+            OGRLinearRing ring;
+            for (const auto &q : r.points) ring.addPoint(q.x, q.y);
+            ring.closeRings();
+            poly.addRing(&ring);
+        }
+        all.addGeometry(&poly);
+    }
+    OGRPolygon box;
+    {
+        OGRLinearRing ring;
+        ring.addPoint(x0, y0);
+        ring.addPoint(x1, y0);
+        ring.addPoint(x1, y1);
+        ring.addPoint(x0, y1);
+        ring.closeRings();
+        box.addRing(&ring);
+    }
+    std::unique_ptr<OGRGeometry> clipped(all.Intersection(&box));
+    Shoreline out;
+    if (clipped) appendPolygons(clipped.get(), out);
+    // Rings as the readers give them: open (the first vertex not repeated at the end)
+    for (auto &p : out.polygons)
+        for (int h = -1; h < int(p.holes.size()); ++h) {
+            auto &pts = (h < 0 ? p.outer : p.holes[h]).points;
+            if (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
+        }
+    if (out.polygons.empty())
+        throw Error(what + ": nothing of the shoreline is left inside the grid" +
+                    QuietGdal::lastError());
+    validateShoreline(out, what.c_str());
+    return out;
 }
 
 namespace {
@@ -705,9 +792,9 @@ void checkRasterOverlap(const Bathymetry &raster, const GridGeometry &grid, cons
     m.precision(0);
     m << path << ": the bathymetry raster covers " << std::setprecision(1) << 100.0 * f
       << " % of the grid's " << water << " water columns; expected at least "
-      << std::setprecision(0) << 100.0 * minFraction << " %. Raster extent x " << rb.x0
-      << " .. " << rb.x1 << ", y " << rb.y0 << " .. " << rb.y1 << " m; grid water columns x "
-      << wb.x0 << " .. " << wb.x1 << ", y " << wb.y0 << " .. " << wb.y1 << " m (lake-local, origin "
+      << std::setprecision(0) << 100.0 * minFraction << " %. Raster extent x " << rb.x0 << " .. "
+      << rb.x1 << ", y " << rb.y0 << " .. " << rb.y1 << " m; grid water columns x " << wb.x0
+      << " .. " << wb.x1 << ", y " << wb.y0 << " .. " << wb.y1 << " m (lake-local, origin "
       << grid.originX << ", " << grid.originY
       << " in the grid's CRS). Is it the right raster, and in the grid's CRS?";
     throw Error(m.str());

@@ -15,10 +15,15 @@ struct LakeFrame {
                          // takes); empty = unknown: input must then carry no CRS or the
                          // same one is assumed
     double originX = 0.0, originY = 0.0;
+    /// The grid box (lake-local metres, cell edges), when known: without --feature, the
+    /// polygon feature that overlaps it most is the shoreline (ties: the largest).
+    bool hasBox = false;
+    double boxX0 = 0.0, boxY0 = 0.0, boxX1 = 0.0, boxY1 = 0.0;
 };
 
 /// Reads the shoreline from any OGR vector source (GeoJSON, shapefile, GeoPackage, ...).
-/// `feature` is "" (the only polygon feature, else the largest by area) or "key=value"
+/// `feature` is "" (the only polygon feature, else the one overlapping frame's grid box most,
+/// else the largest by area) or "key=value"
 /// (attribute filter, value compared case-insensitively, quotes optional: name="Chao Hu").
 /// Polygons and multipolygons; exterior rings become outer rings, interior rings holes.
 /// Reprojected with OGRCoordinateTransformation (OAMS_TRADITIONAL_GIS_ORDER: x = lon /
@@ -26,6 +31,11 @@ struct LakeFrame {
 /// (validateShoreline). Throws lakecast::Error naming the file, feature, ring and vertex.
 Shoreline readShoreline(const std::string &path, const std::string &feature,
                         const LakeFrame &frame);
+
+/// The shoreline intersected with the box [x0, x1] x [y0, y1] (lake-local metres; GEOS
+/// through OGR). Throws lakecast::Error (naming `what`) when nothing is left or OGR fails.
+Shoreline clipShorelineToBox(const Shoreline &s, double x0, double y0, double x1, double y1,
+                             const std::string &what);
 
 /// How the values of a bathymetry raster are to be read (products differ).
 enum class BathymetrySign {

@@ -1,7 +1,9 @@
 // lake_shell.cpp -- shoreline + bathymetry for a grid, then buildLakeShell.
 #include "src/io/lake_shell.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "geometry/error.h"
@@ -55,8 +57,9 @@ Shoreline shorelineFromBathymetry(const Bathymetry &b, int smoothing) {
 namespace {
 
 /// Every shoreline vertex must lie on the grid (with one cell of slack): a shoreline from
-/// another lake, or in the wrong CRS, is rejected naming the first vertex outside.
-void checkInsideGrid(const Shoreline &s, const GridGeometry &g, const std::string &what) {
+/// another lake, or in the wrong CRS, is rejected naming the first vertex outside. One
+/// within that cell beyond the grid's edge is clipped to the edge, with a warning.
+void checkInsideGrid(Shoreline &s, const GridGeometry &g, const std::string &what) {
     const double slack = std::max(g.dx, g.dy);
     const double x0 = g.x0 - 0.5 * g.dx - slack, x1 = g.x0 + (g.nx - 0.5) * g.dx + slack;
     const double y0 = g.y0 - 0.5 * g.dy - slack, y1 = g.y0 + (g.ny - 0.5) * g.dy + slack;
@@ -75,6 +78,23 @@ void checkInsideGrid(const Shoreline &s, const GridGeometry &g, const std::strin
                 }
             }
         }
+    // Within a cell of the edge: clip to the grid box (the volume ends there)
+    const double bx0 = g.x0 - 0.5 * g.dx, bx1 = g.x0 + (g.nx - 0.5) * g.dx;
+    const double by0 = g.y0 - 0.5 * g.dy, by1 = g.y0 + (g.ny - 0.5) * g.dy;
+    std::size_t beyond = 0;
+    double most = 0.0;
+    for (const auto &p : s.polygons)
+        for (int h = -1; h < int(p.holes.size()); ++h)
+            for (const auto &q : (h < 0 ? p.outer : p.holes[h]).points) {
+                const double d = std::max({bx0 - q.x, q.x - bx1, by0 - q.y, q.y - by1, 0.0});
+                if (d > 0.0) ++beyond, most = std::max(most, d);
+            }
+    if (beyond == 0) return;
+    s = clipShorelineToBox(s, bx0, by0, bx1, by1, what);
+    std::fprintf(stderr,
+                 "lakecast: warning: %s: %zu shoreline vertices lie up to %.1f m beyond the "
+                 "grid's edge (less than a cell): the shoreline is clipped to the grid\n",
+                 what.c_str(), beyond, most);
 }
 
 }  // namespace
@@ -84,7 +104,12 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
         throw Error("lake shell: the grid needs at least 2 x 2 columns, found " +
                     std::to_string(grid.nx) + " x " + std::to_string(grid.ny));
     LakeShell out;
-    const LakeFrame frame{grid.crsWkt, grid.originX, grid.originY};
+    LakeFrame frame{grid.crsWkt, grid.originX, grid.originY};
+    frame.hasBox = true;  // without --feature, the feature overlapping the grid most
+    frame.boxX0 = grid.x0 - 0.5 * grid.dx;
+    frame.boxX1 = grid.x0 + (grid.nx - 0.5) * grid.dx;
+    frame.boxY0 = grid.y0 - 0.5 * grid.dy;
+    frame.boxY1 = grid.y0 + (grid.ny - 0.5) * grid.dy;
 
     const BathymetryConventions &conv = options.conventions;
     const bool conventionsGiven = conv.sign != BathymetrySign::Auto || conv.hasLandValue ||
