@@ -289,7 +289,8 @@ TEST_CASE("bad inputs: data files and variables", "[reliability][cli]") {
             {"shell: empty file", "shell {F}/empty.nc -o s.ply", 2, {"empty.nc"}},
             {"unknown variable", "info --var nope", 2, {"'nope'", "available", "chla"}},
             {"render: unknown variable", "render --var nope -o out.png", 2, {"'nope'", "chla"}},
-            {"2-D variable", "info --var h", 2, {"'h'", "2 dimensions"}},
+            // a 2-D field (h, zeta) is a map now; a 1-D variable is still no field
+            {"1-D variable", "info --var x", 2, {"'x'", "1 dimension", "2-D map"}},
             {"tf: unknown variable", "tf --var salinity -o out.png", 2, {"'salinity'"}},
         });
 }
