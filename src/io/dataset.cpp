@@ -364,7 +364,8 @@ int Dataset::timeCount() const { return m_impl->nt; }
 const FieldLayout &Dataset::layout() const { return m_impl->layout; }
 const std::vector<std::string> &Dataset::warnings() const { return m_impl->layout.warnings; }
 const Shoreline *Dataset::meshShoreline() const {
-    return m_impl->mesh ? &m_impl->mesh->shoreline() : nullptr;
+    if (!m_impl->mesh || m_impl->mesh->shoreline().polygons.empty()) return nullptr;
+    return &m_impl->mesh->shoreline();
 }
 const std::vector<DimensionSummary> &Dataset::dimensions() const { return m_impl->dims; }
 const std::vector<AttributeSummary> &Dataset::globalAttributes() const { return m_impl->globals; }

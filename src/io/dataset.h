@@ -119,7 +119,8 @@ class Dataset {
     const std::vector<std::string> &warnings() const;
     /// For a field on an unstructured mesh (FVCOM, UGRID, SCHISM): the mesh's boundary
     /// (outer rings and islands) in the grid's lake-local frame, the lake shell's default
-    /// shoreline; nullptr for structured grids.
+    /// shoreline; nullptr for structured grids (and a mesh whose boundary is unusable: a
+    /// warning says so).
     const Shoreline *meshShoreline() const;
 
     // -- what `lakecast info` reports --

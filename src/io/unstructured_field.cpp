@@ -233,8 +233,18 @@ void readConnectivity(const NcFile &f, const MeshSource &s, std::size_t nodes, U
     if (c.shape.size() != 2)
         throw Error(f.where(c.name) + ": expected a 2-D face-node connectivity, found " +
                     std::to_string(c.shape.size()) + " dimensions");
-    // The short dimension (3 for FVCOM's (three, nele), 3 or 4 for UGRID) is the corners.
-    const bool cornersFirst = c.shape[0] < c.shape[1];
+    // Which dimension holds the corners: by name (FVCOM's 'three', UGRID's nMax*), else the
+    // short one (3 or 4), else the convention ((three, nele) FVCOM, (face, corner) UGRID).
+    const auto cornerName = [](std::string d) {
+        d = lowerCase(d);
+        return d == "three" || d == "four" || d.find("max") != std::string::npos ||
+               d.find("corner") != std::string::npos;
+    };
+    bool cornersFirst = s.kind == "FVCOM";
+    if (cornerName(c.dims[0]) != cornerName(c.dims[1]))
+        cornersFirst = cornerName(c.dims[0]);
+    else if ((c.shape[0] <= 8) != (c.shape[1] <= 8))
+        cornersFirst = c.shape[0] <= 8;
     const std::size_t corners = cornersFirst ? c.shape[0] : c.shape[1];
     const std::size_t faces = cornersFirst ? c.shape[1] : c.shape[0];
     faceDim = cornersFirst ? c.dims[1] : c.dims[0];
@@ -545,14 +555,22 @@ std::unique_ptr<UnstructuredField> UnstructuredField::open(const NcFile &f,
         l.warnings.push_back(std::to_string(degenerate) +
                              " degenerate (zero-area) triangles skipped when resampling");
     std::string pinch;
-    m.shoreline = meshBoundary(m.mesh, &pinch);
+    try {
+        m.shoreline = meshBoundary(m.mesh, &pinch);
+    } catch (const Error &e) {
+        // Still renderable: the shell then takes the outline of the resampled columns.
+        m.shoreline = Shoreline{};
+        l.warnings.push_back(std::string("the mesh boundary cannot be the shoreline (") + e.what() +
+                             "): the outline of the resampled water columns is used");
+    }
     if (!pinch.empty()) l.warnings.push_back(pinch);
     std::size_t holes = 0;
     for (const auto &p : m.shoreline.polygons) holes += p.holes.size();
-    l.notes.push_back("shoreline: the mesh boundary, " +
-                      std::to_string(m.shoreline.polygons.size()) + " outer ring(s) and " +
-                      std::to_string(holes) + " island(s), " +
-                      std::to_string(m.shoreline.vertexCount()) + " boundary nodes");
+    if (!m.shoreline.polygons.empty())
+        l.notes.push_back("shoreline: the mesh boundary, " +
+                          std::to_string(m.shoreline.polygons.size()) + " outer ring(s) and " +
+                          std::to_string(holes) + " island(s), " +
+                          std::to_string(m.shoreline.vertexCount()) + " boundary nodes");
     std::string why;
     m.raster = meshGrid(m.mesh, 0.0, kMaxColumns, &why);
     rasterizeMesh(m.mesh, m.raster);

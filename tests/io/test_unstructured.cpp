@@ -430,6 +430,38 @@ TEST_CASE("unstructured files that cannot be read say what is missing", "[io][me
         CHECK(r.out.find("3-D fields: temp(time, siglay, node), u(time, siglay, nele)") !=
               std::string::npos);
     }
+    SECTION("a triangle naming a node the mesh does not have") {
+        const std::string q = dir.file("badnv.nc");
+        {
+            NcOut f(q);
+            const int dn = f.dim("node", 3), de = f.dim("nele", 1), d3 = f.dim("three", 3),
+                      dl = f.dim("siglay", 1), dt = f.dim("time", 1);
+            const int vx = f.var("x", NC_FLOAT, {dn}), vy = f.var("y", NC_FLOAT, {dn});
+            f.text(vx, "units", "meters");
+            f.text(vy, "units", "meters");
+            const int vnv = f.var("nv", NC_INT, {d3, de});
+            const int vs = f.var("siglay", NC_FLOAT, {dl, dn});
+            const int vh = f.var("h", NC_FLOAT, {dn});
+            const int vt = f.var("temp", NC_FLOAT, {dt, dl, dn});
+            f.text(vt, "units", "degrees_C");
+            f.endDef();
+            f.put(vx, {0, 100, 0});
+            f.put(vy, {0, 0, 100});
+            f.put(vnv, {1, 2, 99});
+            f.put(vs, {-0.5, -0.5, -0.5});
+            f.put(vh, {5, 5, 5});
+            f.put(vt, {1, 2, 3});
+            f.close();
+        }
+        const auto r = lakecast::test::runLakecast("render --data \"" + q + "\" -o \"" +
+                                                   dir.file("bad.png") + "\"");
+        INFO(r.out);
+        CHECK(r.status == 2);
+        CHECK(r.out.find("badnv.nc") != std::string::npos);
+        CHECK(r.out.find("variable 'nv': face 0 names node 99 (1-based), but the mesh has 3 "
+                         "nodes") != std::string::npos);
+        CHECK_FALSE(std::filesystem::exists(dir.file("bad.png")));
+    }
     SECTION("a SCHISM field file without its out2d sibling") {
         const std::string q = dir.file("salinity_7.nc");
         {
