@@ -210,6 +210,19 @@ MeshSource findMesh(const NcFile &f) {
             if (ln == "lon" && !s.x) s.x = &v;
         }
         if (s.x) s.y = f.find("lat");
+        // FVCOM run in Cartesian coordinates writes lon = lat = 0 at every node.
+        const auto spread = [&](const NcVar *v) {
+            const std::vector<double> a = f.readAll(*v);
+            double lo = INFINITY, hi = -INFINITY;
+            for (double x : a)
+                if (std::isfinite(x)) {
+                    lo = std::min(lo, x);
+                    hi = std::max(hi, x);
+                }
+            return hi > lo;
+        };
+        if (s.x && s.y && f.find("x") && f.find("y") && !(spread(s.x) && spread(s.y)))
+            s.x = s.y = nullptr;
         if (!s.x || !s.y) {
             s.x = f.find("x");
             s.y = f.find("y");
@@ -682,7 +695,18 @@ std::unique_ptr<UnstructuredField> UnstructuredField::open(const NcFile &f,
                 }
                 frac[p * K + k] = float(v);
             }
-        if (m.element && perNode) {
+        const NcVar *centre = f.find(l.layerDim + "_center");
+        if (m.element && perNode && centre && centre->dims.size() == 2 &&
+            centre->dims[0] == l.layerDim && centre->dims[1] == l.pointDim) {
+            // FVCOM's own element sigma (siglay_center(siglay, nele)).
+            const std::vector<double> sc = f.readAll(*centre);
+            for (int k = 0; k < K; ++k)
+                for (std::size_t p = 0; p < np; ++p) {
+                    const double v = sc[std::size_t(k) * np + p];
+                    frac[p * K + k] = float(negative ? -v : v);
+                }
+            l.notes.push_back("element sigma from '" + centre->name + "'");
+        } else if (m.element && perNode) {
             std::vector<double> sum(np * K, 0.0);
             std::vector<int> n(np, 0);
             std::vector<char> seen(np, 0);

@@ -65,6 +65,7 @@ double depthAt(double x, double y) { return 10.0 + x / 400.0 + y / 800.0; }
 struct FixtureOptions {
     bool lonLat = false;        // lon/lat (0-360) nodes instead of x/y metres
     bool perNodeSigma = false;  // sigma stretched per node
+    bool zeroLonLat = false;    // x/y metres plus lon = lat = 0 (FVCOM in Cartesian mode)
     int layers = 4;
     int steps = 2;
 };
@@ -86,6 +87,12 @@ std::string writeFvcom(const TempDir &dir, const std::string &name, const Fixtur
     const int vy = f.var(o.lonLat ? "lat" : "y", NC_FLOAT, {dn});
     f.text(vx, "units", o.lonLat ? "degrees_east" : "meters");
     f.text(vy, "units", o.lonLat ? "degrees_north" : "meters");
+    const int vlon = o.zeroLonLat ? f.var("lon", NC_FLOAT, {dn}) : -1;
+    const int vlat = o.zeroLonLat ? f.var("lat", NC_FLOAT, {dn}) : -1;
+    if (o.zeroLonLat) {
+        f.text(vlon, "units", "degrees_east");
+        f.text(vlat, "units", "degrees_north");
+    }
     const int vh = f.var("h", NC_FLOAT, {dn});
     f.text(vh, "units", "m");
     f.text(vh, "positive", "down");
@@ -119,6 +126,10 @@ std::string writeFvcom(const TempDir &dir, const std::string &name, const Fixtur
     }
     f.put(vx, xs);
     f.put(vy, ys);
+    if (o.zeroLonLat) {
+        f.put(vlon, std::vector<double>(nn, 0.0));
+        f.put(vlat, std::vector<double>(nn, 0.0));
+    }
     f.put(vh, h);
     std::vector<double> nv(3 * ne);
     for (std::size_t e = 0; e < ne; ++e)
@@ -324,6 +335,16 @@ TEST_CASE("FVCOM file: node and element fields round-trip through the resampled 
             }
         CHECK(blank >= 9);
         CHECK(checked > 4 * 250);
+    }
+    SECTION("Cartesian FVCOM (lon = lat = 0 everywhere): the x/y metres are used") {
+        FixtureOptions o;
+        o.zeroLonLat = true;
+        const Dataset c = Dataset::open(writeFvcom(dir, "fvcom_cart.nc", o));
+        CHECK(c.layout().horizontalDescription.find("projected x/y nodes") != std::string::npos);
+        CHECK_FALSE(c.layout().geographic);
+        CHECK(c.grid().nx == g.nx);
+        CHECK(c.grid().ny == g.ny);
+        CHECK(c.grid().originX == 2000.0);
     }
     SECTION("element-centred: each column takes its element's value") {
         const Dataset u = Dataset::open(p, DatasetOptions{"u", {}, {}, 0.0});
