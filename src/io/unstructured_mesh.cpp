@@ -19,6 +19,9 @@ double triArea2(const glm::dvec2 &a, const glm::dvec2 &b, const glm::dvec2 &c) {
     return (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
 }
 
+/// How far outside the mesh (in cells) a column centre still takes the nearest triangle.
+constexpr double kReach = 0.75;
+
 std::uint64_t edgeKey(int a, int b) {
     if (a > b) std::swap(a, b);
     return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
@@ -275,6 +278,43 @@ void rasterizeMesh(const UnstructuredMesh &m, MeshRaster &r) {
                 if (wa < -kEps || wb < -kEps || wc < -kEps) continue;
                 r.triangle[col] = int(t);
                 r.weights[col] = {float(wa), float(wb), float(wc)};
+            }
+    }
+    // Columns just outside the mesh (centre within kReach cells of a triangle) take the
+    // nearest point of the nearest triangle, so the columns reach the mesh's boundary.
+    const double reach = kReach * std::max(r.dx, r.dy);
+    std::vector<double> best(n, std::numeric_limits<double>::infinity());
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const auto &tri = m.triangles[t];
+        const glm::dvec2 a = m.nodes[tri[0]], b = m.nodes[tri[1]], c = m.nodes[tri[2]];
+        if (!(std::abs(triArea2(a, b, c)) > 0)) continue;
+        const glm::dvec2 lo = glm::min(a, glm::min(b, c)) - reach,
+                         hi = glm::max(a, glm::max(b, c)) + reach;
+        const int i0 = std::max(0, int(std::ceil((lo.x - r.x0) / r.dx)));
+        const int i1 = std::min(r.nx - 1, int(std::floor((hi.x - r.x0) / r.dx)));
+        const int j0 = std::max(0, int(std::ceil((lo.y - r.y0) / r.dy)));
+        const int j1 = std::min(r.ny - 1, int(std::floor((hi.y - r.y0) / r.dy)));
+        const glm::dvec2 corner[3] = {a, b, c};
+        for (int j = j0; j <= j1; ++j)
+            for (int i = i0; i <= i1; ++i) {
+                const std::size_t col = std::size_t(j) * r.nx + i;
+                if (r.triangle[col] >= 0 && !std::isfinite(best[col])) continue;  // inside
+                const glm::dvec2 p(r.x0 + i * r.dx, r.y0 + j * r.dy);
+                for (int e = 0; e < 3; ++e) {
+                    const glm::dvec2 u = corner[e], v = corner[(e + 1) % 3], d = v - u;
+                    const double len2 = d.x * d.x + d.y * d.y;
+                    const double s =
+                        std::clamp(((p.x - u.x) * d.x + (p.y - u.y) * d.y) / len2, 0.0, 1.0);
+                    const glm::dvec2 q = u + s * d;
+                    const double dist = std::hypot(p.x - q.x, p.y - q.y);
+                    if (dist > reach || dist >= best[col]) continue;
+                    best[col] = dist;
+                    std::array<float, 3> w{0.f, 0.f, 0.f};
+                    w[e] = float(1.0 - s);
+                    w[(e + 1) % 3] = float(s);
+                    r.triangle[col] = int(t);
+                    r.weights[col] = w;
+                }
             }
     }
 }

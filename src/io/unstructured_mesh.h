@@ -57,7 +57,10 @@ MeshRaster meshGrid(const UnstructuredMesh &mesh, double cell, std::size_t maxCo
                     std::string *why = nullptr);
 
 /// Fills raster.triangle / weights: each column centre inside a triangle (barycentric
-/// weights >= -1e-9) takes that triangle (the first in mesh order when on a shared edge).
+/// weights >= -1e-9) takes that triangle (the first in mesh order when on a shared edge);
+/// a centre outside the mesh but within 0.75 cell of it takes the nearest point of the
+/// nearest triangle (weights on that point's edge), so the columns reach the boundary (the
+/// shell's shoreline) instead of stopping up to half a cell short of it.
 void rasterizeMesh(const UnstructuredMesh &mesh, MeshRaster &raster);
 
 /// Per-point vertical remapping: the column at one node (or face) has its values at depth

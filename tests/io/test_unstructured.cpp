@@ -191,6 +191,36 @@ TEST_CASE("mesh boundary: outer ring and island from the triangle adjacency", "[
     CHECK_FALSE(containsPoint(s, {2000, 2000}));  // on the island
     CHECK(medianEdgeLength(m) == Approx(500.0));
 
+    SECTION("rasterised columns cover the water and reach 0.75 cell past the boundary") {
+        MeshRaster r = meshGrid(m, 310.0, 1000000);  // cells not aligned with the lattice
+        rasterizeMesh(m, r);
+        std::size_t inWater = 0, extended = 0;
+        for (int j = 0; j < r.ny; ++j)
+            for (int i = 0; i < r.nx; ++i) {
+                const glm::dvec2 p(r.x0 + i * r.dx, r.y0 + j * r.dy);
+                const int t = r.triangle[std::size_t(j) * r.nx + i];
+                // Distance outside the water (0 inside): the square and its island.
+                const double ox = std::max({0.0, -p.x, p.x - 4000.0}),
+                             oy = std::max({0.0, -p.y, p.y - 4000.0});
+                const double outer = std::hypot(ox, oy);
+                const double island = std::min({p.x - 1500.0, 2500.0 - p.x, p.y - 1500.0,
+                                                2500.0 - p.y});  // > 0 inside the island
+                const double out = std::max(outer, island);
+                if (out <= 0) {
+                    CHECK(t >= 0);  // no gaps in the water
+                    ++inWater;
+                } else if (out > 0.75 * 310.0 + 1e-6) {
+                    CHECK(t < 0);
+                } else if (t >= 0) {
+                    ++extended;
+                    const auto &w = r.weights[std::size_t(j) * r.nx + i];
+                    CHECK(w[0] + w[1] + w[2] == Approx(1.f));
+                    CHECK(std::min({w[0], w[1], w[2]}) >= 0.f);
+                }
+            }
+        CHECK(inWater > 100);
+        CHECK(extended > 20);
+    }
     SECTION("two islands pinched at one node") {
         // Cells (3,3) and (4,4) removed: two islands touching at the node (4,4); the
         // rings must stay simple and valid.
