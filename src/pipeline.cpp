@@ -12,6 +12,7 @@
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
 #include "geometry/sha256.h"
+#include "geometry/shell_cache.h"
 #include "geometry/shell_scene.h"
 #include "render/overlay_layout.h"
 #include "render/palette.h"
@@ -51,6 +52,7 @@ struct ScenePipeline::Impl {
     int timeStep = 0;
     std::string frameLabel;  // set by setFrameValues; empty = the step's label
     std::vector<glm::vec3> bedTint;
+    std::function<void(std::uint64_t, std::uint64_t)> progress;  // RenderSettings::progress
 
     Impl(const SceneConfig &scene, std::string path)
         : base(scene),
@@ -371,6 +373,7 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
     const double depthK = scene.depthK >= 0 ? scene.depthK : defaultDepthK(m.volume->maxDepth());
     p.table = bakeTfTable(tf, depthK, m.volume->smallestSpacing());
     p.settings = renderSettingsFromScene(scene);
+    p.settings.progress = m.progress;
     if (scene.bedTint) p.settings.bedTintLinear = m.bedTint;
     if (const auto clip = parseClip(scene.clip)) {
         // Keep one side of the cut through the grid box; everything else (bed, walls and
@@ -395,6 +398,13 @@ Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const Transfer
                                         RenderStats *stats, FrameCache *cache) const {
     const Prepared p = prepare(scene, tf);
     return m_impl->renderWarned(p, stats, cache);
+}
+
+Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const TransferFunction &tf,
+                                        const Camera &camera, RenderStats *stats) const {
+    Prepared p = prepare(scene, tf);
+    p.camera = camera;
+    return m_impl->renderWarned(p, stats, nullptr);
 }
 
 std::string ScenePipeline::tracePixel(const SceneConfig &scene, int x, int y) const {
@@ -438,9 +448,13 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
     return fb;
 }
 
+void ScenePipeline::setProgress(std::function<void(std::uint64_t, std::uint64_t)> progress) {
+    m_impl->progress = std::move(progress);
+}
+
 const std::string &ScenePipeline::dataSha256(std::uint64_t *size) const {
     const Impl &m = *m_impl;
-    std::call_once(m.shaOnce, [&m] { m.dataSha = sha256File(m.dataPath, &m.dataSize); });
+    std::call_once(m.shaOnce, [&m] { m.dataSha = sha256FileCached(m.dataPath, &m.dataSize); });
     if (size) *size = m.dataSize;
     return m.dataSha;
 }

@@ -4,11 +4,15 @@ add_executable(lakecast_tests
     render/test_image_io.cpp
     test_scene.cpp
     test_scene_cli.cpp
+    test_progress.cpp
     # -- io (dataset reader, synth, info)
     io/test_cf_time.cpp
     io/test_dataset.cpp
     io/test_synth.cpp
     io/test_cli_io.cpp
+    io/test_roms.cpp
+    io/test_si3d.cpp
+    io/test_conventions.cpp
     io/test_gis.cpp
     io/test_bad_files.cpp
     io/test_crs.cpp
@@ -44,6 +48,7 @@ add_executable(lakecast_tests
     # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
     pipeline/test_pipeline.cpp
     pipeline/test_reproducible.cpp
+    pipeline/test_geotiff.cpp
     # -- reliability (output writer, bad-input corpus)
     reliability/test_atomic_file.cpp
     reliability/test_bad_inputs.cpp
