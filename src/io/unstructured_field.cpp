@@ -210,6 +210,19 @@ MeshSource findMesh(const NcFile &f) {
             if (ln == "lon" && !s.x) s.x = &v;
         }
         if (s.x) s.y = f.find("lat");
+        // FVCOM run in Cartesian coordinates writes lon = lat = 0 at every node.
+        const auto spread = [&](const NcVar *v) {
+            const std::vector<double> a = f.readAll(*v);
+            double lo = INFINITY, hi = -INFINITY;
+            for (double x : a)
+                if (std::isfinite(x)) {
+                    lo = std::min(lo, x);
+                    hi = std::max(hi, x);
+                }
+            return hi > lo;
+        };
+        if (s.x && s.y && f.find("x") && f.find("y") && !(spread(s.x) && spread(s.y)))
+            s.x = s.y = nullptr;
         if (!s.x || !s.y) {
             s.x = f.find("x");
             s.y = f.find("y");
@@ -233,8 +246,18 @@ void readConnectivity(const NcFile &f, const MeshSource &s, std::size_t nodes, U
     if (c.shape.size() != 2)
         throw Error(f.where(c.name) + ": expected a 2-D face-node connectivity, found " +
                     std::to_string(c.shape.size()) + " dimensions");
-    // The short dimension (3 for FVCOM's (three, nele), 3 or 4 for UGRID) is the corners.
-    const bool cornersFirst = c.shape[0] < c.shape[1];
+    // Which dimension holds the corners: by name (FVCOM's 'three', UGRID's nMax*), else the
+    // short one (3 or 4), else the convention ((three, nele) FVCOM, (face, corner) UGRID).
+    const auto cornerName = [](std::string d) {
+        d = lowerCase(d);
+        return d == "three" || d == "four" || d.find("max") != std::string::npos ||
+               d.find("corner") != std::string::npos;
+    };
+    bool cornersFirst = s.kind == "FVCOM";
+    if (cornerName(c.dims[0]) != cornerName(c.dims[1]))
+        cornersFirst = cornerName(c.dims[0]);
+    else if ((c.shape[0] <= 8) != (c.shape[1] <= 8))
+        cornersFirst = c.shape[0] <= 8;
     const std::size_t corners = cornersFirst ? c.shape[0] : c.shape[1];
     const std::size_t faces = cornersFirst ? c.shape[1] : c.shape[0];
     faceDim = cornersFirst ? c.dims[1] : c.dims[0];
@@ -545,14 +568,22 @@ std::unique_ptr<UnstructuredField> UnstructuredField::open(const NcFile &f,
         l.warnings.push_back(std::to_string(degenerate) +
                              " degenerate (zero-area) triangles skipped when resampling");
     std::string pinch;
-    m.shoreline = meshBoundary(m.mesh, &pinch);
+    try {
+        m.shoreline = meshBoundary(m.mesh, &pinch);
+    } catch (const Error &e) {
+        // Still renderable: the shell then takes the outline of the resampled columns.
+        m.shoreline = Shoreline{};
+        l.warnings.push_back(std::string("the mesh boundary cannot be the shoreline (") + e.what() +
+                             "): the outline of the resampled water columns is used");
+    }
     if (!pinch.empty()) l.warnings.push_back(pinch);
     std::size_t holes = 0;
     for (const auto &p : m.shoreline.polygons) holes += p.holes.size();
-    l.notes.push_back("shoreline: the mesh boundary, " +
-                      std::to_string(m.shoreline.polygons.size()) + " outer ring(s) and " +
-                      std::to_string(holes) + " island(s), " +
-                      std::to_string(m.shoreline.vertexCount()) + " boundary nodes");
+    if (!m.shoreline.polygons.empty())
+        l.notes.push_back("shoreline: the mesh boundary, " +
+                          std::to_string(m.shoreline.polygons.size()) + " outer ring(s) and " +
+                          std::to_string(holes) + " island(s), " +
+                          std::to_string(m.shoreline.vertexCount()) + " boundary nodes");
     std::string why;
     m.raster = meshGrid(m.mesh, 0.0, kMaxColumns, &why);
     rasterizeMesh(m.mesh, m.raster);
@@ -664,7 +695,18 @@ std::unique_ptr<UnstructuredField> UnstructuredField::open(const NcFile &f,
                 }
                 frac[p * K + k] = float(v);
             }
-        if (m.element && perNode) {
+        const NcVar *centre = f.find(l.layerDim + "_center");
+        if (m.element && perNode && centre && centre->dims.size() == 2 &&
+            centre->dims[0] == l.layerDim && centre->dims[1] == l.pointDim) {
+            // FVCOM's own element sigma (siglay_center(siglay, nele)).
+            const std::vector<double> sc = f.readAll(*centre);
+            for (int k = 0; k < K; ++k)
+                for (std::size_t p = 0; p < np; ++p) {
+                    const double v = sc[std::size_t(k) * np + p];
+                    frac[p * K + k] = float(negative ? -v : v);
+                }
+            l.notes.push_back("element sigma from '" + centre->name + "'");
+        } else if (m.element && perNode) {
             std::vector<double> sum(np * K, 0.0);
             std::vector<int> n(np, 0);
             std::vector<char> seen(np, 0);

@@ -65,6 +65,7 @@ double depthAt(double x, double y) { return 10.0 + x / 400.0 + y / 800.0; }
 struct FixtureOptions {
     bool lonLat = false;        // lon/lat (0-360) nodes instead of x/y metres
     bool perNodeSigma = false;  // sigma stretched per node
+    bool zeroLonLat = false;    // x/y metres plus lon = lat = 0 (FVCOM in Cartesian mode)
     int layers = 4;
     int steps = 2;
 };
@@ -86,6 +87,12 @@ std::string writeFvcom(const TempDir &dir, const std::string &name, const Fixtur
     const int vy = f.var(o.lonLat ? "lat" : "y", NC_FLOAT, {dn});
     f.text(vx, "units", o.lonLat ? "degrees_east" : "meters");
     f.text(vy, "units", o.lonLat ? "degrees_north" : "meters");
+    const int vlon = o.zeroLonLat ? f.var("lon", NC_FLOAT, {dn}) : -1;
+    const int vlat = o.zeroLonLat ? f.var("lat", NC_FLOAT, {dn}) : -1;
+    if (o.zeroLonLat) {
+        f.text(vlon, "units", "degrees_east");
+        f.text(vlat, "units", "degrees_north");
+    }
     const int vh = f.var("h", NC_FLOAT, {dn});
     f.text(vh, "units", "m");
     f.text(vh, "positive", "down");
@@ -119,6 +126,10 @@ std::string writeFvcom(const TempDir &dir, const std::string &name, const Fixtur
     }
     f.put(vx, xs);
     f.put(vy, ys);
+    if (o.zeroLonLat) {
+        f.put(vlon, std::vector<double>(nn, 0.0));
+        f.put(vlat, std::vector<double>(nn, 0.0));
+    }
     f.put(vh, h);
     std::vector<double> nv(3 * ne);
     for (std::size_t e = 0; e < ne; ++e)
@@ -180,6 +191,36 @@ TEST_CASE("mesh boundary: outer ring and island from the triangle adjacency", "[
     CHECK_FALSE(containsPoint(s, {2000, 2000}));  // on the island
     CHECK(medianEdgeLength(m) == Approx(500.0));
 
+    SECTION("rasterised columns cover the water and reach 0.75 cell past the boundary") {
+        MeshRaster r = meshGrid(m, 310.0, 1000000);  // cells not aligned with the lattice
+        rasterizeMesh(m, r);
+        std::size_t inWater = 0, extended = 0;
+        for (int j = 0; j < r.ny; ++j)
+            for (int i = 0; i < r.nx; ++i) {
+                const glm::dvec2 p(r.x0 + i * r.dx, r.y0 + j * r.dy);
+                const int t = r.triangle[std::size_t(j) * r.nx + i];
+                // Distance outside the water (0 inside): the square and its island.
+                const double ox = std::max({0.0, -p.x, p.x - 4000.0}),
+                             oy = std::max({0.0, -p.y, p.y - 4000.0});
+                const double outer = std::hypot(ox, oy);
+                const double island = std::min({p.x - 1500.0, 2500.0 - p.x, p.y - 1500.0,
+                                                2500.0 - p.y});  // > 0 inside the island
+                const double out = std::max(outer, island);
+                if (out <= 0) {
+                    CHECK(t >= 0);  // no gaps in the water
+                    ++inWater;
+                } else if (out > 0.75 * 310.0 + 1e-6) {
+                    CHECK(t < 0);
+                } else if (t >= 0) {
+                    ++extended;
+                    const auto &w = r.weights[std::size_t(j) * r.nx + i];
+                    CHECK(w[0] + w[1] + w[2] == Approx(1.f));
+                    CHECK(std::min({w[0], w[1], w[2]}) >= 0.f);
+                }
+            }
+        CHECK(inWater > 100);
+        CHECK(extended > 20);
+    }
     SECTION("two islands pinched at one node") {
         // Cells (3,3) and (4,4) removed: two islands touching at the node (4,4); the
         // rings must stay simple and valid.
@@ -325,6 +366,16 @@ TEST_CASE("FVCOM file: node and element fields round-trip through the resampled 
         CHECK(blank >= 9);
         CHECK(checked > 4 * 250);
     }
+    SECTION("Cartesian FVCOM (lon = lat = 0 everywhere): the x/y metres are used") {
+        FixtureOptions o;
+        o.zeroLonLat = true;
+        const Dataset c = Dataset::open(writeFvcom(dir, "fvcom_cart.nc", o));
+        CHECK(c.layout().horizontalDescription.find("projected x/y nodes") != std::string::npos);
+        CHECK_FALSE(c.layout().geographic);
+        CHECK(c.grid().nx == g.nx);
+        CHECK(c.grid().ny == g.ny);
+        CHECK(c.grid().originX == 2000.0);
+    }
     SECTION("element-centred: each column takes its element's value") {
         const Dataset u = Dataset::open(p, DatasetOptions{"u", {}, {}, 0.0});
         CHECK(u.layout().xDim == "nele");
@@ -429,6 +480,38 @@ TEST_CASE("unstructured files that cannot be read say what is missing", "[io][me
               std::string::npos);
         CHECK(r.out.find("3-D fields: temp(time, siglay, node), u(time, siglay, nele)") !=
               std::string::npos);
+    }
+    SECTION("a triangle naming a node the mesh does not have") {
+        const std::string q = dir.file("badnv.nc");
+        {
+            NcOut f(q);
+            const int dn = f.dim("node", 3), de = f.dim("nele", 1), d3 = f.dim("three", 3),
+                      dl = f.dim("siglay", 1), dt = f.dim("time", 1);
+            const int vx = f.var("x", NC_FLOAT, {dn}), vy = f.var("y", NC_FLOAT, {dn});
+            f.text(vx, "units", "meters");
+            f.text(vy, "units", "meters");
+            const int vnv = f.var("nv", NC_INT, {d3, de});
+            const int vs = f.var("siglay", NC_FLOAT, {dl, dn});
+            const int vh = f.var("h", NC_FLOAT, {dn});
+            const int vt = f.var("temp", NC_FLOAT, {dt, dl, dn});
+            f.text(vt, "units", "degrees_C");
+            f.endDef();
+            f.put(vx, {0, 100, 0});
+            f.put(vy, {0, 0, 100});
+            f.put(vnv, {1, 2, 99});
+            f.put(vs, {-0.5, -0.5, -0.5});
+            f.put(vh, {5, 5, 5});
+            f.put(vt, {1, 2, 3});
+            f.close();
+        }
+        const auto r = lakecast::test::runLakecast("render --data \"" + q + "\" -o \"" +
+                                                   dir.file("bad.png") + "\"");
+        INFO(r.out);
+        CHECK(r.status == 2);
+        CHECK(r.out.find("badnv.nc") != std::string::npos);
+        CHECK(r.out.find("variable 'nv': face 0 names node 99 (1-based), but the mesh has 3 "
+                         "nodes") != std::string::npos);
+        CHECK_FALSE(std::filesystem::exists(dir.file("bad.png")));
     }
     SECTION("a SCHISM field file without its out2d sibling") {
         const std::string q = dir.file("salinity_7.nc");
