@@ -329,6 +329,100 @@ void curvilinear(const NcFile &f, HorizontalGrid &h, const std::vector<float> &l
         "; cell centres within " + fmtNum(h.fitError) + " m of their lon/lat" + angleNote);
 }
 
+/// 2-D x/y in metres on the grid (ROMS x_rho/y_rho on a Cartesian grid, spherical = 0):
+/// a regular grid of the mean spacing; rotated grids keep their own axes (no CRS then).
+bool cartesian2d(const NcFile &f, HorizontalGrid &h, const ColumnFrame &frame, const NcVar &field) {
+    std::istringstream coords(f.attText(field, "coordinates"));
+    std::vector<std::string> names;
+    for (std::string w; coords >> w;) names.push_back(w);
+    names.push_back("x_rho");
+    names.push_back("y_rho");
+    const NcVar *vx = nullptr, *vy = nullptr;
+    for (const auto &n : names) {
+        const NcVar *v = f.find(n);
+        if (!v || v->dims.size() != 2 || !frame.onGrid(*v)) continue;
+        const std::string u = f.attText(*v, "units"), sn = f.attLower(*v, "standard_name");
+        const std::string ln = lowerCase(v->name);
+        if (!(metresPerUnit(u) > 0 || startsWith(ln, "x_") || startsWith(ln, "y_"))) continue;
+        if (!vx && (sn == "projection_x_coordinate" || startsWith(ln, "x")))
+            vx = v;
+        else if (!vy && (sn == "projection_y_coordinate" || startsWith(ln, "y")))
+            vy = v;
+    }
+    if (!vx || !vy) return false;
+    const double m =
+        metresPerUnit(f.attText(*vx, "units")) > 0 ? metresPerUnit(f.attText(*vx, "units")) : 1.0;
+    const auto xs = frame.read(*vx), ys = frame.read(*vy);
+    if (degenerate(xs) || degenerate(ys)) return false;
+    const int nx = h.nx, ny = h.ny;
+    const auto at = [&](int i, int j) { return std::size_t(j) * nx + i; };
+    double ax = 0, ay = 0, bx = 0, by = 0, li = 0, lj = 0, mx = 0, my = 0;
+    int ni = 0, nj = 0;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            mx += xs[at(i, j)] * m;
+            my += ys[at(i, j)] * m;
+            if (i + 1 < nx) {
+                const double ex = (xs[at(i + 1, j)] - xs[at(i, j)]) * m,
+                             ey = (ys[at(i + 1, j)] - ys[at(i, j)]) * m;
+                ax += ex;
+                ay += ey;
+                li += std::hypot(ex, ey);
+                ++ni;
+            }
+            if (j + 1 < ny) {
+                const double ex = (xs[at(i, j + 1)] - xs[at(i, j)]) * m,
+                             ey = (ys[at(i, j + 1)] - ys[at(i, j)]) * m;
+                bx += ex;
+                by += ey;
+                lj += std::hypot(ex, ey);
+                ++nj;
+            }
+        }
+    mx /= double(nx) * ny;
+    my /= double(nx) * ny;
+    const double dx = ni ? li / ni : 1.0, dy = nj ? lj / nj : 1.0;
+    if (!(dx > 0) || !(dy > 0) || !std::isfinite(dx) || !std::isfinite(dy)) return false;
+    double angle = ni ? std::atan2(ay, ax) : 0.0;
+    if (!ni && nj) angle = std::atan2(by, bx) - kPi / 2;
+    h.flipY = ax * by - ay * bx < 0;
+    h.dx = float(dx);
+    h.dy = float(dy);
+    centre(h);
+    const double deg = angle * 180.0 / kPi;
+    const bool rotated = std::abs(deg) >= kMinRotationDeg;
+    // Fit: each centre in the grid's own axes against its regular position.
+    const double c = std::cos(angle), sn = std::sin(angle);
+    double worst = 0;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const double px = xs[at(i, j)] * m - mx, py = ys[at(i, j)] * m - my;
+            const double u = rotated ? c * px + sn * py : px, v = rotated ? -sn * px + c * py : py;
+            const int gj = h.flipY ? ny - 1 - j : j;
+            worst = std::max(worst, std::hypot(u - (h.x0 + i * dx), v - (h.y0 + gj * dy)));
+        }
+    h.fitError = worst;
+    h.description = "curvilinear 2D x/y ('" + vx->name + "', '" + vy->name + "', m)";
+    if (rotated) {
+        h.rotationDeg = deg;
+        h.originX = h.originY = 0.0;
+        h.notes.push_back("2D x/y grid rotated " + fmtNum(deg) +
+                          " deg from the x axis of its coordinates: drawn in its own axes (x along "
+                          "the grid, no CRS: shorelines and rasters in a CRS cannot be placed "
+                          "on it); mean spacing dx = " +
+                          fmtNum(dx) + " m, dy = " + fmtNum(dy) + " m, cell centres within " +
+                          fmtNum(worst) + " m of their x/y" + romsAngleNote(f, h));
+    } else {
+        h.originX = mx;
+        h.originY = my;
+        h.notes.push_back("2D x/y '" + vx->name + "'/'" + vy->name +
+                          "' drawn as a regular grid of mean spacing dx = " + fmtNum(dx) +
+                          " m, dy = " + fmtNum(dy) + " m (cell centres within " + fmtNum(worst) +
+                          " m of their x/y)");
+    }
+    return true;
+}
+
 /// 1D x/y (metres) or lon/lat coordinates; false if the coordinates are not usable.
 bool fromCoordinates(const NcFile &f, HorizontalGrid &h, const NcVar &cx, const NcVar &cy) {
     const std::string ux = f.attText(cx, "units"), uy = f.attText(cy, "units");
@@ -444,6 +538,11 @@ HorizontalGrid horizontalGrid(const NcFile &f, const NcVar &field, const std::st
                                   "' are constant (cut from a larger grid?): not usable");
             }
         }
+        // ROMS Cartesian grids (spherical = 0): 2-D x_rho/y_rho in metres.
+        const NcVar *sph = f.find("spherical");
+        const bool cartesianRoms =
+            sph && sph->dims.empty() && ncIsNumeric(sph->type) && f.readScalar(*sph) == 0.0;
+        if (!done && (cartesianRoms || !(lon && lat))) done = cartesian2d(f, h, frame, field);
         // Staggered fields (ROMS u/v): fall back to the rho-point lon/lat.
         const NcVar *lr = f.find("lon_rho"), *ar = f.find("lat_rho");
         if (!done && lr && ar && lr != lon) {
@@ -467,7 +566,7 @@ HorizontalGrid horizontalGrid(const NcFile &f, const NcVar &field, const std::st
     h.fileCrsName = crs.name;
     h.crsSource = crs.source;
     h.notes.insert(h.notes.end(), crs.notes.begin(), crs.notes.end());
-    if (!crs.wkt.empty() && !h.geographic && !h.curvilinear) {
+    if (!crs.wkt.empty() && !h.geographic && !h.curvilinear && h.rotationDeg == 0.0) {
         // Projected x/y: lake-local metres are in the file's CRS. (Lon/lat grids keep their
         // local equirectangular frame; the file's geographic CRS is reported only.)
         h.crsWkt = crs.wkt;

@@ -255,3 +255,58 @@ TEST_CASE("ROMS Nordic-4km: rotated 44 deg, zeta per step, per-column depths (ne
         }
     CHECK(wet == 466);
 }
+
+TEST_CASE("ROMS Cartesian grid (spherical = 0): 2-D x_rho/y_rho in metres, rotated or not",
+          "[io][roms]") {
+    TempDir dir("roms_cart");
+    const auto write = [&](const char *name, double angleDeg) {
+        const std::string p = dir.file(name);
+        NcOut f(p);
+        const int dk = f.dim("s_rho", 2), de = f.dim("eta_rho", kNy), dx = f.dim("xi_rho", kNx);
+        const int vs = f.var("spherical", NC_INT, {});
+        const int vxr = f.var("x_rho", NC_DOUBLE, {de, dx});
+        f.text(vxr, "units", "meter");
+        const int vyr = f.var("y_rho", NC_DOUBLE, {de, dx});
+        f.text(vyr, "units", "meter");
+        const int vk = f.var("z", NC_DOUBLE, {dk});
+        f.text(vk, "units", "m");
+        f.text(vk, "positive", "down");
+        const int v = f.var("temp", NC_FLOAT, {dk, de, dx});
+        f.text(v, "coordinates", "x_rho y_rho");
+        f.endDef();
+        const int zero = 0;
+        test::ncCheck(nc_put_var_int(f.id, vs, &zero));
+        const double a = angleDeg * M_PI / 180.0;
+        std::vector<double> xr(kNx * kNy), yr(kNx * kNy);
+        for (int j = 0; j < kNy; ++j)
+            for (int i = 0; i < kNx; ++i) {
+                xr[j * kNx + i] = 10000.0 + 500.0 * (i * std::cos(a) - j * std::sin(a));
+                yr[j * kNx + i] = 20000.0 + 500.0 * (i * std::sin(a) + j * std::cos(a));
+            }
+        f.put(vxr, xr);
+        f.put(vyr, yr);
+        f.put(vk, {1.0, 3.0});
+        f.put(v, std::vector<double>(2 * kNx * kNy, 4.0));
+        f.close();
+        return p;
+    };
+    const Dataset flat = Dataset::open(write("cart0.nc", 0.0));
+    CHECK(flat.grid().dx == Approx(500.0));
+    CHECK(flat.grid().dy == Approx(500.0));
+    CHECK(flat.grid().originX == Approx(10000.0 + 500.0 * 4));  // the grid centre
+    CHECK(flat.grid().originY == Approx(20000.0 + 500.0 * 2.5));
+    CHECK_THAT(flat.layout().horizontalDescription, Catch::Contains("2D x/y ('x_rho', 'y_rho'"));
+    const Dataset rot = Dataset::open(write("cart30.nc", 30.0));
+    CHECK(rot.grid().dx == Approx(500.0));
+    CHECK(rot.grid().dy == Approx(500.0));
+    CHECK_FALSE(rot.layout().flippedY);
+    CHECK(rot.grid().crsWkt.empty());
+    CHECK(hasNote(rot.layout().notes, "rotated 30 deg"));
+    double fit = -1.0;
+    for (const auto &n : rot.layout().notes)
+        if (const auto at = n.find("cell centres within "); at != std::string::npos)
+            fit = std::stod(n.substr(at + 20));
+    INFO("fit error " << fit << " m");
+    CHECK(fit >= 0.0);
+    CHECK(fit < 0.01);  // an exactly rotated regular grid (x/y read as floats: ~1 mm)
+}
