@@ -92,12 +92,27 @@ VerticalCoord verticalCoord(const NcFile &f, const VerticalTerms &t, int nk, flo
         };
         const NcVar *cv = term("C", "Cs_r");
         const NcVar *hcv = term("depth_c", "hc");
-        if (!cv || !hcv || !(hmed > 0)) {
+        // No C(s) in the file: from Vstretching, theta_s and theta_b when they are there.
+        std::vector<float> Cs;
+        const NcVar *vs = f.find("Vstretching"), *ts = f.find("theta_s"), *tb = f.find("theta_b");
+        if (!cv && vs && ts && tb) {
+            const int n = int(std::lround(f.readScalar(*vs)));
+            const double thetaS = f.readScalar(*ts), thetaB = f.readScalar(*tb);
+            const auto c64 = romsStretching(n, thetaS, thetaB, vals);
+            Cs.assign(c64.begin(), c64.end());
+            if (!Cs.empty())
+                out.info.push_back(
+                    "s-coordinate: no stretching curve C in the file; computed "
+                    "from Vstretching " +
+                    std::to_string(n) + ", theta_s = " + fmtNum(thetaS) +
+                    ", theta_b = " + fmtNum(thetaB));
+        }
+        if ((!cv && Cs.empty()) || !hcv || !(hmed > 0)) {
             uniform("s-coordinate '" + c->name + "' without C/depth_c terms or depth");
             checkMonotonic = false;
         } else {
             requireRange(f, *c, vals, -1.0, 0.0, "s-coordinate");
-            const auto C = f.readAllFloat(*cv);
+            const auto C = cv ? f.readAllFloat(*cv) : Cs;
             if (C.size() < std::size_t(nk))
                 throw Error(f.where(cv->name) + ": expected " + std::to_string(nk) +
                             " stretching values (one per layer of '" + c->name + "'), found " +
@@ -202,6 +217,42 @@ VerticalCoord verticalCoord(const NcFile &f, const VerticalTerms &t, int nk, flo
                         " (from the surface) both at depth fraction " + fmtNum(out.levels[k]) +
                         " (sigma values closer to 0 than 1e-6?)");
     return out;
+}
+
+std::vector<double> romsStretching(int vstretching, double thetaS, double thetaB,
+                                   const std::vector<float> &s) {
+    std::vector<double> C;
+    const auto surface = [&](double x) {
+        return thetaS > 0 ? (1.0 - std::cosh(thetaS * x)) / (std::cosh(thetaS) - 1.0) : -x * x;
+    };
+    for (const float sf : s) {
+        const double x = sf;
+        double c;
+        if (vstretching == 1) {
+            c = thetaS > 0 ? (1.0 - thetaB) * std::sinh(thetaS * x) / std::sinh(thetaS) +
+                                 thetaB * (std::tanh(thetaS * (x + 0.5)) /
+                                               (2.0 * std::tanh(0.5 * thetaS)) -
+                                           0.5)
+                           : x;
+        } else if (vstretching == 2) {
+            if (thetaS > 0) {
+                const double csur = surface(x);
+                const double cbot =
+                    thetaB > 0 ? -1.0 + std::sinh(thetaB * (x + 1.0)) / std::sinh(thetaB) : x;
+                const double mu = (x + 1.0) * (1.0 + (1.0 - (x + 1.0)));  // weights 1, 1
+                c = mu * csur + (1.0 - mu) * cbot;
+            } else {
+                c = x;
+            }
+        } else if (vstretching == 4) {
+            const double csur = surface(x);
+            c = thetaB > 0 ? (std::exp(thetaB * csur) - 1.0) / (1.0 - std::exp(-thetaB)) : csur;
+        } else {
+            return {};
+        }
+        C.push_back(c);
+    }
+    return C;
 }
 
 double SCoordinate::z(int k, double h, double zeta) const {

@@ -36,6 +36,12 @@ struct SCoordinate {
     double z(int k, double h, double zeta) const;
 };
 
+/// ROMS stretching curve C(s) from Vstretching (1: Song and Haidvogel 1994; 2: Shchepetkin
+/// 2005 with unit weights; 4: Shchepetkin 2010), theta_s and theta_b, for files that give
+/// s but no Cs_r; empty for another Vstretching.
+std::vector<double> romsStretching(int vstretching, double thetaS, double thetaB,
+                                   const std::vector<float> &s);
+
 /// One column's values (nk of them, `stride` apart, k = 0 at the surface) given at the
 /// true s-layer depths -s.z(k, h, zeta), rewritten in place at the drawn
 /// depths levels[k] * h: linear in depth between the two nearest layers, the first or last

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "src/io/dataset.h"
+#include "src/io/vertical_coord.h"
 #include "tests/io/nc_fixture.h"
 #include "tests/support/cli.h"
 #include "tests/support/realdata.h"
@@ -55,8 +56,12 @@ void lonLatOf(int i, int j, double &lon, double &lat) {
     lon = kLon0 + e / (kR * M_PI / 180.0 * std::cos(lat * M_PI / 180.0));
 }
 
-std::string writeRoms(const TempDir &dir, int vtransform, bool withZeta = true) {
-    const std::string p = dir.file("roms_v" + std::to_string(vtransform) + ".nc");
+/// withCs = false: no Cs_r, but Vstretching 4 with theta_s = theta_b = 0, whose C(s) = -s^2
+/// is the same curve.
+std::string writeRoms(const TempDir &dir, int vtransform, bool withZeta = true,
+                      bool withCs = true) {
+    const std::string p =
+        dir.file("roms_v" + std::to_string(vtransform) + (withCs ? "" : "_nocs") + ".nc");
     NcOut f(p);
     const int dt = f.dim("ocean_time", kNt), dk = f.dim("s_rho", kNk), de = f.dim("eta_rho", kNy),
               dx = f.dim("xi_rho", kNx);
@@ -67,7 +72,10 @@ std::string writeRoms(const TempDir &dir, int vtransform, bool withZeta = true) 
            vtransform == 1 ? "ocean_s_coordinate_g1" : "ocean_s_coordinate_g2");
     f.text(vs, "positive", "up");
     f.text(vs, "formula_terms", "s: s_rho C: Cs_r eta: zeta depth: h depth_c: hc");
-    const int vc = f.var("Cs_r", NC_DOUBLE, {dk});
+    const int vc = withCs ? f.var("Cs_r", NC_DOUBLE, {dk}) : -1;
+    const int vvs = withCs ? -1 : f.var("Vstretching", NC_INT, {});
+    const int vths = withCs ? -1 : f.var("theta_s", NC_DOUBLE, {});
+    const int vthb = withCs ? -1 : f.var("theta_b", NC_DOUBLE, {});
     const int vhc = f.var("hc", NC_DOUBLE, {});
     const int vvt = f.var("Vtransform", NC_INT, {});
     const int vlon = f.var("lon_rho", NC_DOUBLE, {de, dx});
@@ -94,7 +102,14 @@ std::string writeRoms(const TempDir &dir, int vtransform, bool withZeta = true) 
         C[k] = cOf(s[k]);
     }
     f.put(vs, s);
-    f.put(vc, C);
+    if (withCs) {
+        f.put(vc, C);
+    } else {
+        const int four = 4;
+        test::ncCheck(nc_put_var_int(f.id, vvs, &four));
+        f.put(vths, {0.0});
+        f.put(vthb, {0.0});
+    }
     f.put(vhc, {kHc});
     test::ncCheck(nc_put_var_int(f.id, vvt, &vtransform));
     std::vector<double> lon(kNx * kNy), lat(kNx * kNy), an(kNx * kNy, kAngleDeg * M_PI / 180.0),
@@ -136,9 +151,12 @@ TEST_CASE("ROMS: s-coordinate depths per column and zeta per step (Vtransform 1 
           "[io][roms]") {
     TempDir dir("roms_s");
     for (const int vt : {1, 2}) {
-        for (const bool withZeta : {true, false}) {
-            INFO("Vtransform " << vt << (withZeta ? ", with zeta" : ", no zeta"));
-            const Dataset ds = Dataset::open(writeRoms(dir, vt, withZeta));
+        for (const int variant : {0, 1, 2}) {
+            const bool withZeta = variant != 1, withCs = variant != 2;
+            INFO("Vtransform " << vt << (withZeta ? ", with zeta" : ", no zeta")
+                               << (withCs ? ", Cs_r" : ", C(s) from Vstretching 4"));
+            const Dataset ds = Dataset::open(writeRoms(dir, vt, withZeta, withCs));
+            CHECK(hasNote(ds.layout().notes, "computed from Vstretching 4") == !withCs);
             const GridGeometry &g = ds.grid();
             REQUIRE(g.nk == kNk);
             REQUIRE(ds.layout().flippedK);  // file layers run from the bed up
@@ -309,4 +327,51 @@ TEST_CASE("ROMS Cartesian grid (spherical = 0): 2-D x_rho/y_rho in metres, rotat
     INFO("fit error " << fit << " m");
     CHECK(fit >= 0.0);
     CHECK(fit < 0.01);  // an exactly rotated regular grid (x/y read as floats: ~1 mm)
+}
+
+TEST_CASE("ROMS stretching curves C(s) from Vstretching, theta_s, theta_b", "[io][roms]") {
+    const std::vector<float> s = {-1.f, -0.75f, -0.5f, -0.25f, 0.f};
+    for (const int v : {1, 2, 4})
+        for (const double ts : {0.0, 3.0, 7.0})
+            for (const double tb : {0.0, 0.4, 2.0}) {
+                if (v == 1 && tb > 1.0) continue;  // Song & Haidvogel: 0 <= theta_b <= 1
+                INFO("Vstretching " << v << ", theta_s " << ts << ", theta_b " << tb);
+                const auto C = romsStretching(v, ts, tb, s);
+                REQUIRE(C.size() == s.size());
+                CHECK(C.front() == Approx(-1.0).margin(1e-9));  // the bed
+                CHECK(C.back() == Approx(0.0).margin(1e-9));    // the surface
+                for (std::size_t k = 1; k < C.size(); ++k) CHECK(C[k] > C[k - 1]);
+            }
+    // Vstretching 4 without stretching is -s^2
+    const auto flat = romsStretching(4, 0.0, 0.0, s);
+    CHECK(flat[1] == Approx(-0.5625));
+    CHECK(romsStretching(3, 5.0, 0.4, s).empty());  // not supported: empty
+}
+
+TEST_CASE("ROMS Nordic-4km: Vstretching 1 reproduces the file's Cs_r (needs realdata)",
+          "[io][roms][realdata]") {
+    const std::string path = test::realDataPath("roms-nordic4km-sigma/Nordic_subset.nc");
+    if (!test::haveRealData(path)) return;
+    int id = -1;
+    REQUIRE(nc_open(path.c_str(), NC_NOWRITE, &id) == NC_NOERR);
+    const auto readUnpacked = [&](const char *name, std::size_t n) {
+        int v = -1;
+        REQUIRE(nc_inq_varid(id, name, &v) == NC_NOERR);
+        std::vector<double> raw(n);
+        REQUIRE(nc_get_var_double(id, v, raw.data()) == NC_NOERR);
+        double sf = 1.0, ao = 0.0;
+        nc_get_att_double(id, v, "scale_factor", &sf);
+        nc_get_att_double(id, v, "add_offset", &ao);
+        for (double &x : raw) x = x * sf + ao;
+        return raw;
+    };
+    const auto sr = readUnpacked("s_rho", 35), cs = readUnpacked("Cs_r", 35);
+    const double ts = readUnpacked("theta_s", 1)[0], tb = readUnpacked("theta_b", 1)[0];
+    nc_close(id);
+    const auto C = romsStretching(1, ts, tb, std::vector<float>(sr.begin(), sr.end()));
+    REQUIRE(C.size() == 35);
+    double worst = 0.0;
+    for (int k = 0; k < 35; ++k) worst = std::max(worst, std::abs(C[k] - cs[k]));
+    INFO("theta_s " << ts << ", theta_b " << tb << ": worst |C - Cs_r| = " << worst);
+    CHECK(worst < 1e-4);  // Cs_r is packed in shorts (step 1.4e-5)
 }
