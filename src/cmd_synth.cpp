@@ -21,8 +21,9 @@ void addSynthCommand(CLI::App &app) {
     cmd->add_option("--seed", opts->seed, "random seed; the same seed gives the same values")
         ->capture_default_str();
     cmd->add_option("--outline", opts->outlineSource,
-                    "vector file with the lake outline (default: ../shared/realdata/natural-earth-"
-                    "lakes/ne_10m_lakes.json if present, else data/demo/chaohu_shoreline.geojson)");
+                    "vector file with the lake outline (default: the Natural Earth 1:10m lakes file "
+                    "ne_10m_lakes.json of the real-data folder if present, else "
+                    "data/demo/chaohu_shoreline.geojson)");
     auto refine = std::make_shared<int>(1);
     cmd->add_option("--refine", *refine,
                     "N: an N x N finer horizontal grid (N^2 times the columns; benchmarks)")

@@ -149,7 +149,7 @@ TEST_CASE("conventions: mesh types lakecast does not read are named", "[io][conv
         f.close();
     }
     const std::string png = dir.file("mpas.png");
-    for (const std::string args :
+    for (const std::string &args :
          {"render " + p + " -o " + png, "render " + p + " --var temperature -o " + png}) {
         const auto r = test::runLakecast(args);
         INFO(r.out);
