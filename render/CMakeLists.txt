@@ -25,6 +25,8 @@ add_library(lakecast_render STATIC
     render_frame.cpp
     # -- sections and slices
     section.cpp
+    section_surfaces.cpp
+    exploded.cpp
 )
 add_library(lakecast::render ALIAS lakecast_render)
 target_include_directories(lakecast_render PUBLIC ${PROJECT_SOURCE_DIR})

@@ -51,6 +51,11 @@ struct SurfaceHit {
     Surface kind = Surface::None;
     float t = 0.f;
     glm::vec3 colour{0.f};  // linear; valid when kind is Bed or Wall
+    /// A section surface (curtain, slice, solid cut face; kind is then Wall): its colour is
+    /// the TF's at `p` times `shade`, looked up in the shade stage (values change per frame).
+    bool section = false;
+    glm::vec3 p{0.f}, n{0.f};
+    float shade = 1.f;
 };
 
 // ---------------------------------------------------------------------------------
@@ -77,6 +82,7 @@ struct FrameSetup {
     const ShellScene *shell;
     const Camera &camera;
     const RenderSettings &s;
+    const TfTable &tf;
     detail::PreparedTf prepared;
     detail::MarchParams mp;
     CameraRays cam;
@@ -92,6 +98,7 @@ struct FrameSetup {
           shell(sh),
           camera(c),
           s(settings),
+          tf(tf),
           prepared(tf),
           cam(c, settings.width, settings.height),
           box(v.renderBounds()),
@@ -308,6 +315,9 @@ bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
     if (ri.count == 0) return false;
     float c0 = ray.tMin, c1 = ray.tMax;
     if (s.clip && !s.clipBox.intersect(ray.o, ray.d, ray.tMin, ray.tMax, c0, c1)) return false;
+    if (!s.sections.clipPlanes.empty() &&
+        !clipToPlanes(s.sections.clipPlanes, ray.o, ray.d, c0, c1))
+        return false;
     float tb0 = 0.f, tb1 = 0.f;
     const bool inBox = box.intersect(ray.o, ray.d, ray.tMin, ray.tMax, tb0, tb1);
     mr.tGrid = inBox ? tb0 : 0.f;
@@ -350,6 +360,68 @@ struct WetRays {
     }
 };
 
+/// Section surfaces (render/section_surfaces.h) on a prepared ray: a solid cut face where
+/// the ray enters the water through a cut, else the nearest curtain / slice inside its spans;
+/// either ends the spans there as an opaque surface.
+void applySections(const FrameSetup &f, const Ray &ray, const RayIntervals &ri,
+                   detail::MarchRay &mr, SurfaceHit &hit) {
+    const SectionSurfaces &sec = f.s.sections;
+    if (mr.spanCount == 0) return;
+    if (sec.solidCut && (f.s.clip || !sec.clipPlanes.empty())) {
+        // Where the kept part starts along the ray, and through which face
+        float c0 = ray.tMin, c1 = ray.tMax;
+        glm::vec3 n(0.f);
+        if (f.s.clip && f.s.clipBox.intersect(ray.o, ray.d, ray.tMin, ray.tMax, c0, c1)) {
+            float enter = ray.tMin;
+            for (int a = 0; a < 3; ++a) {
+                if (ray.d[a] == 0.f) continue;
+                const float face = ray.d[a] > 0.f ? f.s.clipBox.lo[a] : f.s.clipBox.hi[a];
+                const float t = (face - ray.o[a]) / ray.d[a];
+                if (t > enter && std::abs(face) < 1e29f) {
+                    enter = t;
+                    n = glm::vec3(0.f);
+                    n[a] = ray.d[a] > 0.f ? -1.f : 1.f;
+                }
+            }
+        }
+        int entry = -1;
+        if (clipToPlanes(sec.clipPlanes, ray.o, ray.d, c0, c1, &entry) && entry >= 0)
+            n = sec.clipPlanes[std::size_t(entry)].n;
+        const float l = glm::length(n);
+        bool insideWater = false;
+        for (int k = 0; k < ri.count; ++k)
+            insideWater = insideWater || (ri.iv[k].t0 < c0 && c0 < ri.iv[k].t1);
+        const glm::vec3 p = ray.o + c0 * ray.d;
+        if (l > 0.f && c0 > ray.tMin && mr.spans[0].t0 == c0 && insideWater &&
+            f.volume.depthAt(p.x, p.y) > 0.f) {
+            hit = SurfaceHit{};
+            hit.kind = Surface::Wall;
+            hit.section = true;
+            hit.t = c0;
+            hit.p = p;
+            hit.n = n / l;
+            mr.spanCount = 0;
+            return;
+        }
+    }
+    if (!sec.hasSurfaces()) return;
+    float t;
+    glm::vec3 n;
+    if (!nearestSectionSurface(f.volume, sec, ray.o, ray.d, mr.spans, mr.spanCount, t, n)) return;
+    int k = 0;
+    while (k < mr.spanCount && mr.spans[k].t1 < t) ++k;
+    if (k < mr.spanCount) {
+        mr.spans[k].t1 = t;
+        mr.spanCount = mr.spans[k].t1 > mr.spans[k].t0 ? k + 1 : k;
+    }
+    hit = SurfaceHit{};
+    hit.kind = Surface::Wall;
+    hit.section = true;
+    hit.t = t;
+    hit.p = ray.o + t * ray.d;
+    hit.n = n;
+}
+
 void intervalsOf(const FrameSetup &f, const Ray *rays, int n, RayIntervals *out) {
     if (f.shell)
         f.shell->intervals(rays, n, out);
@@ -360,7 +432,11 @@ void intervalsOf(const FrameSetup &f, const Ray *rays, int n, RayIntervals *out)
 /// The opaque surface behind the volume, shaded (camera-fixed, so part of prepare): the bed
 /// (Lambert, tint, contours) or a wall; a surface that is not drawn becomes None.
 void shadeSurface(const FrameSetup &f, const detail::MarchRay &ray, SurfaceHit &hit) {
-    if (hit.kind == Surface::Bed && f.s.drawBed) {
+    if (hit.section) {
+        const float footprint =
+            f.camera.orthographic ? f.cam.pixelSize() : hit.t * f.cam.pixelAngle();
+        hit.shade = sectionShade(f.volume, f.s.sections, hit.p, hit.n, f.s.sunDirection, footprint);
+    } else if (hit.kind == Surface::Bed && f.s.drawBed) {
         const glm::vec3 pBed = ray.o + hit.t * ray.d;
         const float footprint =
             f.camera.orthographic ? f.cam.pixelSize() : hit.t * f.cam.pixelAngle();
@@ -388,6 +464,7 @@ void prepareTile(const FrameSetup &f, const TileRect &t, const Coverage &cov, Ti
         if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, f.waterColour, ts.jitter[i],
                              mr, hit))
             continue;
+        applySections(f, ts.rays[i], ts.intervals[i], mr, hit);
         shadeSurface(f, mr, hit);
         wet.march.push_back(mr);
         wet.hits.push_back(hit);
@@ -438,6 +515,12 @@ void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
         const int p = wet.pixel[i];
         const int px = t.x0 + p % tw, py = t.y0 + p / tw;
         const glm::vec4 bg = f.background(py);
+        if (wet.hits[i].section) {
+            SurfaceHit h = wet.hits[i];
+            h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
+            fb.at(px, py) += invSpp * (shadeSample(h, results[i], bg) - bg);
+            continue;
+        }
         fb.at(px, py) += invSpp * (shadeSample(wet.hits[i], results[i], bg) - bg);
     }
 }
@@ -458,6 +541,7 @@ struct CacheKey {
     std::vector<glm::vec3> bedTint;
     float contourInterval = 0.f;
     glm::vec3 sun{0.f};
+    SectionSurfaces sections;
 };
 
 CacheKey cacheKey(const FrameSetup &f) {
@@ -480,6 +564,7 @@ CacheKey cacheKey(const FrameSetup &f) {
     key.bedTint = f.s.bedTintLinear;
     key.contourInterval = f.s.contourInterval;
     key.sun = f.s.sunDirection;
+    key.sections = f.s.sections;
     return key;
 }
 
@@ -493,7 +578,7 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
            a.volumeGeometry == b.volumeGeometry && a.shell == b.shell && a.clip == b.clip &&
            (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi)) &&
            a.drawBed == b.drawBed && a.drawWalls == b.drawWalls && a.bedTint == b.bedTint &&
-           a.contourInterval == b.contourInterval && a.sun == b.sun;
+           a.contourInterval == b.contourInterval && a.sun == b.sun && a.sections == b.sections;
 }
 
 }  // namespace
@@ -658,6 +743,7 @@ PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const She
     detail::MarchRay mr;
     SurfaceHit hit;
     const bool wet = prepareMarchRay(ray, ri, f.box, s, f.waterColour, jitter, mr, hit);
+    if (wet) applySections(f, ray, ri, mr, hit);
     const Surface met = hit.kind;
     if (wet) shadeSurface(f, mr, hit);
     os << "spans:";
@@ -676,10 +762,12 @@ PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const She
         trace.volumeColour = res.c;
         trace.volumeAlpha = res.a;
         trace.samples = res.samples;
+        if (hit.section) hit.colour = hit.shade * sectionColour(f.volume, f.tf, hit.p);
         trace.pixel = shadeSample(hit, res, bg);
     }
     os << "surface behind: "
-       << (met == Surface::Bed    ? "bed"
+       << (hit.section            ? "section"
+           : met == Surface::Bed  ? "bed"
            : met == Surface::Wall ? "wall"
                                   : "none");
     if (met != Surface::None) os << " at t=" << hit.t;

@@ -11,6 +11,7 @@
 #include "render/camera.h"
 #include "render/framebuffer.h"
 #include "render/marcher.h"
+#include "render/section_surfaces.h"
 #include "render/volume.h"
 
 namespace lakecast {
@@ -44,6 +45,9 @@ struct RenderSettings {
     /// cut faces show the vertical structure. Rays see through the removed part.
     bool clip = false;
     Bounds3 clipBox;
+    /// Curtains, slices, cut planes and solid cut faces (render/section_surfaces.h). The cut
+    /// planes apply with or without `clip`.
+    SectionSurfaces sections;
     /// Trace only the pixels whose rays can meet the shell (or, without one, the grid box):
     /// its triangles rasterised conservatively at 4 x 4-pixel blocks with a 2-pixel margin;
     /// the other pixels get the background without a ray. Changes no pixel; off only to test

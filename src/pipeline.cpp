@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <glm/geometric.hpp>
 #include <iostream>
 #include <mutex>
 #include <ostream>
@@ -13,6 +14,7 @@
 #include "geometry/error.h"
 #include "geometry/sha256.h"
 #include "geometry/shell_scene.h"
+#include "render/exploded.h"
 #include "render/overlay_layout.h"
 #include "render/palette.h"
 #include "render/text.h"
@@ -20,6 +22,7 @@
 #include "src/app_paths.h"
 #include "src/io/dataset.h"
 #include "src/io/lake_shell.h"
+#include "src/io/transect_input.h"
 #include "src/tf_setup.h"
 #include "src/version.h"
 
@@ -83,6 +86,29 @@ std::string datasetShoreline(const Dataset &data, const std::string &dataPath) {
 
 std::string resolvedDataPath(const SceneConfig &scene) {
     return scene.dataPath.empty() ? demoDatasetPath() : scene.dataPath;
+}
+
+/// render.clip's cuts as render-space planes, for every form but the single x / y cut
+/// (that one stays the clip box, see clipKeepBox); empty when there are none.
+std::vector<ClipPlane> clipPlanesOf(const SceneConfig &scene, const Bounds3 &box) {
+    std::vector<ClipPlane> planes;
+    if (scene.clip.empty() || parseClip(scene.clip)) return planes;
+    const auto list = parseClipList(scene.clip);
+    if (!list) return planes;
+    const glm::vec3 ext = box.extent();
+    for (const ClipHalfSpace &h : *list) {
+        // sum c_a (p_a - lo_a) / ext_a < bound
+        glm::dvec3 n(0.0);
+        double w = h.bound;
+        for (int a = 0; a < 3; ++a) {
+            const double e = ext[a] > 0.f ? double(ext[a]) : 1.0;
+            n[a] = h.coef[a] / e;
+            w += h.coef[a] * double(box.lo[a]) / e;
+        }
+        const double l = glm::length(n);
+        planes.push_back(ClipPlane{glm::vec3(n / l), float(w / l)});
+    }
+    return planes;
 }
 
 glm::vec3 hexToLinear(const std::string &hex) {
@@ -297,6 +323,44 @@ Camera ScenePipeline::camera(const SceneConfig &scene) const {
             v.y <= keep.hi.y)
             points.push_back(v);
     }
+    if (scene.exploded > 0.0) {
+        // The exploded view: the outline at every slab's top and bottom
+        const ExplodedView ev = explodedView(scene);
+        std::vector<glm::vec3> stacked;
+        for (int k = 0; k < m_impl->volume->grid().nk; ++k)
+            for (const glm::vec3 &v : points) {
+                stacked.emplace_back(v.x, v.y, ev.sheetZ(k));
+                stacked.emplace_back(v.x, v.y, ev.sheetZ(k) - ev.thickness());
+            }
+        points.swap(stacked);
+    }
+    const std::vector<ClipPlane> planes = clipPlanesOf(scene, m_impl->volume->renderBounds());
+    if (!planes.empty() && scene.exploded <= 0.0) {
+        // Cut by planes: the kept outline vertices, and the kept part of the water columns
+        // (its ends lie on the cut faces, the surface or the bed)
+        std::vector<glm::vec3> kept;
+        for (const glm::vec3 &v : points) {
+            bool in = true;
+            for (const ClipPlane &pl : planes) in = in && glm::dot(pl.n, v) <= pl.w;
+            if (in) kept.push_back(v);
+        }
+        points.swap(kept);
+        const Bounds3 b = m_impl->lakeBounds;
+        const float E = m_impl->exaggeration;
+        constexpr int kN = 96;
+        for (int j = 0; j <= kN; ++j)
+            for (int i = 0; i <= kN; ++i) {
+                const float x = b.lo.x + float(i) / kN * (b.hi.x - b.lo.x);
+                const float y = b.lo.y + float(j) / kN * (b.hi.y - b.lo.y);
+                const float h = m_impl->volume->depthAt(x, y);
+                if (!(h > 0.f)) continue;
+                float c0 = 0.f, c1 = h * E;
+                const glm::vec3 o(x, y, 0.f), d(0.f, 0.f, -1.f);
+                if (!clipToPlanes(planes, o, d, c0, c1)) continue;
+                points.push_back(o + c0 * d);
+                points.push_back(o + c1 * d);
+            }
+    }
     if (const auto clip = parseClip(scene.clip)) {
         // the cut face: its outline on the grid box's plane, at the surface and the bottom
         const Bounds3 b = m_impl->lakeBounds;
@@ -377,10 +441,36 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
         p.settings.clip = true;
         p.settings.clipBox = clipKeepBox(scene);
     }
+    SectionSurfaces &sec = p.settings.sections;
+    sec.clipPlanes = clipPlanesOf(scene, m.volume->renderBounds());
+    sec.solidCut = scene.cutFace == "solid";
+    sec.layerLines = scene.layerLines;
+    if (!scene.curtain.empty()) {
+        const FieldLayout &layout = m.data.layout();
+        const Transect tr = resolveTransect(scene.curtain, m.volume->grid(),
+                                            layout.geographic || layout.curvilinear);
+        for (const glm::dvec2 &v : tr.local) sec.curtain.emplace_back(float(v.x), float(v.y));
+    }
+    if (!scene.slice.empty()) {
+        const auto spec = parseSliceSpec(scene.slice);
+        if (!spec) throw Error("render.slice: expected depth:D or layer:K, found " + scene.slice);
+        const int nk = m.volume->grid().nk;
+        if (spec->byLayer && spec->layer >= nk)
+            throw Error("render.slice: layer " + std::to_string(spec->layer) + " requested, but " +
+                        m.dataPath + " has " + std::to_string(nk) + " layers (0.." +
+                        std::to_string(nk - 1) + ")");
+        if (!spec->byLayer && !(spec->depth < m.volume->maxDepth()))
+            throw Error("render.slice: depth " + std::to_string(spec->depth) +
+                        " m lies at or below the deepest bed (" +
+                        std::to_string(m.volume->maxDepth()) + " m) of " + m.dataPath);
+        sec.slice = spec->byLayer ? SectionSurfaces::Slice::Layer : SectionSurfaces::Slice::Depth;
+        sec.sliceDepth = float(spec->depth);
+        sec.sliceLayer = spec->layer;
+    }
     // The default scene stops each ray at the first bed / wall; a section can remove that
     // bed, so it needs every interval of the ray.
     p.shell = m.shellScene.get();
-    if (p.settings.clip) {
+    if (p.settings.clip || !sec.clipPlanes.empty()) {
         std::call_once(m.shellSceneAllOnce, [&m] {
             m.shellSceneAll = std::make_unique<ShellScene>(*m.device, m.shell.mesh);
         });
@@ -390,8 +480,58 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
     return p;
 }
 
+ExplodedView ScenePipeline::explodedView(const SceneConfig &scene) const {
+    const Bounds3 &b = m_impl->lakeBounds;
+    ExplodedView ev;
+    ev.spacing = float(scene.exploded) * std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+    return ev;
+}
+
+void ScenePipeline::drawExplodedLabels(Framebuffer &fb, const SceneConfig &scene,
+                                       const Camera &camera) const {
+    const Volume &vol = *m_impl->volume;
+    const GridGeometry &g = vol.grid();
+    const ExplodedView ev = explodedView(scene);
+    // Each slab's label sits above its west end
+    const ShellMesh &mesh = m_impl->shell.mesh;
+    glm::vec3 west(1e30f);
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+        if (mesh.surface[t] != Surface::Bed)
+            for (int c = 0; c < 3; ++c) {
+                const glm::vec3 &v = mesh.vertices[mesh.indices[3 * t + c]];
+                if (v.x < west.x) west = v;
+            }
+    if (!(west.x < 1e29f)) return;
+    const Font font(fontPath());
+    const OverlayLayout layout(fb.width, fb.height, scene.colourBar);
+    const CameraRays rays(camera, fb.width, fb.height);
+    const float px = layout.labelPx();
+    for (int k = 0; k < g.nk; ++k) {
+        float x, y;
+        if (!rays.project(glm::vec3(west.x, west.y, ev.sheetZ(k)), x, y)) continue;
+        char text[96];
+        const float mean = meanLayerDepth(vol, k);
+        if (g.vertical == VerticalKind::Sigma)
+            std::snprintf(text, sizeof text, "layer %d: %.2f of the depth, mean %.1f m", k,
+                          double(g.levels[k]), double(mean));
+        else
+            std::snprintf(text, sizeof text, "layer %d: %.1f m", k, double(g.levels[k]));
+        const TextExtent e = measureText(font, text, px);
+        const int pad = int(4 * layout.scale());
+        const int x0 = std::max(layout.margin(), int(x) - pad);
+        const int y0 = int(y) - e.height() - 3 * pad;
+        fillRect(fb, x0, y0, e.width + 2 * pad, e.height() + 2 * pad,
+                 glm::vec4(0.f, 0.f, 0.f, 0.45f));
+        drawText(fb, font, x0 + pad, y0 + pad, text, px, glm::vec4(1.f));
+    }
+}
+
 Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const TransferFunction &tf,
                                         RenderStats *stats, FrameCache *cache) const {
+    if (scene.exploded > 0.0) {
+        const Prepared p = prepare(scene, tf);
+        return renderExploded(*m_impl->volume, p.table, p.camera, p.settings, explodedView(scene));
+    }
     const Prepared p = prepare(scene, tf);
     return m_impl->renderWarned(p, stats, cache);
 }
@@ -432,6 +572,13 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
                                   FrameCache *cache) const {
     const TransferFunction tf = transferFunction(scene);
     const Prepared p = prepare(scene, tf);
+    if (scene.exploded > 0.0) {
+        Framebuffer fb =
+            renderExploded(*m_impl->volume, p.table, p.camera, p.settings, explodedView(scene));
+        drawExplodedLabels(fb, scene, p.camera);
+        drawOverlays(fb, scene, tf, p.camera);
+        return fb;
+    }
     Framebuffer fb = m_impl->renderWarned(p, stats, cache);
     drawOverlays(fb, scene, tf, p.camera);
     return fb;

@@ -18,6 +18,7 @@
 namespace lakecast {
 
 struct TfSetup;
+struct ExplodedView;
 class Dataset;
 class Volume;
 
@@ -95,6 +96,11 @@ class ScenePipeline {
                       const Camera &camera) const;
     /// Same, with camera(scene).
     void drawOverlays(Framebuffer &fb, const SceneConfig &scene, const TransferFunction &tf) const;
+
+    /// The slab spacing of render.exploded (> 0) for this lake.
+    ExplodedView explodedView(const SceneConfig &scene) const;
+    /// Labels each slab of the exploded view by its layer and depth.
+    void drawExplodedLabels(Framebuffer &fb, const SceneConfig &scene, const Camera &camera) const;
 
   private:
     /// The part of render space a scene's clip keeps (everything without a clip).

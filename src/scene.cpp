@@ -439,10 +439,43 @@ const std::vector<KeyDef> &keyTable() {
         t.push_back(checked(
             "render", "clip", "--clip", &S::clip,
             [](const std::string &s) {
-                return s.empty() || parseClip(s) ? std::string() : std::string("malformed");
+                return s.empty() || parseClipList(s) ? std::string() : std::string("malformed");
             },
-            "x<F, x>F, y<F or y>F with F in [0, 1] (e.g. y>0.5 keeps the northern half)",
-            "section: keep one side of a cut through the grid box", ""));
+            "cuts separated by ';', each LINEAR<F or LINEAR>F in the grid box's fractions x, y, "
+            "z (0 west / south / bottom, 1 east / north / top), e.g. y>0.5, x+y<1, z>0.5",
+            "cut the lake open: keep the part on the given side of every plane; the camera frames "
+            "what remains",
+            ""));
+        t.push_back(choice(
+            "render", "cut_face", "--cut-face", &S::cutFace,
+            [] {
+                return list({"solid", "volume"});
+            },
+            "a cut face drawn as an opaque, outlined section coloured by value (solid) or as the "
+            "volume seen through it"));
+        t.push_back(checked(
+            "render", "curtain", "--curtain", &S::curtain,
+            [](const std::string &) { return std::string(); },
+            "\"x0,y0;x1,y1[;...]\" (grid CRS or lon/lat, as --transect) or a LineString file",
+            "an opaque wall coloured by value from the surface to the bed along a polyline, "
+            "inside the translucent volume",
+            "\"\""));
+        t.push_back(checked(
+            "render", "slice", "--slice", &S::slice,
+            [](const std::string &s) {
+                return s.empty() || parseSliceSpec(s) ? std::string() : std::string("malformed");
+            },
+            "depth:D (true metres) or layer:K (0 = the surface layer)",
+            "an opaque horizontal slice coloured by value at a depth or through a layer, in 3-D",
+            "\"\""));
+        t.push_back(boolean("render", "layer_lines", "--layer-lines", &S::layerLines,
+                            "layer interfaces as faint lines on cut faces and curtains"));
+        t.push_back(real("render", "exploded", "--exploded", &S::exploded,
+                         numRange(0, 10, false, false, "a fraction"),
+                         "exploded view: every layer a thin slab coloured by its values, the slabs "
+                         "this fraction of the lake's longest extent apart and labelled by depth; "
+                         "0 = off",
+                         "0"));
         // [surfaces]
         t.push_back(
             boolean("surfaces", "bed", "--no-bed", &S::bed, "the lakebed as a shaded surface"));
@@ -865,6 +898,106 @@ std::optional<ClipSpec> parseClip(const std::string &text) {
     } catch (const std::exception &) {
         return std::nullopt;
     }
+}
+
+std::optional<std::vector<ClipHalfSpace>> parseClipList(const std::string &text) {
+    std::vector<ClipHalfSpace> out;
+    std::string item;
+    std::vector<std::string> items;
+    for (char c : text) {
+        if (c == ';') {
+            items.push_back(item);
+            item.clear();
+        } else if (c != ' ' && c != '\t') {
+            item += c;
+        }
+    }
+    items.push_back(item);
+    for (const std::string &it : items) {
+        const std::size_t op = it.find_first_of("<>");
+        if (op == std::string::npos || op == 0 ||
+            it.find_first_of("<>", op + 1) != std::string::npos)
+            return std::nullopt;
+        ClipHalfSpace h;
+        try {
+            std::size_t used = 0;
+            const std::string rhs = it.substr(op + 1);
+            if (rhs.empty()) return std::nullopt;
+            h.bound = std::stod(rhs, &used);
+            if (used != rhs.size() || !std::isfinite(h.bound)) return std::nullopt;
+        } catch (const std::exception &) {
+            return std::nullopt;
+        }
+        // The terms: [+|-][number][*](x|y|z)
+        const std::string lhs = it.substr(0, op);
+        std::size_t i = 0;
+        bool any = false;
+        while (i < lhs.size()) {
+            double sign = 1.0;
+            if (lhs[i] == '+' || lhs[i] == '-') {
+                sign = lhs[i] == '-' ? -1.0 : 1.0;
+                ++i;
+            } else if (any) {
+                return std::nullopt;  // terms are joined by + or -
+            }
+            double c = 1.0;
+            const std::size_t var = lhs.find_first_of("xyz", i);
+            if (var == std::string::npos) return std::nullopt;
+            std::string num = lhs.substr(i, var - i);
+            if (!num.empty() && num.back() == '*') num.pop_back();
+            if (!num.empty()) {
+                try {
+                    std::size_t used = 0;
+                    c = std::stod(num, &used);
+                    if (used != num.size() || !std::isfinite(c)) return std::nullopt;
+                } catch (const std::exception &) {
+                    return std::nullopt;
+                }
+            }
+            h.coef[lhs[var] - 'x'] += sign * c;
+            any = true;
+            i = var + 1;
+        }
+        if (!any || (h.coef[0] == 0.0 && h.coef[1] == 0.0 && h.coef[2] == 0.0)) return std::nullopt;
+        if (it[op] == '>') {
+            for (double &c : h.coef) c = -c;
+            h.bound = -h.bound;
+        }
+        // The cut must keep some of the grid box (u in [0, 1]^3): its lowest corner
+        double lowest = 0.0;
+        for (double c : h.coef) lowest += std::min(c, 0.0);
+        if (!(lowest <= h.bound)) return std::nullopt;
+        out.push_back(h);
+    }
+    return out;
+}
+
+std::optional<SliceSpec> parseSliceSpec(const std::string &text) {
+    SliceSpec s;
+    std::string body;
+    if (text.rfind("depth:", 0) == 0) {
+        body = text.substr(6);
+    } else if (text.rfind("layer:", 0) == 0) {
+        s.byLayer = true;
+        body = text.substr(6);
+    } else {
+        return std::nullopt;
+    }
+    try {
+        std::size_t used = 0;
+        if (body.empty()) return std::nullopt;
+        const double v = std::stod(body, &used);
+        if (used != body.size() || !std::isfinite(v) || v < 0.0) return std::nullopt;
+        if (s.byLayer) {
+            if (v != std::floor(v) || v > 100000) return std::nullopt;
+            s.layer = int(v);
+        } else {
+            s.depth = v;
+        }
+    } catch (const std::exception &) {
+        return std::nullopt;
+    }
+    return s;
 }
 
 namespace {

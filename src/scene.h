@@ -58,8 +58,13 @@ struct SceneConfig {
     double exaggeration = 0.0;  // 0 = automatic (deepest point at 4 % of the extent)
     bool shading = false;
     double earlyExit = 0.995;
-    std::string marcher = "simd";  // simd | scalar
-    std::string clip;  // section: "" | x<F | x>F | y<F | y>F (F: fraction of the grid box)
+    std::string marcher = "simd";   // simd | scalar
+    std::string clip;               // cuts: "" | "x<F" | "x+y<1; z>0.5" ... (see parseClipList)
+    std::string cutFace = "solid";  // solid | volume: how a cut face is drawn
+    std::string curtain;            // 3-D curtain along "x0,y0;x1,y1[;...]" or a LineString file
+    std::string slice;              // 3-D horizontal slice: "" | "depth:D" (metres) | "layer:K"
+    bool layerLines = false;        // layer interfaces as faint lines on cut faces and curtains
+    double exploded = 0.0;  // > 0: exploded view, slab gap as a fraction of the lake's extent
     // [surfaces]
     bool bed = true;
     bool bedTint = true;
@@ -110,8 +115,28 @@ struct ClipSpec {
     bool keepBelow = true;
     double fraction = 0.5;
 };
-/// "x<0.4" -> {0, true, 0.4}; nullopt if malformed.
+/// "x<0.4" -> {0, true, 0.4}; nullopt if malformed (or not one x/y cut).
 std::optional<ClipSpec> parseClip(const std::string &text);
+
+/// One cut of render.clip: keep the points whose box fractions u = (x, y, z) (0 at the grid
+/// box's west / south / bottom face, 1 at the east / north / top one) satisfy
+/// dot(coef, u) < bound.
+struct ClipHalfSpace {
+    double coef[3] = {0.0, 0.0, 0.0};
+    double bound = 0.0;
+};
+/// render.clip as a list of cuts separated by ';': each `LINEAR < NUMBER` or `LINEAR >
+/// NUMBER`, LINEAR a sum of terms like x, -y, 0.5z, 2*x ("x<0.5", "x+y<1; z>0.4"). nullopt
+/// if malformed (a term that is not [number][*]x|y|z, no variable, a missing comparison).
+std::optional<std::vector<ClipHalfSpace>> parseClipList(const std::string &text);
+
+/// render.slice: "depth:D" (true metres >= 0) or "layer:K" (K >= 0). nullopt if malformed.
+struct SliceSpec {
+    bool byLayer = false;
+    double depth = 0.0;
+    int layer = 0;
+};
+std::optional<SliceSpec> parseSliceSpec(const std::string &text);
 
 /// Parses a TOML scene file into `base` (keys absent from the file keep base's values).
 /// Unknown sections/keys, wrong types and values out of range throw UsageError naming

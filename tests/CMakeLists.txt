@@ -38,6 +38,7 @@ add_executable(lakecast_tests
     render/test_render_frame.cpp
     render/test_simd.cpp
     render/test_section.cpp
+    render/test_section_surfaces.cpp
     pipeline/test_section_cli.cpp
     pipeline/test_framing.cpp
     # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
