@@ -6,7 +6,9 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
+#include "geometry/error.h"
 #include "render/camera.h"
+#include "render/exploded.h"
 #include "render/render_frame.h"
 #include "render/section_surfaces.h"
 #include "render/volume.h"
@@ -242,4 +244,48 @@ TEST_CASE("render.clip: cuts as linear inequalities; render.slice", "[scene][sec
     CHECK(l->layer == 3);
     for (const char *bad : {"", "depth:", "depth:-1", "layer:1.5", "layer:x", "level:2", "2"})
         CHECK_FALSE(parseSliceSpec(bad));
+}
+
+TEST_CASE("the exploded view stacks the layers as slabs, each coloured by its own values",
+          "[render][section]") {
+    // z levels at 0.5, 1.5, 2.5, 3.5 m; the western half 1 m deep holds layer 0 only
+    const GridGeometry grid = test::makeGrid(
+        40, 20, 4, 10.f, 10.f, [](int i, int) { return i < 20 ? 1.f : 4.f; },
+        VerticalKind::ZLevel, {0.5f, 1.5f, 2.5f, 3.5f});
+    Volume volume(grid, 10.f);
+    volume.setValues(test::fillValues(grid, [](int, int, int k) { return float(k); }));
+    const TfTable tf = test::rampTf(0.f, 3.f, volume.smallestSpacing());
+    auto colour = [&](float v) {
+        return tf.coloursLinear[std::size_t(tf.colourIndex(tf.normalise(v)))];
+    };
+    RenderSettings s = smallFrame();
+    const ExplodedView view{30.f};
+    CHECK(meanLayerDepth(volume, 0) == Approx(0.5f));
+    CHECK(meanLayerDepth(volume, 3) == Approx(3.5f));
+    // From above: the top slab (layer 0) everywhere
+    Camera top;
+    top.orthographic = true;
+    top.position = glm::vec3(200.f, 100.f, 1000.f);
+    top.target = glm::vec3(200.f, 100.f, 0.f);
+    top.up = glm::vec3(0.f, 1.f, 0.f);
+    top.orthoHeight = 200.f;
+    const Framebuffer fa = renderExploded(volume, tf, top, s, view);
+    const float lightUp = softLight({0, 0, 1}, s.sunDirection);
+    for (int x : {20, 60})
+        for (int c = 0; c < 3; ++c)
+            CHECK(fa.at(x, 20)[c] == Approx(lightUp * colour(0.f)[c]).margin(1e-4));
+    // From below: the deepest slab each column holds -- layer 0 in the west, layer 3 in the east
+    Camera below = top;
+    below.position.z = -1000.f;
+    const Framebuffer fb = renderExploded(volume, tf, below, s, view);
+    const float lightDown = softLight({0, 0, -1}, s.sunDirection);
+    const CameraRays rays(below, s.width, s.height);
+    glm::vec3 o, d;
+    rays.ray(20.5f, 20.5f, o, d);
+    const int west = o.x < 200.f ? 20 : 60, east = 80 - west;
+    for (int c = 0; c < 3; ++c) {
+        CHECK(fb.at(west, 20)[c] == Approx(lightDown * colour(0.f)[c]).margin(1e-4));
+        CHECK(fb.at(east, 20)[c] == Approx(lightDown * colour(3.f)[c]).margin(1e-4));
+    }
+    CHECK_THROWS_AS(renderExploded(volume, tf, top, s, ExplodedView{0.f}), Error);
 }
