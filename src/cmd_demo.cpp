@@ -16,7 +16,11 @@
 //                             true depth, one value per layer, interfaces drawn), coloured by each
 //                             TF, so the layers' colours can be compared (Fig. 4)
 //   montage_fig4_clip.png     the 3-D view of the lake cut open at mid-lake, per TF (the earlier
-//                             Fig. 4; segment / linear without, frequency with exp(-k_d d))
+//                             Fig. 4; segment / linear without, frequency with exp(-k_d d)); the
+//                             cut face solid, coloured by value, layer interfaces drawn
+//   fig4_exploded.png         frequency TF: the layers drawn apart as slabs, labelled by depth
+//   fig4_curtain3d.png        frequency TF: the Fig. 4 transect as an opaque curtain inside the
+//                             translucent 3-D volume
 //   fig5_{tf}.png             every time step, each panel labelled by its date, one colour
 //                             bar for all (TF scope series: one scale) (Fig. 5)
 //   demo.mp4                  the Fig. 5 steps linearly interpolated in time (frequency TF,
@@ -194,6 +198,7 @@ void sectionCamera(const Bounds3 &b, SceneConfig &s) {
                                      ty - dist * std::cos(elevation) * std::cos(azimuth),
                                      tz + dist * std::sin(elevation)};
     s.clip = "y>0.5";
+    s.layerLines = true;  // the cut face is drawn solid, its layer interfaces as lines
 }
 
 const char *kTfNames[] = {"segment", "linear", "frequency"};
@@ -389,6 +394,31 @@ struct DemoContext {
     }
     const Render &fig3(int k) { return render(std::string("fig3_") + kTfNames[k], fig3Scene(k)); }
     const Render &fig4(int k) { return render(std::string("fig4_") + kTfNames[k], fig4Scene(k)); }
+    /// The frequency TF's layers apart (render.exploded), from the oblique view.
+    SceneConfig explodedScene() const {
+        SceneConfig s = fig3Scene(2);
+        s.view = "oblique";
+        s.exploded = 0.12;
+        s.title = "(c) Frequency TF: the layers apart";
+        return s;
+    }
+    /// The Fig. 4 transect (grid CRS) as a curtain in the oblique 3-D view, the volume made
+    /// translucent enough to see it through.
+    SceneConfig curtainScene(const std::vector<glm::dvec2> &line) const {
+        SceneConfig s = fig3Scene(2);
+        s.view = "oblique";
+        s.alphaMax = 0.12;
+        s.layerLines = true;
+        s.title = "(c) Frequency TF: the Fig. 4 section inside the volume";
+        const GridGeometry &g = pipeline.volume().grid();
+        for (const glm::dvec2 &p : line) {
+            char v[96];
+            std::snprintf(v, sizeof v, "%s%.3f,%.3f", s.curtain.empty() ? "" : ";", p.x + g.originX,
+                          p.y + g.originY);
+            s.curtain += v;
+        }
+        return s;
+    }
 
     /// Fig. 4: the section through the plume (plumeTransect at the base step) coloured by
     /// TF k, one value per layer, interfaces drawn. Made once, on first use.
@@ -610,9 +640,12 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                        ", while (c) gives each its own colour: the paper's claim holds in the "
                        "range the frequency TF is built for"
                  : std::string()) +
-            ". Below: the earlier 3-D view of the lake cut open at mid-lake (--clip " +
+            ". Below: the same section as a curtain inside the 3-D volume, the layers drawn apart "
+            "(--exploded), and the earlier 3-D view of the lake cut open at mid-lake (--clip " +
             c.fig4Scene(0).clip +
-            "), where (c) also applies the depth attenuation exp(-k_d d), k_d = ln 4 / H_max = " +
+            "; the cut face is drawn solid in the TF's colours with the layer interfaces as "
+            "lines, so it reads as a section, not a blend through the volume behind), where (c) "
+            "also applies the depth attenuation exp(-k_d d), k_d = ln 4 / H_max = " +
             fmt(defaultDepthK(hMax)) + " per m (H_max = " + fmt(hMax) + " m).";
         s.figures.push_back(
             {"montage_fig4.png", "(a) segment, (b) linear, (c) frequency on the same section", true,
@@ -639,6 +672,23 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                                      md.emplace_back("lakecast:transect_local", line);
                                      writeImage(path, c.fig4Section(k).image, md);
                                  }});
+        s.figures.push_back({"fig4_curtain3d.png",
+                             "3-D: the same section as an opaque curtain inside the translucent "
+                             "volume (frequency TF, lower opacity; faint lines: layer interfaces)",
+                             false, [&c](const std::string &path) {
+                                 c.fig4Section(2);  // finds the transect
+                                 const DemoContext::Render &r =
+                                     c.render("fig4_curtain3d", c.curtainScene(c.transect));
+                                 writeImage(path, r.image, r.metadata);
+                             }});
+        s.figures.push_back({"fig4_exploded.png",
+                             "3-D: the five sigma layers drawn apart, each a slab coloured by its "
+                             "own values and labelled by its depth (frequency TF)",
+                             false, [&c](const std::string &path) {
+                                 const DemoContext::Render &r =
+                                     c.render("fig4_exploded", c.explodedScene());
+                                 writeImage(path, r.image, r.metadata);
+                             }});
         s.figures.push_back(
             {"montage_fig4_clip.png",
              "3-D: (a) segment, (b) linear, (c) frequency with depth-based opacity, cut open at "
