@@ -92,6 +92,45 @@ void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayCon
         drawColourBar(fb, tf, font, o);
     }
 
+    // North arrow, top right (above the colour bar)
+    if (content.northArrow) {
+        const glm::vec2 dir = northOnImage(camera, fb.width, fb.height);
+        const PixelRect box = northArrowBox(layout);
+        if (glm::length(dir) > 0.f) {
+            fillRect(fb, box.x, box.y, box.w, box.h, panel);
+            const glm::vec2 c(box.x + 0.5f * box.w, box.y + 0.5f * box.h + 0.08f * box.h);
+            const float r = 0.3f * box.w, half = std::max(1.f, 1.5f * scale);
+            const glm::vec2 tip = c + r * dir, tail = c - r * dir;
+            const glm::vec2 side(-dir.y, dir.x);
+            const glm::vec2 b1 = tip - 0.45f * r * dir + 0.3f * r * side;
+            const glm::vec2 b2 = tip - 0.45f * r * dir - 0.3f * r * side;
+            // the shaft and the head, antialiased by 4 x 4 coverage
+            for (int y = box.y; y < box.y + box.h; ++y)
+                for (int x = box.x; x < box.x + box.w; ++x) {
+                    int hits = 0;
+                    for (int sy = 0; sy < 4; ++sy)
+                        for (int sx = 0; sx < 4; ++sx) {
+                            const glm::vec2 p(x + (sx + 0.5f) / 4.f, y + (sy + 0.5f) / 4.f);
+                            const glm::vec2 ab = tip - 0.4f * r * dir - tail;
+                            const float u =
+                                std::clamp(glm::dot(p - tail, ab) / glm::dot(ab, ab), 0.f, 1.f);
+                            bool in = glm::length(p - (tail + u * ab)) <= half;
+                            auto edge = [&](glm::vec2 a, glm::vec2 b) {
+                                return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+                            };
+                            const float e0 = edge(tip, b1), e1 = edge(b1, b2), e2 = edge(b2, tip);
+                            in = in || (e0 >= 0.f && e1 >= 0.f && e2 >= 0.f) ||
+                                 (e0 <= 0.f && e1 <= 0.f && e2 <= 0.f);
+                            hits += in;
+                        }
+                    if (hits) fillRect(fb, x, y, 1, 1, glm::vec4(1.f, 1.f, 1.f, hits / 16.f));
+                }
+            const glm::vec2 label = c + (r + 0.12f * box.w) * dir;
+            drawText(fb, font, int(std::lround(label.x)), int(std::lround(label.y)), "N",
+                     layout.labelPx(), white, TextAlign{0.5f, 0.5f});
+        }
+    }
+
     // Scale bar, bottom left: exact for orthographic views, at the view centre otherwise
     if (content.scaleBar) {
         double metresPerPixel = 0.0;
@@ -115,6 +154,24 @@ void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayCon
             drawText(fb, font, x0 + pad, y0 + 2 * pad + barH, label, fontPx, white);
         }
     }
+}
+
+glm::vec2 northOnImage(const Camera &camera, int width, int height) {
+    const CameraRays rays(camera, width, height);
+    const float reach = camera.orthographic ? 0.1f * camera.orthoHeight
+                                            : 0.1f * glm::length(camera.target - camera.position);
+    float x0, y0, x1, y1;
+    if (!rays.project(camera.target, x0, y0) ||
+        !rays.project(camera.target + glm::vec3(0.f, reach, 0.f), x1, y1))
+        return glm::vec2(0.f);
+    const glm::vec2 d(x1 - x0, y1 - y0);
+    const float l = glm::length(d);
+    return l > 1e-3f * float(height) ? d / l : glm::vec2(0.f);
+}
+
+PixelRect northArrowBox(const OverlayLayout &layout) {
+    const int side = int(std::lround(64 * layout.scale()));
+    return PixelRect{layout.width() - layout.margin() - side, layout.margin(), side, side};
 }
 
 }  // namespace lakecast

@@ -3,6 +3,7 @@
 // for the colour bar -- one object for both, so they cannot disagree.
 #pragma once
 
+#include <glm/vec2.hpp>
 #include <string>
 
 #include "render/camera.h"
@@ -21,8 +22,11 @@ struct OverlayContent {
     std::string title;                 // top left; empty = none
     std::string timeLabel;             // under the title; empty = no time stamp
     bool scaleBar = true;
+    bool northArrow = false;  // top right: where north (+y) points on the image
 
-    bool any() const { return colourBar || !title.empty() || !timeLabel.empty() || scaleBar; }
+    bool any() const {
+        return colourBar || !title.empty() || !timeLabel.empty() || scaleBar || northArrow;
+    }
 };
 
 /// The overlay geometry of one image size. Text, bars and margins scale with the image
@@ -66,6 +70,13 @@ class OverlayLayout {
 /// layout's.
 void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayContent &content,
                   const TransferFunction &tf, const Camera &camera, const Font &font);
+
+/// The unit image direction (x right, y down) in which north (+y of render space) points at
+/// the camera's target; (0, 0) when north points along the view (no arrow can show it).
+glm::vec2 northOnImage(const Camera &camera, int width, int height);
+
+/// The pixel box (x, y, w, h) of the north arrow drawOverlays puts at the top right.
+PixelRect northArrowBox(const OverlayLayout &layout);
 
 /// The largest 1, 2 or 5 x 10^n not above `target` (scale-bar lengths).
 double niceLength(double target);

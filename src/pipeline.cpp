@@ -549,6 +549,7 @@ OverlayContent ScenePipeline::overlayContent(const SceneConfig &scene) const {
     c.title = scene.title;
     if (scene.timestamp) c.timeLabel = currentTimeLabel();
     c.scaleBar = scene.scaleBar;
+    c.northArrow = scene.northArrow;
     return c;
 }
 

@@ -511,6 +511,8 @@ const std::vector<KeyDef> &keyTable() {
             "colour bar orientation"));
         t.push_back(boolean("overlays", "timestamp", "--no-timestamp", &S::timestamp,
                             "the time step's date"));
+        t.push_back(boolean("overlays", "north_arrow", "--north-arrow", &S::northArrow,
+                            "an arrow at the top right pointing north on the image"));
         t.push_back(boolean("overlays", "scale_bar", "--no-scale-bar", &S::scaleBar,
                             "scale bar (exact for orthographic views)"));
         // [output]

@@ -80,6 +80,7 @@ struct SceneConfig {
     std::string title;                        // empty = none
     bool timestamp = true;
     bool scaleBar = true;
+    bool northArrow = false;  // a north arrow at the top right
     // [output]
     std::string output = "lakecast.png";
 };

@@ -155,3 +155,54 @@ TEST_CASE("framing: lakeFramingBox clips the shell's extent to the grid box", "[
     CHECK(b.lo == glm::vec3(-40.f, -50.f, -10.f));
     CHECK(b.hi == glm::vec3(30.f, 20.f, 0.f));
 }
+
+TEST_CASE("north arrow: the direction north takes on the image, drawn at the top right",
+          "[render][overlay]") {
+    Bounds3 b;
+    b.lo = glm::vec3(0.f, 0.f, -10.f);
+    b.hi = glm::vec3(400.f, 200.f, 0.f);
+    const Camera top = namedView("top", b, 2.f);
+    const glm::vec2 up = northOnImage(top, 400, 200);
+    CHECK(up.x == Approx(0.f).margin(1e-4));
+    CHECK(up.y == Approx(-1.f).margin(1e-4));  // north up (image y grows downwards)
+    Camera turned = top;
+    turned.up = glm::vec3(1.f, 0.f, 0.f);  // east up on the image: north points left
+    const glm::vec2 left = northOnImage(turned, 400, 200);
+    CHECK(left.x == Approx(-1.f).margin(1e-4));
+    CHECK(left.y == Approx(0.f).margin(1e-4));
+    // A view from due south looking north, horizontal: north runs along the view
+    Camera level;
+    level.position = glm::vec3(200.f, -500.f, 0.f);
+    level.target = glm::vec3(200.f, 100.f, 0.f);
+    CHECK(glm::length(northOnImage(level, 400, 200)) == 0.f);
+
+    // Drawn: only inside its box; for the top view the head (upper half) holds more white
+    Framebuffer fb(400, 200);
+    const OverlayLayout layout(400, 200, false);
+    OverlayContent content;
+    content.colourBar = false;
+    content.scaleBar = false;
+    content.northArrow = true;
+    const Font font(fontPath());
+    const TransferFunction tf(
+        TfKind::Linear,
+        [] {
+            Histogram h;
+            h.lo = 0.0;
+            h.hi = 1.0;
+            h.counts.assign(10, 1);
+            return h;
+        }(),
+        paperPalette(), 256);
+    drawOverlays(fb, layout, content, tf, top, font);
+    const PixelRect box = northArrowBox(layout);
+    double upper = 0.0, lower = 0.0;
+    for (int y = 0; y < fb.height; ++y)
+        for (int x = 0; x < fb.width; ++x) {
+            const bool inside = x >= box.x && x < box.x + box.w && y >= box.y && y < box.y + box.h;
+            if (!inside) CHECK(fb.at(x, y).a == 0.f);
+            if (inside && fb.at(x, y).r > 0.5f)
+                (y < box.y + box.h / 2 ? upper : lower) += fb.at(x, y).r;
+        }
+    CHECK(upper > lower);  // the head and the N
+}
