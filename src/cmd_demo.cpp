@@ -48,6 +48,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "geometry/atomic_file.h"
@@ -66,6 +67,7 @@
 #include "src/movie/movie_renderer.h"
 #include "src/movie/movie_settings.h"
 #include "src/pipeline.h"
+#include "src/progress.h"
 #include "src/scene.h"
 #include "src/section_plot.h"
 #include "src/tf_setup.h"
@@ -856,6 +858,7 @@ class StagedFolder {
             throw Error("-o " + target + ": cannot create the output folder in '" + base.string() +
                         "': " + std::strerror(errno));
         m_stage = buf.data();
+        m_cleanup.addFolder(m_stage);  // Ctrl-C / kill: the staging folder goes too
     }
     ~StagedFolder() {
         if (m_committed) return;
@@ -866,8 +869,10 @@ class StagedFolder {
     StagedFolder &operator=(const StagedFolder &) = delete;
 
     /// Where a file is written now.
-    std::string stagePath(const std::string &name) const {
-        return (std::filesystem::path(m_stage) / name).string();
+    std::string stagePath(const std::string &name) {
+        const std::string p = (std::filesystem::path(m_stage) / name).string();
+        if (m_registered.insert(name).second) m_cleanup.addFile(p);
+        return p;
     }
     /// Where it ends up.
     std::string finalPath(const std::string &name) const {
@@ -896,11 +901,14 @@ class StagedFolder {
             fs::remove(m_stage, ec);
         }
         m_committed = true;
+        m_cleanup.release();
     }
 
   private:
     std::string m_target, m_stage;
     bool m_exists = false, m_committed = false;
+    std::set<std::string> m_registered;
+    SignalCleanup m_cleanup;  // files before the folder: declared last, released first
 };
 
 void runDemo(const DemoOptions &o) {
@@ -929,6 +937,10 @@ void runDemo(const DemoOptions &o) {
 
     // Make every file of the table, in order, then the report that links the same files.
     const std::vector<DemoSection> table = demoSections(context);
+    std::size_t files = 1;  // index.html
+    for (const DemoSection &section : table) files += section.figures.size();
+    Progress progress("demo", "files", files, progressStyle(o.quiet), std::cerr);
+    progress.setLineInterval(5.0);  // the "made" lines already say what is done
     std::vector<ReportSection> report;
     for (const DemoSection &section : table) {
         ReportSection rs{section.title, section.text, {}, {}};
@@ -939,7 +951,8 @@ void runDemo(const DemoOptions &o) {
                 throw Error("demo -o " + o.outDir + ": " + f.file +
                             " could not be made, so no output was kept: " + e.what());
             }
-            if (log) *log << "made      " << out.finalPath(f.file) << "\n";
+            if (log) progress.note("made      " + out.finalPath(f.file));
+            progress.add();
             rs.figures.push_back({f.file, f.caption, f.wide});
         }
         if (!section.inlineFile.empty()) {
@@ -974,6 +987,8 @@ void runDemo(const DemoOptions &o) {
             std::to_string(int(pipeline.exaggeration() + 0.5f)) + ").",
         report);
     out.commit();
+    progress.add();
+    progress.finish();
     if (log) *log << "wrote     " << o.outDir << "/ (every file above and index.html)\n";
     if (log)
         *log << "demo      done in "

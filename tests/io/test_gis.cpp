@@ -188,6 +188,20 @@ TEST_CASE("a WGS84 GeoTIFF (land = 0, elevations) under a lon/lat grid: reprojec
     const LakeShell s = buildLakeShellForGrid(ds.grid(), o);
     checkBowlShell(s, {0.0, 0.0});  // the grid is centred on the lake
 
+    SECTION("through the binary: shell certified, info names the CRS and its source") {
+        const std::string ply = dir.file("lonlat.ply");
+        const auto r = test::runLakecast("shell " + nc + " --bathymetry " + tif +
+                                         " --land-value 0 --json -o " + ply);
+        INFO(r.out);
+        REQUIRE(r.status == 0);
+        CHECK_THAT(r.out, Catch::Contains("\"certified\": true") &&
+                              Catch::Contains("reprojected from WGS 84") &&
+                              Catch::Contains("sign: elevation"));
+        const auto i = test::runLakecast("info " + nc);
+        INFO(i.out);
+        CHECK_THAT(i.out, Catch::Contains("CRS: local equirectangular") &&
+                              Catch::Contains("CRS of the file: WGS 84 (EPSG:4326), from"));
+    }
     SECTION("without --land-value, land is a valid depth of 0 m: the lake is the raster") {
         LakeShellOptions p;
         p.bathymetryPath = tif;
@@ -434,18 +448,9 @@ std::string writeTahoeGrid(const TempDir &dir) {
     NcOut f(nc);
     const int nx = 22, ny = 37;
     const int dt = f.dim("time", 1), dk = f.dim("z", 3), dy = f.dim("y", ny), dx = f.dim("x", nx);
-    const int vt = f.var("time", NC_DOUBLE, {dt});
-    f.text(vt, "units", "days since 2020-07-01 00:00:00");
-    const int vk = f.var("z", NC_DOUBLE, {dk});
-    f.text(vk, "standard_name", "depth");
-    f.text(vk, "positive", "down");
-    f.text(vk, "units", "m");
-    const int vy = f.var("y", NC_DOUBLE, {dy});
-    f.text(vy, "standard_name", "projection_y_coordinate");
-    f.text(vy, "units", "m");
-    const int vx = f.var("x", NC_DOUBLE, {dx});
-    f.text(vx, "standard_name", "projection_x_coordinate");
-    f.text(vx, "units", "m");
+    const int vt = f.timeVar(dt, "days since 2020-07-01 00:00:00");
+    const int vk = f.depthLevelsVar("z", dk);
+    const auto [vy, vx] = f.projectedXY(dy, dx);
     const int vcrs = f.var("crs", NC_INT, {});
     f.text(vcrs, "epsg_code", "EPSG:32610");
     const int vf = f.var("temp", NC_FLOAT, {dt, dk, dy, dx});
@@ -535,19 +540,17 @@ TEST_CASE("every realdata file renders or fails naming what is unsupported (need
         CHECK_THAT(r.out, Catch::Contains("Si3D ASCII bathymetry"));
         CHECK_THAT(r.out, Catch::Contains("certified closed"));
     }
-    SECTION("FVCOM and SCHISM unstructured meshes: refused, naming the mesh") {
+    SECTION("FVCOM and SCHISM unstructured meshes: rendered, the mesh boundary as shoreline") {
         for (const char *f : {"/fvcom-leofs-lake-erie/test_leofs_fvcom.nc",
                               "/schism-baydelta-carquinez/salinity_1.nc"}) {
             const std::string nc = root + f;
             if (!std::filesystem::exists(nc)) continue;
             const auto r = test::runLakecast("render --data " + nc + small);
             INFO(r.out);
-            CHECK(r.status == 2);
-            // One message naming the file and why: no (time, layer, y, x) field, or the mesh.
-            CHECK_THAT(r.out, Catch::Contains(nc) && (Catch::Contains("unstructured") ||
-                                                      Catch::Contains("no 3D or 4D field")));
-            CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
-            CHECK(!std::filesystem::exists(png));
+            CHECK(r.status == 0);
+            CHECK_THAT(r.out, Catch::Contains("certified closed"));
+            CHECK(std::filesystem::file_size(png) > 1000);
+            std::filesystem::remove(png);
         }
     }
 }
