@@ -4,12 +4,16 @@
 #include "src/scene.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <toml.hpp>
@@ -1009,10 +1013,62 @@ SceneConfig sceneFromToml(const toml::value &root, const std::string &path, Scen
 
 }  // namespace
 
+void checkUtf8Text(const std::string &text, const std::string &name) {
+    const auto *p = reinterpret_cast<const unsigned char *>(text.data());
+    const std::size_t n = text.size();
+    std::size_t line = 1, lineStart = 0;
+    for (std::size_t i = 0; i < n;) {
+        const unsigned c = p[i];
+        std::size_t len = 0;
+        unsigned cp = 0, min = 0;
+        if (c < 0x80) {
+            if (c == '\n') {
+                ++line;
+                lineStart = i + 1;
+            }
+            ++i;
+            continue;
+        } else if ((c & 0xE0) == 0xC0) {
+            len = 2, cp = c & 0x1F, min = 0x80;
+        } else if ((c & 0xF0) == 0xE0) {
+            len = 3, cp = c & 0x0F, min = 0x800;
+        } else if ((c & 0xF8) == 0xF0) {
+            len = 4, cp = c & 0x07, min = 0x10000;
+        }
+        bool ok = len > 0 && i + len <= n;
+        for (std::size_t k = 1; ok && k < len; ++k) {
+            ok = (p[i + k] & 0xC0) == 0x80;
+            cp = (cp << 6) | (p[i + k] & 0x3F);
+        }
+        ok = ok && cp >= min && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF);
+        if (!ok) {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "0x%02X", c);
+            throw Error(name + ": line " + std::to_string(line) + ", column " +
+                        std::to_string(i - lineStart + 1) + ": byte " + hex +
+                        " is not UTF-8 (expected a UTF-8 text file, as TOML is; save the file as "
+                        "UTF-8)");
+        }
+        i += len;
+    }
+}
+
+std::string readTomlText(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open: " + std::strerror(errno));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) throw Error(path + ": cannot read: " + std::strerror(errno));
+    checkUtf8Text(text, path);
+    return text;
+}
+
 SceneConfig parseSceneFile(const std::string &path, SceneConfig base, SceneOrigins *origins) {
     toml::value root;
     try {
-        root = toml::parse(path);
+        std::istringstream in(readTomlText(path));
+        root = toml::parse(in, path);
+    } catch (const Error &e) {
+        throw UsageError(e.what());
     } catch (const toml::syntax_error &e) {
         throw UsageError(path + ": not a valid TOML scene file:\n" + e.what());
     } catch (const std::exception &e) {
@@ -1025,8 +1081,11 @@ SceneConfig parseSceneText(const std::string &text, const std::string &name, Sce
                            SceneOrigins *origins) {
     toml::value root;
     try {
+        checkUtf8Text(text, name);
         std::istringstream in(text);
         root = toml::parse(in, name);
+    } catch (const Error &e) {
+        throw UsageError(e.what());
     } catch (const toml::syntax_error &e) {
         throw UsageError(name + ": not a valid TOML scene:\n" + e.what());
     } catch (const std::exception &e) {

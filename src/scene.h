@@ -139,6 +139,14 @@ struct SliceSpec {
 };
 std::optional<SliceSpec> parseSliceSpec(const std::string &text);
 
+/// The bytes of a TOML file read whole, checked to be UTF-8 (TOML is UTF-8 text: the TOML
+/// library misreads some invalid byte sequences, so they never reach it). Throws
+/// lakecast::Error "NAME: line L, column C: byte 0xNN is not UTF-8 ..." or, when the file
+/// cannot be read, the reason.
+std::string readTomlText(const std::string &path);
+/// The same check on text already in memory (`name` for the message).
+void checkUtf8Text(const std::string &text, const std::string &name);
+
 /// Parses a TOML scene file into `base` (keys absent from the file keep base's values).
 /// Unknown sections/keys, wrong types and values out of range throw UsageError naming
 /// the file, the key and (for syntax errors) the line. Cross-key checks are left to

@@ -81,6 +81,35 @@ TEST_CASE("bad scene files name the key and what was expected", "[io]") {
     CHECK_THROWS_AS(loadSceneFile("/nonexistent/scene.toml"), Error);
 }
 
+TEST_CASE("scene files must be UTF-8: bad bytes are refused before the TOML parser sees them",
+          "[io]") {
+    auto message = [](const std::string &text) {
+        try {
+            parseSceneFile(writeTemp("utf8.toml", text));
+        } catch (const UsageError &e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    // Found by fuzz_scene: an invalid byte in a literal-string key made the TOML library
+    // (toml11 3.7) read past the end of its buffer (ASan heap-buffer-overflow).
+    const std::string fuzzed = "rendEr.'t1A\x87h ='t1Adh =[\x8c\x8c\x8c-nar";
+    CHECK_THAT(message(fuzzed), Catch::Contains("line 1, column 12: byte 0x87 is not UTF-8"));
+    CHECK_THAT(message("[overlays]\ntitle = \"x\xC0\xAF\"\n"),  // overlong '/'
+               Catch::Contains("line 2, column 11: byte 0xC0 is not UTF-8"));
+    CHECK_THAT(message("[overlays]\ntitle = \"\xED\xA0\x80\"\n"),  // a UTF-16 surrogate
+               Catch::Contains("line 2, column 10: byte 0xED"));
+    CHECK_THAT(message("[overlays]\ntitle = \"\xE5\xB7\xA2\"\n\xF0\x9F"),  // cut at the end
+               Catch::Contains("line 3, column 1: byte 0xF0"));
+    // Valid UTF-8 (CJK, an emoji) is read as before.
+    const SceneConfig ok = parseSceneFile(
+        writeTemp("utf8.toml", "[overlays]\ntitle = \"巢湖 叶绿素a \xF0\x9F\x8C\x8A\"\n"));
+    CHECK(ok.title == "巢湖 叶绿素a \xF0\x9F\x8C\x8A");
+    // The same check on embedded scene text (render --from-image).
+    CHECK_THROWS_WITH(parseSceneText(fuzzed, "img.png (lakecast:scene)"),
+                      Catch::Contains("img.png (lakecast:scene): line 1, column 12"));
+}
+
 TEST_CASE("section specs parse and bad ones are rejected", "[io]") {
     const auto a = parseClip("y>0.5");
     REQUIRE(a);

@@ -262,13 +262,16 @@ FieldChoice chooseField(const NcFile &f, const std::string &name) {
             throw Error(f.where(v->name) + ": expected a numeric field, found type " +
                         ncTypeName(v->type));
         std::string why;
-        if (!assignRoles(f, *v, c.roles, why, /*allowMap=*/true)) {
-            const std::string mesh = unstructuredMesh(f);
-            if (!mesh.empty())
-                why += "; the file is " + mesh +
-                       ", which lakecast does not support yet (structured grids only)";
-            throw Error(f.where(v->name) + ": " + why);
+        const bool assigned = assignRoles(f, *v, c.roles, why, /*allowMap=*/true);
+        // On a mesh lakecast does not read (MPAS, ICON, ...) a field's dimensions may
+        // look like (time, y, x) of a map: the mesh is named instead.
+        const std::string mesh = unstructuredMesh(f);
+        if (!mesh.empty()) {
+            if (assigned) why = "its dimensions are mesh dimensions, not a (y, x) grid";
+            why += "; the file is " + mesh +
+                   ", which lakecast does not support yet (structured grids only)";
         }
+        if (!assigned || !mesh.empty()) throw Error(f.where(v->name) + ": " + why);
         c.field = v;
         return c;
     }

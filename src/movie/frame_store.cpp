@@ -12,6 +12,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/error.h"
 #include "src/movie/encoder.h"
+#include "src/scene.h"
 
 namespace lakecast {
 
@@ -129,7 +130,8 @@ FrameManifest FrameFolder::readManifest() const {
                     m_path + "/')");
     FrameManifest m;
     try {
-        const toml::value v = toml::parse(path);
+        std::istringstream text(readTomlText(path));
+        const toml::value v = toml::parse(text, path);
         m.frames = int(toml::find<toml::integer>(v, "frames"));
         m.fps = toml::find<double>(v, "fps");
         m.width = int(toml::find<toml::integer>(v, "width"));

@@ -6,6 +6,7 @@
 #include <toml.hpp>
 
 #include "geometry/error.h"
+#include "src/scene.h"
 
 namespace lakecast {
 namespace {
@@ -46,7 +47,10 @@ glm::vec3 vec3(const toml::value &v, const std::string &where) {
 MovieSettings loadMovieSettings(const std::string &path, MovieSettings m) {
     toml::value root;
     try {
-        root = toml::parse(path);
+        std::istringstream in(readTomlText(path));
+        root = toml::parse(in, path);
+    } catch (const Error &) {
+        throw;
     } catch (const toml::syntax_error &e) {
         throw Error(path + ": not a valid TOML scene file:\n" + e.what());
     } catch (const std::exception &e) {

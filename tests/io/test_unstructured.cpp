@@ -202,10 +202,10 @@ TEST_CASE("mesh boundary: outer ring and island from the triangle adjacency", "[
                 // Distance outside the water (0 inside): the square and its island.
                 const double ox = std::max({0.0, -p.x, p.x - 4000.0}),
                              oy = std::max({0.0, -p.y, p.y - 4000.0});
-                const double outer = std::hypot(ox, oy);
+                const double beyond = std::hypot(ox, oy);
                 const double island = std::min({p.x - 1500.0, 2500.0 - p.x, p.y - 1500.0,
                                                 2500.0 - p.y});  // > 0 inside the island
-                const double out = std::max(outer, island);
+                const double out = std::max(beyond, island);
                 if (out <= 0) {
                     CHECK(t >= 0);  // no gaps in the water
                     ++inWater;
