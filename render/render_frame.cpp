@@ -93,14 +93,14 @@ struct FrameSetup {
     glm::vec3 waterColour;
     bool simd = true;
 
-    FrameSetup(const Volume &v, const TfTable &tf, const ShellScene *sh, const Camera &c,
+    FrameSetup(const Volume &v, const TfTable &table, const ShellScene *sh, const Camera &c,
                const RenderSettings &settings)
         : volume(v),
           shell(sh),
           camera(c),
           s(settings),
-          tf(tf),
-          prepared(tf),
+          tf(table),
+          prepared(table),
           cam(c, settings.width, settings.height),
           box(v.renderBounds()),
           waterColour(waterSurfaceColour()) {
