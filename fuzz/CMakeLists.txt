@@ -11,7 +11,9 @@ set(_netcdf_src ${_root}/src/io/dataset.cpp ${_root}/src/io/cf_roles.cpp
     ${_root}/src/io/cf_time.cpp ${_root}/src/io/grid_columns.cpp
     ${_root}/src/io/horizontal_grid.cpp ${_root}/src/io/netcdf_file.cpp
     ${_root}/src/io/time_coord.cpp ${_root}/src/io/vertical_coord.cpp
-    ${_root}/src/io/water_columns.cpp ${_root}/src/io/crs.cpp ${_root}/render/volume_grid.cpp)
+    ${_root}/src/io/water_columns.cpp ${_root}/src/io/crs.cpp ${_root}/render/volume_grid.cpp
+    ${_root}/src/io/unstructured_mesh.cpp ${_root}/src/io/unstructured_field.cpp
+    ${_root}/geometry/shoreline.cpp)
 # A scene's validation resolves palettes, ranges, named views and time labels of the data.
 set(_scene_src ${_root}/src/scene.cpp ${_root}/render/camera.cpp ${_root}/render/histogram.cpp
     ${_palette_src} ${_netcdf_src})
