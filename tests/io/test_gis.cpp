@@ -163,13 +163,11 @@ void checkBowlShell(const LakeShell &s, glm::dvec2 centre) {
 
 /// Where realdata lives: $LAKECAST_REALDATA_DIR, else ../shared/realdata beside the source
 /// tree (a clone), else two levels up (a worktree under wt/). "" when absent.
+/// The realdata folder as every realdata test finds it (tests/support/realdata.h), "" if absent.
 std::string realdataDir() {
-    if (const char *e = std::getenv("LAKECAST_REALDATA_DIR")) return e;
-    for (const char *rel : {"/../shared/realdata", "/../../shared/realdata"}) {
-        const std::string p = std::string(LAKECAST_SOURCE_DIR) + rel;
-        if (std::filesystem::is_directory(p)) return p;
-    }
-    return "";
+    std::string p = test::realDataPath("");
+    p.pop_back();  // the trailing '/'
+    return std::filesystem::is_directory(p) ? p : "";
 }
 
 }  // namespace
