@@ -82,8 +82,6 @@ void Progress::finish() {
     if (m_style == ProgressStyle::Bar) m_out << "\n" << std::flush;
 }
 
-namespace {
-
 std::string clockText(double seconds) {
     if (!std::isfinite(seconds) || seconds < 0) return "?";
     const long s = long(std::lround(seconds));
@@ -94,8 +92,6 @@ std::string clockText(double seconds) {
         std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
     return buf;
 }
-
-}  // namespace
 
 std::string Progress::text() const {
     const std::uint64_t total = m_total.load(), done = std::min(m_done.load(), total);

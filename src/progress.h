@@ -67,4 +67,7 @@ class Progress {
     bool m_drawn = false, m_finished = false, m_barShown = false;
 };
 
+/// A duration as m:ss or h:mm:ss ("?" when not finite or negative), for progress lines.
+std::string clockText(double seconds);
+
 }  // namespace lakecast

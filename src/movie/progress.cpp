@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "src/progress.h"
+
 namespace lakecast {
 
 std::uint64_t peakRssBytes() {
@@ -24,21 +26,6 @@ bool MovieProgress::stderrIsTty() {
 
 MovieProgress::MovieProgress(int total, std::ostream *out, bool tty)
     : m_total(total), m_out(out), m_tty(tty), m_start(Clock::now()), m_lastDraw(m_start) {}
-
-namespace {
-
-std::string clockText(double seconds) {
-    if (!std::isfinite(seconds) || seconds < 0) return "?";
-    const long s = long(std::lround(seconds));
-    char buf[32];
-    if (s >= 3600)
-        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-    else
-        std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
-    return buf;
-}
-
-}  // namespace
 
 void MovieProgress::frameDone(int frame, double frameMs, double renderMs, bool cached) {
     ++m_done;
