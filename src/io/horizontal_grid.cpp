@@ -57,20 +57,7 @@ void centre(HorizontalGrid &h) {
 }
 
 void setLocalEquirectangular(HorizontalGrid &h, double lon0, double lat0) {
-    char proj[256];
-    std::snprintf(proj, sizeof proj,
-                  "+proj=eqc +lat_ts=%.8f +lat_0=%.8f +lon_0=%.8f +x_0=0 +y_0=0 +R=%.1f "
-                  "+units=m +no_defs",
-                  lat0, lat0, lon0, kEarthRadius);
-    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-    char *wkt = nullptr;
-    if (OSRImportFromProj4(srs, proj) == OGRERR_NONE && OSRExportToWkt(srs, &wkt) == OGRERR_NONE &&
-        wkt)
-        h.crsWkt = wkt;
-    else
-        h.crsWkt = proj;
-    if (wkt) CPLFree(wkt);
-    OSRDestroySpatialReference(srs);
+    h.crsWkt = localEquirectangularWkt(lon0, lat0);
     h.crsName = "local equirectangular about lon " + fmtNum(lon0) + ", lat " + fmtNum(lat0);
     h.originX = h.originY = 0.0;
 }
@@ -578,6 +565,23 @@ HorizontalGrid horizontalGrid(const NcFile &f, const NcVar &field, const std::st
         if (crs.geographic) h.crsWkt.clear();
     }
     return h;
+}
+
+std::string localEquirectangularWkt(double lon0, double lat0) {
+    char proj[256];
+    std::snprintf(proj, sizeof proj,
+                  "+proj=eqc +lat_ts=%.8f +lat_0=%.8f +lon_0=%.8f +x_0=0 +y_0=0 +R=%.1f "
+                  "+units=m +no_defs",
+                  lat0, lat0, lon0, kEarthRadius);
+    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+    char *wkt = nullptr;
+    std::string out = proj;
+    if (OSRImportFromProj4(srs, proj) == OGRERR_NONE && OSRExportToWkt(srs, &wkt) == OGRERR_NONE &&
+        wkt)
+        out = wkt;
+    if (wkt) CPLFree(wkt);
+    OSRDestroySpatialReference(srs);
+    return out;
 }
 
 }  // namespace lakecast

@@ -38,4 +38,8 @@ std::string namedUnsupportedMesh(const NcFile &file);
 HorizontalGrid horizontalGrid(const NcFile &file, const NcVar &field, const std::string &yDim,
                               const std::string &xDim, int ny, int nx);
 
+/// The WKT of a local equirectangular (plate carrée) frame in metres about (lon0, lat0),
+/// true scale at lat0 (the PROJ string itself if OSR cannot convert it).
+std::string localEquirectangularWkt(double lon0, double lat0);
+
 }  // namespace lakecast

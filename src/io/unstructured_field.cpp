@@ -18,6 +18,7 @@
 #include "src/io/cf_roles.h"
 #include "src/io/crs.h"
 #include "src/io/dataset.h"
+#include "src/io/horizontal_grid.h"
 #include "src/io/unstructured_mesh.h"
 
 namespace lakecast {
@@ -91,23 +92,6 @@ std::string sibling(const std::string &path, const std::string &prefix) {
     const auto us = stem.rfind('_');
     if (us == std::string::npos) return {};
     return (p.parent_path() / (prefix + stem.substr(us))).string();
-}
-
-std::string localEquirectangularWkt(double lon0, double lat0) {
-    char proj[256];
-    std::snprintf(proj, sizeof proj,
-                  "+proj=eqc +lat_ts=%.8f +lat_0=%.8f +lon_0=%.8f +x_0=0 +y_0=0 +R=%.1f "
-                  "+units=m +no_defs",
-                  lat0, lat0, lon0, kEarthRadius);
-    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-    char *wkt = nullptr;
-    std::string out = proj;
-    if (OSRImportFromProj4(srs, proj) == OGRERR_NONE && OSRExportToWkt(srs, &wkt) == OGRERR_NONE &&
-        wkt)
-        out = wkt;
-    if (wkt) CPLFree(wkt);
-    OSRDestroySpatialReference(srs);
-    return out;
 }
 
 }  // namespace
