@@ -60,7 +60,7 @@ const BenchLake &lake() {
 
 void runMarcher(benchmark::State &state, bool simd, bool shading) {
     const BenchLake &l = lake();
-    const detail::PreparedTf prepared(l.tf);
+    const detail::PreparedTf prepared(l.tf, l.volume.maxDepth());
     detail::MarchParams p;
     p.dt = 0.5f * l.volume.smallestSpacing();
     p.shading = shading;

@@ -19,16 +19,20 @@ struct TfTable;
 
 namespace detail {
 
-/// Owns the arrays a TfView points into. Throws lakecast::Error on an inconsistent table.
+/// Owns the arrays a TfView points into, including the classification lookup table, whose
+/// depth rows span [0, maxDepthM] true metres (<= 0: as far as depthK * d = 8). Throws
+/// lakecast::Error on an inconsistent table.
 class PreparedTf {
   public:
-    explicit PreparedTf(const TfTable &tf);
+    explicit PreparedTf(const TfTable &tf, float maxDepthM = 0.f);
     PreparedTf(const PreparedTf &) = delete;
     PreparedTf &operator=(const PreparedTf &) = delete;
     const TfView &view() const { return m_view; }
 
   private:
+    void buildLut(float maxDepthM);
     std::vector<float> m_data;
+    std::vector<float> m_lut;
     TfView m_view;
 };
 
@@ -61,6 +65,10 @@ struct MarchParams {
     float earlyExit = 0.995f;          // stop once alpha reaches this
     bool shading = false;              // Blinn-Phong with a headlight, normal = -gradient
     float gradH[3] = {1.f, 1.f, 1.f};  // central-difference half steps (render units)
+    /// The reference path (marchScalar only; marchSimd hands it to marchScalar): the model's
+    /// own sampling (Volume::sample) and the closed-form TF instead of the render grid and
+    /// the lookup table. For tests that bound what the render grid and the table change.
+    bool reference = false;
 };
 
 /// Walks the samples of one ray: the global grid t_n, restricted to the spans. Each sample

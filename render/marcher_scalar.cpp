@@ -9,7 +9,7 @@
 
 namespace lakecast::detail {
 
-PreparedTf::PreparedTf(const TfTable &tf) {
+PreparedTf::PreparedTf(const TfTable &tf, float maxDepthM) {
     const int bins = tf.bins;
     const int colours = int(tf.coloursLinear.size());
     if (bins < 1 || tf.colBase.size() != std::size_t(bins) ||
@@ -49,12 +49,57 @@ PreparedTf::PreparedTf(const TfTable &tf) {
     m_view.gamma = tf.gamma;
     m_view.depthK = tf.depthK;
     m_view.invRefLength = 1.f / tf.refLength;
+    buildLut(maxDepthM);
+}
+
+void PreparedTf::buildLut(float maxDepthM) {
+    TfView &v = m_view;
+    const int n = kLutSize;
+    const float k = v.depthK;
+    int rows = 1;
+    float rowScale = 0.f;
+    if (k != 0.f) {
+        const float dMax = maxDepthM > 0.f ? maxDepthM : 8.f / std::abs(k);
+        const float u = std::abs(k) * dMax;
+        rows = std::clamp(int(std::ceil(u / kLutRowStep)) + 1, 2, kLutMaxRows);
+        rowScale = float(rows - 1) / dMax;
+    }
+    m_lut.assign(std::size_t(n) * std::size_t(3 + rows), 0.f);
+    float *r = m_lut.data(), *g = r + n, *b = g + n, *l = b + n;
+    for (int e = 0; e < n; ++e) {
+        const float ve = (float(e) + 0.5f) / float(n);
+        int bin;
+        float t;
+        tfBin<ScalarMath>(v.bins, ve, bin, t);
+        const int q = tfColourIndex<ScalarMath>(v.colBase, v.colSlope, v.bins, v.colours, bin, t);
+        r[e] = v.r[q];
+        g[e] = v.g[q];
+        b[e] = v.b[q];
+        const float av =
+            tfValueAlpha<ScalarMath>(v.alphaMin, v.alphaMax, v.gamma,
+                                     tfWeight<ScalarMath>(v.wBase, v.wSlope, v.bins, bin, t));
+        for (int row = 0; row < rows; ++row) {
+            const double d = rows > 1 ? double(row) / double(rowScale) : 0.0;
+            const double a =
+                std::clamp(double(av) * std::exp(-double(k) * d), 0.0, double(kMaxAlpha));
+            l[std::size_t(e) * rows + row] = float(std::log1p(-a) * double(v.invRefLength));
+        }
+    }
+    v.lutSize = n;
+    v.lutRows = rows;
+    v.lutRowScale = rowScale;
+    v.invRange = v.hi > v.lo ? 1.f / (v.hi - v.lo) : 0.f;
+    v.lutR = r;
+    v.lutG = g;
+    v.lutB = b;
+    v.lutL = l;
 }
 
 namespace {
 
-/// One ray of marchScalar; kObserve reports each sample to `observer`.
-template <bool kObserve>
+/// One ray of marchScalar; kObserve reports each sample to `observer`; kReference samples the
+/// model grid and classifies by the closed-form TF (MarchParams::reference).
+template <bool kObserve, bool kReference>
 void marchRay(const VolumeView &vol, const TfView &tf, const MarchParams &p, const MarchRay &ray,
               MarchResult &out, SampleObserver *observer, int rayIndex) {
     float cr = ray.c.r, cg = ray.c.g, cb = ray.c.b, a = ray.a;
@@ -66,7 +111,7 @@ void marchRay(const VolumeView &vol, const TfView &tf, const MarchParams &p, con
         const float x = ray.o.x + t * ray.d.x;
         const float y = ray.o.y + t * ray.d.y;
         const float z = ray.o.z + t * ray.d.z;
-        const float v = sampleVolume(vol, x, y, z);
+        const float v = kReference ? sampleVolume(vol, x, y, z) : sampleRender(vol, x, y, z);
         ++samples;
         SampleEvent ev;
         if constexpr (kObserve) {
@@ -83,16 +128,22 @@ void marchRay(const VolumeView &vol, const TfView &tf, const MarchParams &p, con
             if constexpr (kObserve) observer->sample(rayIndex, ev);
             continue;
         }
-        float sr, sg, sb, alpha;
-        classify(tf, v, trueDepth(z, vol.invExaggeration), sr, sg, sb, alpha);
+        float sr, sg, sb, alpha = 0.f, lambda = 0.f;
+        if constexpr (kReference)
+            classify(tf, v, trueDepth(z, vol.invExaggeration), sr, sg, sb, alpha);
+        else
+            classifyLut(tf, v, trueDepth(z, vol.invExaggeration), sr, sg, sb, lambda);
+        const auto at = [&vol](float px, float py, float pz) {
+            return kReference ? sampleVolume(vol, px, py, pz) : sampleRender(vol, px, py, pz);
+        };
         if (p.shading) {
             // Gradient by central differences; headlight: L = H = -d
-            const float gx = centralDifference(sampleVolume(vol, x - p.gradH[0], y, z), v,
-                                               sampleVolume(vol, x + p.gradH[0], y, z), p.gradH[0]);
-            const float gy = centralDifference(sampleVolume(vol, x, y - p.gradH[1], z), v,
-                                               sampleVolume(vol, x, y + p.gradH[1], z), p.gradH[1]);
-            const float gz = centralDifference(sampleVolume(vol, x, y, z - p.gradH[2]), v,
-                                               sampleVolume(vol, x, y, z + p.gradH[2]), p.gradH[2]);
+            const float gx = centralDifference(at(x - p.gradH[0], y, z), v,
+                                               at(x + p.gradH[0], y, z), p.gradH[0]);
+            const float gy = centralDifference(at(x, y - p.gradH[1], z), v,
+                                               at(x, y + p.gradH[1], z), p.gradH[1]);
+            const float gz = centralDifference(at(x, y, z - p.gradH[2]), v,
+                                               at(x, y, z + p.gradH[2]), p.gradH[2]);
             const float len2 = gx * gx + gy * gy + gz * gz;
             if (len2 > 0.f) {
                 const float inv = 1.f / std::sqrt(len2);
@@ -108,14 +159,15 @@ void marchRay(const VolumeView &vol, const TfView &tf, const MarchParams &p, con
             }
         }
         // Opacity correction for the sample's length, then composite front to back
-        const float as = stepOpacity(alpha, ds, tf.invRefLength);
+        const float as =
+            kReference ? stepOpacity(alpha, ds, tf.invRefLength) : lutOpacity(lambda, ds);
         const float wgt = (1.f - a) * as;
         cr += wgt * sr;
         cg += wgt * sg;
         cb += wgt * sb;
         a += wgt;
         if constexpr (kObserve) {
-            ev.alpha = alpha;
+            ev.alpha = kReference ? alpha : lutOpacity(lambda, 1.f / tf.invRefLength);
             ev.alphaS = as;
             ev.colour = glm::vec3(sr, sg, sb);
             ev.c = glm::vec3(cr, cg, cb);
@@ -133,10 +185,16 @@ void marchRay(const VolumeView &vol, const TfView &tf, const MarchParams &p, con
 void marchScalar(const VolumeView &vol, const TfView &tf, const MarchParams &p,
                  const MarchRay *rays, int n, MarchResult *out, SampleObserver *observer) {
     for (int r = 0; r < n; ++r) {
-        if (observer)
-            marchRay<true>(vol, tf, p, rays[r], out[r], observer, r);
-        else
-            marchRay<false>(vol, tf, p, rays[r], out[r], nullptr, r);
+        if (p.reference) {
+            if (observer)
+                marchRay<true, true>(vol, tf, p, rays[r], out[r], observer, r);
+            else
+                marchRay<false, true>(vol, tf, p, rays[r], out[r], nullptr, r);
+        } else if (observer) {
+            marchRay<true, false>(vol, tf, p, rays[r], out[r], observer, r);
+        } else {
+            marchRay<false, false>(vol, tf, p, rays[r], out[r], nullptr, r);
+        }
     }
 }
 

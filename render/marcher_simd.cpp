@@ -4,9 +4,10 @@
 // the lane state (position, direction, span, colour) stays in vector registers while the lanes
 // step, and only when a lane's span is done is it spilled: the lane takes its ray's next span,
 // or writes its ray's result (spans exhausted or alpha >= earlyExit) and takes the next ray.
-// The vector part samples, classifies and composites exactly as marchScalar does; only the
-// rounding of exp/log and of fused multiply-adds differs (bounded by kSimdTolerance, tested
-// per target).
+// The vector part samples the render grid (four x-adjacent pair gathers, plain trilinear),
+// classifies through the TF lookup table (three colour gathers, one lambda gather or pair, one
+// exp) and composites exactly as marchScalar does; only the rounding of exp differs (bounded
+// by kSimdTolerance, tested per target).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -68,43 +69,6 @@ struct SimdMath {
 #include "render/detail/classify-inl.h"
 // clang-format on
 
-/// invertLevels, vectorised. m, the segment holding s, is the number of inner levels
-/// levels[1..nk-2] at or below s -- what the scalar table walk finds. For up to kFewLevels
-/// layers it is counted with compares against broadcast levels (no gathers); otherwise the
-/// same table walk as the scalar code, with a fixed number of forward steps.
-constexpr int kFewLevels = 16;
-
-HWY_INLINE VF InvertLevels(const VolumeView &v, VF s) {
-    const DF df;
-    const DI di;
-    if (v.nk <= 1) return hn::Zero(df);
-    const VF first = hn::Set(df, v.levels[0]), last = hn::Set(df, v.levels[v.nk - 1]);
-    s = hn::Min(hn::Max(s, first), last);
-    if (v.nk <= kFewLevels) {
-        VF m = hn::Zero(df), l0 = first, l1 = hn::Set(df, v.levels[1]);
-        const VF one = hn::Set(df, 1.f);
-        for (int q = 1; q <= v.nk - 2; ++q) {
-            const MF ge = s >= hn::Set(df, v.levels[q]);
-            m = hn::Add(m, hn::IfThenElseZero(ge, one));
-            l0 = hn::IfThenElse(ge, hn::Set(df, v.levels[q]), l0);
-            l1 = hn::IfThenElse(ge, hn::Set(df, v.levels[q + 1]), l1);
-        }
-        return hn::Add(m, hn::Div(hn::Sub(s, l0), hn::Sub(l1, l0)));
-    }
-    VI b = hn::ConvertTo(di, hn::Mul(hn::Sub(s, first), hn::Set(df, v.levelLutScale)));
-    b = hn::Min(hn::Max(b, hn::Zero(di)), hn::Set(di, v.levelLutSize - 1));
-    VI m = hn::GatherIndex(di, v.levelLut, b);
-    const VI one = hn::Set(di, 1), mMax = hn::Set(di, v.nk - 2);
-    for (int step = 0; step < v.levelLutExtra; ++step) {
-        const VF next = hn::GatherIndex(df, v.levels, hn::Add(m, one));
-        const auto inc = hn::And(hn::RebindMask(di, s >= next), m < mMax);
-        m = hn::IfThenElse(inc, hn::Add(m, one), m);
-    }
-    const VF l0 = hn::GatherIndex(df, v.levels, m);
-    const VF l1 = hn::GatherIndex(df, v.levels, hn::Add(m, one));
-    return hn::Add(hn::ConvertTo(df, m), hn::Div(hn::Sub(s, l0), hn::Sub(l1, l0)));
-}
-
 /// base[idx] and base[idx + 1] of every lane. The sampler's x-neighbours are adjacent in
 /// memory (i1 = i0 + 1 always), so on vector targets one 64-bit gather fetches both: half
 /// the gathered elements of two 32-bit gathers; the pairs are split by even / odd lanes.
@@ -127,98 +91,73 @@ HWY_INLINE void GatherPair(const float *base, VI idx, VF &first, VF &second) {
 #endif
 }
 
-/// sampleVolume, vectorised: NaN where transparent.
-HWY_INLINE VF SampleVolume(const VolumeView &v, VF x, VF y, VF z) {
+/// sampleRender, vectorised: NaN where transparent (outside the box or a blank corner).
+HWY_INLINE VF SampleRender(const VolumeView &v, VF x, VF y, VF z) {
     const DF df;
     const DI di;
     const VF zero = hn::Zero(df);
-#ifdef LC_EXP_FAKE
-    if (v.nx > 0) return hn::Add(hn::Mul(x, hn::Set(df, 1e-4f)), hn::Set(df, 20.f));
-#endif
-    const VF nan = hn::Set(df, nanValue());
-    // Box, then the land column under the point
     MF ok = hn::And(hn::And(x >= hn::Set(df, v.boxLo[0]), x <= hn::Set(df, v.boxHi[0])),
                     hn::And(y >= hn::Set(df, v.boxLo[1]), y <= hn::Set(df, v.boxHi[1])));
     ok = hn::And(ok, hn::And(z >= hn::Set(df, v.boxLo[2]), z <= hn::Set(df, v.boxHi[2])));
+    if (hn::AllFalse(df, ok)) return hn::Set(df, nanValue());
     const VF fi =
         hn::Min(hn::Max(hn::Mul(hn::Sub(x, hn::Set(df, v.x0)), hn::Set(df, v.invDx)), zero),
                 hn::Set(df, float(v.nx - 1)));
     const VF fj =
         hn::Min(hn::Max(hn::Mul(hn::Sub(y, hn::Set(df, v.y0)), hn::Set(df, v.invDy)), zero),
                 hn::Set(df, float(v.ny - 1)));
-    const VI nx = hn::Set(di, v.nx);
-    const VF half = hn::Set(df, 0.5f);
-
-    // Corner indices and weights in i, j
-    const VI one = hn::Set(di, 1);
-    const VI i0 = hn::Min(hn::ConvertTo(di, fi), hn::Set(di, std::max(v.nx - 2, 0)));
-    const VI i1 = hn::Min(hn::Add(i0, one), hn::Set(di, v.nx - 1));
-    const VI j0 = hn::Min(hn::ConvertTo(di, fj), hn::Set(di, std::max(v.ny - 2, 0)));
-    const VI j1 = hn::Min(hn::Add(j0, one), hn::Set(di, v.ny - 1));
-    const VF ti = hn::Sub(fi, hn::ConvertTo(df, i0)), tj = hn::Sub(fj, hn::ConvertTo(df, j0));
-    const VF oneF = hn::Set(df, 1.f);
-    const VF wi[2] = {hn::Sub(oneF, ti), ti}, wj[2] = {hn::Sub(oneF, tj), tj};
-    const VI r0 = hn::Mul(j0, nx), r1 = hn::Mul(j1, nx);
-    const VI col[4] = {hn::Add(r0, i0), hn::Add(r0, i1), hn::Add(r1, i0), hn::Add(r1, i1)};
-
-    // The land test uses the column nearest the point, (int(fi + 0.5), int(fj + 0.5)): one of
-    // the four corners (i1 exactly when fi + 0.5 >= i0 + 1), so sigma grids select it from the
-    // corner depths they gather anyway.
-    VF hc[4];
-    VF hNear;
-    if (v.sigma) {
-        GatherPair(v.depth, col[0], hc[0], hc[1]);
-        GatherPair(v.depth, col[2], hc[2], hc[3]);
-        const MF nearI = hn::Add(fi, half) >= hn::ConvertTo(df, hn::Add(i0, one));
-        const MF nearJ = hn::Add(fj, half) >= hn::ConvertTo(df, hn::Add(j0, one));
-        hNear = hn::IfThenElse(nearJ, hn::IfThenElse(nearI, hc[3], hc[2]),
-                               hn::IfThenElse(nearI, hc[1], hc[0]));
-    } else {
-        const VI ci = hn::ConvertTo(di, hn::Add(fi, half));
-        const VI cj = hn::ConvertTo(di, hn::Add(fj, half));
-        hNear = hn::GatherIndex(df, v.depth, hn::Add(hn::Mul(cj, nx), ci));
-    }
-    ok = hn::And(ok, hn::Not(hn::IsNaN(hNear)));
-    if (hn::AllFalse(df, ok)) return nan;
-
-    // Layer coordinate: sigma = d / H(x, y) (bilinear over the water corners) or depth
-    const VF d = hn::Max(hn::Mul(hn::Neg(z), hn::Set(df, v.invExaggeration)), zero);
-    VF fk;
-    if (v.sigma) {
-        VF sum = zero, wsum = zero;
-        for (int c = 0; c < 4; ++c) {
-            const VF h = hc[c];
-            const MF valid = hn::Not(hn::IsNaN(h));
-            const VF w = hn::IfThenElseZero(valid, hn::Mul(wi[c & 1], wj[c >> 1]));
-            sum = hn::Add(sum, hn::Mul(w, hn::IfThenElseZero(valid, h)));
-            wsum = hn::Add(wsum, w);
-        }
-        const VF h = hn::IfThenElse(wsum > zero, hn::Div(sum, wsum), nan);
-        fk = InvertLevels(v, hn::IfThenElse(h > zero, hn::Div(d, h), zero));
-    } else {
-        fk = InvertLevels(v, d);
-    }
-    const VI k0 = hn::Min(hn::ConvertTo(di, fk), hn::Set(di, std::max(v.nk - 2, 0)));
-    const VI k1 = hn::Min(hn::Add(k0, one), hn::Set(di, v.nk - 1));
+    const VF fk = hn::Min(hn::Max(hn::Mul(hn::Neg(z), hn::Set(df, v.invDz)), zero),
+                          hn::Set(df, float(v.nz - 1)));
+    const VI i0 = hn::Min(hn::ConvertTo(di, fi), hn::Set(di, v.rnx - 2));
+    const VI j0 = hn::Min(hn::ConvertTo(di, fj), hn::Set(di, v.rny - 2));
+    const VI k0 = hn::Min(hn::ConvertTo(di, fk), hn::Set(di, v.nz - 2));
+    const VF ti = hn::Sub(fi, hn::ConvertTo(df, i0));
+    const VF tj = hn::Sub(fj, hn::ConvertTo(df, j0));
     const VF tk = hn::Sub(fk, hn::ConvertTo(df, k0));
-    const VF wk[2] = {hn::Sub(oneF, tk), tk};
-    const VI plane = hn::Set(di, v.nx * v.ny);
-    const VI base[2] = {hn::Mul(k0, plane), hn::Mul(k1, plane)};
+    const int sj = v.rnx, sk = v.rnx * v.rny;
+    const VI base =
+        hn::Add(hn::Add(hn::Mul(k0, hn::Set(di, sk)), hn::Mul(j0, hn::Set(di, sj))), i0);
+    VF a0, a1, b0, b1, c0, c1, d0, d1;
+    GatherPair(v.render, base, a0, a1);
+    GatherPair(v.render, hn::Add(base, hn::Set(di, sj)), b0, b1);
+    GatherPair(v.render, hn::Add(base, hn::Set(di, sk)), c0, c1);
+    GatherPair(v.render, hn::Add(base, hn::Set(di, sk + sj)), d0, d1);
+    const VF c00 = hn::Add(a0, hn::Mul(ti, hn::Sub(a1, a0)));
+    const VF c01 = hn::Add(b0, hn::Mul(ti, hn::Sub(b1, b0)));
+    const VF c10 = hn::Add(c0, hn::Mul(ti, hn::Sub(c1, c0)));
+    const VF c11 = hn::Add(d0, hn::Mul(ti, hn::Sub(d1, d0)));
+    const VF e0 = hn::Add(c00, hn::Mul(tj, hn::Sub(c01, c00)));
+    const VF e1 = hn::Add(c10, hn::Mul(tj, hn::Sub(c11, c10)));
+    const VF value = hn::Add(e0, hn::Mul(tk, hn::Sub(e1, e0)));
+    return hn::IfThenElse(ok, value, hn::Set(df, nanValue()));
+}
 
-    // Trilinear over the non-blank corners (same order as the scalar sampler)
-    VF corner[8];
-    for (int n = 0; n < 8; n += 2)
-        GatherPair(v.values, hn::Add(base[n >> 2], col[n & 3]), corner[n], corner[n + 1]);
-    VF sum = zero, wsum = zero;
-    for (int n = 0; n < 8; ++n) {
-        const VF c = corner[n];
-        const MF valid = hn::Not(hn::IsNaN(c));
-        const VF w =
-            hn::IfThenElseZero(valid, hn::Mul(hn::Mul(wi[n & 1], wj[(n >> 1) & 1]), wk[n >> 2]));
-        sum = hn::Add(sum, hn::Mul(w, hn::IfThenElseZero(valid, c)));
-        wsum = hn::Add(wsum, w);
+/// classifyLut, vectorised: colour and lambda of every lane (x not NaN, depthM >= 0).
+HWY_INLINE void ClassifyLut(const TfView &tf, VF x, VF depthM, VF &r, VF &g, VF &b, VF &lambda) {
+    const DF df;
+    const DI di;
+    const VF v =
+        tf.invRange > 0.f
+            ? hn::Min(hn::Max(hn::Mul(hn::Sub(x, hn::Set(df, tf.lo)), hn::Set(df, tf.invRange)),
+                              hn::Zero(df)),
+                      hn::Set(df, 1.f))
+            : hn::Set(df, 0.5f);
+    const VI e = hn::Min(hn::ConvertTo(di, hn::Mul(v, hn::Set(df, float(tf.lutSize)))),
+                         hn::Set(di, tf.lutSize - 1));
+    r = hn::GatherIndex(df, tf.lutR, e);
+    g = hn::GatherIndex(df, tf.lutG, e);
+    b = hn::GatherIndex(df, tf.lutB, e);
+    if (tf.lutRows == 1) {
+        lambda = hn::GatherIndex(df, tf.lutL, e);
+        return;
     }
-    return hn::IfThenElse(hn::And(ok, wsum > zero), hn::Div(sum, wsum), nan);
+    const VF u =
+        hn::Min(hn::Mul(depthM, hn::Set(df, tf.lutRowScale)), hn::Set(df, float(tf.lutRows - 1)));
+    const VI r0 = hn::Min(hn::ConvertTo(di, u), hn::Set(di, tf.lutRows - 2));
+    const VF t = hn::Sub(u, hn::ConvertTo(df, r0));
+    VF l0, l1;
+    GatherPair(tf.lutL, hn::Add(hn::Mul(e, hn::Set(di, tf.lutRows)), r0), l0, l1);
+    lambda = hn::Add(l0, hn::Mul(t, hn::Sub(l1, l0)));
 }
 
 /// centralDifference, vectorised.
@@ -426,24 +365,23 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         const VF x = hn::Add(ox, hn::Mul(t, dX));
         const VF y = hn::Add(oy, hn::Mul(t, dY));
         const VF z = hn::Add(oz, hn::Mul(t, dZ));
-        const VF v = SampleVolume(vol, x, y, z);
+        const VF v = SampleRender(vol, x, y, z);
         const MF active = hn::And(ds > zero, hn::Not(hn::IsNaN(v)));
         if (hn::AllFalse(df, active)) continue;
 
         // Inactive lanes classify lo (any valid value) and are not composited
         const VF depthM = hn::Max(hn::Mul(hn::Neg(z), invE), zero);
-        VF sr, sg, sb, alpha;
-        HWY_NAMESPACE::classifyWith<SimdMath>(tf, hn::IfThenElse(active, v, lo), depthM, sr, sg, sb,
-                                              alpha);
+        VF sr, sg, sb, lambda;
+        ClassifyLut(tf, hn::IfThenElse(active, v, lo), depthM, sr, sg, sb, lambda);
 
         if (p.shading) {
             // Gradient by central differences; headlight: L = H = -d
-            const VF gx = CentralDifference(SampleVolume(vol, hn::Sub(x, hx), y, z), v,
-                                            SampleVolume(vol, hn::Add(x, hx), y, z), p.gradH[0]);
-            const VF gy = CentralDifference(SampleVolume(vol, x, hn::Sub(y, hy), z), v,
-                                            SampleVolume(vol, x, hn::Add(y, hy), z), p.gradH[1]);
-            const VF gz = CentralDifference(SampleVolume(vol, x, y, hn::Sub(z, hz)), v,
-                                            SampleVolume(vol, x, y, hn::Add(z, hz)), p.gradH[2]);
+            const VF gx = CentralDifference(SampleRender(vol, hn::Sub(x, hx), y, z), v,
+                                            SampleRender(vol, hn::Add(x, hx), y, z), p.gradH[0]);
+            const VF gy = CentralDifference(SampleRender(vol, x, hn::Sub(y, hy), z), v,
+                                            SampleRender(vol, x, hn::Add(y, hy), z), p.gradH[1]);
+            const VF gz = CentralDifference(SampleRender(vol, x, y, hn::Sub(z, hz)), v,
+                                            SampleRender(vol, x, y, hn::Add(z, hz)), p.gradH[2]);
             const VF len2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
             const MF lit = len2 > zero;
             const VF inv = hn::Div(oneF, hn::Sqrt(hn::IfThenElse(lit, len2, oneF)));
@@ -462,7 +400,7 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         }
 
         // Opacity correction for the sample's length, then composite front to back
-        const VF as = HWY_NAMESPACE::stepOpacityWith<SimdMath>(alpha, ds, tf.invRefLength);
+        const VF as = hn::Sub(oneF, hn::Exp(df, hn::Mul(ds, lambda)));
         const VF wgt = hn::IfThenElseZero(active, hn::Mul(hn::Sub(oneF, ca), as));
         cr = hn::Add(cr, hn::Mul(wgt, sr));
         cg = hn::Add(cg, hn::Mul(wgt, sg));
@@ -545,6 +483,7 @@ void stepOpacitySimd(const float *alpha, const float *ds, float invRefLength, in
 
 void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p, const MarchRay *rays,
                int n, MarchResult *out) {
+    if (p.reference) return marchScalar(vol, tf, p, rays, n, out);
     HWY_DYNAMIC_DISPATCH(MarchSimdImpl)(vol, tf, p, rays, n, out);
 }
 

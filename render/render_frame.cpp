@@ -100,13 +100,14 @@ struct FrameSetup {
           camera(c),
           s(settings),
           tf(table),
-          prepared(table),
+          prepared(table, v.maxDepth()),
           cam(c, settings.width, settings.height),
           box(v.renderBounds()),
           waterColour(waterSurfaceColour()) {
         mp.dt = s.stepFactor * v.smallestSpacing();
         mp.earlyExit = s.earlyExit;
         mp.shading = s.shading;
+        mp.reference = s.referenceSampler;
         mp.gradH[0] = 0.5f * v.grid().dx;
         mp.gradH[1] = 0.5f * v.grid().dy;
         mp.gradH[2] = 0.5f * v.verticalSpacing();

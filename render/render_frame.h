@@ -39,6 +39,8 @@ struct RenderSettings {
     glm::vec3 backgroundBottom{0.92f, 0.93f, 0.95f};
     bool transparentBackground = false;
     enum class Marcher { Scalar, Simd } marcher = Marcher::Simd;
+    /// Tests: march the model grid with the closed-form TF (MarchParams::reference, scalar).
+    bool referenceSampler = false;
     glm::vec3 sunDirection{-0.4f, 0.45f, 0.8f};  // towards the sun (bed and wall lighting)
     int tileSize = 16;
     /// Section / cut-away: when `clip` is set, only the part of the lake inside clipBox

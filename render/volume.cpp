@@ -11,6 +11,10 @@ namespace lakecast {
 namespace {
 
 constexpr int kMinLevelLut = 64;
+/// Render grid: nodes per vertical spacing of the deepest column (the thinnest layer there).
+constexpr int kRenderZRefine = 2;
+/// Render grid size cap (nodes); beyond it the vertical spacing grows.
+constexpr std::size_t kMaxRenderNodes = std::size_t(1) << 26;
 
 /// FNV-1a over raw bytes.
 std::uint64_t fnv1a(std::uint64_t h, const void *data, std::size_t bytes) {
@@ -113,6 +117,23 @@ Volume::Volume(const GridGeometry &grid, float exaggeration)
         m_view.levelLutExtra = 0;
     }
     m_values.assign(grid.voxelCount(), detail::nanValue());
+    // Render grid: the columns, and nodes every verticalSpacing / kRenderZRefine in z from the
+    // surface to the deepest bed (at least 2 nodes each way)
+    m_rnx = std::max(grid.nx, 2);
+    m_rny = std::max(grid.ny, 2);
+    const float zDepth = -m_bounds.lo.z;
+    const std::size_t plane = std::size_t(m_rnx) * std::size_t(m_rny);
+    if (zDepth > 0.f) {
+        const float dz = m_verticalSpacing / float(kRenderZRefine);
+        const double want = std::ceil(double(zDepth) / double(dz)) + 1.0;
+        const double cap = std::max(2.0, double(kMaxRenderNodes / plane));
+        m_nz = int(std::max(2.0, std::min(want, cap)));
+        m_dz = zDepth / float(m_nz - 1);
+    } else {
+        m_nz = 2;
+        m_dz = 1.f;
+    }
+    m_render.assign(plane * std::size_t(m_nz), detail::nanValue());
     m_geometryId = geometryFingerprint(m_grid, m_exaggeration);
     rebuildView();
 }
@@ -132,6 +153,11 @@ void Volume::rebuildView() {
     v.sigma = m_grid.vertical == VerticalKind::Sigma;
     v.levels = m_grid.levels.data();
     v.levelLut = m_levelLut.data();
+    v.render = m_render.data();
+    v.rnx = m_rnx;
+    v.rny = m_rny;
+    v.nz = m_nz;
+    v.invDz = 1.f / m_dz;
     // A sliver of tolerance so samples on a face survive rounding.
     const glm::vec3 ext = m_bounds.extent();
     const float tol = 1e-5f;
@@ -151,6 +177,11 @@ Volume::Volume(const Volume &other)
       m_bounds(other.m_bounds),
       m_values(other.m_values),
       m_levelLut(other.m_levelLut),
+      m_render(other.m_render),
+      m_rnx(other.m_rnx),
+      m_rny(other.m_rny),
+      m_nz(other.m_nz),
+      m_dz(other.m_dz),
       m_hasValues(other.m_hasValues),
       m_geometryId(other.m_geometryId),
       m_view(other.m_view) {
@@ -174,6 +205,11 @@ Volume::Volume(Volume &&other) noexcept
       m_bounds(other.m_bounds),
       m_values(std::move(other.m_values)),
       m_levelLut(std::move(other.m_levelLut)),
+      m_render(std::move(other.m_render)),
+      m_rnx(other.m_rnx),
+      m_rny(other.m_rny),
+      m_nz(other.m_nz),
+      m_dz(other.m_dz),
       m_hasValues(other.m_hasValues),
       m_geometryId(other.m_geometryId),
       m_view(other.m_view) {
@@ -189,6 +225,11 @@ Volume &Volume::operator=(Volume &&other) noexcept {
     m_bounds = other.m_bounds;
     m_values = std::move(other.m_values);
     m_levelLut = std::move(other.m_levelLut);
+    m_render = std::move(other.m_render);
+    m_rnx = other.m_rnx;
+    m_rny = other.m_rny;
+    m_nz = other.m_nz;
+    m_dz = other.m_dz;
     m_hasValues = other.m_hasValues;
     m_geometryId = other.m_geometryId;
     m_view = other.m_view;
@@ -200,6 +241,88 @@ void Volume::setValues(const float *values) {
     std::copy(values, values + m_values.size(), m_values.begin());
     m_hasValues = true;
     rebuildView();
+    buildRenderGrid();
+}
+
+void Volume::buildRenderGrid() {
+    // Each water column's own profile at the node depths: k from its layer table (sigma: d / H
+    // of that column), linear between the two layers, blanks renormalised as in sample()
+    const int nx = m_grid.nx, ny = m_grid.ny, nk = m_grid.nk, nz = m_nz;
+    const std::size_t plane = std::size_t(m_rnx) * std::size_t(m_rny);
+    const std::size_t layer = m_grid.columnCount();
+    const detail::VolumeView &v = m_view;
+    std::fill(m_render.begin(), m_render.end(), detail::nanValue());
+    std::vector<float> column(static_cast<std::size_t>(nz));
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const float h = m_grid.depth[m_grid.columnIndex(i, j)];
+            if (std::isnan(h)) continue;  // land: filled from its neighbours below
+            const float *src = m_values.data() + m_grid.columnIndex(i, j);
+            int lastValid = -1;
+            for (int kz = 0; kz < nz; ++kz) {
+                const float d = float(kz) * m_dz / m_exaggeration;
+                const float s = v.sigma ? (h > 0.f ? d / h : 0.f) : d;
+                const float fk = detail::invertLevels(v, s);
+                const int k0 = std::min(int(fk), std::max(nk - 2, 0));
+                const int k1 = std::min(k0 + 1, nk - 1);
+                const float tk = fk - float(k0);
+                const float a = src[std::size_t(k0) * layer], b = src[std::size_t(k1) * layer];
+                float sum = 0.f, wsum = 0.f;
+                if (!std::isnan(a)) sum += (1.f - tk) * a, wsum += 1.f - tk;
+                if (!std::isnan(b)) sum += tk * b, wsum += tk;
+                column[kz] = wsum > 0.f ? sum / wsum : detail::nanValue();
+                if (!std::isnan(column[kz])) lastValid = kz;
+            }
+            if (lastValid < 0) continue;  // a blank column stays blank
+            // Blank nodes (e.g. below a z-level bed) take the nearest valid node of the column
+            int prev = -1;
+            for (int kz = 0; kz < nz; ++kz) {
+                if (!std::isnan(column[kz])) {
+                    prev = kz;
+                    continue;
+                }
+                int next = kz + 1;
+                while (next < nz && std::isnan(column[next])) ++next;
+                const int pick =
+                    prev < 0 ? next : (next >= nz || kz - prev <= next - kz ? prev : next);
+                column[kz] = column[pick];
+            }
+            for (int kz = 0; kz < nz; ++kz)
+                m_render[std::size_t(kz) * plane + std::size_t(j) * m_rnx + i] = column[kz];
+        }
+    // Blank nodes next to valid ones take the mean of their valid 8-neighbours: one ring for
+    // every blank node, a second one for land columns only. Then the trilinear corners of
+    // every point over water are filled, and a blank water column stays transparent where
+    // the model sampler would find all its corners blank.
+    std::vector<float> next;
+    for (int pass = 0; pass < 2; ++pass) {
+        next = m_render;
+        for (int kz = 0; kz < nz; ++kz) {
+            const float *p = m_render.data() + std::size_t(kz) * plane;
+            float *q = next.data() + std::size_t(kz) * plane;
+            for (int j = 0; j < ny; ++j)
+                for (int i = 0; i < nx; ++i) {
+                    if (!std::isnan(p[std::size_t(j) * m_rnx + i])) continue;
+                    if (pass > 0 && !std::isnan(m_grid.depth[m_grid.columnIndex(i, j)])) continue;
+                    float sum = 0.f;
+                    int count = 0;
+                    for (int b = std::max(j - 1, 0); b <= std::min(j + 1, ny - 1); ++b)
+                        for (int a = std::max(i - 1, 0); a <= std::min(i + 1, nx - 1); ++a) {
+                            const float w = p[std::size_t(b) * m_rnx + a];
+                            if (!std::isnan(w)) sum += w, ++count;
+                        }
+                    if (count > 0) q[std::size_t(j) * m_rnx + i] = sum / float(count);
+                }
+        }
+        m_render.swap(next);
+    }
+    // A single column or row is stored twice
+    for (int kz = 0; kz < nz; ++kz) {
+        float *p = m_render.data() + std::size_t(kz) * plane;
+        if (nx == 1)
+            for (int j = 0; j < ny; ++j) p[std::size_t(j) * m_rnx + 1] = p[std::size_t(j) * m_rnx];
+        if (ny == 1) std::copy(p, p + m_rnx, p + m_rnx);
+    }
 }
 
 void Volume::setValues(const std::vector<float> &values) {
@@ -210,6 +333,10 @@ void Volume::setValues(const std::vector<float> &values) {
 }
 
 float Volume::sample(glm::vec3 p) const { return detail::sampleVolume(m_view, p.x, p.y, p.z); }
+
+float Volume::sampleRender(glm::vec3 p) const {
+    return detail::sampleRender(m_view, p.x, p.y, p.z);
+}
 
 std::ostream &operator<<(std::ostream &os, const Volume &v) {
     return os << "Volume{" << v.grid() << ", E=" << v.exaggeration() << ", " << v.renderBounds()

@@ -34,8 +34,15 @@ class Volume {
     void setValues(const float *values);
     void setValues(const std::vector<float> &values);
 
-    /// Value at a render-space point; NaN if transparent.
+    /// Value at a render-space point by the model's own sampling (sigma / z layers, blanks
+    /// renormalised; docs/method.md §2); NaN if transparent. Sections and figures use it.
     float sample(glm::vec3 pRender) const;
+    /// Value at a render-space point on the render grid (what the marchers see); NaN if
+    /// transparent.
+    float sampleRender(glm::vec3 pRender) const;
+    /// Render grid: node count in z and its spacing (render units).
+    int renderNodesZ() const { return m_view.nz; }
+    float renderSpacingZ() const { return 1.f / m_view.invDz; }
 
     const GridGeometry &grid() const { return m_grid; }
     Bounds3 renderBounds() const { return m_bounds; }
@@ -59,6 +66,7 @@ class Volume {
 
   private:
     void rebuildView();
+    void buildRenderGrid();
 
     GridGeometry m_grid;
     float m_exaggeration = 1.f;
@@ -68,6 +76,9 @@ class Volume {
     Bounds3 m_bounds;
     std::vector<float> m_values;
     std::vector<int> m_levelLut;
+    std::vector<float> m_render;  // the render grid (docs/method.md §2)
+    int m_rnx = 2, m_rny = 2, m_nz = 2;
+    float m_dz = 1.f;
     bool m_hasValues = false;
     std::uint64_t m_geometryId = 0;
     detail::VolumeView m_view;

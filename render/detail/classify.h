@@ -1,6 +1,6 @@
 // classify.h -- the transfer function as the marchers see it (TfView) and the one definition
-// of classification and opacity correction (docs/method.md §3), for plain floats. The formulas live in
-// classify-inl.h; the Highway marcher instantiates the same templates for vectors.
+// of classification and opacity correction (docs/method.md §3), for plain floats. The formulas live
+// in classify-inl.h; the Highway marcher instantiates the same templates for vectors.
 #pragma once
 
 #include <algorithm>
@@ -21,7 +21,23 @@ struct TfView {
     int colours = 1;
     float alphaMin = 0.f, alphaMax = 1.f, gamma = 1.f, depthK = 0.f;
     float invRefLength = 1.f;
+    // The lookup table the marchers classify with (docs/method.md §3, "Lookup table"):
+    // lutSize entries over v in [0, 1] (entry e = min(floor(v * lutSize), lutSize - 1) holds the
+    // TF at v_e = (e + 0.5) / lutSize): linear colour lutR/G/B[e], and the log transmittance
+    // per render unit lambda = ln(1 - alpha) / refLength at true depth r / lutRowScale in
+    // lutL[e * lutRows + r] (one row when depthK = 0), linear between rows.
+    int lutSize = 0;  // 0: none (PreparedTf always builds one)
+    int lutRows = 1;
+    float lutRowScale = 0.f;  // rows per true metre
+    float invRange = 0.f;     // 1 / (hi - lo); 0 when hi <= lo (v = 0.5)
+    const float *lutR = nullptr, *lutG = nullptr, *lutB = nullptr, *lutL = nullptr;
 };
+
+/// Entries of the classification lookup table, and the depth step of its rows in units of
+/// depthK * d (a finer row spacing for a TF whose opacity falls off faster with depth).
+constexpr int kLutSize = 2048;
+constexpr float kLutRowStep = 0.125f;
+constexpr int kLutMaxRows = 33;
 
 /// Largest opacity a sample may have (keeps log(1 - alpha) finite in both marchers).
 constexpr float kMaxAlpha = 0.999999f;
@@ -57,6 +73,31 @@ inline void classify(const TfView &tf, float x, float depthM, float &r, float &g
 inline float stepOpacity(float alpha, float ds, float invRefLength) {
     return stepOpacityWith<ScalarMath>(alpha, ds, invRefLength);
 }
+
+/// The marchers' classification through the lookup table: linear colour and lambda, the log
+/// transmittance per render unit (a sample of length ds has opacity 1 - exp(ds * lambda)).
+/// x must not be NaN; depthM >= 0.
+inline void classifyLut(const TfView &tf, float x, float depthM, float &r, float &g, float &b,
+                        float &lambda) {
+    const float v =
+        tf.invRange > 0.f ? std::min(std::max((x - tf.lo) * tf.invRange, 0.f), 1.f) : 0.5f;
+    const int e = std::min(int(v * float(tf.lutSize)), tf.lutSize - 1);
+    r = tf.lutR[e];
+    g = tf.lutG[e];
+    b = tf.lutB[e];
+    if (tf.lutRows == 1) {
+        lambda = tf.lutL[e];
+    } else {
+        const float u = std::min(depthM * tf.lutRowScale, float(tf.lutRows - 1));
+        const int r0 = std::min(int(u), tf.lutRows - 2);
+        const float t = u - float(r0);
+        const float *l = tf.lutL + e * tf.lutRows + r0;
+        lambda = l[0] + t * (l[1] - l[0]);
+    }
+}
+
+/// Opacity of a sample of length ds from its lambda: 1 - exp(ds * lambda).
+inline float lutOpacity(float lambda, float ds) { return 1.f - std::exp(ds * lambda); }
 
 /// True depth (metres, >= 0) of a render-space height z.
 inline float trueDepth(float z, float invExaggeration) {

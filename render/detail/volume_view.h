@@ -29,6 +29,13 @@ struct VolumeView {
     // Sampling box (render space), slightly widened so rounding at a face does not lose
     // a sample; points outside are transparent.
     float boxLo[3] = {0.f, 0.f, 0.f}, boxHi[3] = {0.f, 0.f, 0.f};
+    // The render grid the marchers sample (docs/method.md §2, "Render grid"): the nx x ny
+    // columns (stored as rnx x rny >= 2 x 2, a single column or row repeated), nz >= 2 nodes
+    // regular in render z at z = -kz / invDz (kz = 0 at the surface), x fastest, then y, then
+    // kz. Blank (NaN) only where no water value could be filled in.
+    const float *render = nullptr;
+    int rnx = 0, rny = 0, nz = 0;
+    float invDz = 1.f;
 };
 
 inline float nanValue() { return std::numeric_limits<float>::quiet_NaN(); }
@@ -108,6 +115,32 @@ inline float sampleVolume(const VolumeView &v, float x, float y, float z) {
         wsum += w;
     }
     return wsum > 0.f ? sum / wsum : nanValue();
+}
+
+/// The marchers' sampler on the render grid: plain trilinear (no renormalisation; blanks were
+/// filled when the grid was built), coordinates clamped to the first / last node; NaN outside
+/// the box or where a corner is still blank. The Highway sampler evaluates the same
+/// expressions in the same order.
+inline float sampleRender(const VolumeView &v, float x, float y, float z) {
+    if (!(x >= v.boxLo[0] && x <= v.boxHi[0] && y >= v.boxLo[1] && y <= v.boxHi[1] &&
+          z >= v.boxLo[2] && z <= v.boxHi[2]))
+        return nanValue();
+    const float fi = std::min(std::max((x - v.x0) * v.invDx, 0.f), float(v.nx - 1));
+    const float fj = std::min(std::max((y - v.y0) * v.invDy, 0.f), float(v.ny - 1));
+    const float fk = std::min(std::max(-z * v.invDz, 0.f), float(v.nz - 1));
+    const int i0 = std::min(int(fi), v.rnx - 2);
+    const int j0 = std::min(int(fj), v.rny - 2);
+    const int k0 = std::min(int(fk), v.nz - 2);
+    const long sj = v.rnx, sk = long(v.rnx) * v.rny;
+    const float ti = fi - float(i0), tj = fj - float(j0), tk = fk - float(k0);
+    const float *c = v.render + long(k0) * sk + long(j0) * sj + i0;
+    const float c00 = c[0] + ti * (c[1] - c[0]);
+    const float c01 = c[sj] + ti * (c[sj + 1] - c[sj]);
+    const float c10 = c[sk] + ti * (c[sk + 1] - c[sk]);
+    const float c11 = c[sk + sj] + ti * (c[sk + sj + 1] - c[sk + sj]);
+    const float c0 = c00 + tj * (c01 - c00);
+    const float c1 = c10 + tj * (c11 - c10);
+    return c0 + tk * (c1 - c0);
 }
 
 }  // namespace lakecast::detail

@@ -316,3 +316,73 @@ TEST_CASE("quality: the default step is within 40 dB PSNR of a 10x finer step", 
         CHECK(psnr < 99.0);  // the steps do differ
     }
 }
+
+namespace {
+
+double psnrSrgb(const Framebuffer &a, const Framebuffer &b) {
+    double se = 0.0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double d = linearToSrgb(std::clamp(a.rgba[i][c], 0.f, 1.f)) -
+                             linearToSrgb(std::clamp(b.rgba[i][c], 0.f, 1.f));
+            se += d * d;
+        }
+    const double mse = se / double(3 * a.rgba.size());
+    return mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 99.0;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "quality: the render grid and the TF lookup table are within 40 dB PSNR of the model "
+    "sampler",
+    "[render]") {
+    // The quality scene above (sigma bowl, island, plume, depth falloff) and a z-level lake
+    // with a sloping bed, each against the reference path: the model grid sampled directly
+    // (sigma inversion, blanks renormalised) and the closed-form TF
+    struct Case {
+        const char *name;
+        GridGeometry g;
+        float e;
+    };
+    std::vector<Case> cases;
+    cases.push_back({"sigma", test::islandLake(40, 28, 5, 40.f, 5.f), 40.f});
+    {
+        std::vector<float> z;
+        for (int k = 0; k < 10; ++k) z.push_back(0.25f + 0.5f * float(k));
+        GridGeometry g = test::makeGrid(
+            36, 24, 10, 40.f, 40.f,
+            [](int i, int j) { return 1.f + 4.f * float(i) / 35.f + 0.02f * j; },
+            VerticalKind::ZLevel, z);
+        cases.push_back({"zlevel", g, 40.f});
+    }
+    for (const Case &c : cases) {
+        Volume vol(c.g, c.e);
+        const GridGeometry &g = c.g;
+        vol.setValues(test::fillValues(g, [&g](int i, int j, int k) {
+            const float u = float(i) / float(g.nx), v = float(j) / float(g.ny);
+            if (g.vertical == VerticalKind::ZLevel && g.levels[k] > g.depth[g.columnIndex(i, j)])
+                return test::nan();  // below a z-level bed
+            return std::exp(-8.f * ((u - 0.3f) * (u - 0.3f) + (v - 0.5f) * (v - 0.5f))) *
+                       (1.f - 0.15f * float(k) / float(g.nk) * 5.f) +
+                   0.1f * std::sin(9.f * u);
+        }));
+        const TfTable tf =
+            test::rampTf(-0.1f, 1.1f, vol.smallestSpacing(), std::log(4.f) / vol.maxDepth());
+        for (const char *view : {"oblique", "top"}) {
+            const Camera cam = namedView(view, vol.renderBounds(), 4.f / 3.f);
+            RenderSettings s;
+            s.width = 96;
+            s.height = 72;
+            const Framebuffer fast = renderFrame(vol, tf, nullptr, cam, s);
+            s.marcher = RenderSettings::Marcher::Scalar;
+            s.referenceSampler = true;
+            const Framebuffer reference = renderFrame(vol, tf, nullptr, cam, s);
+            const double psnr = psnrSrgb(fast, reference);
+            CAPTURE(c.name, view, psnr);
+            WARN(c.name << " " << view << ": " << psnr << " dB");
+            CHECK(psnr >= 40.0);
+            CHECK(psnr < 99.0);  // the paths do differ
+        }
+    }
+}

@@ -114,3 +114,76 @@ TEST_CASE("a grid that cannot be sampled is refused", "[render]") {
     Volume ok(test::boxLake(3, 3, 3, 10.f, 5.f), 1.f);
     CHECK_THROWS_AS(ok.setValues(std::vector<float>(5, 1.f)), Error);
 }
+
+TEST_CASE("the render grid: nodes regular in z, each column's own profile, blanks filled",
+          "[render]") {
+    // Depth varies by column; the field is linear in true depth inside the layer range
+    const int nx = 6, ny = 5, nk = 8;
+    GridGeometry g = test::makeGrid(nx, ny, nk, 20.f, 20.f,
+                                    [](int i, int j) { return 4.f + 1.f * i + 0.5f * j; });
+    g.depth[g.columnIndex(5, 4)] = nan();  // a land corner column
+    const float e = 10.f;
+    Volume vol(g, e);
+    const auto field = [&g](int i, int j, int k) {
+        const float h = g.depth[g.columnIndex(i, j)];
+        return 2.f + 0.3f * g.levels[k] * h + 0.1f * i;
+    };
+    vol.setValues(test::fillValues(g, field, false));
+    const float dz = vol.renderSpacingZ();
+    CHECK(vol.renderNodesZ() >= 2 * nk);  // finer than the thinnest layer at the deepest column
+    CHECK(float(vol.renderNodesZ() - 1) * dz == Approx(-vol.renderBounds().lo.z));
+    int checked = 0;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const float h = g.depth[g.columnIndex(i, j)];
+            if (std::isnan(h)) continue;
+            for (int kz = 0; kz < vol.renderNodesZ(); ++kz) {
+                const float z = -float(kz) * dz;
+                const float d = -z / e;
+                const glm::vec3 p(g.x0 + float(i) * g.dx, g.y0 + float(j) * g.dy, z);
+                // On a node the render grid is the model sampler at the column centre: linear
+                // in depth between the first and last layer centres, clamped beyond
+                const float dc = std::clamp(d, g.levels.front() * h, g.levels.back() * h);
+                CAPTURE(i, j, kz, d, h);
+                CHECK(vol.sampleRender(p) == Approx(2.f + 0.3f * dc + 0.1f * i).margin(1e-4));
+                if (d <= h) CHECK(vol.sampleRender(p) == Approx(vol.sample(p)).margin(1e-4));
+                ++checked;
+            }
+        }
+    CHECK(checked > 100);
+    // The land column takes the mean of its three water neighbours; outside the box is blank
+    const float z = -2.f * dz;
+    const auto at = [&](int i, int j) {
+        return vol.sampleRender({g.x0 + float(i) * g.dx, g.y0 + float(j) * g.dy, z});
+    };
+    CHECK(std::isnan(vol.sample({g.x0 + 5 * g.dx, g.y0 + 4 * g.dy, z})));
+    CHECK(at(5, 4) == Approx((at(4, 4) + at(5, 3) + at(4, 3)) / 3.f).margin(1e-5));
+    CHECK(std::isnan(vol.sampleRender({g.x0 - g.dx, g.y0, z})));
+    CHECK(std::isnan(vol.sampleRender({g.x0, g.y0, 1.f})));
+    // Between nodes: trilinear
+    const glm::vec3 q(g.x0 + 1.25f * g.dx, g.y0 + 2.5f * g.dy, -3.5f * dz);
+    float expected = 0.f;
+    for (int c = 0; c < 8; ++c) {
+        const float wi = (c & 1) ? 0.25f : 0.75f, wj = 0.5f, wk = 0.5f;
+        const glm::vec3 node(g.x0 + float(1 + (c & 1)) * g.dx,
+                             g.y0 + float(2 + ((c >> 1) & 1)) * g.dy, -float(3 + (c >> 2)) * dz);
+        expected += wi * wj * wk * vol.sampleRender(node);
+    }
+    CHECK(vol.sampleRender(q) == Approx(expected).margin(1e-4));
+}
+
+TEST_CASE("the render grid of a z-level lake fills below the bed from the last layer", "[render]") {
+    GridGeometry g = test::boxLake(3, 3, 4, 10.f, 8.f);
+    g.vertical = VerticalKind::ZLevel;
+    g.levels = {1.f, 3.f, 5.f, 7.f};
+    g.depth[g.columnIndex(0, 0)] = 4.f;  // layers 2 and 3 below its bed
+    Volume vol(g, 1.f);
+    vol.setValues(test::fillValues(g, [&g](int i, int j, int k) {
+        return (i == 0 && j == 0 && k >= 2) ? nan() : float(10 * k + i);
+    }));
+    const glm::vec3 deep(g.x0, g.y0, -6.5f);
+    CHECK(std::isnan(vol.sample(deep)));
+    CHECK(vol.sampleRender(deep) == Approx(10.f));  // the value of layer 1 (d = 3), clamped
+    CHECK(vol.sampleRender({g.x0 + g.dx, g.y0, -4.f}) ==
+          Approx(vol.sample({g.x0 + g.dx, g.y0, -4.f})));
+}
