@@ -246,23 +246,36 @@ void Volume::setValues(const float *values) {
 
 void Volume::buildRenderGrid() {
     // Each water column's own profile at the node depths: k from its layer table (sigma: d / H
-    // of that column), linear between the two layers, blanks renormalised as in sample()
+    // of that column), linear between the two layers, blanks renormalised as in sample(). The
+    // depth grows with the node, so the layer segment is found by walking forward (the
+    // segment invertLevels finds: the number of inner levels at or below s).
     const int nx = m_grid.nx, ny = m_grid.ny, nk = m_grid.nk, nz = m_nz;
     const std::size_t plane = std::size_t(m_rnx) * std::size_t(m_rny);
     const std::size_t layer = m_grid.columnCount();
-    const detail::VolumeView &v = m_view;
-    std::fill(m_render.begin(), m_render.end(), detail::nanValue());
+    const float *levels = m_grid.levels.data();
+    const bool sigma = m_grid.vertical == VerticalKind::Sigma;
     std::vector<float> column(static_cast<std::size_t>(nz));
+    // valid[c]: column c holds values at every node (after the column pass a column is either
+    // wholly valid or wholly blank)
+    std::vector<unsigned char> valid(layer, 0);
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
-            const float h = m_grid.depth[m_grid.columnIndex(i, j)];
+            const std::size_t c = m_grid.columnIndex(i, j);
+            float *dst = m_render.data() + std::size_t(j) * m_rnx + i;
+            const float h = m_grid.depth[c];
+            for (int kz = 0; kz < nz; ++kz) dst[std::size_t(kz) * plane] = detail::nanValue();
             if (std::isnan(h)) continue;  // land: filled from its neighbours below
-            const float *src = m_values.data() + m_grid.columnIndex(i, j);
-            int lastValid = -1;
+            const float *src = m_values.data() + c;
+            int lastValid = -1, m = 0;
             for (int kz = 0; kz < nz; ++kz) {
                 const float d = float(kz) * m_dz / m_exaggeration;
-                const float s = v.sigma ? (h > 0.f ? d / h : 0.f) : d;
-                const float fk = detail::invertLevels(v, s);
+                float fk = 0.f;
+                if (nk > 1) {
+                    const float s = std::min(
+                        std::max(sigma ? (h > 0.f ? d / h : 0.f) : d, levels[0]), levels[nk - 1]);
+                    while (m < nk - 2 && s >= levels[m + 1]) ++m;
+                    fk = float(m) + (s - levels[m]) / (levels[m + 1] - levels[m]);
+                }
                 const int k0 = std::min(int(fk), std::max(nk - 2, 0));
                 const int k1 = std::min(k0 + 1, nk - 1);
                 const float tk = fk - float(k0);
@@ -287,34 +300,38 @@ void Volume::buildRenderGrid() {
                     prev < 0 ? next : (next >= nz || kz - prev <= next - kz ? prev : next);
                 column[kz] = column[pick];
             }
-            for (int kz = 0; kz < nz; ++kz)
-                m_render[std::size_t(kz) * plane + std::size_t(j) * m_rnx + i] = column[kz];
+            for (int kz = 0; kz < nz; ++kz) dst[std::size_t(kz) * plane] = column[kz];
+            valid[c] = 1;
         }
-    // Blank nodes next to valid ones take the mean of their valid 8-neighbours: one ring for
-    // every blank node, a second one for land columns only. Then the trilinear corners of
-    // every point over water are filled, and a blank water column stays transparent where
-    // the model sampler would find all its corners blank.
-    std::vector<float> next;
+    // Blank columns next to valid ones take the mean of their valid 8-neighbours, node by
+    // node: one ring for every blank column, a second one for land columns only. Then the
+    // trilinear corners of every point over water are filled, and a blank water column stays
+    // transparent about where the model sampler would find all its corners blank.
+    std::vector<unsigned char> before;
+    std::vector<int> nb;
+    nb.reserve(8);
     for (int pass = 0; pass < 2; ++pass) {
-        next = m_render;
-        for (int kz = 0; kz < nz; ++kz) {
-            const float *p = m_render.data() + std::size_t(kz) * plane;
-            float *q = next.data() + std::size_t(kz) * plane;
-            for (int j = 0; j < ny; ++j)
-                for (int i = 0; i < nx; ++i) {
-                    if (!std::isnan(p[std::size_t(j) * m_rnx + i])) continue;
-                    if (pass > 0 && !std::isnan(m_grid.depth[m_grid.columnIndex(i, j)])) continue;
+        before = valid;
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const std::size_t c = m_grid.columnIndex(i, j);
+                if (before[c]) continue;
+                if (pass > 0 && !std::isnan(m_grid.depth[c])) continue;
+                nb.clear();
+                for (int b = std::max(j - 1, 0); b <= std::min(j + 1, ny - 1); ++b)
+                    for (int a = std::max(i - 1, 0); a <= std::min(i + 1, nx - 1); ++a)
+                        if (before[m_grid.columnIndex(a, b)]) nb.push_back(b * m_rnx + a);
+                if (nb.empty()) continue;
+                const float inv = 1.f / float(nb.size());
+                float *dst = m_render.data() + std::size_t(j) * m_rnx + i;
+                for (int kz = 0; kz < nz; ++kz) {
+                    const float *p = m_render.data() + std::size_t(kz) * plane;
                     float sum = 0.f;
-                    int count = 0;
-                    for (int b = std::max(j - 1, 0); b <= std::min(j + 1, ny - 1); ++b)
-                        for (int a = std::max(i - 1, 0); a <= std::min(i + 1, nx - 1); ++a) {
-                            const float w = p[std::size_t(b) * m_rnx + a];
-                            if (!std::isnan(w)) sum += w, ++count;
-                        }
-                    if (count > 0) q[std::size_t(j) * m_rnx + i] = sum / float(count);
+                    for (int q : nb) sum += p[q];
+                    dst[std::size_t(kz) * plane] = sum * inv;
                 }
-        }
-        m_render.swap(next);
+                valid[c] = 1;
+            }
     }
     // A single column or row is stored twice
     for (int kz = 0; kz < nz; ++kz) {
