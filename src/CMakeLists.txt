@@ -32,16 +32,21 @@ target_compile_definitions(lakecast_io PRIVATE
     LAKECAST_DATA_FROM_BIN="${LAKECAST_DATA_FROM_BIN}"
     LAKECAST_BUILD_TREE="${PROJECT_BINARY_DIR}"
     LAKECAST_BUILD_TREE_DATA_DIR="${LAKECAST_BUILD_TREE_DATA_DIR}")
+# netCDF, GDAL and Cairo: linked as usual into every consumer (tests, fuzz targets, benches)
+# except one with the property LAKECAST_LAZY_LINK (the lakecast executable), which links
+# stubs that load them on first use instead (see below).
+set(_lazy_off "$<NOT:$<BOOL:$<TARGET_PROPERTY:LAKECAST_LAZY_LINK>>>")
 target_link_libraries(lakecast_io
     PUBLIC  lakecast_render lakecast_geometry
-    PRIVATE netCDF::netcdf GDAL::GDAL PkgConfig::CAIRO toml11::toml11 TBB::tbb CLI11::CLI11 lakecast_warnings)
+    PRIVATE "$<${_lazy_off}:netCDF::netcdf>" "$<${_lazy_off}:GDAL::GDAL>"
+            "$<${_lazy_off}:PkgConfig::CAIRO>"
+            toml11::toml11 TBB::tbb CLI11::CLI11 lakecast_warnings)
 
 # lakecast_movie: time-series movies (frame times, camera paths, ffmpeg encoder, frame folders).
 add_subdirectory(movie)
 
-# The executable: one .cpp per subcommand.
-add_executable(lakecast
-    main.cpp
+# The subcommands, one .cpp each (a library so that the lazy stubs below see what they call).
+add_library(lakecast_cmds STATIC
     cmd_info.cpp
     cmd_synth.cpp
     cmd_shell.cpp
@@ -53,8 +58,50 @@ add_executable(lakecast
     cmd_movie.cpp
     render_section.cpp
 )
-target_link_libraries(lakecast PRIVATE lakecast_movie lakecast_io lakecast_render lakecast_geometry
-    CLI11::CLI11 TBB::tbb lakecast_warnings)
+target_link_libraries(lakecast_cmds PUBLIC lakecast_movie lakecast_io lakecast_render
+    lakecast_geometry PRIVATE CLI11::CLI11 TBB::tbb lakecast_warnings)
+
+add_executable(lakecast main.cpp)
+target_link_libraries(lakecast PRIVATE lakecast_cmds CLI11::CLI11 TBB::tbb lakecast_warnings)
+
+# Lazy loading of netCDF, GDAL and Cairo (x86-64 Linux): with their ~110 dependencies the
+# dynamic loader spent most of a `lakecast --version` mapping and relocating them. The
+# executable links generated stubs instead (src/lazy/lazy_stubs.sh: one per function the
+# libraries below call), and the first call loads the library (src/lazy/lazy_load.cpp).
+# Elsewhere, or with -DLAKECAST_LAZY_LIBS=OFF, the executable links them as usual.
+option(LAKECAST_LAZY_LIBS "load netCDF, GDAL and Cairo on first use (x86-64 Linux)" ON)
+set(LAKECAST_LAZY_SONAMES "" CACHE INTERNAL "")
+set(LAKECAST_LAZY_LIBRARY_FILES "" CACHE INTERNAL "")
+if(LAKECAST_LAZY_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux"
+   AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  enable_language(ASM)
+  find_library(LAKECAST_LIB_NETCDF NAMES netcdf REQUIRED)
+  find_library(LAKECAST_LIB_GDAL NAMES gdal REQUIRED)
+  find_library(LAKECAST_LIB_CAIRO NAMES cairo HINTS ${CAIRO_LIBRARY_DIRS} REQUIRED)
+  set(_stubs "")
+  foreach(_name netcdf gdal cairo)
+    string(TOUPPER ${_name} _upper)
+    set(_out ${CMAKE_CURRENT_BINARY_DIR}/lazy_${_name}.S)
+    add_custom_command(OUTPUT ${_out}
+        COMMAND ${CMAKE_COMMAND} -E env NM=${CMAKE_NM} READELF=${CMAKE_READELF}
+                ${CMAKE_CURRENT_SOURCE_DIR}/lazy/lazy_stubs.sh ${_out} ${_name}
+                ${LAKECAST_LIB_${_upper}} $<TARGET_FILE:lakecast_cmds>
+                $<TARGET_FILE:lakecast_movie> $<TARGET_FILE:lakecast_io>
+                $<TARGET_FILE:lakecast_render> $<TARGET_FILE:lakecast_geometry>
+        DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lazy/lazy_stubs.sh lakecast_cmds lakecast_movie
+                lakecast_io lakecast_render lakecast_geometry
+        COMMENT "Lazy-loading stubs for ${_name}"
+        VERBATIM)
+    list(APPEND _stubs ${_out})
+    file(REAL_PATH ${LAKECAST_LIB_${_upper}} _real)
+    list(APPEND LAKECAST_LAZY_LIBRARY_FILES ${_real})
+  endforeach()
+  set(LAKECAST_LAZY_LIBRARY_FILES "${LAKECAST_LAZY_LIBRARY_FILES}" CACHE INTERNAL "")
+  # Objects of the executable itself (an archive could be scanned before its callers).
+  target_sources(lakecast PRIVATE lazy/lazy_load.cpp ${_stubs})
+  set_target_properties(lakecast PROPERTIES LAKECAST_LAZY_LINK ON)
+  target_link_libraries(lakecast PRIVATE ${CMAKE_DL_LIBS})
+endif()
 
 # The image codec module is loaded at run time; build it with the binary
 add_dependencies(lakecast lakecast_oiio)

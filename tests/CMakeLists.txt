@@ -89,12 +89,18 @@ add_test(NAME install_relocatable
             -DVERSION=${PROJECT_VERSION}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_relocatable.cmake)
 list(JOIN LAKECAST_DEB_DEPENDS "," _deb_depends)
+list(JOIN LAKECAST_LAZY_LIBRARY_FILES "," _lazy_files)
 add_test(NAME debian_package
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXE=$<TARGET_FILE:lakecast>
             -DMODULES=$<TARGET_FILE:lakecast_oiio> -DMODULE_DIR=${LAKECAST_INSTALL_MODULEDIR}
-            -DVERSION=${PROJECT_VERSION} -DDEPENDS=${_deb_depends}
+            -DVERSION=${PROJECT_VERSION} -DDEPENDS=${_deb_depends} -DLAZY=${_lazy_files}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/install/debian_package.cmake)
 set_tests_properties(debian_package PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+if(LAKECAST_LAZY_LIBRARY_FILES)
+  add_test(NAME lazy_libs
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/lazy_libs.sh $<TARGET_FILE:lakecast>
+              ${PROJECT_SOURCE_DIR}/data/demo/chaohu_chla.nc)
+endif()
 
 # The render / thread tests alone, for the ThreadSanitizer run (scripts/tsan-tests.sh): a
 # TSan build then compiles only the render and geometry libraries. Not built by default

@@ -3,8 +3,8 @@
 # of every library the binary links directly (readelf NEEDED -> ldd path -> dpkg -S), and
 # no package the binary does not need (fonts-dejavu-core, the overlay font, aside).
 # The dlopen'ed codec module (-DMODULES=) counts as linked: its NEEDED are checked too,
-# and the package must hold it.
-#   -DBUILD_DIR=  -DEXE=  -DMODULES=a.so,b.so  -DVERSION=  -DDEPENDS=a,b,c  -DMODULE_DIR=lib/lakecast
+# and the package must hold it, as do the libraries it loads on first use (-DLAZY=).
+#   -DLAZY=/usr/lib/.../libgdal.so.32.3.6.2,...  -DBUILD_DIR=  -DEXE=  -DMODULES=a.so,b.so  -DVERSION=  -DDEPENDS=a,b,c  -DMODULE_DIR=lib/lakecast
 cmake_minimum_required(VERSION 3.20)
 string(REPLACE "," ";" DEPENDS "${DEPENDS}")
 string(REPLACE "," ";" MODULES "${MODULES}")
@@ -59,6 +59,24 @@ foreach(line ${needed_lines})
     message(FATAL_ERROR "${ELF} links ${lib} from package ${pkg}, which the Depends list lacks: ${DEPENDS}")
   endif()
 endforeach()
+endforeach()
+# Libraries the binary loads on first use (-DLAZY=, src/lazy/) count as linked too.
+string(REPLACE "," ";" LAZY "${LAZY}")
+foreach(real ${LAZY})
+  execute_process(COMMAND "${DPKG}" -S "${real}" OUTPUT_VARIABLE owner RESULT_VARIABLE rc ERROR_QUIET)
+  if(NOT rc EQUAL 0)
+    string(REGEX REPLACE "^/usr" "" alt "${real}")
+    execute_process(COMMAND "${DPKG}" -S "${alt}" OUTPUT_VARIABLE owner RESULT_VARIABLE rc ERROR_QUIET)
+  endif()
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${real} (loaded on first use) belongs to no Debian package")
+  endif()
+  string(REGEX REPLACE "[:,].*" "" pkg "${owner}")
+  string(STRIP "${pkg}" pkg)
+  list(APPEND needed_pkgs "${pkg}")
+  if(NOT pkg IN_LIST DEPENDS)
+    message(FATAL_ERROR "${EXE} loads ${real} from package ${pkg}, which the Depends list lacks: ${DEPENDS}")
+  endif()
 endforeach()
 foreach(pkg ${DEPENDS})
   if(NOT pkg IN_LIST needed_pkgs AND NOT pkg STREQUAL "fonts-dejavu-core")
