@@ -2,15 +2,24 @@
 #include "src/io/crs.h"
 
 #include <cpl_conv.h>
+#include <gdal_version.h>
 #include <ogr_srs_api.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
+#include <mutex>
 
+#include "geometry/atomic_file.h"
+#include "geometry/sha256.h"
+#include "geometry/shell_cache.h"
 #include "src/io/cf_roles.h"
+#include "src/version.h"
 
 namespace lakecast {
 namespace {
@@ -69,6 +78,101 @@ struct Srs {
         return r;
     }
 };
+
+/// What the CRS code needs to know of one CRS text (a PROJ string, "EPSG:n" or WKT).
+struct SrsFacts {
+    bool ok = false;  // GDAL could read it
+    std::string wkt, name;
+    bool geographic = false;
+};
+
+SrsFacts computeSrsFacts(const std::string &text) {
+    SrsFacts f;
+    Srs s;
+    f.ok = s.set(text);
+    if (f.ok) {
+        f.wkt = s.wkt();
+        f.name = s.name();
+    }
+    f.geographic = OSRIsGeographic(s.h) != 0;
+    return f;
+}
+
+// The facts of a CRS text are kept in the shell cache's folder ("crs-KEY.txt", keyed by the
+// text, GDAL's and lakecast's versions): naming a CRS needs GDAL, and loading GDAL with
+// its ~100 libraries costs about as much as all else `lakecast info` does (lakecast
+// loads it on first use, src/lazy/). Entries that do not parse are recomputed and replaced.
+constexpr const char *kSrsCacheMagic = "lakecast-crs-facts 1";
+
+std::string srsCacheKey(const std::string &text) {
+    return sha256Hex(std::string(kSrsCacheMagic) + "\n" + GDAL_RELEASE_NAME + "\n" + kVersion +
+                     "\n" + text);
+}
+
+std::string encodeSrsFacts(const std::string &key, const SrsFacts &f) {
+    return std::string(kSrsCacheMagic) + "\n" + key + "\n" + (f.ok ? "1" : "0") +
+           (f.geographic ? " 1 " : " 0 ") + std::to_string(f.name.size()) + " " +
+           std::to_string(f.wkt.size()) + "\n" + f.name + "\n" + f.wkt + "\n";
+}
+
+bool decodeSrsFacts(const std::string &bytes, const std::string &key, SrsFacts &f) {
+    const std::string head = std::string(kSrsCacheMagic) + "\n" + key + "\n";
+    if (bytes.compare(0, head.size(), head) != 0) return false;
+    int ok = -1, geo = -1;
+    unsigned long nName = 0, nWkt = 0;
+    int used = 0;
+    const std::size_t eol = bytes.find('\n', head.size());
+    if (eol == std::string::npos) return false;
+    const std::string sizes = bytes.substr(head.size(), eol - head.size());
+    if (std::sscanf(sizes.c_str(), "%d %d %lu %lu%n", &ok, &geo, &nName, &nWkt, &used) != 4 ||
+        std::size_t(used) != sizes.size() || (ok != 0 && ok != 1) || (geo != 0 && geo != 1))
+        return false;
+    const std::size_t b = eol + 1;
+    if (bytes.size() != b + nName + 1 + nWkt + 1 || bytes[b + nName] != '\n' ||
+        bytes.back() != '\n')
+        return false;
+    f.ok = ok == 1;
+    f.geographic = geo == 1;
+    f.name = bytes.substr(b, nName);
+    f.wkt = bytes.substr(b + nName + 1, nWkt);
+    return true;
+}
+
+/// computeSrsFacts(text) through an in-process table and the disk cache (off as the
+/// shell cache is: LAKECAST_NO_CACHE).
+SrsFacts srsFacts(const std::string &text) {
+    static std::mutex mutex;
+    static std::map<std::string, SrsFacts> memo;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = memo.find(text); it != memo.end()) return it->second;
+    const std::string dir = shellCacheDir();
+    const std::string key = srsCacheKey(text);
+    const std::filesystem::path path = std::filesystem::path(dir) / ("crs-" + key + ".txt");
+    SrsFacts f;
+    bool found = false;
+    if (!dir.empty()) {
+        std::ifstream in(path, std::ios::binary);
+        if (in) {
+            const std::string bytes((std::istreambuf_iterator<char>(in)),
+                                    std::istreambuf_iterator<char>());
+            found = decodeSrsFacts(bytes, key, f);
+        }
+    }
+    if (!found) {
+        f = computeSrsFacts(text);
+        if (!dir.empty()) {
+            try {
+                std::error_code ec;
+                std::filesystem::create_directories(dir, ec);
+                writeFileAtomically(path.string(), encodeSrsFacts(key, f));
+            } catch (const std::exception &) {
+                // not stored: the next run computes the facts again
+            }
+        }
+    }
+    memo.emplace(text, f);
+    return f;
+}
 
 std::string num(double v) {
     char b[64];
@@ -166,28 +270,28 @@ bool fromAttributes(const NcFile &f, const NcVar &v, const std::string &what, Fi
     for (const char *att : kTextAttributes) {
         const std::string text = f.attText(v, att);
         if (text.empty()) continue;
-        Srs s;
-        if (!s.set(text)) {
+        const SrsFacts s = srsFacts(text);
+        if (!s.ok) {
             out.notes.push_back(what + " attribute '" + att + "' is not a CRS GDAL can read");
             continue;
         }
         const bool raw = std::string(att) == "crs_wkt" || std::string(att) == "spatial_ref";
-        out.wkt = raw ? text : s.wkt();  // WKT as written, PROJ strings as WKT
-        out.name = s.name();
+        out.wkt = raw ? text : s.wkt;  // WKT as written, PROJ strings as WKT
+        out.name = s.name;
         out.source = what + ": " + att;
-        out.geographic = OSRIsGeographic(s.h) != 0;
+        out.geographic = s.geographic;
         return true;
     }
     const std::string epsgAtt = f.attAsText(v, "epsg_code");
     if (!epsgAtt.empty()) {
         const std::string epsg =
             epsgAtt.find(':') == std::string::npos ? "EPSG:" + epsgAtt : epsgAtt;
-        Srs s;
+        const SrsFacts s = srsFacts(epsg);
         out.wkt = epsg;
-        out.name = s.set(epsg) ? s.name() : epsg;
+        out.name = s.ok ? s.name : epsg;
         if (out.name.find(epsg) == std::string::npos) out.name += " (" + epsg + ")";
         out.source = what + ": epsg_code";
-        out.geographic = OSRIsGeographic(s.h) != 0;
+        out.geographic = s.geographic;
         return true;
     }
     return false;
@@ -232,13 +336,14 @@ FileCrs fileCrs(const NcFile &f, const NcVar &field, bool lonLat) {
             std::string why, note;
             const std::string proj =
                 gmn.empty() ? std::string() : projFromParams(gmn, p, why, note);
-            Srs s;
-            if (!proj.empty() && s.set(proj)) {
-                out.wkt = s.wkt();
-                out.name = s.name();
+            SrsFacts s;
+            if (!proj.empty()) s = srsFacts(proj);
+            if (s.ok) {
+                out.wkt = s.wkt;
+                out.name = s.name;
                 if (out.name.empty() || out.name == "unknown") out.name = gmn + " (" + proj + ")";
                 out.source = what + ": CF parameters of " + gmn;
-                out.geographic = OSRIsGeographic(s.h) != 0;
+                out.geographic = s.geographic;
                 if (!note.empty()) out.notes.push_back(note);
                 return out;
             }
@@ -249,10 +354,9 @@ FileCrs fileCrs(const NcFile &f, const NcVar &field, bool lonLat) {
     }
     if (fromAttributes(f, f.globalVariable(), "global attribute", out)) return out;
     if (lonLat) {
-        Srs s;
-        s.set("EPSG:4326");
+        const SrsFacts s = srsFacts("EPSG:4326");
         out.wkt = "EPSG:4326";
-        out.name = s.name();
+        out.name = s.name;
         if (out.name.empty()) out.name = "WGS 84 (EPSG:4326)";
         out.source = "longitude/latitude coordinates (EPSG:4326 assumed: the file names no datum)";
         out.geographic = true;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <ostream>
 #include <set>
@@ -74,7 +75,9 @@ void computeRange(const NcFile &f, const NcVar &v, VariableSummary &s) {
     const Packing p = f.packing(v);
     // Read in pieces of at most kPiece values: leading dims one index at a time, the next
     // one in blocks (a huge variable never needs more than one piece of memory).
-    constexpr std::size_t kPiece = std::size_t(1) << 20;
+    // 128 k values (1 MB as doubles, one step of a demo-sized field): the buffer stays in
+    // the cache, and a piece is usually one or a few whole chunks.
+    constexpr std::size_t kPiece = std::size_t(1) << 17;
     const std::size_t rank = v.shape.size();
     std::vector<std::size_t> start(rank, 0), count = v.shape;
     std::size_t lead = 0, per = total;
@@ -88,7 +91,8 @@ void computeRange(const NcFile &f, const NcVar &v, VariableSummary &s) {
         rank ? std::max<std::size_t>(
                    1, std::min(v.shape[lead], kPiece / std::max<std::size_t>(inner, 1)))
              : 1;
-    std::vector<double> raw(block * inner);
+    // Not zero-filled: readRaw writes every value of a piece before it is read.
+    const std::unique_ptr<double[]> raw(new double[block * inner]);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::size_t valid = 0;
     for (std::size_t done = 0; done < total;) {
@@ -97,7 +101,7 @@ void computeRange(const NcFile &f, const NcVar &v, VariableSummary &s) {
             count[lead] = std::min(block, v.shape[lead] - start[lead]);
             n = count[lead] * inner;
         }
-        f.readRaw(v, start, count, raw.data());
+        f.readRaw(v, start, count, raw.get());
         for (std::size_t q = 0; q < n; ++q) {
             const double x = p.unpackDouble(raw[q]);
             if (std::isnan(x)) continue;
