@@ -7,8 +7,12 @@
 // AllHits (collect-all filter), Walk (closest-hit walking), Plane (z = 0 analytic, only
 // bed + walls in Embree), Stop (stopAtOpaque: end at the first bed/wall exit, which is all
 // renderFrame uses); Single = one rtcIntersect1 per query, Packet16 = rtcIntersect16.
+// "...Water": only the rays that reach the water (in tile order, 256 per call), close to
+// the rays renderFrame's coverage mask lets through (203 k traced, 189 k in the water at
+// 1920x1080): rays/s there is the per-traced-ray rate of the interval stage.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -31,6 +35,7 @@ struct Fixture {
     EmbreeDevice device;
     std::vector<Ray> rays;  // tile by tile, row-major inside a tile
     std::vector<int> tileStart;
+    std::vector<Ray> waterRays;  // the rays with a water interval (walkPlaneStop), in order
     std::unique_ptr<ShellScene> allHits, walk, walkPlane, walkStop, walkPlaneStop;
 
     Fixture() {
@@ -67,6 +72,14 @@ struct Fixture {
         walkStop = std::make_unique<ShellScene>(device, shell.mesh, stop);
         stop.analyticSurface = true;
         walkPlaneStop = std::make_unique<ShellScene>(device, shell.mesh, stop);
+        {
+            std::vector<RayIntervals> iv(rays.size());
+            for (std::size_t t = 0; t + 1 < tileStart.size(); ++t)
+                walkPlaneStop->intervals(rays.data() + tileStart[t],
+                                         tileStart[t + 1] - tileStart[t], iv.data() + tileStart[t]);
+            for (std::size_t i = 0; i < rays.size(); ++i)
+                if (iv[i].count > 0) waterRays.push_back(rays[i]);
+        }
         Bounds3 meshBox{allHits->boundsMin(), allHits->boundsMax()};
         std::size_t inBox = 0;
         for (const Ray &r : rays) {
@@ -75,8 +88,9 @@ struct Fixture {
         }
         std::fprintf(stderr,
                      "demo shell: %zu triangles; reference camera %dx%d: %zu rays, %zu meet the "
-                     "shell's box\n",
-                     shell.mesh.triangleCount(), kWidth, kHeight, rays.size(), inBox);
+                     "shell's box, %zu reach the water\n",
+                     shell.mesh.triangleCount(), kWidth, kHeight, rays.size(), inBox,
+                     waterRays.size());
     }
 };
 
@@ -106,6 +120,27 @@ void run(benchmark::State &state, const ShellScene &scene, bool packets) {
     state.counters["water_rays"] = double(water);
 }
 
+/// The rays that reach the water only, 256 per call; rays/s over those rays.
+void runWater(benchmark::State &state, const ShellScene &scene, bool packets) {
+    Fixture &f = fixture();
+    const std::vector<Ray> &rays = f.waterRays;
+    std::vector<RayIntervals> out(rays.size());
+    for (auto _ : state) {
+        for (std::size_t a = 0; a < rays.size(); a += 256) {
+            const int n = int(std::min<std::size_t>(256, rays.size() - a));
+            if (packets)
+                scene.intervals(rays.data() + a, n, out.data() + a);
+            else
+                scene.intervalsSingle(rays.data() + a, n, out.data() + a);
+        }
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["rays/s"] =
+        benchmark::Counter(double(rays.size()) * state.iterations(), benchmark::Counter::kIsRate);
+    state.counters["water_rays"] = double(rays.size());
+}
+
 void BM_AllHitsSingle(benchmark::State &s) { run(s, *fixture().allHits, false); }
 void BM_AllHitsPacket16(benchmark::State &s) { run(s, *fixture().allHits, true); }
 void BM_WalkSingle(benchmark::State &s) { run(s, *fixture().walk, false); }
@@ -117,6 +152,13 @@ void BM_WalkStopPacket16(benchmark::State &s) { run(s, *fixture().walkStop, true
 void BM_WalkPlaneStopSingle(benchmark::State &s) { run(s, *fixture().walkPlaneStop, false); }
 void BM_WalkPlaneStopPacket16(benchmark::State &s) { run(s, *fixture().walkPlaneStop, true); }
 
+void BM_WalkPlaneStopSingleWater(benchmark::State &s) {
+    runWater(s, *fixture().walkPlaneStop, false);
+}
+void BM_WalkPlaneStopPacket16Water(benchmark::State &s) {
+    runWater(s, *fixture().walkPlaneStop, true);
+}
+
 BENCHMARK(BM_AllHitsSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_AllHitsPacket16)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
@@ -127,6 +169,8 @@ BENCHMARK(BM_WalkStopSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkStopPacket16)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkPlaneStopSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkPlaneStopPacket16)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WalkPlaneStopSingleWater)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WalkPlaneStopPacket16Water)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 }  // namespace
 }  // namespace lakecast

@@ -24,10 +24,16 @@ echo "rounds=$ROUNDS size=${WIDTH}x${HEIGHT} load_before=$(cut -d' ' -f1-3 /proc
 for b in "${BINS[@]}"; do "$b" render --width "$WIDTH" --height "$HEIGHT" -o "$OUT/warm.png" >/dev/null 2>&1; done
 
 run() {  # run LABEL BIN ARGS... -> appends "label wall_ms cpu_ms" to $OUT/times
+    # (wait4's rusage: microseconds, not the 10 ms steps of /usr/bin/time)
     local label=$1; shift
-    /usr/bin/time -f "%e %U %S" -o "$OUT/t" "$@" >/dev/null 2>&1
-    read -r e u s <"$OUT/t"
-    echo "$label $(awk -v e="$e" -v u="$u" -v s="$s" 'BEGIN{printf "%.0f %.0f", e*1000, (u+s)*1000}')" >>"$OUT/times"
+    echo "$label $(/usr/bin/python3 -c '
+import os, subprocess, sys, time
+t0 = time.perf_counter()
+p = subprocess.Popen(sys.argv[1:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+_, status, ru = os.wait4(p.pid, 0)
+wall = time.perf_counter() - t0
+if status != 0: sys.exit("command failed: " + " ".join(sys.argv[1:]))
+print("%.1f %.1f" % (wall * 1e3, (ru.ru_utime + ru.ru_stime) * 1e3))' "$@")" >>"$OUT/times"
 }
 for r in $(seq 1 "$ROUNDS"); do
     for i in "${!BINS[@]}"; do
@@ -47,6 +53,6 @@ for line in open(sys.argv[1]):
     rows.setdefault(label, []).append((float(wall), float(cpu)))
 print("%-18s %14s %14s" % ("command", "median wall ms", "median CPU ms"))
 for label, v in rows.items():
-    print("%-18s %14.0f %14.0f" % (label, statistics.median(w for w, _ in v),
+    print("%-18s %14.1f %14.1f" % (label, statistics.median(w for w, _ in v),
                                   statistics.median(c for _, c in v)))
 PYEOF

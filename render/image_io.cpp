@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 #include <png.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -149,6 +150,11 @@ bool runPng(PngJob *job) {
         return false;
     }
     png_set_write_fn(png, &job->state, pngWriteToVector, pngFlushNothing);
+    // One filter (Paeth) and run-length deflate instead of libpng's adaptive filter choice
+    // and zlib level 6: a 1280x720 frame encodes in 20 ms instead of 86 ms of CPU, 1 % larger
+    // (the same pixels: PNG is lossless whatever the filter and deflate strategy).
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+    png_set_compression_strategy(png, Z_RLE);
     png_set_IHDR(png, info, png_uint_32(job->width), png_uint_32(job->height), 8,
                  PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
