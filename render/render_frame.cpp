@@ -70,6 +70,9 @@ void validateSettings(const Volume &volume, const RenderSettings &s) {
     if (s.spp < 1 || s.spp > kMaxSpp)
         throw Error("render: spp must be 1.." + std::to_string(kMaxSpp) + ", found " +
                     std::to_string(s.spp));
+    if (s.edgeSamples < 0 || s.edgeSamples > kMaxSpp)
+        throw Error("render: edge samples must be 0.." + std::to_string(kMaxSpp) + ", found " +
+                    std::to_string(s.edgeSamples));
     if (!(s.stepFactor > 0.f) || !std::isfinite(s.stepFactor))
         throw Error("render: step factor must be positive, found " + std::to_string(s.stepFactor));
     if (s.tileSize < 1 || s.tileSize > 256)
@@ -107,9 +110,13 @@ struct FrameSetup {
         mp.dt = s.stepFactor * v.smallestSpacing();
         mp.earlyExit = s.earlyExit;
         mp.shading = s.shading;
-        mp.gradH[0] = 0.5f * v.grid().dx;
-        mp.gradH[1] = 0.5f * v.grid().dy;
-        mp.gradH[2] = 0.5f * v.verticalSpacing();
+        // Central differences one voxel spacing either side: of the trilinear interpolant
+        // that is the trilinear interpolation of the voxels' own central differences, a
+        // gradient continuous across cell faces (half a spacing gives one constant gradient
+        // per cell: box-shaped facets under --shading).
+        mp.gradH[0] = v.grid().dx;
+        mp.gradH[1] = v.grid().dy;
+        mp.gradH[2] = v.verticalSpacing();
         simd = s.marcher == RenderSettings::Marcher::Simd;
         tilesX = (s.width + s.tileSize - 1) / s.tileSize;
         tilesY = (s.height + s.tileSize - 1) / s.tileSize;
@@ -130,6 +137,23 @@ struct FrameSetup {
         ray.tMin = 0.f;
         ray.tMax = 1e30f;
         jitter = s.jitter ? random01(s.seed, pixel, k, 2) : 0.5f;
+    }
+
+    /// Ray of extra sample k of `count` (edge anti-aliasing): stratified over the pixel on
+    /// its own strata and random numbers (sample indices after the pixel's spp ones).
+    void edgeRay(int x, int y, int k, int count, Ray &ray, float &jitter) const {
+        const std::uint32_t pixel = std::uint32_t(y) * std::uint32_t(s.width) + x;
+        // ex x ey strata with ex * ey = count: ex the largest divisor <= sqrt(count)
+        int ex = int(std::sqrt(float(count)));
+        while (count % ex) --ex;
+        const int ey = count / ex;
+        const std::uint32_t id = std::uint32_t(s.spp + k);
+        const float px = float(x) + (float(k % ex) + random01(s.seed, pixel, id, 0)) / ex;
+        const float py = float(y) + (float(k / ex) + random01(s.seed, pixel, id, 1)) / ey;
+        cam.ray(px, py, ray.o, ray.d);
+        ray.tMin = 0.f;
+        ray.tMax = 1e30f;
+        jitter = s.jitter ? random01(s.seed, pixel, id, 2) : 0.5f;
     }
 
     glm::vec4 background(int py) const {
@@ -274,6 +298,7 @@ struct TileScratch {
     std::vector<float> jitter;
     std::vector<int> pixelOf;  // pixel index within the tile per ray
     std::vector<detail::MarchResult> results;
+    std::vector<int> wetCount;  // wet samples per pixel of the tile (edge anti-aliasing)
     double intervalMs = 0, marchMs = 0;
     std::uint64_t rays_ = 0, raysInWater = 0, samples = 0, raysOverflowed = 0;
 };
@@ -502,6 +527,40 @@ glm::vec4 shadeSample(const SurfaceHit &hit, const detail::MarchResult &res, con
     return glm::vec4(c, a);
 }
 
+/// Bits of what a pixel's samples met, for the edge anti-aliasing.
+enum KindBits : std::uint8_t {
+    kMetNothing = 1,  // no water: the background
+    kMetWater = 2,    // water and no surface behind (e.g. seen through a cut)
+    kMetBed = 4,
+    kMetWall = 8,
+    kMetSection = 16
+};
+
+std::uint8_t kindBit(const SurfaceHit &h) {
+    if (h.section) return kMetSection;
+    if (h.kind == Surface::Bed) return kMetBed;
+    if (h.kind == Surface::Wall) return kMetWall;
+    return kMetWater;
+}
+
+/// Records in `kinds` (one byte per image pixel, or nullptr) what the tile's samples met.
+void recordKinds(const FrameSetup &f, const TileRect &t, const WetRays &wet, TileScratch &ts,
+                 std::uint8_t *kinds) {
+    if (!kinds) return;
+    const int tw = t.width();
+    ts.wetCount.assign(std::size_t(tw) * (t.y1 - t.y0), 0);
+    for (std::size_t y = t.y0; y < std::size_t(t.y1); ++y)
+        for (int x = t.x0; x < t.x1; ++x) kinds[y * f.s.width + x] = 0;
+    for (std::size_t i = 0; i < wet.march.size(); ++i) {
+        const int p = wet.pixel[i];
+        ++ts.wetCount[p];
+        kinds[std::size_t(t.y0 + p / tw) * f.s.width + t.x0 + p % tw] |= kindBit(wet.hits[i]);
+    }
+    for (std::size_t p = 0; p < ts.wetCount.size(); ++p)
+        if (ts.wetCount[p] < f.s.spp)
+            kinds[std::size_t(t.y0 + int(p) / tw) * f.s.width + t.x0 + int(p) % tw] |= kMetNothing;
+}
+
 void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
                const detail::MarchResult *results, Framebuffer &fb, TileScratch &ts) {
     for (int y = t.y0; y < t.y1; ++y) {
@@ -526,6 +585,93 @@ void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
     }
 }
 
+// ---------------------------------------------------------------------------------
+// Edge anti-aliasing: the pixels whose samples met different things (or met something else
+// than a 4-neighbour's did) -- shores against the background, the bed against a wall, a
+// section's outline -- get RenderSettings::edgeSamples more samples, traced through the same
+// stages (uncached), and average them with the first ones.
+
+std::vector<int> edgePixelsOf(const FrameSetup &f, const std::vector<std::uint8_t> &kinds) {
+    const int w = f.s.width, h = f.s.height;
+    std::vector<int> edges;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::uint8_t k = kinds[std::size_t(y) * w + x];
+            bool edge = (k & (k - 1)) != 0;  // more than one kind inside the pixel
+            if (!edge && x > 0) edge = kinds[std::size_t(y) * w + x - 1] != k;
+            if (!edge && x + 1 < w) edge = kinds[std::size_t(y) * w + x + 1] != k;
+            if (!edge && y > 0) edge = kinds[std::size_t(y - 1) * w + x] != k;
+            if (!edge && y + 1 < h) edge = kinds[std::size_t(y + 1) * w + x] != k;
+            if (edge) edges.push_back(y * w + x);
+        }
+    return edges;
+}
+
+void resampleEdges(const FrameSetup &f, const std::vector<int> &edges, Framebuffer &fb,
+                   tbb::enumerable_thread_specific<TileScratch> &scratch) {
+    const int extra = f.s.edgeSamples;
+    constexpr int kChunk = 32;  // pixels per task
+    const int chunks = int((edges.size() + kChunk - 1) / kChunk);
+    const float wOld = float(f.s.spp) / float(f.s.spp + extra);
+    const float wNew = 1.f / float(f.s.spp + extra);
+    tbb::parallel_for(0, chunks, [&](int c) {
+        TileScratch &ts = scratch.local();
+        const std::size_t e0 = std::size_t(c) * kChunk;
+        const std::size_t e1 = std::min(edges.size(), e0 + kChunk);
+        const int count = int(e1 - e0) * extra;
+        if (int(ts.rays.size()) < count) {
+            ts.rays.resize(count);
+            ts.intervals.resize(count);
+            ts.jitter.resize(count);
+            ts.pixelOf.resize(count);
+        }
+        int r = 0;
+        for (std::size_t e = e0; e < e1; ++e)
+            for (int k = 0; k < extra; ++k, ++r) {
+                f.edgeRay(edges[e] % f.s.width, edges[e] / f.s.width, k, extra, ts.rays[r],
+                          ts.jitter[r]);
+                ts.pixelOf[r] = int(e - e0);
+            }
+        ts.rays_ += std::uint64_t(count);
+        const auto t0 = Clock::now();
+        intervalsOf(f, ts.rays.data(), count, ts.intervals.data());
+        ts.intervalMs += msSince(t0);
+        std::vector<detail::MarchRay> march(count);
+        std::vector<SurfaceHit> hits(count);
+        std::vector<char> wet(count, 0);
+        for (int i = 0; i < count; ++i) {
+            if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, f.waterColour,
+                                 ts.jitter[i], march[i], hits[i]))
+                continue;
+            wet[i] = 1;
+            applySections(f, ts.rays[i], ts.intervals[i], march[i], hits[i]);
+            shadeSurface(f, march[i], hits[i]);
+            ++ts.raysInWater;
+        }
+        if (int(ts.results.size()) < count) ts.results.resize(count);
+        const auto t1 = Clock::now();
+        marchRays(f, march.data(), count, ts.results.data());
+        ts.marchMs += msSince(t1);
+        std::vector<glm::vec4> sum(e1 - e0, glm::vec4(0.f));
+        for (int i = 0; i < count; ++i) {
+            const int pix = edges[e0 + ts.pixelOf[i]];
+            const glm::vec4 bg = f.background(pix / f.s.width);
+            if (!wet[i]) {
+                sum[ts.pixelOf[i]] += bg;
+                continue;
+            }
+            ts.samples += ts.results[i].samples;
+            SurfaceHit h = hits[i];
+            if (h.section) h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
+            sum[ts.pixelOf[i]] += shadeSample(h, ts.results[i], bg);
+        }
+        for (std::size_t e = e0; e < e1; ++e) {
+            glm::vec4 &px = fb.at(edges[e] % f.s.width, edges[e] / f.s.width);
+            px = wOld * px + wNew * sum[e - e0];
+        }
+    });
+}
+
 /// Everything the prepare stage's output depends on (the FrameCache key).
 struct CacheKey {
     Camera camera;
@@ -540,7 +686,7 @@ struct CacheKey {
     // The shaded surfaces are cached too
     bool drawBed = false, drawWalls = false;
     std::vector<glm::vec3> bedTint;
-    float contourInterval = 0.f;
+    float contourInterval = 0.f, bedRelief = 1.f;
     glm::vec3 sun{0.f};
     SectionSurfaces sections;
 };
@@ -564,6 +710,7 @@ CacheKey cacheKey(const FrameSetup &f) {
     key.drawWalls = f.s.drawWalls;
     key.bedTint = f.s.bedTintLinear;
     key.contourInterval = f.s.contourInterval;
+    key.bedRelief = f.s.bedRelief;
     key.sun = f.s.sunDirection;
     key.sections = f.s.sections;
     return key;
@@ -579,7 +726,8 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
            a.volumeGeometry == b.volumeGeometry && a.shell == b.shell && a.clip == b.clip &&
            (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi)) &&
            a.drawBed == b.drawBed && a.drawWalls == b.drawWalls && a.bedTint == b.bedTint &&
-           a.contourInterval == b.contourInterval && a.sun == b.sun && a.sections == b.sections;
+           a.contourInterval == b.contourInterval && a.bedRelief == b.bedRelief && a.sun == b.sun &&
+           a.sections == b.sections;
 }
 
 }  // namespace
@@ -649,6 +797,8 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
     const Coverage cov = reuse ? Coverage{} : coverageOf(f);
 
     Framebuffer fb(s.width, s.height);
+    std::vector<std::uint8_t> kinds;  // what each pixel's samples met (edge anti-aliasing)
+    if (s.edgeSamples > 0) kinds.resize(std::size_t(s.width) * s.height);
     tbb::enumerable_thread_specific<TileScratch> scratch;
     tbb::enumerable_thread_specific<WetRays> uncached;
     const std::uint64_t tileCount = std::uint64_t(f.tilesX) * std::uint64_t(f.tilesY);
@@ -673,9 +823,16 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         ts.marchMs += msSince(t1);
 
         shadeTile(f, t, wet, ts.results.data(), fb, ts);
+        recordKinds(f, t, wet, ts, kinds.empty() ? nullptr : kinds.data());
         if (s.progress) s.progress(++tilesDone, tileCount);
     });
     if (cached) cached->valid = true;
+    std::uint64_t edgePixels = 0;
+    if (s.edgeSamples > 0) {
+        const std::vector<int> edges = edgePixelsOf(f, kinds);
+        edgePixels = edges.size();
+        resampleEdges(f, edges, fb, scratch);
+    }
 
     if (stats) {
         RenderStats st;
@@ -690,6 +847,7 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         st.threads = tbb::this_task_arena::max_concurrency();
         st.simdTarget = f.simd ? simdTargetName() : std::string("scalar");
         st.cachedRays = reuse;
+        st.edgePixels = edgePixels;
         st.totalMs = msSince(tStart);
         *stats = st;
     }

@@ -24,6 +24,10 @@ class ShellScene;
 struct RenderSettings {
     int width = 960, height = 540;
     int spp = 1;  // samples per pixel, stratified, deterministic for `seed`
+    /// Edge anti-aliasing: pixels whose samples, or whose 4-neighbours' samples, met different
+    /// surfaces (background, water over the bed, a wall, a section) get this many more
+    /// stratified samples (docs/method.md §4); 0 = off.
+    int edgeSamples = 0;
     std::uint32_t seed = 1;
     bool jitter = true;        // per-sample offset of the ray's sample grid (no wood grain)
     float stepFactor = 0.5f;   // step = stepFactor * Volume::smallestSpacing()
@@ -31,7 +35,10 @@ struct RenderSettings {
     bool shading = false;      // Blinn-Phong gradient shading of the volume (headlight)
     bool drawBed = true;       // opaque shaded lakebed behind the volume
     std::vector<glm::vec3> bedTintLinear;  // bed colour by depth / Hmax; empty = plain sand
-    float contourInterval = 0.f;           // bed contour lines every N metres; 0 = off
+    /// Hillshade z-factor: the bed's lighting sees its slopes this many times steeper than
+    /// the geometry (exaggerated) has them, so the relief of a shallow lake shows; 1 = as built.
+    float bedRelief = 1.f;
+    float contourInterval = 0.f;  // bed contour lines every N metres; 0 = off
     bool drawWalls = true;
     bool drawWaterSurface = false;
     float waterSurfaceAlpha = 0.08f;
@@ -73,6 +80,9 @@ struct RenderStats {
     /// was extended over the rest, so they also march across the land in between. Callers
     /// warn when it is not 0 (see overflowWarning).
     std::uint64_t raysOverflowed = 0;
+    /// Pixels that the edge anti-aliasing resampled (RenderSettings::edgeSamples); their extra
+    /// rays are counted in rays / raysInWater / samples too.
+    std::uint64_t edgePixels = 0;
     int threads = 0;
     std::string simdTarget;
 };

@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "render/detail/shading_constants.h"
+#include "render/framebuffer.h"
 
 namespace lakecast {
 
@@ -20,7 +21,7 @@ glm::vec3 safeSun(const RenderSettings &s) {
 }
 
 /// bedNormal for a known h = vol.depthAt(x, y).
-glm::vec3 bedNormalAt(const Volume &vol, float x, float y, float h) {
+glm::vec3 bedNormalAt(const Volume &vol, float x, float y, float h, float relief) {
     const GridGeometry &g = vol.grid();
     const float hx = 0.5f * g.dx, hy = 0.5f * g.dy;
     const float gx =
@@ -28,27 +29,45 @@ glm::vec3 bedNormalAt(const Volume &vol, float x, float y, float h) {
     const float gy =
         detail::centralDifference(vol.depthAt(x, y - hy), h, vol.depthAt(x, y + hy), hy);
     // The bed is z = -E * H(x, y): upward normal along (E * dH/dx, E * dH/dy, 1).
-    const float e = vol.exaggeration();
+    const float e = vol.exaggeration() * relief;
     return glm::normalize(glm::vec3(e * gx, e * gy, 1.f));
 }
 
 }  // namespace
 
-glm::vec3 bedNormal(const Volume &vol, float x, float y) {
-    return bedNormalAt(vol, x, y, vol.depthAt(x, y));
+std::vector<glm::vec3> defaultBedTint() {
+    // sRGB end points: light warm grey at the shore, dark slate grey at the deepest bed
+    const glm::vec3 shore(0.66f, 0.64f, 0.60f), deep(0.30f, 0.31f, 0.32f);
+    std::vector<glm::vec3> ramp(256);
+    for (int i = 0; i < 256; ++i) {
+        const glm::vec3 c = glm::mix(shore, deep, float(i) / 255.f);
+        ramp[i] = glm::vec3(srgbToLinear(c.r), srgbToLinear(c.g), srgbToLinear(c.b));
+    }
+    return ramp;
+}
+
+glm::vec3 bedNormal(const Volume &vol, float x, float y, float relief) {
+    return bedNormalAt(vol, x, y, vol.depthAt(x, y), relief);
+}
+
+glm::vec3 bedAlbedo(const Volume &vol, const RenderSettings &s, glm::vec3 /*p*/, float depth) {
+    if (s.bedTintLinear.empty() || !(vol.maxDepth() > 0.f)) return kSand;
+    const int size = int(s.bedTintLinear.size());
+    const int q = std::clamp(int(depth / vol.maxDepth() * float(size)), 0, size - 1);
+    return s.bedTintLinear[q];
 }
 
 glm::vec3 shadeBed(const Volume &vol, const RenderSettings &s, glm::vec3 p, float footprint) {
     float depth = vol.depthAt(p.x, p.y);
-    const glm::vec3 n = bedNormalAt(vol, p.x, p.y, depth);
+    const glm::vec3 n = bedNormalAt(vol, p.x, p.y, depth, 1.f);
     if (depth != depth) depth = std::max(-p.z / vol.exaggeration(), 0.f);
-    glm::vec3 base = kSand;
-    if (!s.bedTintLinear.empty() && vol.maxDepth() > 0.f) {
-        const int size = int(s.bedTintLinear.size());
-        const int q = std::clamp(int(depth / vol.maxDepth() * float(size)), 0, size - 1);
-        base = s.bedTintLinear[q];
-    }
-    glm::vec3 c = base * (kAmbient + (1.f - kAmbient) * std::max(0.f, glm::dot(n, safeSun(s))));
+    // Hillshade: the lighting sees the relief exaggerated by bedRelief (the geometry does not)
+    const float relief = std::max(s.bedRelief, 0.f);
+    const glm::vec3 nLight =
+        relief == 1.f ? n : glm::normalize(glm::vec3(relief * n.x, relief * n.y, n.z));
+    const glm::vec3 base = bedAlbedo(vol, s, p, depth);
+    glm::vec3 c =
+        base * (kAmbient + (1.f - kAmbient) * std::max(0.f, glm::dot(nLight, safeSun(s))));
     if (s.contourInterval > 0.f) {
         // Distance to the nearest contour, converted to a horizontal distance by the slope
         const float level = std::round(depth / s.contourInterval);

@@ -1,5 +1,6 @@
 #include "src/pipeline.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "render/exploded.h"
 #include "render/overlay_layout.h"
 #include "render/palette.h"
+#include "render/surface_shading.h"
 #include "render/text.h"
 #include "render/volume.h"
 #include "src/app_paths.h"
@@ -125,6 +127,8 @@ RenderSettings renderSettingsFromScene(const SceneConfig &scene) {
     s.width = scene.width;
     s.height = scene.height;
     s.spp = scene.spp;
+    s.edgeSamples = scene.edgeSamples;
+    s.bedRelief = float(scene.bedRelief);
     s.seed = scene.seed;
     s.stepFactor = float(scene.step);
     s.earlyExit = float(scene.earlyExit);
@@ -228,12 +232,7 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
     m.lakeBounds = lakeFramingBox(m.volume->renderBounds(), m.shell.mesh.vertices);
     setTimeStep(scene.timeStep);
 
-    const Palette deep = builtinPalette("deep");
-    for (int i = 0; i < 256; ++i) {
-        const glm::dvec3 c = deep.ramp(i / 255.0);
-        m.bedTint.emplace_back(srgbToLinear(float(c.r)), srgbToLinear(float(c.g)),
-                               srgbToLinear(float(c.b)));
-    }
+    m.bedTint = defaultBedTint();
 }
 
 ScenePipeline::~ScenePipeline() = default;

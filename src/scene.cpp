@@ -413,6 +413,11 @@ const std::vector<KeyDef> &keyTable() {
                             "image height in pixels"));
         t.push_back(integer("render", "spp", "--spp", &S::spp, intRange(1, kMaxSpp),
                             "samples per pixel (stratified jitter)"));
+        t.push_back(integer("render", "edge_samples", "--edge-samples", &S::edgeSamples,
+                            intRange(0, kMaxSpp),
+                            "anti-aliasing: this many more samples on the pixels where the rays "
+                            "meet different things (shores against the background, the bed "
+                            "against a wall, section outlines); 0 = off"));
         {
             KeyDef k = makeKey("render", "seed", "--seed", Kind::Seed);
             k.seed = &S::seed;
@@ -484,7 +489,13 @@ const std::vector<KeyDef> &keyTable() {
         t.push_back(
             boolean("surfaces", "bed", "--no-bed", &S::bed, "the lakebed as a shaded surface"));
         t.push_back(boolean("surfaces", "bed_tint", "--no-bed-tint", &S::bedTint,
-                            "tint the bed by depth (cmocean deep)"));
+                            "tint the bed by depth: light warm grey at the shore to dark "
+                            "slate at the deepest bed, outside the data palettes' hues"));
+        t.push_back(real("surfaces", "bed_relief", "--bed-relief", &S::bedRelief,
+                         numRange(0, 100, false, false, "a factor"),
+                         "hillshade of the bed: its lighting sees the slopes this many times "
+                         "steeper than drawn (sun from the north-west, 53 degrees up); 1 = as "
+                         "drawn, 0 = flat lighting"));
         t.push_back(real("surfaces", "contours", "--contours", &S::contours,
                          numRange(0, 1e4, false, false, "metres"),
                          "bed contour lines every N m, 0 = none"));

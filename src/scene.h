@@ -53,6 +53,7 @@ struct SceneConfig {
     // [render]
     int width = 1280, height = 720;
     int spp = 1;
+    int edgeSamples = 16;  // extra samples on pixels at shores and surface edges; 0 = off
     unsigned seed = 1;
     double step = 0.5;          // fraction of the smallest exaggerated voxel spacing
     double exaggeration = 0.0;  // 0 = automatic (deepest point at 4 % of the extent)
@@ -68,7 +69,8 @@ struct SceneConfig {
     // [surfaces]
     bool bed = true;
     bool bedTint = true;
-    double contours = 0.0;  // contour interval in m, 0 = none
+    double bedRelief = 4.0;  // hillshade z-factor of the bed's lighting
+    double contours = 0.0;   // contour interval in m, 0 = none
     bool walls = true;
     bool waterSurface = false;
     std::string background = "gradient";  // gradient | transparent | #rrggbb
