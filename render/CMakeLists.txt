@@ -26,6 +26,8 @@ add_library(lakecast_render STATIC
     # -- sections and slices
     section.cpp
     section_surfaces.cpp
+    contours.cpp
+    water_surface.cpp
     exploded.cpp
 )
 add_library(lakecast::render ALIAS lakecast_render)

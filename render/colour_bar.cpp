@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "render/chart.h"
@@ -295,6 +296,141 @@ PixelRect drawColourBar(Framebuffer &fb, const TransferFunction &tf, const Font 
             drawText(fb, font, x, by + o.thickness + kTickLen + kGap, t.label, o.fontPx,
                      o.textColour, {0.5f, 0.f});
         }
+    }
+    return r;
+}
+
+// ---------------------------------------------------------------------------------
+// One bar for several TFs over the same values
+
+namespace {
+
+struct ComparisonLayout {
+    std::vector<ColourBarTick> ticks;
+    PixelRect rect;
+    int bx = 0, by = 0;  // the first strip's top-left corner
+    int stripW = 0, stripGap = 0, labelSpan = 0, stripLabelH = 0, titleH = 0, tri = 0;
+    Ends ends;
+};
+
+/// The shared value axis: a linear TF on the TFs' histogram (its positions are v itself).
+TransferFunction comparisonAxis(const std::vector<const TransferFunction *> &tfs) {
+    if (tfs.empty()) throw std::invalid_argument("comparison colour bar: no transfer function");
+    const TransferFunction &a = *tfs.front();
+    for (const TransferFunction *t : tfs)
+        if (t->lo() != a.lo() || t->hi() != a.hi() || t->scale() != a.scale() ||
+            t->bins() != a.bins())
+            throw std::invalid_argument(
+                "comparison colour bar: the TFs must share one range, scale and bins");
+    return TransferFunction(TfKind::Linear, a.histogram(), a.palette(), 16, a.opacity());
+}
+
+ComparisonLayout comparisonLayout(const TransferFunction &axis, std::size_t strips,
+                                  const std::vector<std::string> &stripLabels, const Font &font,
+                                  const ColourBarOptions &o) {
+    ComparisonLayout L;
+    L.ticks = colourBarTicks(axis, font, o);
+    for (const auto &t : L.ticks)
+        L.labelSpan = std::max(L.labelSpan, measureText(font, t.label, o.fontPx).width);
+    L.stripGap = std::max(2, o.thickness / 6);
+    int labelW = 0;
+    for (const std::string &s : stripLabels) {
+        const TextExtent e = measureText(font, s, o.fontPx);
+        labelW = std::max(labelW, e.width);
+        L.stripLabelH = std::max(L.stripLabelH, e.height() + 4);
+    }
+    L.stripW = std::max(o.thickness, labelW + 2);
+    const int n = int(std::max<std::size_t>(strips, 1));
+    const int barsW = n * L.stripW + (n - 1) * L.stripGap;
+    const TextExtent title = measureText(font, o.title, o.fontPx * 1.1f);
+    L.titleH = o.title.empty() ? 0 : title.height() + 6;
+    const int halfLabel = measureText(font, "0", o.fontPx).height() / 2;
+    L.ends = clippedEnds(axis, o);
+    L.tri = triangleSize(o);
+    const int triLow = L.ends.low ? L.tri : 0, triHigh = L.ends.high ? L.tri : 0;
+    const int mark = o.binMarks ? kMarkLen : 0;
+    PixelRect &r = L.rect;
+    r.x = o.x;
+    r.y = o.y;
+    r.w = 2 * o.padding + std::max(mark + barsW + kTickLen + kGap + L.labelSpan, title.width);
+    r.h = 2 * o.padding + L.titleH + o.length + std::max(halfLabel, triHigh) +
+          std::max(halfLabel, triLow) + L.stripLabelH;
+    L.bx = r.x + o.padding + mark;
+    L.by = r.y + o.padding + L.titleH + std::max(halfLabel, triHigh);
+    return L;
+}
+
+}  // namespace
+
+PixelRect comparisonColourBarExtent(const std::vector<const TransferFunction *> &tfs,
+                                    const std::vector<std::string> &stripLabels, const Font &font,
+                                    const ColourBarOptions &o) {
+    const TransferFunction axis = comparisonAxis(tfs);
+    return comparisonLayout(axis, tfs.size(), stripLabels, font, o).rect;
+}
+
+PixelRect drawComparisonColourBar(Framebuffer &fb, const std::vector<const TransferFunction *> &tfs,
+                                  const std::vector<std::string> &stripLabels, const Font &font,
+                                  const ColourBarOptions &o) {
+    const TransferFunction axis = comparisonAxis(tfs);
+    const ComparisonLayout L = comparisonLayout(axis, tfs.size(), stripLabels, font, o);
+    const PixelRect &r = L.rect;
+    if (o.panelColour.a > 0.f) fillRect(fb, r.x, r.y, r.w, r.h, o.panelColour);
+    if (!o.title.empty())
+        drawText(fb, font, r.x + o.padding, r.y + o.padding, o.title, o.fontPx * 1.1f,
+                 o.textColour);
+    const glm::vec4 line = o.textColour;
+    const int stripW = L.stripW;
+    const int n = int(tfs.size());
+    for (int k = 0; k < n; ++k) {
+        const TransferFunction &tf = *tfs[std::size_t(k)];
+        const int sx = L.bx + k * (stripW + L.stripGap);
+        for (int j = 0; j < o.length; ++j) {
+            const double v = (j + 0.5) / o.length;
+            fillRect(fb, sx, L.by + o.length - 1 - j, stripW, 1,
+                     glm::vec4(glm::vec3(tf.colour(v)), 1.f));
+        }
+        // Beyond-range triangles, as drawColourBar's, in each strip's end colours
+        for (int end = 0; end < 2; ++end) {
+            const bool high = end == 1;
+            if (!(high ? L.ends.high : L.ends.low)) continue;
+            const glm::vec4 c(glm::vec3(tf.colour(high ? 1.0 : 0.0)), 1.f);
+            for (int d = 0; d < L.tri; ++d) {
+                const double half = 0.5 * stripW * (1.0 - (d + 0.5) / L.tri);
+                const int a = int(std::lround(0.5 * stripW - half));
+                const int w = std::max(1, int(std::lround(2.0 * half)));
+                const int y = high ? L.by - 1 - d : L.by + o.length + d;
+                fillRect(fb, sx + a, y, w, 1, c);
+                fillRect(fb, sx + a - 1, y, 1, 1, line);
+                fillRect(fb, sx + a + w, y, 1, 1, line);
+            }
+        }
+        fillRect(fb, sx - 1, L.by - 1, stripW + 2, 1, line);
+        fillRect(fb, sx - 1, L.by + o.length, stripW + 2, 1, line);
+        fillRect(fb, sx - 1, L.by, 1, o.length, line);
+        fillRect(fb, sx + stripW, L.by, 1, o.length, line);
+        if (std::size_t(k) < stripLabels.size())
+            drawText(fb, font, sx + stripW / 2,
+                     L.by + o.length + std::max(L.ends.low ? L.tri : 0, 2) + 2, stripLabels[k],
+                     o.fontPx, o.textColour, {0.5f, 0.f});
+    }
+    const int barsW = n * stripW + (n - 1) * L.stripGap;
+    if (o.binMarks) {
+        const glm::vec4 mark(line.r, line.g, line.b, line.a * 0.7f);
+        int last = -1000;
+        for (int i = 1; i < axis.bins(); ++i) {
+            const int along = int(std::lround(axis.boundaryPosition(i) * o.length));
+            if (along <= 0 || along >= o.length || along - last < 2) continue;
+            last = along;
+            fillRect(fb, L.bx - 1 - kMarkLen, L.by + o.length - along, kMarkLen, 1, mark);
+        }
+    }
+    for (const auto &t : L.ticks) {
+        const int along = int(std::lround(t.pos * o.length));
+        const int y = std::min(L.by + o.length - along, L.by + o.length);
+        fillRect(fb, L.bx + barsW, y, kTickLen, 1, line);
+        drawText(fb, font, L.bx + barsW + kTickLen + kGap, y, t.label, o.fontPx, o.textColour,
+                 {0.f, 0.5f});
     }
     return r;
 }

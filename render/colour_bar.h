@@ -68,6 +68,21 @@ PixelRect colourBarExtent(const TransferFunction &tf, const Font &font, const Co
 PixelRect drawColourBar(Framebuffer &fb, const TransferFunction &tf, const Font &font,
                         const ColourBarOptions &o);
 
+/// One colour bar for panels that show the same values through different TFs (a montage of
+/// the segment, linear and frequency TFs): one vertical value axis -- position s along the
+/// bar is the normalised value v = s on the TFs' common scale, so round-number ticks sit
+/// where their values fall, evenly for a linear scale -- and one strip per TF side by side,
+/// strip k showing tfs[k]'s colour of v (a frequency TF's colours crowd where its voxels
+/// are). `stripLabels[k]` (e.g. "a") is printed under strip k; the bin boundaries i / N are
+/// marked on the left. Only o.vertical bars; triangles as drawColourBar's, from the shared
+/// histogram. Throws std::invalid_argument when the TFs do not share one range and scale.
+PixelRect comparisonColourBarExtent(const std::vector<const TransferFunction *> &tfs,
+                                    const std::vector<std::string> &stripLabels, const Font &font,
+                                    const ColourBarOptions &o);
+PixelRect drawComparisonColourBar(Framebuffer &fb, const std::vector<const TransferFunction *> &tfs,
+                                  const std::vector<std::string> &stripLabels, const Font &font,
+                                  const ColourBarOptions &o);
+
 /// CF / UDUNITS unit strings in the usual printed form: "degC", "Celsius",
 /// "degree_Celsius" -> "°C"; "1e-3", "0.001" -> "‰"; "ug/L", "ug L-1", "mg m-3", "mg/m3"
 /// -> "µg/L" (the same quantity); "m s-1" -> "m/s"; "W m-2" -> "W/m²"; "mmol m-3" ->

@@ -16,10 +16,12 @@
 
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
+#include "render/exploded.h"
 #include "render/grid_intervals.h"
 #include "render/render_limits.h"
 #include "render/surface_shading.h"
 #include "render/tf_table.h"
+#include "render/water_surface.h"
 
 namespace lakecast {
 
@@ -57,6 +59,11 @@ struct SurfaceHit {
     bool section = false;
     glm::vec3 p{0.f}, n{0.f};
     float shade = 1.f;
+    /// The ray enters through the water surface drawn with this opacity (0: none), for
+    /// boundWaterSurface in the shade stage.
+    float waterAlpha = 0.f;
+    /// The volume in front is scaled by this (a curtain: SectionSurfaces::curtainFrontOpacity).
+    float frontOpacity = 1.f;
 };
 
 // ---------------------------------------------------------------------------------
@@ -329,6 +336,7 @@ bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
         if (k == 0 && s.drawWaterSurface && iv.enter == Surface::WaterSurface && iv.t0 >= c0) {
             mr.c = s.waterSurfaceAlpha * waterColour;
             mr.a = s.waterSurfaceAlpha;
+            hit.waterAlpha = s.waterSurfaceAlpha;
         }
         if (inBox) {
             const float a = std::max({iv.t0, tb0, c0}), b = std::min({iv.t1, tb1, c1});
@@ -395,7 +403,9 @@ void applySections(const FrameSetup &f, const Ray &ray, const RayIntervals &ri,
         const glm::vec3 p = ray.o + c0 * ray.d;
         if (l > 0.f && c0 > ray.tMin && mr.spans[0].t0 == c0 && insideWater &&
             f.volume.depthAt(p.x, p.y) > 0.f) {
+            const float waterAlpha = hit.waterAlpha;
             hit = SurfaceHit{};
+            hit.waterAlpha = waterAlpha;
             hit.kind = Surface::Wall;
             hit.section = true;
             hit.t = c0;
@@ -415,12 +425,15 @@ void applySections(const FrameSetup &f, const Ray &ray, const RayIntervals &ri,
         mr.spans[k].t1 = t;
         mr.spanCount = mr.spans[k].t1 > mr.spans[k].t0 ? k + 1 : k;
     }
+    const float waterAlpha = hit.waterAlpha;
     hit = SurfaceHit{};
+    hit.waterAlpha = waterAlpha;
     hit.kind = Surface::Wall;
     hit.section = true;
     hit.t = t;
     hit.p = ray.o + t * ray.d;
     hit.n = n;
+    if (std::abs(n.z) < 0.5f) hit.frontOpacity = sec.curtainFrontOpacity;  // a curtain
 }
 
 void intervalsOf(const FrameSetup &f, const Ray *rays, int n, RayIntervals *out) {
@@ -489,9 +502,10 @@ void marchRays(const FrameSetup &f, const detail::MarchRay *rays, int n, detail:
 // ---------------------------------------------------------------------------------
 // Stage 6: shade -- the opaque surface behind the volume, else the background.
 
-glm::vec4 shadeSample(const SurfaceHit &hit, const detail::MarchResult &res, const glm::vec4 &bg) {
-    glm::vec3 c = res.c;
-    float a = res.a;
+glm::vec4 shadeSample(const FrameSetup &f, const SurfaceHit &hit, const detail::MarchResult &res,
+                      const glm::vec4 &bg) {
+    glm::vec3 c = hit.frontOpacity * res.c;
+    float a = hit.frontOpacity * res.a;
     if (hit.kind != Surface::None) {
         c += (1.f - a) * hit.colour;
         a = 1.f;
@@ -499,6 +513,9 @@ glm::vec4 shadeSample(const SurfaceHit &hit, const detail::MarchResult &res, con
         c += (1.f - a) * glm::vec3(bg);
         a += (1.f - a) * bg.a;
     }
+    if (hit.waterAlpha > 0.f)
+        return boundWaterSurface(glm::vec4(c, a), hit.waterAlpha, f.waterColour,
+                                 f.s.waterSurfaceMaxDeltaE);
     return glm::vec4(c, a);
 }
 
@@ -519,10 +536,10 @@ void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
         if (wet.hits[i].section) {
             SurfaceHit h = wet.hits[i];
             h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
-            fb.at(px, py) += invSpp * (shadeSample(h, results[i], bg) - bg);
+            fb.at(px, py) += invSpp * (shadeSample(f, h, results[i], bg) - bg);
             continue;
         }
-        fb.at(px, py) += invSpp * (shadeSample(wet.hits[i], results[i], bg) - bg);
+        fb.at(px, py) += invSpp * (shadeSample(f, wet.hits[i], results[i], bg) - bg);
     }
 }
 
@@ -588,6 +605,7 @@ struct FrameCache::Impl {
     bool valid = false;
     CacheKey key;
     std::vector<WetRays> tiles;
+    ExplodedCache exploded;
 };
 
 FrameCache::FrameCache() : m_impl(std::make_unique<Impl>()) {}
@@ -599,8 +617,9 @@ void FrameCache::clear() {
     m_impl->valid = false;
     m_impl->tiles.clear();
 }
+ExplodedCache &FrameCache::exploded() { return m_impl->exploded; }
 std::size_t FrameCache::memoryBytes() const {
-    std::size_t bytes = 0;
+    std::size_t bytes = m_impl->exploded.memoryBytes();
     for (const WetRays &w : m_impl->tiles)
         bytes += w.march.capacity() * sizeof(detail::MarchRay) +
                  w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int);
@@ -767,7 +786,7 @@ PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const She
         trace.volumeAlpha = res.a;
         trace.samples = res.samples;
         if (hit.section) hit.colour = hit.shade * sectionColour(f.volume, f.tf, hit.p);
-        trace.pixel = shadeSample(hit, res, bg);
+        trace.pixel = shadeSample(f, hit, res, bg);
     }
     os << "surface behind: "
        << (hit.section            ? "section"

@@ -19,6 +19,7 @@ namespace lakecast {
 
 struct TfTable;
 class ShellScene;
+class ExplodedCache;
 
 /// Everything about a frame except the camera, the volume and the TF. Colours are linear RGB.
 struct RenderSettings {
@@ -35,6 +36,10 @@ struct RenderSettings {
     bool drawWalls = true;
     bool drawWaterSurface = false;
     float waterSurfaceAlpha = 0.08f;
+    /// The surface may change the colour behind it by at most this CIE76 Delta-E: where its
+    /// tint would shift more, its opacity there is lowered (render/water_surface.h,
+    /// kWaterSurfaceMaxDeltaE = 3). 0 = no bound.
+    float waterSurfaceMaxDeltaE = 3.f;
     glm::vec3 backgroundTop{0.52f, 0.63f, 0.76f};
     glm::vec3 backgroundBottom{0.92f, 0.93f, 0.95f};
     bool transparentBackground = false;
@@ -124,6 +129,8 @@ class FrameCache {
     void clear();
     /// Bytes held.
     std::size_t memoryBytes() const;
+    /// The same for exploded frames (render/exploded.h): their slab hits.
+    ExplodedCache &exploded();
 
     struct Impl;
     Impl &impl() { return *m_impl; }

@@ -16,7 +16,8 @@ bool operator==(const ClipPlane &a, const ClipPlane &b) { return a.n == b.n && a
 bool operator==(const SectionSurfaces &a, const SectionSurfaces &b) {
     return a.curtain == b.curtain && a.slice == b.slice && a.sliceDepth == b.sliceDepth &&
            a.sliceLayer == b.sliceLayer && a.clipPlanes == b.clipPlanes &&
-           a.solidCut == b.solidCut && a.layerLines == b.layerLines && a.outline == b.outline;
+           a.solidCut == b.solidCut && a.layerLines == b.layerLines && a.outline == b.outline &&
+           a.curtainFrontOpacity == b.curtainFrontOpacity;
 }
 
 bool clipToPlanes(const std::vector<ClipPlane> &planes, glm::vec3 o, glm::vec3 d, float &c0,

@@ -41,6 +41,10 @@ struct SectionSurfaces {
     bool layerLines = false;
     /// Darken the border of every section surface (where it meets the shell or a cut).
     bool outline = true;
+    /// The volume between the camera and a curtain is drawn with this fraction of its
+    /// opacity (its premultiplied colour and alpha scaled), so the curtain shows through;
+    /// 1 = as everywhere else.
+    float curtainFrontOpacity = 1.f;
 
     bool hasSurfaces() const { return curtain.size() >= 2 || slice != Slice::None; }
 };

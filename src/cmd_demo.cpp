@@ -100,12 +100,36 @@ struct DemoSection {
     std::string inlineFile;  // a file written before this section, shown as text (metrics.json)
 };
 
+/// The shared colour bar of a montage: one TF (every panel the same TF: its bar), or one per
+/// panel over the same values (a comparison bar, render/colour_bar.h: one value axis, a strip
+/// per TF labelled by `stripLabels`).
+struct MontageBar {
+    std::vector<TransferFunction> tfs;
+    std::vector<std::string> stripLabels;
+    std::string title;
+    bool any() const { return !tfs.empty(); }
+    std::vector<const TransferFunction *> pointers() const {
+        std::vector<const TransferFunction *> p;
+        for (const TransferFunction &t : tfs) p.push_back(&t);
+        return p;
+    }
+    PixelRect extent(const Font &font, const ColourBarOptions &o) const {
+        return tfs.size() == 1 ? colourBarExtent(tfs.front(), font, o)
+                               : comparisonColourBarExtent(pointers(), stripLabels, font, o);
+    }
+    void draw(Framebuffer &fb, const Font &font, const ColourBarOptions &o) const {
+        if (tfs.size() == 1)
+            drawColourBar(fb, tfs.front(), font, o);
+        else
+            drawComparisonColourBar(fb, pointers(), stripLabels, font, o);
+    }
+};
+
 /// Lays images side by side in `columns` columns, each with a caption below, on white;
-/// with `bar`, one colour bar for all of them at the right (its title `barTitle`).
+/// with a `bar`, one colour bar for all of them at the right.
 Framebuffer montage(const std::vector<const Framebuffer *> &images,
                     const std::vector<std::string> &captions, int columns, const Font &font,
-                    const std::string &title, const TransferFunction *bar = nullptr,
-                    const std::string &barTitle = {}) {
+                    const std::string &title, const MontageBar &bar = {}) {
     const int w = images.front()->width, h = images.front()->height;
     const int rows = int((images.size() + columns - 1) / columns);
     const float captionPx = std::max(14.f, h / 22.f);
@@ -115,21 +139,22 @@ Framebuffer montage(const std::vector<const Framebuffer *> &images,
     // The shared bar: dark labels, no panel, as tall as the panels allow.
     ColourBarOptions bo;
     PixelRect barRect;
-    if (bar) {
+    if (bar.any()) {
         bo.vertical = true;
         bo.fontPx = captionPx;
         bo.thickness = std::max(12, int(captionPx * 1.4f));
-        bo.title = barTitle;
+        bo.title = bar.title;
         bo.textColour = glm::vec4(0.1f, 0.1f, 0.1f, 1.f);
         bo.panelColour = glm::vec4(0.f);
         bo.length = std::max(40, int(gridH * 0.8f));
-        barRect = colourBarExtent(*bar, font, bo);
+        barRect = bar.extent(font, bo);
         if (barRect.h > gridH) {
             bo.length = std::max(40, bo.length - (barRect.h - gridH));
-            barRect = colourBarExtent(*bar, font, bo);
+            barRect = bar.extent(font, bo);
         }
     }
-    Framebuffer m(gridW + (bar ? barRect.w + gap : 0), titleH + gridH + 2 * gap, glm::vec4(1.f));
+    Framebuffer m(gridW + (bar.any() ? barRect.w + gap : 0), titleH + gridH + 2 * gap,
+                  glm::vec4(1.f));
     if (!title.empty())
         drawText(m, font, m.width / 2, gap + titleH / 2, title, captionPx * 1.2f,
                  glm::vec4(0.1f, 0.1f, 0.1f, 1.f), {0.5f, 0.5f});
@@ -145,10 +170,10 @@ Framebuffer montage(const std::vector<const Framebuffer *> &images,
         drawText(m, font, x0 + w / 2, y0 + h + captionH / 2, captions[n], captionPx,
                  glm::vec4(0.1f, 0.1f, 0.1f, 1.f), {0.5f, 0.5f});
     }
-    if (bar) {
+    if (bar.any()) {
         bo.x = gridW;
         bo.y = titleH + gap + std::max(0, (gridH - barRect.h) / 2);
-        drawColourBar(m, *bar, font, bo);
+        bar.draw(m, font, bo);
     }
     return m;
 }
@@ -395,7 +420,33 @@ struct DemoContext {
         return renders.emplace(key, std::move(r)).first->second;
     }
     const Render &fig3(int k) { return render(std::string("fig3_") + kTfNames[k], fig3Scene(k)); }
-    const Render &fig4(int k) { return render(std::string("fig4_") + kTfNames[k], fig4Scene(k)); }
+    /// A montage panel: the scene without its colour bar (the montage has one for all
+    /// panels), title and time stamp (the caption and the montage's title give them).
+    static SceneConfig panelScene(SceneConfig s) {
+        s.colourBar = false;
+        s.title.clear();
+        s.timestamp = false;
+        return s;
+    }
+    const Render &fig3Panel(int k) {
+        return render(std::string("fig3_panel_") + kTfNames[k], panelScene(fig3Scene(k)));
+    }
+    const Render &fig4Panel(int k) {
+        return render(std::string("fig4_panel_") + kTfNames[k], panelScene(fig4Scene(k)));
+    }
+    /// The shared bar of the Fig. 3 / Fig. 4 montages: the three TFs over the same values
+    /// (they share the pipeline's histogram: one range, scale and bins), a strip each.
+    MontageBar comparisonBar() const {
+        MontageBar b;
+        for (int k = 0; k < 3; ++k) {
+            SceneConfig sc = base;
+            sc.tf = kTfNames[k];
+            b.tfs.push_back(pipeline.transferFunction(sc));
+        }
+        b.stripLabels = {"a", "b", "c"};
+        b.title = colourBarLabel(pipeline.tfSetup().variable, base.barLabel, base.units);
+        return b;
+    }
     /// The frequency TF's layers apart (render.exploded), from the oblique view.
     SceneConfig explodedScene() const {
         SceneConfig s = fig3Scene(2);
@@ -426,8 +477,10 @@ struct DemoContext {
     /// TF k, one value per layer, interfaces drawn. Made once, on first use.
     std::vector<glm::dvec2> transect;
     std::map<int, SectionPlot> sections;
-    const SectionPlot &fig4Section(int k) {
-        auto it = sections.find(k);
+    /// Without `colourBar`: the montage's panel (its bar is the montage's).
+    const SectionPlot &fig4Section(int k, bool colourBar = true) {
+        const int key = 2 * k + (colourBar ? 1 : 0);
+        auto it = sections.find(key);
         if (it != sections.end()) return it->second;
         if (pipeline.timeStep() != base.timeStep) pipeline.setTimeStep(base.timeStep);
         if (transect.empty()) {
@@ -445,9 +498,10 @@ struct DemoContext {
         o.colourBarTitle = pipeline.overlayContent(sc).colourBarTitle;
         o.logValues = pipeline.tfSetup().histogram.scale == ValueScale::Log;
         o.layers = LayerSampling::Cells;
+        o.colourBar = colourBar;
         const TransferFunction tf = pipeline.transferFunction(sc);
         SectionPlot plot = plotSection(pipeline.volume(), transect, tf, font, o);
-        return sections.emplace(k, std::move(plot)).first->second;
+        return sections.emplace(key, std::move(plot)).first->second;
     }
     /// mean_delta_e76_layers of TF k on its Fig. 4 section.
     /// With lo < hi: only the layer pairs whose values both lie in [lo, hi).
@@ -567,12 +621,16 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                  std::to_string(m[1].distinctColoursTopBin) + ", frequency " +
                  std::to_string(m[2].distinctColoursTopBin) + ".";
         s.figures.push_back(
-            {"montage_fig3.png", "(a) segment, (b) linear, (c) frequency", true,
-             [&c, &font, baseTime](const std::string &path) {
+            {"montage_fig3.png",
+             "(a) segment, (b) linear, (c) frequency; one colour bar for the three: one value "
+             "axis, a strip per TF showing its colour of each value",
+             true, [&c, &font, baseTime](const std::string &path) {
                  const std::vector<std::string> captions(std::begin(kTfTitles),
                                                          std::end(kTfTitles));
-                 writeImage(path, montage({&c.fig3(0).image, &c.fig3(1).image, &c.fig3(2).image},
-                                          captions, 3, font, "Colour expression, " + baseTime));
+                 writeImage(path, montage({&c.fig3Panel(0).image, &c.fig3Panel(1).image,
+                                           &c.fig3Panel(2).image},
+                                          captions, 3, font, "Colour expression, " + baseTime,
+                                          c.comparisonBar()));
              }});
         for (int k = 0; k < 3; ++k)
             s.figures.push_back({std::string("fig3_") + kTfNames[k] + ".png", kTfCaptions[k], false,
@@ -650,15 +708,18 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
             "also applies the depth attenuation exp(-k_d d), k_d = ln 4 / H_max = " +
             fmt(defaultDepthK(hMax)) + " per m (H_max = " + fmt(hMax) + " m).";
         s.figures.push_back(
-            {"montage_fig4.png", "(a) segment, (b) linear, (c) frequency on the same section", true,
-             [&c, &font, baseTime](const std::string &path) {
+            {"montage_fig4.png",
+             "(a) segment, (b) linear, (c) frequency on the same section; one colour bar, a "
+             "strip per TF",
+             true, [&c, &font, baseTime](const std::string &path) {
                  const std::vector<std::string> captions(std::begin(kTfTitles),
                                                          std::end(kTfTitles));
                  writeImage(path,
-                            montage({&c.fig4Section(0).image, &c.fig4Section(1).image,
-                                     &c.fig4Section(2).image},
+                            montage({&c.fig4Section(0, false).image, &c.fig4Section(1, false).image,
+                                     &c.fig4Section(2, false).image},
                                     captions, 1, font,
-                                    "The layers on a section through the plume, " + baseTime));
+                                    "The layers on a section through the plume, " + baseTime,
+                                    c.comparisonBar()));
              }});
         for (int k = 0; k < 3; ++k)
             s.figures.push_back({std::string("fig4_") + kTfNames[k] + ".png",
@@ -694,15 +755,17 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
         s.figures.push_back(
             {"montage_fig4_clip.png",
              "3-D: (a) segment, (b) linear, (c) frequency with depth-based opacity, cut open at "
-             "mid-lake",
+             "mid-lake; one colour bar, a strip per TF",
              true, [&c, &font, baseTime](const std::string &path) {
                  const std::vector<std::string> captions(std::begin(kTfTitles),
                                                          std::end(kTfTitles));
-                 writeImage(path, montage({&c.fig4(0).image, &c.fig4(1).image, &c.fig4(2).image},
+                 writeImage(path, montage({&c.fig4Panel(0).image, &c.fig4Panel(1).image,
+                                           &c.fig4Panel(2).image},
                                           captions, 3, font,
                                           "Perspective expression with depth-based "
                                           "opacity, " +
-                                              baseTime));
+                                              baseTime,
+                                          c.comparisonBar()));
              }});
         sections.push_back(std::move(s));
     }
@@ -723,14 +786,18 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                  data.timeLabel(data.timeCount() - 1) +
                  ", from the oblique view, one colour scale for the whole series." + motion;
         for (int k = 0; k < 3; ++k)
-            s.figures.push_back({std::string("fig5_") + kTfNames[k] + ".png", kTfCaptions[k], true,
-                                 [&c, &font, k](const std::string &path) {
+            s.figures.push_back({std::string("fig5_") + kTfNames[k] + ".png",
+                                 std::string(kTfCaptions[k]) +
+                                     ": every step, each panel labelled by its date, one colour "
+                                     "bar (one scale for the series)",
+                                 true, [&c, &font, k](const std::string &path) {
                                      SceneConfig sc = c.base;
                                      sc.width = std::max(64, c.base.width / 2);
                                      sc.height = std::max(64, c.base.height / 2);
                                      sc.view = "oblique";
                                      sc.colourBar = false;
                                      sc.scaleBar = false;
+                                     sc.timestamp = false;  // the caption gives the date
                                      sc.tf = kTfNames[k];
                                      sc.depthK = k == 2 ? -1.0 : 0.0;
                                      std::vector<Framebuffer> frames;
@@ -746,14 +813,14 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                                      for (const auto &f : frames) ptrs.push_back(&f);
                                      // TF scope series: one table for every step, so one bar for
                                      // all panels
-                                     const TransferFunction tf = c.pipeline.transferFunction(sc);
-                                     writeImage(
-                                         path, montage(ptrs, labels, 4, font,
-                                                       std::string(kTfTitles[k]) + ": " +
-                                                           std::to_string(n) + " time steps",
-                                                       &tf,
-                                                       colourBarLabel(c.pipeline.tfSetup().variable,
-                                                                      sc.barLabel, sc.units)));
+                                     MontageBar bar;
+                                     bar.tfs = {c.pipeline.transferFunction(sc)};
+                                     bar.title = colourBarLabel(c.pipeline.tfSetup().variable,
+                                                                sc.barLabel, sc.units);
+                                     writeImage(path, montage(ptrs, labels, 4, font,
+                                                              std::string(kTfTitles[k]) + ": " +
+                                                                  std::to_string(n) + " time steps",
+                                                              bar));
                                  }});
         if (data.timeCount() < 2) {
             s.text += " (No movie: the data has a single time step.)";

@@ -15,6 +15,7 @@
 #include "geometry/sha256.h"
 #include "geometry/shell_cache.h"
 #include "geometry/shell_scene.h"
+#include "render/contours.h"
 #include "render/exploded.h"
 #include "render/overlay_layout.h"
 #include "render/palette.h"
@@ -130,7 +131,7 @@ RenderSettings renderSettingsFromScene(const SceneConfig &scene) {
     s.earlyExit = float(scene.earlyExit);
     s.shading = scene.shading;
     s.drawBed = scene.bed;
-    s.contourInterval = float(scene.contours);
+    // scene.contours are drawn over the image (ScenePipeline::drawOverlays), not on the bed
     s.drawWalls = scene.walls;
     s.drawWaterSurface = scene.waterSurface;
     s.marcher =
@@ -449,6 +450,7 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
     sec.clipPlanes = clipPlanesOf(scene, m.volume->renderBounds());
     sec.solidCut = scene.cutFace == "solid";
     sec.layerLines = scene.layerLines;
+    sec.curtainFrontOpacity = float(scene.curtainFront);
     if (!scene.curtain.empty()) {
         const FieldLayout &layout = m.data.layout();
         const Transect tr = resolveTransect(scene.curtain, m.volume->grid(),
@@ -488,6 +490,14 @@ ExplodedView ScenePipeline::explodedView(const SceneConfig &scene) const {
     const Bounds3 &b = m_impl->lakeBounds;
     ExplodedView ev;
     ev.spacing = float(scene.exploded) * std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+    // The slabs' outline: the shell's water surface (the shoreline, not the cells' staircase)
+    const ShellMesh &mesh = m_impl->shell.mesh;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+        if (mesh.surface[t] == Surface::WaterSurface)
+            for (int c = 0; c < 3; ++c) {
+                const glm::vec3 &v = mesh.vertices[mesh.indices[3 * t + c]];
+                ev.outline.emplace_back(v.x, v.y);
+            }
     return ev;
 }
 
@@ -534,7 +544,8 @@ Framebuffer ScenePipeline::renderVolume(const SceneConfig &scene, const Transfer
                                         RenderStats *stats, FrameCache *cache) const {
     if (scene.exploded > 0.0) {
         const Prepared p = prepare(scene, tf);
-        return renderExploded(*m_impl->volume, p.table, p.camera, p.settings, explodedView(scene));
+        return renderExploded(*m_impl->volume, p.table, p.camera, p.settings, explodedView(scene),
+                              stats, cache ? &cache->exploded() : nullptr);
     }
     const Prepared p = prepare(scene, tf);
     return m_impl->renderWarned(p, stats, cache);
@@ -567,10 +578,26 @@ OverlayContent ScenePipeline::overlayContent(const SceneConfig &scene) const {
 void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
                                  const TransferFunction &tf, const Camera &camera) const {
     const OverlayContent content = overlayContent(scene);
-    if (!content.any()) return;
+    if (!content.any() && !(scene.contours > 0.0 && scene.exploded <= 0.0)) return;
     // A Font is not safe to share between threads; loading one per image keeps const
     // calls independent (a few milliseconds).
     const Font font(fontPath());
+    if (scene.contours > 0.0 && scene.exploded <= 0.0) {
+        // Depth contours at the water surface, where nothing hides them; only over what a
+        // clip keeps
+        const Bounds3 keepBox = clipKeepBox(scene);
+        const std::vector<ClipPlane> planes = clipPlanesOf(scene, m_impl->volume->renderBounds());
+        auto keep = [&](glm::vec3 p) {
+            if (p.x < keepBox.lo.x || p.x > keepBox.hi.x || p.y < keepBox.lo.y ||
+                p.y > keepBox.hi.y || p.z < keepBox.lo.z || p.z > keepBox.hi.z)
+                return false;
+            for (const ClipPlane &pl : planes)
+                if (glm::dot(pl.n, p) > pl.w) return false;
+            return true;
+        };
+        drawContours(fb, camera, depthContours(*m_impl->volume, scene.contours), font, {}, keep);
+    }
+    if (!content.any()) return;
     lakecast::drawOverlays(fb, OverlayLayout(fb.width, fb.height, scene.colourBar), content, tf,
                            camera, font);
 }
@@ -586,7 +613,8 @@ Framebuffer ScenePipeline::render(const SceneConfig &scene, RenderStats *stats,
     const Prepared p = prepare(scene, tf);
     if (scene.exploded > 0.0) {
         Framebuffer fb =
-            renderExploded(*m_impl->volume, p.table, p.camera, p.settings, explodedView(scene));
+            renderExploded(*m_impl->volume, p.table, p.camera, p.settings, explodedView(scene),
+                           stats, cache ? &cache->exploded() : nullptr);
         drawExplodedLabels(fb, scene, p.camera);
         drawOverlays(fb, scene, tf, p.camera);
         return fb;

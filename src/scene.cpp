@@ -464,6 +464,11 @@ const std::vector<KeyDef> &keyTable() {
             "an opaque wall coloured by value from the surface to the bed along a polyline, "
             "inside the translucent volume",
             "\"\""));
+        t.push_back(real("render", "curtain_front", "--curtain-front", &S::curtainFront,
+                         numRange(0, 1, false, false, "a fraction"),
+                         "the volume between the camera and the curtain keeps this fraction of "
+                         "its opacity, so the curtain shows through; 1 = as elsewhere",
+                         "0.3"));
         t.push_back(checked(
             "render", "slice", "--slice", &S::slice,
             [](const std::string &s) {
@@ -487,7 +492,8 @@ const std::vector<KeyDef> &keyTable() {
                             "tint the bed by depth (cmocean deep)"));
         t.push_back(real("surfaces", "contours", "--contours", &S::contours,
                          numRange(0, 1e4, false, false, "metres"),
-                         "bed contour lines every N m, 0 = none"));
+                         "bed depth contours every N m, drawn over the image at the water "
+                         "surface (dark on a light halo) and labelled with their depth; 0 = none"));
         t.push_back(boolean("surfaces", "walls", "--no-walls", &S::walls, "the shore walls"));
         t.push_back(boolean("surfaces", "water_surface", "--water-surface", &S::waterSurface,
                             "a translucent water surface"));

@@ -204,6 +204,25 @@ int titleBlockHeight(const Font &font, const Layout &l) {
            measureText(font, "Ag", l.subPx).height() + int(14 * l.scale);
 }
 
+/// The frame of a plot image: the title block above, the axis labels below, and the colour
+/// bar of the right column (its length `barShare` of the height left between them).
+struct PlotFrame {
+    int top = 0, bottom = 0, availH = 0;
+    ColourBarOptions bar;
+    PixelRect barRect;
+};
+
+PlotFrame plotFrame(const TransferFunction &tf, const Font &font, const Layout &l,
+                    const SectionPlotOptions &o, float barShare) {
+    PlotFrame f;
+    f.top = titleBlockHeight(font, l);
+    f.bottom = int(l.tickPx * 1.3f + l.labelPx * 1.3f + 30 * l.scale);
+    f.availH = o.height - f.top - f.bottom;
+    f.bar = barOptions(tf, font, l, o.colourBarTitle, int(f.availH * barShare));
+    f.barRect = colourBarExtent(tf, font, f.bar);
+    return f;
+}
+
 /// The bounding box (lake-local metres, whole cells) of the grid's water columns.
 bool waterExtent(const Volume &volume, glm::dvec2 &lo, glm::dvec2 &hi) {
     const GridGeometry &g = volume.grid();
@@ -371,11 +390,10 @@ SectionPlot plotSection(const Volume &volume, const std::vector<glm::dvec2> &pol
     Framebuffer &fb = out.image;
 
     // Right column: the colour bar above the map inset
-    const int top = titleBlockHeight(font, l);
-    const int bottom = int(l.tickPx * 1.3f + l.labelPx * 1.3f + 30 * l.scale);
-    const int availH = o.height - top - bottom;
-    ColourBarOptions bar = barOptions(tf, font, l, o.colourBarTitle, int(availH * 0.5f));
-    const PixelRect barRect = colourBarExtent(tf, font, bar);
+    PlotFrame frame = plotFrame(tf, font, l, o, 0.5f);
+    const int top = frame.top, availH = frame.availH;
+    ColourBarOptions &bar = frame.bar;
+    const PixelRect barRect = frame.barRect;
     const int insetW = o.inset ? int(o.width * 0.2f) : 0;
     const int rightW = std::max(o.colourBar ? barRect.w : 0, insetW);
     const int left = int(88 * l.scale);
@@ -510,11 +528,10 @@ SlicePlot plotSlice(const Volume &volume, const SliceSampling &sampling, const T
     SlicePlot out;
     out.image = Framebuffer(o.width, o.height, glm::vec4(1.f));
     Framebuffer &fb = out.image;
-    const int top = titleBlockHeight(font, l);
-    const int bottom = int(l.tickPx * 1.3f + l.labelPx * 1.3f + 30 * l.scale);
-    const int availH = o.height - top - bottom;
-    ColourBarOptions bar = barOptions(tf, font, l, o.colourBarTitle, int(availH * 0.6f));
-    const PixelRect barRect = colourBarExtent(tf, font, bar);
+    PlotFrame frame = plotFrame(tf, font, l, o, 0.6f);
+    const int top = frame.top, availH = frame.availH;
+    ColourBarOptions &bar = frame.bar;
+    const PixelRect barRect = frame.barRect;
     const int left = int(96 * l.scale);
     PlotAxes &a = out.axes;
     a.plot = {left, top, o.width - left - (o.colourBar ? barRect.w : 0) - 3 * l.margin, availH};

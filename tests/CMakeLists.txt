@@ -48,6 +48,7 @@ add_executable(lakecast_tests
     render/test_section_surfaces.cpp
     pipeline/test_section_cli.cpp
     pipeline/test_framing.cpp
+    pipeline/test_figures.cpp
     # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
     pipeline/test_pipeline.cpp
     pipeline/test_reproducible.cpp

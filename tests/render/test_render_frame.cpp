@@ -99,6 +99,7 @@ TEST_CASE("golden: top view with shading and the water surface", "[render][golde
     s.shading = true;
     s.drawWaterSurface = true;
     s.waterSurfaceAlpha = 0.15f;
+    s.waterSurfaceMaxDeltaE = 0.f;  // the plain blend (test_water_surface.cpp: the bound)
     s.transparentBackground = true;
     const Camera cam = namedView("top", scene.volume.renderBounds(), 64.f / 48.f);
     checkGolden("island_top", renderFrame(scene.volume, scene.tf, nullptr, cam, s));

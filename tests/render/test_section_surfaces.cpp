@@ -249,9 +249,9 @@ TEST_CASE("render.clip: cuts as linear inequalities; render.slice", "[scene][sec
 TEST_CASE("the exploded view stacks the layers as slabs, each coloured by its own values",
           "[render][section]") {
     // z levels at 0.5, 1.5, 2.5, 3.5 m; the western half 1 m deep holds layer 0 only
-    const GridGeometry grid = test::makeGrid(
-        40, 20, 4, 10.f, 10.f, [](int i, int) { return i < 20 ? 1.f : 4.f; },
-        VerticalKind::ZLevel, {0.5f, 1.5f, 2.5f, 3.5f});
+    const GridGeometry grid =
+        test::makeGrid(40, 20, 4, 10.f, 10.f, [](int i, int) { return i < 20 ? 1.f : 4.f; },
+                       VerticalKind::ZLevel, {0.5f, 1.5f, 2.5f, 3.5f});
     Volume volume(grid, 10.f);
     volume.setValues(test::fillValues(grid, [](int, int, int k) { return float(k); }));
     const TfTable tf = test::rampTf(0.f, 3.f, volume.smallestSpacing());
@@ -259,7 +259,7 @@ TEST_CASE("the exploded view stacks the layers as slabs, each coloured by its ow
         return tf.coloursLinear[std::size_t(tf.colourIndex(tf.normalise(v)))];
     };
     RenderSettings s = smallFrame();
-    const ExplodedView view{30.f};
+    const ExplodedView view{30.f, {}};
     CHECK(meanLayerDepth(volume, 0) == Approx(0.5f));
     CHECK(meanLayerDepth(volume, 3) == Approx(3.5f));
     // From above: the top slab (layer 0) everywhere
@@ -287,5 +287,5 @@ TEST_CASE("the exploded view stacks the layers as slabs, each coloured by its ow
         CHECK(fb.at(west, 20)[c] == Approx(lightDown * colour(0.f)[c]).margin(1e-4));
         CHECK(fb.at(east, 20)[c] == Approx(lightDown * colour(3.f)[c]).margin(1e-4));
     }
-    CHECK_THROWS_AS(renderExploded(volume, tf, top, s, ExplodedView{0.f}), Error);
+    CHECK_THROWS_AS(renderExploded(volume, tf, top, s, ExplodedView{0.f, {}}), Error);
 }

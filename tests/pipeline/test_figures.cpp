@@ -1,0 +1,341 @@
+// test_figures.cpp -- what the figures promise: the water surface keeps data colours within
+// its Delta-E bound; depth contours are visible and labelled; the volume in front of a
+// curtain is thinned only where the curtain is; the exploded view reports its work, caches
+// it for movies and follows the shoreline; a montage's comparison bar shows each TF's colours
+// on one value axis.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "render/colour_bar.h"
+#include "render/contours.h"
+#include "render/exploded.h"
+#include "render/image_io.h"
+#include "render/palette.h"
+#include "render/render_frame.h"
+#include "render/text.h"
+#include "render/water_surface.h"
+#include "src/app_paths.h"
+#include "src/pipeline.h"
+#include "tests/io/nc_fixture.h"
+#include "tests/support/cli.h"
+#include "tests/support/render_fixtures.h"
+
+using namespace lakecast;
+
+namespace {
+
+SceneConfig smallScene() {
+    SceneConfig s;
+    s.width = 320;
+    s.height = 180;
+    s.spp = 1;
+    s.timestamp = false;
+    s.scaleBar = false;
+    s.colourBar = false;
+    return s;
+}
+
+glm::vec3 srgbOf(const glm::vec4 &p) {
+    glm::vec3 s(0.f);
+    if (p.a > 0.f)
+        for (int k = 0; k < 3; ++k) s[k] = linearToSrgb(std::clamp(p[k] / p.a, 0.f, 1.f));
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("water surface: bounded by its Delta-E, where the plain blend washed colours out",
+          "[render][water]") {
+    // A dark red behind the surface (opacity 0.08, light blue): the plain blend shifts it by
+    // far more than the bound; boundWaterSurface brings it to the bound, and leaves a colour
+    // the blend hardly changes as it is
+    const glm::vec3 water(0.55f, 0.72f, 0.85f);
+    const float a = 0.08f;
+    const glm::vec4 behind(0.25f, 0.f, 0.f, 1.f);
+    const glm::vec4 blended = glm::vec4(a * water, a) + (1.f - a) * behind;
+    CHECK(deltaE76Linear(blended, behind) > 10.0);
+    const glm::vec4 bounded = boundWaterSurface(blended, a, water, kWaterSurfaceMaxDeltaE);
+    CHECK(deltaE76Linear(bounded, behind) <= kWaterSurfaceMaxDeltaE + 1e-6);
+    CHECK(deltaE76Linear(bounded, behind) > kWaterSurfaceMaxDeltaE - 0.2);  // as much as allowed
+    const glm::vec4 pale(0.5f, 0.68f, 0.8f, 1.f);  // close to the water's own colour
+    const glm::vec4 paleBlend = glm::vec4(a * water, a) + (1.f - a) * pale;
+    CHECK(boundWaterSurface(paleBlend, a, water, kWaterSurfaceMaxDeltaE) == paleBlend);
+    CHECK(boundWaterSurface(blended, a, water, 0.f) == blended);  // 0: no bound
+}
+
+TEST_CASE("water surface: the same pixels with and without it differ by <= the bound",
+          "[pipeline][water]") {
+    SceneConfig s = smallScene();
+    const ScenePipeline pipeline(s);
+    const TransferFunction tf = pipeline.transferFunction(s);
+    for (const char *view : {"oblique", "south"}) {
+        s.view = view;
+        s.waterSurface = false;
+        const Framebuffer without = pipeline.renderVolume(s, tf);
+        s.waterSurface = true;
+        const Framebuffer with = pipeline.renderVolume(s, tf);
+        double worst = 0.0;
+        std::size_t lake = 0, tinted = 0;
+        for (std::size_t i = 0; i < without.rgba.size(); ++i) {
+            const glm::vec4 p = without.rgba[i], q = with.rgba[i];
+            if (p == q) continue;
+            ++lake;
+            const double de = deltaE76Linear(q, p);
+            worst = std::max(worst, de);
+            if (de > 1.0) ++tinted;
+        }
+        CAPTURE(view, worst, lake, tinted);
+        CHECK(lake > without.rgba.size() / 10);  // the surface covers the lake
+        CHECK(worst <= kWaterSurfaceMaxDeltaE + 0.05);
+        CHECK(tinted > lake / 4);  // and is seen (a faint sheen, not nothing)
+    }
+}
+
+TEST_CASE("depth contours: isolines of a ramp lie where the depth equals the level",
+          "[render][contours]") {
+    // depth = 0.1 x (centre x): the 2 m contour runs north-south at x = 20 m
+    const GridGeometry g =
+        test::makeGrid(40, 10, 2, 1.f, 1.f, [](int i, int) { return 0.1f * (float(i) + 0.5f); });
+    Volume volume(g, 1.f);
+    const std::vector<ContourLine> lines = depthContours(volume, 1.0);
+    REQUIRE(lines.size() == 3);  // 1, 2, 3 m (the deepest column is 3.95 m)
+    for (const ContourLine &l : lines) {
+        CHECK(!l.closed);
+        CHECK(l.points.size() == 10);  // one point per cell row edge, joined into one line
+        for (const glm::dvec2 &p : l.points) CHECK(p.x == Approx(10.0 * l.level).margin(1e-4));
+    }
+    CHECK(depthContours(volume, 0.0).empty());
+}
+
+TEST_CASE("depth contours: drawn over the volume and labelled with their depth",
+          "[pipeline][contours]") {
+    SceneConfig s = smallScene();
+    s.width = 640;
+    s.height = 360;
+    s.view = "top";
+    const ScenePipeline pipeline(s);
+    const Framebuffer plain = pipeline.render(s);
+    s.contours = 1.0;
+    const Framebuffer lined = pipeline.render(s);
+    // Contour ink: dark pixels that were not dark before
+    std::size_t ink = 0, changed = 0;
+    for (std::size_t i = 0; i < plain.rgba.size(); ++i) {
+        if (plain.rgba[i] != lined.rgba[i]) ++changed;
+        const glm::vec3 c = srgbOf(lined.rgba[i]), b = srgbOf(plain.rgba[i]);
+        if (std::max({c.r, c.g, c.b}) < 0.25f && std::max({b.r, b.g, b.b}) > 0.3f) ++ink;
+    }
+    CAPTURE(ink, changed, plain.rgba.size());
+    CHECK(ink > 1500);  // lines, not a few darkened bed pixels
+    CHECK(double(changed) / double(plain.rgba.size()) > 0.02);
+    // The labels: drawn again on the plain image, each reads "N m" on a light panel with
+    // dark text inside
+    const Font font(fontPath());
+    Framebuffer again = plain;
+    const ContourDrawing d =
+        drawContours(again, pipeline.camera(s), depthContours(pipeline.volume(), 1.0), font);
+    REQUIRE(!d.labels.empty());
+    CHECK(again.rgba == lined.rgba);  // what render() drew
+    for (const ContourLabel &l : d.labels) {
+        CAPTURE(l.text);
+        CHECK(l.text.size() > 2);
+        CHECK(l.text.substr(l.text.size() - 2) == " m");
+        int dark = 0, light = 0;
+        for (int y = l.rect.y; y < l.rect.y + l.rect.h; ++y)
+            for (int x = l.rect.x; x < l.rect.x + l.rect.w; ++x) {
+                const glm::vec3 c = srgbOf(again.at(x, y));
+                if (std::max({c.r, c.g, c.b}) < 0.3f) ++dark;
+                if (std::min({c.r, c.g, c.b}) > 0.75f) ++light;
+            }
+        CHECK(dark > 10);
+        CHECK(light > dark);
+    }
+}
+
+TEST_CASE("curtain: the volume in front is thinned only on the curtain's pixels",
+          "[pipeline][curtain]") {
+    SceneConfig s = smallScene();
+    const ScenePipeline pipeline(s);
+    const TransferFunction tf = pipeline.transferFunction(s);
+    const Framebuffer none = pipeline.renderVolume(s, tf);
+    s.curtain = "535000,3492000;585000,3497000";
+    s.curtainFront = 1.0;
+    const Framebuffer full = pipeline.renderVolume(s, tf);
+    s.curtainFront = 0.3;
+    const Framebuffer thin = pipeline.renderVolume(s, tf);
+    // Pixels off the curtain (no change from the curtain at full opacity in front) are the
+    // same; on it, the thinner volume in front lets the curtain change the picture more
+    std::size_t curtain = 0;
+    double dFull = 0.0, dThin = 0.0;
+    for (std::size_t i = 0; i < none.rgba.size(); ++i) {
+        if (full.rgba[i] == none.rgba[i]) {
+            CHECK(thin.rgba[i] == none.rgba[i]);
+            continue;
+        }
+        ++curtain;
+        dFull += deltaE76Linear(full.rgba[i], none.rgba[i]);
+        dThin += deltaE76Linear(thin.rgba[i], none.rgba[i]);
+    }
+    CAPTURE(curtain, dFull / curtain, dThin / curtain);
+    REQUIRE(curtain > 200);
+    CHECK(dThin > 2.0 * dFull);
+    CHECK(SceneConfig{}.curtainFront == 0.3);  // the default
+}
+
+TEST_CASE("exploded view: stats, a cache for movies, slabs cut to the shoreline",
+          "[pipeline][exploded]") {
+    SceneConfig s = smallScene();
+    s.exploded = 0.12;
+    ScenePipeline pipeline(s);
+    const TransferFunction tf = pipeline.transferFunction(s);
+    RenderStats direct;
+    const Framebuffer a = pipeline.renderVolume(s, tf, &direct);
+    CHECK(direct.rays == std::uint64_t(s.width) * s.height);
+    CHECK(direct.samples > 0u);
+    CHECK(direct.samples == direct.raysInWater);
+    CHECK(direct.samples < direct.rays);
+    CHECK(direct.totalMs > 0.0);
+    CHECK(!direct.cachedRays);
+    FrameCache cache;
+    RenderStats first, second;
+    CHECK(pipeline.renderVolume(s, tf, &first, &cache).rgba == a.rgba);
+    CHECK(!first.cachedRays);
+    CHECK(pipeline.renderVolume(s, tf, &second, &cache).rgba == a.rgba);
+    CHECK(second.cachedRays);
+    CHECK(second.samples == first.samples);
+    // New values through the cache: the same as without it
+    pipeline.setTimeStep(pipeline.timeCount() - 1);
+    RenderStats third;
+    const Framebuffer later = pipeline.renderVolume(s, tf, &third, &cache);
+    CHECK(third.cachedRays);
+    CHECK(later.rgba == pipeline.renderVolume(s, tf).rgba);
+    CHECK(later.rgba != a.rgba);
+    CHECK(cache.memoryBytes() > 0u);
+}
+
+TEST_CASE("exploded view: a slab covers only what lies inside the outline", "[render][exploded]") {
+    // Every column is water; the outline is a triangle over part of the box
+    const GridGeometry g = test::boxLake(20, 20, 2, 10.f, 4.f);
+    Volume volume(g, 10.f);
+    volume.setValues(test::fillValues(g, [](int, int, int) { return 0.5f; }));
+    const TfTable tf = test::rampTf(0.f, 1.f, volume.smallestSpacing());
+    RenderSettings s;
+    s.width = 100;
+    s.height = 100;
+    s.transparentBackground = true;
+    Camera top;
+    top.orthographic = true;
+    top.position = glm::vec3(100.f, 100.f, 1000.f);
+    top.target = glm::vec3(100.f, 100.f, 0.f);
+    top.up = glm::vec3(0.f, 1.f, 0.f);
+    top.orthoHeight = 200.f;
+    ExplodedView view{50.f, {}};
+    const Framebuffer whole = renderExploded(volume, tf, top, s, view);
+    view.outline = {{20.f, 20.f}, {180.f, 20.f}, {20.f, 180.f}};
+    const Framebuffer cut = renderExploded(volume, tf, top, s, view);
+    const CameraRays rays(top, s.width, s.height);
+    int inside = 0, outside = 0;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            glm::vec3 o, d;
+            rays.ray(float(x) + 0.5f, float(y) + 0.5f, o, d);
+            CHECK(whole.at(x, y).a == 1.f);
+            const float m = std::min({o.x - 20.f, o.y - 20.f, 180.f - o.x - o.y});
+            if (std::abs(m) < 4.f) continue;  // the rim
+            if (m > 0.f) {
+                ++inside;
+                CHECK(cut.at(x, y).a == 1.f);
+            } else {
+                ++outside;
+                CHECK(cut.at(x, y).a == 0.f);
+            }
+        }
+    CHECK(inside > 2000);
+    CHECK(outside > 2000);
+}
+
+TEST_CASE("comparison colour bar: one value axis, each TF's colours in its strip",
+          "[render][colour_bar]") {
+    Histogram h;
+    h.lo = 0.0;
+    h.hi = 10.0;
+    h.counts = {230000, 120000, 30000, 9000, 3000, 900, 300, 90, 20, 5};
+    const Palette pal = resolvePalette("paper");
+    const TransferFunction seg(TfKind::Segment, h, pal), lin(TfKind::Linear, h, pal),
+        freq(TfKind::Frequency, h, pal);
+    const Font font(fontPath());
+    ColourBarOptions o;
+    o.length = 200;
+    o.thickness = 16;
+    o.panelColour = glm::vec4(0.f);
+    o.x = 10;
+    o.y = 10;
+    const std::vector<const TransferFunction *> tfs{&seg, &lin, &freq};
+    Framebuffer fb(200, 300, glm::vec4(0.f));
+    const PixelRect r = drawComparisonColourBar(fb, tfs, {"a", "b", "c"}, font, o);
+    CHECK(r.w > 3 * o.thickness);
+    CHECK(r.h > o.length);
+    CHECK(comparisonColourBarExtent(tfs, {"a", "b", "c"}, font, o).w == r.w);
+    // Find strip k's colour at v by scanning the row of v for the TF's colour
+    for (double v : {0.15, 0.55, 0.85}) {
+        const int row = o.y + o.padding + int(std::lround((1.0 - v) * o.length));
+        for (const TransferFunction *tf : tfs) {
+            const glm::dvec3 want = tf->colour(v);
+            bool found = false;
+            for (int x = 0; x < fb.width && !found; ++x) {
+                const glm::vec3 c = srgbOf(fb.at(x, row));
+                found = std::abs(c.r - want.r) < 0.02 && std::abs(c.g - want.g) < 0.02 &&
+                        std::abs(c.b - want.b) < 0.02;
+            }
+            CAPTURE(v, toString(tf->kind()));
+            CHECK(found);
+        }
+    }
+    // TFs over different ranges cannot share an axis
+    Histogram wider = h;
+    wider.hi = 20.0;
+    const TransferFunction other(TfKind::Linear, wider, pal);
+    CHECK_THROWS_AS(comparisonColourBarExtent({&lin, &other}, {}, font, o), std::invalid_argument);
+}
+
+TEST_CASE("lakecast render --transect in grid-CRS metres and in lon/lat: the same plot",
+          "[section][cli]") {
+    // The README's two forms of the demo lake's transect: UTM 50N metres (inside the grid's
+    // extent, so read in its CRS), and the same two points in lon/lat
+    const test::TempDir dir("figs_transect");
+    const std::string utm = dir.file("utm.png"), ll = dir.file("lonlat.png");
+    auto r = test::runLakecast(
+        "render -q --transect \"528000,3494000;590000,3494000\" --size 800x450 -o " + utm);
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    const Framebuffer a = readImage(utm);
+    CHECK(a.width == 800);
+    // A plot: mostly white paper, with coloured water and dark axes
+    std::size_t white = 0, dark = 0, coloured = 0;
+    for (const glm::vec4 &p : a.rgba) {
+        const glm::vec3 c = srgbOf(p);
+        const float hi = std::max({c.r, c.g, c.b}), lo = std::min({c.r, c.g, c.b});
+        if (lo > 0.97f)
+            ++white;
+        else if (hi < 0.3f)
+            ++dark;
+        else if (hi - lo > 0.3f)
+            ++coloured;
+    }
+    CAPTURE(white, dark, coloured);
+    CHECK(white > a.rgba.size() / 4);
+    CHECK(dark > 500);
+    CHECK(coloured > a.rgba.size() / 10);
+    // The same two points in lon/lat (cs2cs EPSG:32650 -> EPSG:4326), stated as such: the same
+    // section, so nearly the same image
+    r = test::runLakecast(
+        "render -q --transect-crs lonlat --transect \"117.295101,31.580711;117.948488,31.577532\" "
+        "--size 800x450 -o " +
+        ll);
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    const Framebuffer b = readImage(ll);
+    std::size_t same = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        if (glm::length(a.rgba[i] - b.rgba[i]) < 0.05f) ++same;
+    CHECK(double(same) / double(a.rgba.size()) > 0.9);
+}
