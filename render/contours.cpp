@@ -220,8 +220,11 @@ ContourDrawing drawContours(Framebuffer &fb, const Camera &camera,
             PixelRect r{int(at.x) - e.width / 2 - pad, int(at.y) - e.height() / 2 - pad,
                         e.width + 2 * pad, e.height() + 2 * pad};
             if (r.x < 0 || r.y < 0 || r.x + r.w > image.w || r.y + r.h > image.h) continue;
+            // Labels keep a label's height apart from one another
+            const int gap = e.height();
+            const PixelRect wide{r.x - gap, r.y - gap, r.w + 2 * gap, r.h + 2 * gap};
             bool free = true;
-            for (const PixelRect &q : placed) free = free && !overlaps(q, r);
+            for (const PixelRect &q : placed) free = free && !overlaps(q, wide);
             for (const PixelRect &q : avoid) free = free && !overlaps(q, r);
             if (!free) continue;
             placed.push_back(r);

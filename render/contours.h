@@ -36,7 +36,7 @@ struct ContourStyle {
     glm::vec4 line{0.08f, 0.08f, 0.1f, 1.f};  // straight sRGB + alpha
     glm::vec4 halo{1.f, 1.f, 1.f, 0.75f};
     float labelPx = 13.f;           // label size at scale 1
-    float minLabelSpacing = 260.f;  // pixels along a line between its labels
+    float minLabelSpacing = 420.f;  // pixels along a line between its labels
 };
 
 /// A depth label placed on a line.

@@ -59,8 +59,8 @@ struct SurfaceHit {
     bool section = false;
     glm::vec3 p{0.f}, n{0.f};
     float shade = 1.f;
-    /// The ray enters through the water surface drawn with this opacity (0: none), for
-    /// boundWaterSurface in the shade stage.
+    /// The ray enters through the water surface drawn with this opacity (0: none): composited
+    /// over the rest in the shade stage (waterSurfaceOver).
     float waterAlpha = 0.f;
     /// The volume in front is scaled by this (a curtain: SectionSurfaces::curtainFrontOpacity).
     float frontOpacity = 1.f;
@@ -313,8 +313,7 @@ int generateTileRays(const FrameSetup &f, const TileRect &t, const Coverage &cov
 /// set, the clip box) and the opaque surface that ends them. Returns false if the ray
 /// meets nothing. The spans keep the ray's one global sample grid (tGrid = box entry).
 bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
-                     const RenderSettings &s, const glm::vec3 &waterColour, float jitter,
-                     detail::MarchRay &mr, SurfaceHit &hit) {
+                     const RenderSettings &s, float jitter, detail::MarchRay &mr, SurfaceHit &hit) {
     mr = detail::MarchRay{};
     hit = SurfaceHit{};
     mr.o = ray.o;
@@ -334,9 +333,7 @@ bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
         if (iv.t1 < c0) continue;  // removed by the cut
         if (iv.t0 > c1) break;
         if (k == 0 && s.drawWaterSurface && iv.enter == Surface::WaterSurface && iv.t0 >= c0) {
-            mr.c = s.waterSurfaceAlpha * waterColour;
-            mr.a = s.waterSurfaceAlpha;
-            hit.waterAlpha = s.waterSurfaceAlpha;
+            hit.waterAlpha = s.waterSurfaceAlpha;  // composited in the shade stage
         }
         if (inBox) {
             const float a = std::max({iv.t0, tb0, c0}), b = std::min({iv.t1, tb1, c1});
@@ -475,8 +472,7 @@ void prepareTile(const FrameSetup &f, const TileRect &t, const Coverage &cov, Ti
         if (ts.intervals[i].overflow) ++wet.overflowed;
         detail::MarchRay mr;
         SurfaceHit hit;
-        if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, f.waterColour, ts.jitter[i],
-                             mr, hit))
+        if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, ts.jitter[i], mr, hit))
             continue;
         applySections(f, ts.rays[i], ts.intervals[i], mr, hit);
         shadeSurface(f, mr, hit);
@@ -514,8 +510,8 @@ glm::vec4 shadeSample(const FrameSetup &f, const SurfaceHit &hit, const detail::
         a += (1.f - a) * bg.a;
     }
     if (hit.waterAlpha > 0.f)
-        return boundWaterSurface(glm::vec4(c, a), hit.waterAlpha, f.waterColour,
-                                 f.s.waterSurfaceMaxDeltaE);
+        return waterSurfaceOver(glm::vec4(c, a), hit.waterAlpha, f.waterColour,
+                                f.s.waterSurfaceMaxDeltaE);
     return glm::vec4(c, a);
 }
 
@@ -765,7 +761,7 @@ PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const She
        << "\n";
     detail::MarchRay mr;
     SurfaceHit hit;
-    const bool wet = prepareMarchRay(ray, ri, f.box, s, f.waterColour, jitter, mr, hit);
+    const bool wet = prepareMarchRay(ray, ri, f.box, s, jitter, mr, hit);
     if (wet) applySections(f, ray, ri, mr, hit);
     const Surface met = hit.kind;
     if (wet) shadeSurface(f, mr, hit);

@@ -23,15 +23,15 @@ double deltaE76Linear(const glm::vec4 &a, const glm::vec4 &b) {
     return deltaE76(straightSrgb(a), straightSrgb(b));
 }
 
-glm::vec4 boundWaterSurface(const glm::vec4 &withSurface, float alpha, const glm::vec3 &water,
-                            float maxDeltaE) {
-    if (!(maxDeltaE > 0.f) || !(alpha > 0.f) || !(alpha < 1.f)) return withSurface;
-    const glm::vec4 front(alpha * water, alpha);
-    const glm::vec4 behind = (withSurface - front) / (1.f - alpha);
-    if (deltaE76Linear(withSurface, behind) <= double(maxDeltaE)) return withSurface;
+glm::vec4 waterSurfaceOver(const glm::vec4 &behind, float alpha, const glm::vec3 &water,
+                           float maxDeltaE) {
+    if (!(alpha > 0.f)) return behind;
+    const glm::vec4 withSurface = glm::vec4(alpha * water, alpha) + (1.f - alpha) * behind;
+    if (!(maxDeltaE > 0.f) || deltaE76Linear(withSurface, behind) <= double(maxDeltaE))
+        return withSurface;
     // The composite with the surface at opacity f * alpha is behind + f (withSurface - behind)
     float lo = 0.f, hi = 1.f;
-    while (hi - lo > 0.01f) {
+    while (hi - lo > 1e-4f) {
         const float f = 0.5f * (lo + hi);
         if (deltaE76Linear(behind + f * (withSurface - behind), behind) <= double(maxDeltaE))
             lo = f;

@@ -13,14 +13,14 @@ namespace lakecast {
 /// sheen, and a colour read against the bar is still the data's.
 constexpr float kWaterSurfaceMaxDeltaE = 3.f;
 
-/// The colour of a sample seen through the water surface: `withSurface` is the composite
-/// (linear premultiplied RGBA) with the surface of opacity `alpha` and linear colour
-/// `water` in front of what lies behind it (withSurface = alpha water + (1 - alpha) behind).
-/// When the CIE76 difference between the straight sRGB colours with and without the surface
-/// exceeds maxDeltaE, the surface's opacity at this sample is lowered until it equals
-/// maxDeltaE (bisection on the opacity, within 0.01); maxDeltaE <= 0: no bound.
-glm::vec4 boundWaterSurface(const glm::vec4 &withSurface, float alpha, const glm::vec3 &water,
-                            float maxDeltaE);
+/// The colour of a sample seen through the water surface: the surface of opacity `alpha` and
+/// linear colour `water` over `behind` (linear premultiplied RGBA: all the ray meets behind
+/// the surface), alpha water + (1 - alpha) behind. When the CIE76 difference between the
+/// straight sRGB colours with and without the surface would exceed maxDeltaE, the
+/// surface's opacity at this sample is lowered until it equals maxDeltaE (bisection on the
+/// opacity, to 1e-4 of it); maxDeltaE <= 0: no bound.
+glm::vec4 waterSurfaceOver(const glm::vec4 &behind, float alpha, const glm::vec3 &water,
+                           float maxDeltaE);
 
 /// The CIE76 difference between two linear premultiplied colours' straight sRGB (alpha 0:
 /// black).

@@ -26,7 +26,9 @@
 //   demo.mp4                  the Fig. 5 steps linearly interpolated in time (frequency TF,
 //                             oblique view, half a second per step at 24 fps, H.264 through
 //                             src/movie); without ffmpeg on PATH a note, and no video
-//   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency together
+//   montage_fig3.png, montage_fig4.png  (a) segment, (b) linear, (c) frequency together, with
+//                             one colour bar: one value axis, a strip per TF (the panels have
+//                             none; the TFs share the range)
 //   metrics.json              colour-discrimination metrics of the three TFs (with the mean
 //                             Delta-E between adjacent layers of the Fig. 4 section)
 // The folder is staged (StagedFolder): it appears, or an existing one changes, only once

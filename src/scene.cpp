@@ -496,7 +496,8 @@ const std::vector<KeyDef> &keyTable() {
                          "surface (dark on a light halo) and labelled with their depth; 0 = none"));
         t.push_back(boolean("surfaces", "walls", "--no-walls", &S::walls, "the shore walls"));
         t.push_back(boolean("surfaces", "water_surface", "--water-surface", &S::waterSurface,
-                            "a translucent water surface"));
+                            "a translucent water surface, a faint sheen that shifts the colour "
+                            "behind it by at most a CIE76 Delta-E of 3"));
         t.push_back(checked(
             "surfaces", "background", "--background", &S::background,
             [](const std::string &s) {

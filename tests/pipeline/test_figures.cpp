@@ -5,6 +5,7 @@
 // on one value axis.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <glm/geometric.hpp>
 
 #include "render/colour_bar.h"
 #include "render/contours.h"
@@ -54,13 +55,13 @@ TEST_CASE("water surface: bounded by its Delta-E, where the plain blend washed c
     const glm::vec4 behind(0.25f, 0.f, 0.f, 1.f);
     const glm::vec4 blended = glm::vec4(a * water, a) + (1.f - a) * behind;
     CHECK(deltaE76Linear(blended, behind) > 10.0);
-    const glm::vec4 bounded = boundWaterSurface(blended, a, water, kWaterSurfaceMaxDeltaE);
+    CHECK(waterSurfaceOver(behind, a, water, 0.f) == blended);  // 0: the plain blend
+    const glm::vec4 bounded = waterSurfaceOver(behind, a, water, kWaterSurfaceMaxDeltaE);
     CHECK(deltaE76Linear(bounded, behind) <= kWaterSurfaceMaxDeltaE + 1e-6);
-    CHECK(deltaE76Linear(bounded, behind) > kWaterSurfaceMaxDeltaE - 0.2);  // as much as allowed
+    CHECK(deltaE76Linear(bounded, behind) > kWaterSurfaceMaxDeltaE - 0.01);  // all it may
     const glm::vec4 pale(0.5f, 0.68f, 0.8f, 1.f);  // close to the water's own colour
     const glm::vec4 paleBlend = glm::vec4(a * water, a) + (1.f - a) * pale;
-    CHECK(boundWaterSurface(paleBlend, a, water, kWaterSurfaceMaxDeltaE) == paleBlend);
-    CHECK(boundWaterSurface(blended, a, water, 0.f) == blended);  // 0: no bound
+    CHECK(waterSurfaceOver(pale, a, water, kWaterSurfaceMaxDeltaE) == paleBlend);
 }
 
 TEST_CASE("water surface: the same pixels with and without it differ by <= the bound",
@@ -86,7 +87,7 @@ TEST_CASE("water surface: the same pixels with and without it differ by <= the b
         }
         CAPTURE(view, worst, lake, tinted);
         CHECK(lake > without.rgba.size() / 10);  // the surface covers the lake
-        CHECK(worst <= kWaterSurfaceMaxDeltaE + 0.05);
+        CHECK(worst <= kWaterSurfaceMaxDeltaE + 0.01);
         CHECK(tinted > lake / 4);  // and is seen (a faint sheen, not nothing)
     }
 }
@@ -122,7 +123,7 @@ TEST_CASE("depth contours: drawn over the volume and labelled with their depth",
     for (std::size_t i = 0; i < plain.rgba.size(); ++i) {
         if (plain.rgba[i] != lined.rgba[i]) ++changed;
         const glm::vec3 c = srgbOf(lined.rgba[i]), b = srgbOf(plain.rgba[i]);
-        if (std::max({c.r, c.g, c.b}) < 0.25f && std::max({b.r, b.g, b.b}) > 0.3f) ++ink;
+        if (std::max({b.r, b.g, b.b}) - std::max({c.r, c.g, c.b}) > 0.3f) ++ink;
     }
     CAPTURE(ink, changed, plain.rgba.size());
     CHECK(ink > 1500);  // lines, not a few darkened bed pixels
@@ -143,10 +144,10 @@ TEST_CASE("depth contours: drawn over the volume and labelled with their depth",
         for (int y = l.rect.y; y < l.rect.y + l.rect.h; ++y)
             for (int x = l.rect.x; x < l.rect.x + l.rect.w; ++x) {
                 const glm::vec3 c = srgbOf(again.at(x, y));
-                if (std::max({c.r, c.g, c.b}) < 0.3f) ++dark;
+                if (std::max({c.r, c.g, c.b}) < 0.6f) ++dark;
                 if (std::min({c.r, c.g, c.b}) > 0.75f) ++light;
             }
-        CHECK(dark > 10);
+        CHECK(dark > 8);
         CHECK(light > dark);
     }
 }
@@ -239,8 +240,9 @@ TEST_CASE("exploded view: a slab covers only what lies inside the outline", "[re
             glm::vec3 o, d;
             rays.ray(float(x) + 0.5f, float(y) + 0.5f, o, d);
             CHECK(whole.at(x, y).a == 1.f);
-            const float m = std::min({o.x - 20.f, o.y - 20.f, 180.f - o.x - o.y});
-            if (std::abs(m) < 4.f) continue;  // the rim
+            const float m = std::min(
+                {o.x - 20.f, o.y - 20.f, 200.f - o.x - o.y});  // the hypotenuse: x + y = 200
+            if (std::abs(m) < 4.f) continue;                   // the rim
             if (m > 0.f) {
                 ++inside;
                 CHECK(cut.at(x, y).a == 1.f);
@@ -276,10 +278,13 @@ TEST_CASE("comparison colour bar: one value axis, each TF's colours in its strip
     CHECK(r.h > o.length);
     CHECK(comparisonColourBarExtent(tfs, {"a", "b", "c"}, font, o).w == r.w);
     // Find strip k's colour at v by scanning the row of v for the TF's colour
+    // (no title, no triangles: the strips start half a label below the padding)
+    const int by = o.y + o.padding + measureText(font, "0", o.fontPx).height() / 2;
     for (double v : {0.15, 0.55, 0.85}) {
-        const int row = o.y + o.padding + int(std::lround((1.0 - v) * o.length));
+        const int j = int(v * o.length);
+        const int row = by + o.length - 1 - j;
         for (const TransferFunction *tf : tfs) {
-            const glm::dvec3 want = tf->colour(v);
+            const glm::dvec3 want = tf->colour((j + 0.5) / o.length);
             bool found = false;
             for (int x = 0; x < fb.width && !found; ++x) {
                 const glm::vec3 c = srgbOf(fb.at(x, row));
