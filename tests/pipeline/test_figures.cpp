@@ -11,6 +11,7 @@
 #include "render/contours.h"
 #include "render/exploded.h"
 #include "render/image_io.h"
+#include "render/overlay_layout.h"
 #include "render/palette.h"
 #include "render/render_frame.h"
 #include "render/text.h"
@@ -343,4 +344,47 @@ TEST_CASE("lakecast render --transect in grid-CRS metres and in lon/lat: the sam
     for (std::size_t i = 0; i < a.rgba.size(); ++i)
         if (glm::length(a.rgba[i] - b.rgba[i]) < 0.05f) ++same;
     CHECK(double(same) / double(a.rgba.size()) > 0.9);
+}
+
+TEST_CASE("named views: multi-plane cuts and the exploded view fill the free frame, not the bar",
+          "[pipeline][framing]") {
+    // test_framing.cpp covers the single half-space clips; these are the cuts by general
+    // planes (several at once) and the exploded stack
+    SceneConfig base = smallScene();
+    base.width = 480;
+    base.height = 270;
+    base.background = "transparent";
+    base.colourBar = true;
+    const ScenePipeline pipeline(base);
+    const Font font(fontPath());
+    const OverlayLayout layout(base.width, base.height, true);
+    const TransferFunction tf = pipeline.transferFunction(base);
+    const PixelRect bar = colourBarExtent(
+        tf, font, layout.colourBar(tf, font, pipeline.overlayContent(base).colourBarTitle));
+    const double freeWidth = bar.x - layout.margin();
+    struct Case {
+        std::string clip;
+        double exploded;
+    };
+    for (const Case &k :
+         {Case{"x+y>1", 0.0}, Case{"x>0.2; y<0.8", 0.0}, Case{"z>0.4", 0.0}, Case{"", 0.12}})
+        for (const std::string view : {"oblique", "top", "south", "east"}) {
+            SceneConfig s = base;
+            s.view = view;
+            s.clip = k.clip;
+            s.exploded = k.exploded;
+            const Framebuffer fb = pipeline.renderVolume(s, tf);
+            int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1, under = 0;
+            for (int y = 0; y < fb.height; ++y)
+                for (int x = 0; x < fb.width; ++x) {
+                    if (!(fb.at(x, y).a > 0.f)) continue;
+                    x0 = std::min(x0, x), x1 = std::max(x1, x);
+                    y0 = std::min(y0, y), y1 = std::max(y1, y);
+                    if (x >= bar.x && x < bar.x + bar.w && y >= bar.y && y < bar.y + bar.h) ++under;
+                }
+            const double w = x1 - x0 + 1, h = y1 - y0 + 1;
+            CAPTURE(view, k.clip, k.exploded, w / freeWidth, h / base.height);
+            CHECK(under == 0);
+            CHECK((w >= 0.85 * freeWidth || h >= 0.85 * base.height));
+        }
 }
