@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <memory>
 
 #include "geometry/error.h"
 #include "render/render_limits.h"
@@ -259,8 +260,9 @@ Framebuffer renderExploded(const Volume &vol, const TfTable &tf, const Camera &c
         if (v != v || tf.coloursLinear.empty()) return glm::vec3(0.45f);
         return tf.coloursLinear[std::size_t(tf.colourIndex(tf.normalise(v)))];
     };
-    const Slabs slabs(vol, view);
+    std::unique_ptr<Slabs> slabsPtr;  // built only when a frame traces (not from the cache)
     auto traceRow = [&](int py, SlabHit *h) {
+        const Slabs &slabs = *slabsPtr;
         for (int px = 0; px < s.width; ++px)
             for (int sy = 0; sy < n; ++sy)
                 for (int sx = 0; sx < n; ++sx)
@@ -306,6 +308,7 @@ Framebuffer renderExploded(const Volume &vol, const TfTable &tf, const Camera &c
         key.volumeGeometry = vol.geometryId();
         reuse = c.valid && sameKey(c.key, key);
         if (!reuse) {
+            slabsPtr = std::make_unique<Slabs>(vol, view);
             c.valid = false;
             c.key = std::move(key);
             c.hits.assign(rowSize * std::size_t(s.height), SlabHit{});
@@ -315,6 +318,7 @@ Framebuffer renderExploded(const Volume &vol, const TfTable &tf, const Camera &c
         t1 = Clock::now();
         tbb::parallel_for(0, s.height, [&](int py) { shadeRow(py, &c.hits[py * rowSize]); });
     } else {
+        slabsPtr = std::make_unique<Slabs>(vol, view);
         tbb::parallel_for(0, s.height, [&](int py) {
             std::vector<SlabHit> row(rowSize);
             traceRow(py, row.data());
