@@ -15,16 +15,6 @@ const glm::vec4 kGrey(0.45f, 0.45f, 0.45f, 1.f);
 const glm::vec4 kGrid(0.88f, 0.88f, 0.88f, 1.f);
 const glm::vec4 kWhite(1.f, 1.f, 1.f, 1.f);
 
-/// A "nice" step (1, 2, 2.5, 5 x 10^k) giving about `target` intervals over `span`.
-double niceStep(double span, int target) {
-    if (!(span > 0.0)) return 1.0;
-    const double raw = span / std::max(target, 1);
-    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-        if (m * mag >= raw) return m * mag;
-    return 10.0 * mag;
-}
-
 void hLine(Framebuffer &fb, int x0, int x1, int y, const glm::vec4 &c) {
     fillRect(fb, x0, y, x1 - x0, 1, c);
 }
@@ -33,6 +23,52 @@ void vLine(Framebuffer &fb, int x, int y0, int y1, const glm::vec4 &c) {
 }
 
 }  // namespace
+
+double niceTickStep(double span, int target) {
+    if (!(span > 0.0)) return 1.0;
+    const double raw = span / std::max(target, 1);
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+        if (m * mag >= raw) return m * mag;
+    return 10.0 * mag;
+}
+
+HistogramChartLayout histogramChartLayout(const Histogram &hist, const HistogramChartOptions &o) {
+    HistogramChartLayout l;
+    l.top = o.subtitle.empty() ? 60 : 84;
+    l.plotW = o.width - l.left - l.right;
+    l.plotH = o.height - l.top - l.bottom;
+    l.x0 = l.left;
+    l.y0 = l.top + l.plotH;
+    std::uint64_t maxCount = 1;
+    for (auto c : hist.counts) maxCount = std::max(maxCount, c);
+    l.yStep = niceTickStep(double(maxCount) * 1.12, 6);
+    l.yMax = std::ceil(double(maxCount) * 1.12 / l.yStep) * l.yStep;
+    l.binW = double(l.plotW) / hist.bins();
+    return l;
+}
+
+TfBandLayout tfBandLayout(const TransferFunction &tf, const BandImageOptions &o) {
+    TfBandLayout l;
+    const int titleH = 36, countsH = 24, axisH = 64 + (o.xLabel.empty() ? 0 : 22);
+    l.bandTop = titleH + countsH;
+    l.bandW = tf.levels() * std::max(1, o.pixelWidth);
+    l.bandH = o.bandHeight;
+    l.width = l.bandW + 2 * l.margin;
+    l.height = l.bandTop + l.bandH + axisH;
+    return l;
+}
+
+int LabelRows::place(double a, double b) {
+    for (int row = 0; row < 2; ++row) {
+        bool free = true;
+        for (const auto &[pa, pb] : m_rows[row]) free = free && (b <= pa || a >= pb);
+        if (!free) continue;
+        m_rows[row].push_back({a, b});
+        return row;
+    }
+    return -1;
+}
 
 std::string formatCount(std::uint64_t n) {
     std::string s = std::to_string(n), out;
@@ -67,9 +103,9 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
     Framebuffer fb(o.width, o.height, glm::vec4(1.f));
     const int n = hist.bins();
     const float titlePx = 22.f, labelPx = 14.f, smallPx = 12.f;
-    const int left = 95, right = 30, top = o.subtitle.empty() ? 60 : 84, bottom = 92;
-    const int plotW = o.width - left - right, plotH = o.height - top - bottom;
-    const int x0 = left, y0 = top + plotH;  // plot origin (bottom-left)
+    const HistogramChartLayout L = histogramChartLayout(hist, o);
+    const int top = L.top, plotW = L.plotW, plotH = L.plotH;
+    const int x0 = L.x0, y0 = L.y0;  // plot origin (bottom-left)
 
     // Title and subtitle
     drawText(fb, font, o.width / 2, 16, o.title, titlePx, kInk, {0.5f, 0.f});
@@ -77,10 +113,7 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
         drawText(fb, font, o.width / 2, 48, o.subtitle, labelPx, kGrey, {0.5f, 0.f});
 
     // Y axis: nice ticks, grid lines, labels
-    std::uint64_t maxCount = 1;
-    for (auto c : hist.counts) maxCount = std::max(maxCount, c);
-    const double yStep = niceStep(double(maxCount) * 1.12, 6);
-    const double yMax = std::ceil(double(maxCount) * 1.12 / yStep) * yStep;
+    const double yStep = L.yStep, yMax = L.yMax;
     auto yOf = [&](double c) { return y0 - int(std::lround(c / yMax * plotH)); };
     for (double c = 0.0; c <= yMax + 1e-9; c += yStep) {
         const int y = yOf(c);
@@ -93,7 +126,7 @@ Framebuffer drawHistogramChart(const Histogram &hist, const Font &font,
 
     // Bars, counts and percentages
     const std::uint64_t total = std::max<std::uint64_t>(hist.total(), 1);
-    const double binW = double(plotW) / n;
+    const double binW = L.binW;
     const int gap = std::max(1, int(binW * 0.08));
     for (int i = 0; i < n; ++i) {
         const int bx0 = x0 + int(std::lround(i * binW)) + gap,
@@ -152,11 +185,10 @@ Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font,
                             const BandImageOptions &o) {
     const int p = tf.levels(), n = tf.bins();
     const int pw = std::max(1, o.pixelWidth);
-    const int margin = 50, bandW = p * pw;
+    const TfBandLayout L = tfBandLayout(tf, o);
+    const int margin = L.margin, bandW = L.bandW, bandTop = L.bandTop;
     const float titlePx = 18.f, labelPx = 13.f, smallPx = 11.f;
-    const int titleH = 36, countsH = 24, bandTop = titleH + countsH;
-    const int axisH = 64 + (o.xLabel.empty() ? 0 : 22);
-    Framebuffer fb(bandW + 2 * margin, bandTop + o.bandHeight + axisH, glm::vec4(1.f));
+    Framebuffer fb(L.width, L.height, glm::vec4(1.f));
 
     std::string title = o.title;
     if (title.empty()) {
@@ -179,8 +211,8 @@ Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font,
     // Bin boundaries: marks through the band edges, values below, pixels per bin above
     auto xOf = [&](double frac) { return margin + int(std::lround(frac * bandW)); };
     const double step = (tf.hi() - tf.lo()) / n;
-    std::vector<std::pair<int, int>> placed[2];  // label extents per row
-    std::vector<int> order{0, n};                // the ends first, so they always show
+    LabelRows rows;                // crowded narrow bins (frequency TF) use a second row
+    std::vector<int> order{0, n};  // the ends first, so they always show
     for (int i = 1; i < n; ++i) order.push_back(i);
     for (int i : order) {
         const int x = std::min(xOf(tf.boundaryPosition(i)), margin + bandW);
@@ -192,18 +224,11 @@ Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font,
         // Labels: the first row that has room (frequency TF: crowded narrow bins)
         const std::string t = formatTickValue(tf.boundaryValue(i), step);
         const int w = measureText(font, t, labelPx).width;
-        const int a = x - w / 2 - 3, b = x + (w + 1) / 2 + 3;
-        for (int row = 0; row < 2; ++row) {
-            bool free = true;
-            for (const auto &[pa, pb] : placed[row]) free = free && (b <= pa || a >= pb);
-            if (!free) continue;
-            if (row == 1)
-                vLine(fb, x, bandTop + o.bandHeight + 7, bandTop + o.bandHeight + 26, kGrey);
-            drawText(fb, font, x, bandTop + o.bandHeight + 9 + row * 19, t, labelPx,
-                     row == 0 ? kInk : kGrey, {0.5f, 0.f});
-            placed[row].push_back({a, b});
-            break;
-        }
+        const int row = rows.place(x - w / 2 - 3, x + (w + 1) / 2 + 3);
+        if (row < 0) continue;
+        if (row == 1) vLine(fb, x, bandTop + o.bandHeight + 7, bandTop + o.bandHeight + 26, kGrey);
+        drawText(fb, font, x, bandTop + o.bandHeight + 9 + row * 19, t, labelPx,
+                 row == 0 ? kInk : kGrey, {0.5f, 0.f});
     }
     for (int i = 0; i < n; ++i) {
         const int xa = xOf(tf.boundaryPosition(i)), xb = xOf(tf.boundaryPosition(i + 1));

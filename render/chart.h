@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "render/framebuffer.h"
 #include "render/histogram.h"
@@ -39,6 +41,38 @@ struct BandImageOptions {
 /// frequency TF), the pixels per bin above and the boundary values below.
 Framebuffer drawTfBandImage(const TransferFunction &tf, const Font &font,
                             const BandImageOptions &options);
+
+/// A "nice" step (1, 2, 2.5, 5 x 10^k) giving about `target` intervals over `span`.
+double niceTickStep(double span, int target);
+
+/// Where the histogram chart's parts go, in the figure's units (pixels for
+/// drawHistogramChart, points for the vector figure), so both draw the same chart.
+struct HistogramChartLayout {
+    int left = 95, right = 30, top = 60, bottom = 92;  // margins around the plot box
+    int plotW = 0, plotH = 0;                          // the plot box
+    int x0 = 0, y0 = 0;                                // its bottom-left corner
+    double yStep = 1.0, yMax = 1.0;                    // count axis: tick step and top
+    double binW = 0.0;                                 // one bin's width
+};
+HistogramChartLayout histogramChartLayout(const Histogram &hist,
+                                          const HistogramChartOptions &options);
+
+/// Where the colour band's parts go (pixels or points): the band `bandW` wide from x =
+/// margin, its top at bandTop, the whole figure width x height.
+struct TfBandLayout {
+    int margin = 50, bandTop = 60, bandW = 0, bandH = 0, width = 0, height = 0;
+};
+TfBandLayout tfBandLayout(const TransferFunction &tf, const BandImageOptions &options);
+
+/// Labels in two rows under an axis: place() returns the first row (0 or 1) where the
+/// extent [a, b] overlaps no label placed before and records it there, or -1 (no room).
+class LabelRows {
+  public:
+    int place(double a, double b);
+
+  private:
+    std::vector<std::pair<double, double>> m_rows[2];
+};
 
 /// A tick label for value x when neighbouring ticks are `step` apart: enough decimals
 /// to tell them apart, no trailing noise.

@@ -16,6 +16,7 @@
 
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
+#include "render/drape.h"
 #include "render/grid_intervals.h"
 #include "render/render_limits.h"
 #include "render/surface_shading.h"
@@ -543,6 +544,7 @@ struct CacheKey {
     float contourInterval = 0.f;
     glm::vec3 sun{0.f};
     SectionSurfaces sections;
+    std::uint64_t drape = 0;  // BedDrape::id(), 0 = none
 };
 
 CacheKey cacheKey(const FrameSetup &f) {
@@ -566,6 +568,7 @@ CacheKey cacheKey(const FrameSetup &f) {
     key.contourInterval = f.s.contourInterval;
     key.sun = f.s.sunDirection;
     key.sections = f.s.sections;
+    key.drape = f.s.drape ? f.s.drape->id() : 0;
     return key;
 }
 
@@ -579,7 +582,8 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
            a.volumeGeometry == b.volumeGeometry && a.shell == b.shell && a.clip == b.clip &&
            (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi)) &&
            a.drawBed == b.drawBed && a.drawWalls == b.drawWalls && a.bedTint == b.bedTint &&
-           a.contourInterval == b.contourInterval && a.sun == b.sun && a.sections == b.sections;
+           a.contourInterval == b.contourInterval && a.sun == b.sun && a.sections == b.sections &&
+           a.drape == b.drape;
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ namespace lakecast {
 
 struct TfTable;
 class ShellScene;
+class BedDrape;
 
 /// Everything about a frame except the camera, the volume and the TF. Colours are linear RGB.
 struct RenderSettings {
@@ -32,6 +33,9 @@ struct RenderSettings {
     bool drawBed = true;       // opaque shaded lakebed behind the volume
     std::vector<glm::vec3> bedTintLinear;  // bed colour by depth / Hmax; empty = plain sand
     float contourInterval = 0.f;           // bed contour lines every N metres; 0 = off
+    /// A 2-D field draped on the bed (render/drape.h): its TF colour replaces the bed's
+    /// albedo where it has a value, lit as the bed is. Null = none.
+    std::shared_ptr<const BedDrape> drape;
     bool drawWalls = true;
     bool drawWaterSurface = false;
     float waterSurfaceAlpha = 0.08f;

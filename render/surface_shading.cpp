@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "render/detail/shading_constants.h"
+#include "render/drape.h"
 
 namespace lakecast {
 
@@ -48,6 +49,7 @@ glm::vec3 shadeBed(const Volume &vol, const RenderSettings &s, glm::vec3 p, floa
         const int q = std::clamp(int(depth / vol.maxDepth() * float(size)), 0, size - 1);
         base = s.bedTintLinear[q];
     }
+    if (s.drape) base = s.drape->albedo(p.x, p.y, base);  // a 2-D field draped on the bed
     glm::vec3 c = base * (kAmbient + (1.f - kAmbient) * std::max(0.f, glm::dot(n, safeSun(s))));
     if (s.contourInterval > 0.f) {
         // Distance to the nearest contour, converted to a horizontal distance by the slope

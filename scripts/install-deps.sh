@@ -11,6 +11,8 @@ PACKAGES=(
   libtbb-dev libhwy-dev libnetcdf-dev netcdf-bin libgdal-dev gdal-bin
   libcli11-dev libtoml11-dev libcairo2-dev libfreetype-dev fonts-dejavu-core libfontconfig-dev fonts-noto-cjk
   catch2 libbenchmark-dev ffmpeg
+  # tests only: the demo report opened in a real (headless) browser, tests/browser/
+  chromium
 )
 if [ "${1:-}" = "--slurm" ]; then
   PACKAGES+=(slurm-wlm munge parallel)

@@ -159,7 +159,8 @@ void printText(const Dataset &ds, const InfoOptions &o) {
     if (!f.longName.empty()) out << "  long_name: " << f.longName << "\n";
     if (!f.standardName.empty()) out << "  standard_name: " << f.standardName << "\n";
     out << "  read as: time = " << (l.timeDim.empty() ? "(none)" : l.timeDim)
-        << ", layer = " << l.layerDim << ", y = " << l.yDim << ", x = " << l.xDim << "\n";
+        << ", layer = " << (l.layerDim.empty() ? "(none: a 2-D field, drawn as a map)" : l.layerDim)
+        << ", y = " << l.yDim << ", x = " << l.xDim << "\n";
     if (!o.noRanges) {
         const FieldStats s = fieldStats(ds);
         out << "  values: ";

@@ -23,10 +23,15 @@ namespace lakecast {
 
 namespace {
 
+/// The metadata entry that marks an image as a `render --geotiff` map (its value "geotiff"),
+/// so --from-image renders a GeoTIFF again.
+const char *const kMapKind = "lakecast:map";
+
 /// The scene an image embeds (lakecast:scene), with the flags given over it. Refuses an
 /// image without one, a data file whose SHA-256 is not the one the image was made from,
 /// and an output that would overwrite the image itself.
-SceneConfig sceneFromImage(const std::string &image, const SceneFlags &flags) {
+SceneConfig sceneFromImage(const std::string &image, const SceneFlags &flags,
+                           bool *geoTiff = nullptr) {
     namespace fs = std::filesystem;
     if (!fs::is_regular_file(image)) throw UsageError("--from-image " + image + ": file not found");
     if (!flags.sceneFile().empty())
@@ -36,6 +41,7 @@ SceneConfig sceneFromImage(const std::string &image, const SceneFlags &flags) {
     for (const auto &kv : readImageMetadata(image)) {
         if (kv.first == "lakecast:scene") text = kv.second;
         if (kv.first == "lakecast:data_sha256") sha = kv.second;
+        if (geoTiff && kv.first == kMapKind) *geoTiff = kv.second == "geotiff";
     }
     if (text.empty())
         throw UsageError("--from-image " + image +
@@ -72,8 +78,10 @@ bool isMapField(const SceneConfig &scene) {
 /// `render --geotiff`: the top view of the grid, orthographic, north up, square pixels
 /// over the grid's extent (the width given, the height from the grid's aspect), without
 /// overlays and with transparent land, written as a GeoTIFF with the grid's CRS.
-void renderGeoTiff(SceneConfig scene, bool quiet) {
-    if (!isTiffPath(scene.output))
+/// plainImage: the same map as a plain image of any format, without the georeferencing
+/// (`--from-image map.tif -o map.png`).
+void renderGeoTiff(SceneConfig scene, bool quiet, bool plainImage = false) {
+    if (!plainImage && !isTiffPath(scene.output))
         throw UsageError("--geotiff: -o " + scene.output +
                          ": expected a .tif or .tiff file (the GeoTIFF to write)");
     if (scene.position || scene.target)
@@ -94,7 +102,7 @@ void renderGeoTiff(SceneConfig scene, bool quiet) {
     SceneConfig s = pipeline.scene();
     s.width = frame.width;
     s.height = frame.height;
-    if (frame.crsWkt.empty())
+    if (frame.crsWkt.empty() && !plainImage)
         std::fprintf(stderr,
                      "lakecast: warning: --geotiff: %s has no known CRS; the GeoTIFF gets the "
                      "geotransform in the file's x/y metres but no CRS\n",
@@ -106,7 +114,16 @@ void renderGeoTiff(SceneConfig scene, bool quiet) {
         pipeline.renderVolume(s, pipeline.transferFunction(s), frame.camera, &stats);
     pipeline.setProgress({});
     progress.finish();
-    writeGeoTiff(s.output, fb, frame, pipeline.metadata(s, &stats));
+    ImageMetadata md = pipeline.metadata(s, &stats);
+    if (plainImage) {
+        writeImage(s.output, fb, md);
+        if (!quiet)
+            std::fprintf(stderr, "map       %d x %d pixels, without georeferencing\nwrote     %s\n",
+                         frame.width, frame.height, s.output.c_str());
+        return;
+    }
+    md.emplace_back(kMapKind, "geotiff");
+    writeGeoTiff(s.output, fb, frame, md);
     if (!quiet) {
         const auto &gt = frame.geoTransform;
         std::fprintf(stderr,
@@ -159,23 +176,34 @@ void addRenderCommand(CLI::App &app) {
         "\nA scene file (TOML) can hold every flag's value; flags override it. 'lakecast render "
         "--help-scene' lists the keys.");
     cmd->callback([flags, dump, quiet, trace, section, fromImage, geotiff] {
-        const SceneConfig scene =
-            fromImage->empty() ? flags->resolve() : sceneFromImage(*fromImage, *flags);
+        bool fromGeoTiff = false;
+        const SceneConfig scene = fromImage->empty()
+                                      ? flags->resolve()
+                                      : sceneFromImage(*fromImage, *flags, &fromGeoTiff);
         if (*dump) {
             // Resolved: the data read, the shell built, every automatic choice made
             const ScenePipeline pipeline(scene, nullptr);
             std::cout << pipeline.resolvedSceneToml(pipeline.scene());
             return;
         }
-        if (*geotiff) {
+        // A GeoTIFF made by --geotiff renders again as one (to a .tif; to another format,
+        // the same map without the georeferencing)
+        if (*geotiff || fromGeoTiff) {
             if (section->active() || !trace->empty())
                 throw UsageError(
                     "--geotiff: not available with --transect / --slice-* / "
                     "--trace-pixel");
-            renderGeoTiff(scene, *quiet);
+            renderGeoTiff(scene, *quiet, !*geotiff && !isTiffPath(scene.output));
             return;
         }
-        if (!section->active() && isMapField(scene)) {
+        const bool mapField = !section->active() && isMapField(scene);
+        if (scene.drape && !section->active() && !mapField)
+            throw UsageError(
+                "--drape: expected a 2-D variable (time?, y, x) such as h or zeta "
+                "(give --var), found " +
+                (scene.variable.empty() ? std::string("the file's main field") : scene.variable) +
+                ", which has layers (a volume)");
+        if (mapField && !scene.drape) {
             // A 2-D field: a north-up map with the TF's colours and colour bar
             if (!trace->empty())
                 throw UsageError("--trace-pixel: not available for a 2-D field (a map), " +

@@ -11,6 +11,7 @@
 #include "src/commands.h"
 #include "src/io/dataset.h"
 #include "src/io/lake_shell.h"
+#include "src/pipeline.h"
 #include "src/scene_cli.h"
 
 namespace lakecast {
@@ -38,11 +39,11 @@ void addShellCommand(CLI::App &app) {
     cmd->add_option("-o,--output", a->output, "output mesh: *.ply or *.obj")->required();
     cmd->add_option("--shoreline", a->shell.shorelinePath,
                     "shoreline polygons (GeoJSON, shapefile, GeoPackage; any CRS). Default: "
-                    "the demo shoreline for the demo dataset, else the outline of the grid's "
-                    "water columns");
+                    "the shoreline the dataset names (its lakecast_shoreline attribute; the "
+                    "demo's GeoJSON), else the outline of the grid's water columns");
     cmd->add_option("--feature", a->shell.feature,
                     "pick the shoreline feature by attribute, KEY=VALUE (e.g. name=\"Chao Hu\"); "
-                    "default: the only / largest polygon");
+                    "default: the polygon feature overlapping the grid most (ties: the largest)");
     cmd->add_option("--bathymetry", a->shell.bathymetryPath,
                     "depth raster (GeoTIFF, ESRI ASCII grid, any GDAL raster in any CRS -- "
                     "reprojected to the grid's --, or a Si3D bathymetry file). Default: the "
@@ -87,6 +88,9 @@ void addShellCommand(CLI::App &app) {
             requireWaterDepth(ds, "--depth VAR", "--assume-depth METRES");
         printDatasetWarnings(ds, std::cerr);
         opt.meshShoreline = ds.meshShoreline();
+        // The shoreline the file names, as render takes it: the same shell however the
+        // data is given
+        if (opt.shorelinePath.empty()) opt.shorelinePath = datasetShoreline(ds, path);
         const LakeShell shell = buildLakeShellForGrid(ds.grid(), opt);
         writeShellMesh(a->output, shell.mesh);
         for (const auto &note : shell.bathymetryNotes)

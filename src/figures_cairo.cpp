@@ -116,19 +116,30 @@ class Page {
 
 const glm::dvec3 kInk(0.1, 0.1, 0.1), kGrey(0.45, 0.45, 0.45), kGridLine(0.88, 0.88, 0.88);
 
-double niceStep(double span, int target) {
-    if (!(span > 0.0)) return 1.0;
-    const double raw = span / std::max(target, 1);
-    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-        if (m * mag >= raw) return m * mag;
-    return 10.0 * mag;
-}
-
 /// The TF's colour of level q of P (the segment TF: its flat colour there).
 glm::dvec3 levelColour(const TransferFunction &tf, int q) {
     const int p = tf.levels();
     return tf.kind() == TfKind::Segment ? tf.colour((q + 0.5) / p) : tf.band()[q];
+}
+
+/// Fills the rectangle (x, y, w, h) with the TF's P levels as one linear gradient with a
+/// hard step at every level edge (two stops there: the colour below and the colour above),
+/// level 0 at the left (horizontal) or at the bottom. One shape, so a viewer's
+/// anti-aliasing leaves no seams between levels (P abutting rectangles did).
+void fillLevels(Page &page, const TransferFunction &tf, double x, double y, double w, double h,
+                bool horizontal) {
+    const int p = tf.levels();
+    cairo_pattern_t *g = horizontal ? cairo_pattern_create_linear(x, 0, x + w, 0)
+                                    : cairo_pattern_create_linear(0, y + h, 0, y);
+    for (int q = 0; q < p; ++q) {
+        const glm::dvec3 c = levelColour(tf, q);
+        cairo_pattern_add_color_stop_rgb(g, double(q) / p, c.r, c.g, c.b);
+        cairo_pattern_add_color_stop_rgb(g, double(q + 1) / p, c.r, c.g, c.b);
+    }
+    cairo_set_source(page.cr(), g);
+    cairo_rectangle(page.cr(), x, y, w, h);
+    cairo_fill(page.cr());
+    cairo_pattern_destroy(g);
 }
 
 }  // namespace
@@ -144,9 +155,8 @@ std::string vectorHistogramChart(const std::string &path, const Histogram &hist,
     Page page(path, W, H, o.title);
     const int n = hist.bins();
     const double titlePx = 22, labelPx = 14, smallPx = 12;
-    const double left = 95, right = 30, top = o.subtitle.empty() ? 60 : 84, bottom = 92;
-    const double plotW = W - left - right, plotH = H - top - bottom;
-    const double x0 = left, y0 = top + plotH;
+    const HistogramChartLayout L = histogramChartLayout(hist, o);  // as the PNG chart
+    const double top = L.top, plotW = L.plotW, plotH = L.plotH, x0 = L.x0, y0 = L.y0;
     page.colour(1, 1, 1);
     page.rect(0, 0, W, H);
     page.colour(kInk);
@@ -154,10 +164,7 @@ std::string vectorHistogramChart(const std::string &path, const Histogram &hist,
     page.colour(kGrey);
     page.text(W / 2, 48, o.subtitle, labelPx, 0.5, 0.0);
 
-    std::uint64_t maxCount = 1;
-    for (auto c : hist.counts) maxCount = std::max(maxCount, c);
-    const double yStep = niceStep(double(maxCount) * 1.12, 6);
-    const double yMax = std::ceil(double(maxCount) * 1.12 / yStep) * yStep;
+    const double yStep = L.yStep, yMax = L.yMax;
     auto yOf = [&](double c) { return y0 - c / yMax * plotH; };
     for (double c = 0.0; c <= yMax + 1e-9; c += yStep) {
         const double y = yOf(c);
@@ -170,7 +177,7 @@ std::string vectorHistogramChart(const std::string &path, const Histogram &hist,
     page.text(22, top + plotH / 2, o.yLabel, labelPx + 1, 0.5, 0.5, /*vertical=*/true);
 
     const std::uint64_t total = std::max<std::uint64_t>(hist.total(), 1);
-    const double binW = plotW / n, gap = std::max(1.0, binW * 0.08);
+    const double binW = L.binW, gap = std::max(1.0, binW * 0.08);
     for (int i = 0; i < n; ++i) {
         const double bx0 = x0 + i * binW + gap, bx1 = x0 + (i + 1) * binW - gap;
         const double by = yOf(double(hist.counts[i]));
@@ -228,11 +235,10 @@ std::string vectorHistogramChart(const std::string &path, const Histogram &hist,
 std::string vectorTfBand(const std::string &path, const TransferFunction &tf,
                          const BandImageOptions &o) {
     const int p = tf.levels(), n = tf.bins();
-    const double pw = std::max(1, o.pixelWidth);
-    const double margin = 50, bandW = p * pw, bandH = o.bandHeight;
+    const TfBandLayout L = tfBandLayout(tf, o);  // as the PNG band
+    const double margin = L.margin, bandW = L.bandW, bandH = L.bandH, bandTop = L.bandTop;
     const double titlePx = 18, labelPx = 13, smallPx = 11;
-    const double bandTop = 36 + 24;
-    const double W = bandW + 2 * margin, H = bandTop + bandH + 64 + (o.xLabel.empty() ? 0 : 22);
+    const double W = L.width, H = L.height;
     std::string title = o.title;
     if (title.empty())
         title = toString(tf.kind()) + " TF: P = " + std::to_string(p) +
@@ -242,16 +248,12 @@ std::string vectorTfBand(const std::string &path, const TransferFunction &tf,
     page.rect(0, 0, W, H);
     page.colour(kInk);
     page.text(W / 2, 8, title, titlePx, 0.5, 0.0);
-    // One rectangle per level (a hair wider than its slot, so no seams show)
-    for (int q = 0; q < p; ++q) {
-        page.colour(levelColour(tf, q));
-        page.rect(margin + q * pw, bandTop, pw + (q + 1 < p ? 0.25 : 0.0), bandH);
-    }
+    fillLevels(page, tf, margin, bandTop, bandW, bandH, /*horizontal=*/true);
     page.colour(kInk);
     cairo_rectangle(page.cr(), margin - 0.5, bandTop - 0.5, bandW + 1, bandH + 1);
     cairo_stroke(page.cr());
     const double step = (tf.hi() - tf.lo()) / n;
-    std::vector<std::pair<double, double>> placed[2];
+    LabelRows rows;
     std::vector<int> order{0, n};
     for (int i = 1; i < n; ++i) order.push_back(i);
     for (int i : order) {
@@ -265,17 +267,11 @@ std::string vectorTfBand(const std::string &path, const TransferFunction &tf,
         }
         const std::string t = formatTickValue(tf.boundaryValue(i), step);
         const double w = page.textWidth(t, labelPx);
-        const double a = x - w / 2 - 3, b = x + w / 2 + 3;
-        for (int row = 0; row < 2; ++row) {
-            bool free = true;
-            for (const auto &[pa, pb] : placed[row]) free = free && (b <= pa || a >= pb);
-            if (!free) continue;
-            page.colour(row == 0 ? kInk : kGrey);
-            if (row == 1) page.line(x, bandTop + bandH + 7, x, bandTop + bandH + 26);
-            page.text(x, bandTop + bandH + 9 + row * 19, t, labelPx, 0.5, 0.0);
-            placed[row].push_back({a, b});
-            break;
-        }
+        const int row = rows.place(x - w / 2 - 3, x + w / 2 + 3);
+        if (row < 0) continue;
+        page.colour(row == 0 ? kInk : kGrey);
+        if (row == 1) page.line(x, bandTop + bandH + 7, x, bandTop + bandH + 26);
+        page.text(x, bandTop + bandH + 9 + row * 19, t, labelPx, 0.5, 0.0);
     }
     page.colour(kGrey);
     for (int i = 0; i < n; ++i) {
@@ -295,7 +291,6 @@ std::string vectorTfBand(const std::string &path, const TransferFunction &tf,
 std::string vectorColourBar(const std::string &path, const TransferFunction &tf,
                             const std::vector<ColourBarTick> &ticks, const std::string &title,
                             bool horizontal) {
-    const int p = tf.levels();
     const double length = 320, thick = 22, fontPx = 14, pad = 12;
     double labelW = 0, titleW = 0;
     {
@@ -320,14 +315,10 @@ std::string vectorColourBar(const std::string &path, const TransferFunction &tf,
     const double by = pad + titleH + (horizontal ? 0 : fontPx / 2);
     // Position s along the bar (0 = low end) -> page coordinates
     auto at = [&](double s) { return horizontal ? bx + s * length : by + (1.0 - s) * length; };
-    for (int q = 0; q < p; ++q) {
-        page.colour(levelColour(tf, q));
-        const double s0 = double(q) / p, s1 = double(q + 1) / p, seam = q + 1 < p ? 0.25 : 0.0;
-        if (horizontal)
-            page.rect(at(s0), by, at(s1) - at(s0) + seam, thick);
-        else
-            page.rect(bx, at(s1) - seam, thick, at(s0) - at(s1) + seam);
-    }
+    if (horizontal)
+        fillLevels(page, tf, bx, by, length, thick, true);
+    else
+        fillLevels(page, tf, bx, by, thick, length, false);
     page.colour(kInk);
     if (horizontal)
         cairo_rectangle(page.cr(), bx, by, length, thick);

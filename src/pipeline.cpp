@@ -15,6 +15,7 @@
 #include "geometry/sha256.h"
 #include "geometry/shell_cache.h"
 #include "geometry/shell_scene.h"
+#include "render/drape.h"
 #include "render/exploded.h"
 #include "render/overlay_layout.h"
 #include "render/palette.h"
@@ -64,11 +65,6 @@ struct ScenePipeline::Impl {
                              {scene.variable, {}, scene.depthVariable, scene.assumeDepth})) {}
 };
 
-namespace {
-
-/// The shoreline a dataset names in its global attribute lakecast_shoreline (a path
-/// relative to the data file's folder, or absolute); "" if none. A named file that is
-/// missing is warned about and ignored (the grid's water mask is used).
 std::string datasetShoreline(const Dataset &data, const std::string &dataPath) {
     namespace fs = std::filesystem;
     for (const auto &a : data.globalAttributes()) {
@@ -85,6 +81,8 @@ std::string datasetShoreline(const Dataset &data, const std::string &dataPath) {
     }
     return "";
 }
+
+namespace {
 
 std::string resolvedDataPath(const SceneConfig &scene) {
     return scene.dataPath.empty() ? demoDatasetPath() : scene.dataPath;
@@ -439,6 +437,20 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
     p.settings = renderSettingsFromScene(scene);
     p.settings.progress = m.progress;
     if (scene.bedTint) p.settings.bedTintLinear = m.bedTint;
+    if (scene.drape) {
+        // The 2-D field coloured on the bed (render/drape.h); the water itself stays clear
+        if (!m.data.layout().layerDim.empty())
+            throw Error("render.drape: " + m.dataPath +
+                        ": expected a 2-D variable (time?, y, x) "
+                        "such as h or zeta to drape on the bed, found " +
+                        m.tf.variable.name + " with a layer dimension (" +
+                        m.data.layout().layerDim + ")");
+        const GridGeometry &g = m.volume->grid();
+        const float *v = m.volume->view().values;
+        p.settings.drape = std::make_shared<const BedDrape>(
+            g, std::vector<float>(v, v + g.columnCount()), p.table);
+        p.table.alphaMin = p.table.alphaMax = 0.f;
+    }
     if (const auto clip = parseClip(scene.clip)) {
         // Keep one side of the cut through the grid box; everything else (bed, walls and
         // the shell's margin beyond the box included) is removed.

@@ -119,6 +119,11 @@ class ScenePipeline {
     std::unique_ptr<Impl> m_impl;
 };
 
+/// The shoreline a dataset names in its global attribute lakecast_shoreline (a path
+/// relative to the data file's folder, or absolute); "" if none. A named file that is
+/// missing is warned about and ignored (the grid's water mask is used).
+std::string datasetShoreline(const Dataset &data, const std::string &dataPath);
+
 /// The render settings of a scene (size, spp, step, surfaces, background, marcher).
 RenderSettings renderSettingsFromScene(const SceneConfig &scene);
 

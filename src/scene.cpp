@@ -195,25 +195,25 @@ bool isHugeIntegerText(const std::string &s) {
     return !isIntegerText(s);
 }
 
-std::string checkPalette(const std::string &s) {
-    // The palette resolver itself: case-insensitive names, NAME_r, or a palette file
+/// A key's check through the parser that reads its value: "" when `parse` accepts it, else
+/// the parser's message (with `dropQuotedText`, after the "'TEXT': " it begins with).
+std::string parserCheck(const std::function<void()> &parse, bool dropQuotedText) {
     try {
-        (void)resolvePalette(s);
+        parse();
     } catch (const Error &e) {
-        return e.what();
+        const std::string m = e.what();
+        const auto colon = dropQuotedText ? m.find("': ") : std::string::npos;
+        return colon == std::string::npos ? m : m.substr(colon + 3);
     }
     return "";
 }
 
+// The palette resolver itself: case-insensitive names, NAME_r, or a palette file
+std::string checkPalette(const std::string &s) {
+    return parserCheck([&] { (void)resolvePalette(s); }, false);
+}
 std::string checkRange(const std::string &s) {
-    try {
-        RangeSpec::parse(s, "");
-    } catch (const Error &e) {
-        const std::string m = e.what();
-        const auto colon = m.find("': ");
-        return colon == std::string::npos ? m : m.substr(colon + 3);
-    }
-    return "";
+    return parserCheck([&] { RangeSpec::parse(s, ""); }, true);
 }
 
 std::string checkOutput(const std::string &s) {
@@ -480,6 +480,9 @@ const std::vector<KeyDef> &keyTable() {
                          "this fraction of the lake's longest extent apart and labelled by depth; "
                          "0 = off",
                          "0"));
+        t.push_back(boolean("render", "drape", "--drape", &S::drape,
+                            "a 2-D field (e.g. --var h or zeta) drawn on the lakebed in the 3-D "
+                            "view, coloured by the TF and lit as the bed, instead of as a map"));
         // [surfaces]
         t.push_back(
             boolean("surfaces", "bed", "--no-bed", &S::bed, "the lakebed as a shaded surface"));
@@ -784,22 +787,20 @@ std::string typeName(Kind kind) {
     return "";
 }
 
-std::string validKeys(const std::string &section) {
-    std::string out;
-    for (const auto &k : keyTable())
-        if (k.section == section) out += (out.empty() ? "" : ", ") + std::string(k.key);
-    return out;
-}
-
-std::string validSections() {
+/// The keys of `section` in table order, comma-separated ("" for no such section); with
+/// section "" the sections themselves.
+std::string validNames(const std::string &section) {
     std::string out, last;
-    for (const auto &k : keyTable())
-        if (k.section != last) {
-            out += (out.empty() ? "" : ", ") + std::string(k.section);
-            last = k.section;
-        }
+    for (const auto &k : keyTable()) {
+        const std::string name = section.empty() ? k.section : k.key;
+        if (section.empty() ? name == last : k.section != section) continue;
+        out += (out.empty() ? "" : ", ") + name;
+        last = name;
+    }
     return out;
 }
+std::string validKeys(const std::string &section) { return validNames(section); }
+std::string validSections() { return validNames(""); }
 
 // ---------------------------------------------------------------------------------------
 // Time specs

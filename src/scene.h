@@ -65,6 +65,7 @@ struct SceneConfig {
     std::string slice;              // 3-D horizontal slice: "" | "depth:D" (metres) | "layer:K"
     bool layerLines = false;        // layer interfaces as faint lines on cut faces and curtains
     double exploded = 0.0;  // > 0: exploded view, slab gap as a fraction of the lake's extent
+    bool drape = false;     // a 2-D field coloured on the bed in 3-D instead of a map
     // [surfaces]
     bool bed = true;
     bool bedTint = true;

@@ -46,6 +46,7 @@ add_executable(lakecast_tests
     render/test_simd.cpp
     render/test_section.cpp
     render/test_section_surfaces.cpp
+    render/test_drape.cpp
     pipeline/test_section_cli.cpp
     pipeline/test_framing.cpp
     # -- the pipeline (dataset -> shell -> render -> image), in-process and through the CLI
@@ -107,10 +108,10 @@ target_compile_definitions(lakecast_thread_tests PRIVATE
     LAKECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The demo's report in a real browser: every image and the movie load in headless Chromium
-# (skipped where Debian's chromium is not installed; scripts/install-deps.sh does not
-# install it).
+# (skipped where Debian's chromium is not installed; scripts/install-deps.sh installs it, so
+# CI runs it). The script bounds each browser run to 300 s; ctest stops the whole at 900 s.
 add_test(NAME report_in_browser
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_report.sh $<TARGET_FILE:lakecast>
             ${PROJECT_SOURCE_DIR})
-set_tests_properties(report_in_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS browser
+set_tests_properties(report_in_browser PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 900
     ENVIRONMENT "LAKECAST_CACHE_DIR=${PROJECT_BINARY_DIR}/test_shell_cache")

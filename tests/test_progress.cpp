@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "src/movie/progress.h"
 #include "src/progress.h"
 #include "tests/io/nc_fixture.h"
 #include "tests/support/cli.h"
@@ -139,4 +140,39 @@ TEST_CASE("render, histogram and demo: progress lines in a log, none with --quie
     const auto e = runLakecast("histogram " + kDemo + " --var nosuch -o " + dir.file("e.png"));
     CHECK(e.status == 2);
     CHECK(e.out.find("progress") == std::string::npos);
+}
+
+TEST_CASE("Progress: a movie's frames as a bar or log lines, nothing when silenced",
+          "[progress][movie]") {
+    // A log: the last frame always gets its line, then the summary
+    std::ostringstream log;
+    {
+        lakecast::MovieProgress p(3, &log, /*tty=*/false);
+        for (int f = 0; f < 3; ++f) p.frameDone(f, 10.0, 8.0, f > 0);
+        p.finish(0);
+        CHECK(p.done() == 3);
+    }
+    INFO(log.str());
+    CHECK(log.str().find("movie     frame 3/3 ") != std::string::npos);
+    CHECK(log.str().find("(last: frame 2)") != std::string::npos);
+    CHECK(log.str().find("summary   3 frames in ") != std::string::npos);
+    CHECK(log.str().find('\r') == std::string::npos);
+    // A terminal: one redrawn bar, full at the end, the line ended before the summary
+    std::ostringstream tty;
+    {
+        lakecast::MovieProgress p(2, &tty, /*tty=*/true);
+        p.frameDone(0, 5.0, 4.0, false);
+        p.frameDone(1, 5.0, 4.0, true);
+        p.finish(1);
+    }
+    INFO(tty.str());
+    CHECK(tty.str().find("\r\033[K[##############################] frame 2/2") !=
+          std::string::npos);
+    CHECK(tty.str().find("\nsummary   2 frames") != std::string::npos);
+    CHECK(tty.str().find("(1 already complete, skipped)") != std::string::npos);
+    // Silenced (--quiet): no output stream, nothing printed, the counts still kept
+    lakecast::MovieProgress quiet(2, nullptr, false);
+    quiet.frameDone(0, 1.0, 1.0, false);
+    quiet.finish(0);
+    CHECK(quiet.done() == 1);
 }

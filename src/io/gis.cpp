@@ -90,11 +90,11 @@ void appendPolygons(const OGRGeometry *g, Shoreline &out) {
         const auto *poly = g->toPolygon();
         LakePolygon lp;
         auto ring = [](const OGRLinearRing *r) {
-            Ring out;
-            if (!r) return out;
+            Ring result;
+            if (!r) return result;
             for (int i = 0; i < r->getNumPoints(); ++i)
-                out.points.push_back({r->getX(i), r->getY(i)});
-            return out;
+                result.points.push_back({r->getX(i), r->getY(i)});
+            return result;
         };
         lp.outer = ring(poly->getExteriorRing());
         for (int h = 0; h < poly->getNumInteriorRings(); ++h)
@@ -765,15 +765,6 @@ bool isWaterColumn(const GridGeometry &g, std::size_t c, bool anyDepth) {
     if (!anyDepth) return true;
     const float h = c < g.depth.size() ? g.depth[c] : std::nanf("");
     return std::isfinite(h) && h > 0.f;
-}
-
-/// Valid raster cell nearest to (x, y), lake-local; false outside the raster's cells.
-bool onValidCell(const Bathymetry &b, double x, double y) {
-    const double fi = (x - b.x0) / b.dx, fj = (y - b.y0) / b.dy;
-    if (!(fi >= -0.5 && fi <= b.nx - 0.5 && fj >= -0.5 && fj <= b.ny - 0.5)) return false;
-    const int i = std::clamp(int(std::lround(fi)), 0, b.nx - 1);
-    const int j = std::clamp(int(std::lround(fj)), 0, b.ny - 1);
-    return std::isfinite(b.at(i, j));
 }
 
 }  // namespace

@@ -278,6 +278,48 @@ struct NcWriter {
     }
 };
 
+/// Text attributes of a variable, written in this order.
+using TextAttrs = std::vector<std::pair<const char *, std::string>>;
+
+/// The dimensions and coordinate variables of a synth grid: time (unlimited), the layer
+/// axis, y and x, each a double coordinate variable of its dimension.
+struct GridCoords {
+    int dT = -1, dK = -1, dY = -1, dX = -1;
+    int vT = -1, vK = -1, vY = -1, vX = -1;
+};
+
+/// Defines time, `layer` (nk), y (ny) and x (nx) and their coordinate variables with the
+/// attributes given (the demo lake and synth --si3d write their grids through this).
+GridCoords defineGridCoords(const NcWriter &w, const char *layer, int nk, int ny, int nx,
+                            const TextAttrs &time, const TextAttrs &layerAttrs, const TextAttrs &y,
+                            const TextAttrs &x) {
+    GridCoords c;
+    w.check(nc_def_dim(w.id, "time", NC_UNLIMITED, &c.dT), "dim time");
+    w.check(nc_def_dim(w.id, layer, std::size_t(nk), &c.dK), "dim layer");
+    w.check(nc_def_dim(w.id, "y", std::size_t(ny), &c.dY), "dim y");
+    w.check(nc_def_dim(w.id, "x", std::size_t(nx), &c.dX), "dim x");
+    const auto var = [&](const char *name, int dim, int &v, const TextAttrs &attrs) {
+        w.check(nc_def_var(w.id, name, NC_DOUBLE, 1, &dim, &v), name);
+        for (const auto &[key, value] : attrs) w.text(v, key, value);
+    };
+    var("time", c.dT, c.vT, time);
+    var(layer, c.dK, c.vK, layerAttrs);
+    var("y", c.dY, c.vY, y);
+    var("x", c.dX, c.vX, x);
+    return c;
+}
+
+/// Writes the coordinate values (after nc_enddef): time for every step, the layer axis, y, x.
+void putGridCoords(const NcWriter &w, const GridCoords &c, const std::vector<double> &time,
+                   const std::vector<double> &layer, const std::vector<double> &y,
+                   const std::vector<double> &x) {
+    const std::size_t s0[1] = {0}, cT[1] = {time.size()};
+    w.check(nc_put_vara_double(w.id, c.vT, s0, cT, time.data()), "time");
+    w.check(nc_put_var_double(w.id, c.vK, layer.data()), "layer");
+    w.check(nc_put_var_double(w.id, c.vY, y.data()), "y");
+    w.check(nc_put_var_double(w.id, c.vX, x.data()), "x");
+}
+
 }  // namespace
 
 std::string defaultOutlineSource() {
@@ -446,35 +488,29 @@ SynthReport writeDemoData(const SynthOptions &o) {
         NcWriter w;
         w.path = rep.datasetPath;
         w.check(nc_create(file.tempPath().c_str(), NC_NETCDF4 | NC_CLOBBER, &w.id), "create");
-        int dT, dK, dY, dX;
-        w.check(nc_def_dim(w.id, "time", NC_UNLIMITED, &dT), "dim time");
-        w.check(nc_def_dim(w.id, "sigma", std::size_t(nk), &dK), "dim sigma");
-        w.check(nc_def_dim(w.id, "y", std::size_t(ny), &dY), "dim y");
-        w.check(nc_def_dim(w.id, "x", std::size_t(nx), &dX), "dim x");
-        int vT, vK, vY, vX, vCrs, vH, vZeta, vChl;
-        w.check(nc_def_var(w.id, "time", NC_DOUBLE, 1, &dT, &vT), "var time");
-        w.text(vT, "standard_name", "time");
-        w.text(vT, "long_name", "time");
-        w.text(vT, "units", "hours since 2020-07-01 00:00:00");
-        w.text(vT, "calendar", "standard");
-        w.text(vT, "axis", "T");
-        w.check(nc_def_var(w.id, "sigma", NC_DOUBLE, 1, &dK, &vK), "var sigma");
-        w.text(vK, "standard_name", "ocean_sigma_coordinate");
-        w.text(vK, "long_name", "sigma at layer midpoints");
-        w.text(vK, "units", "1");
-        w.text(vK, "positive", "up");
-        w.text(vK, "axis", "Z");
-        w.text(vK, "formula_terms", "sigma: sigma eta: zeta depth: h");
-        w.check(nc_def_var(w.id, "y", NC_DOUBLE, 1, &dY, &vY), "var y");
-        w.text(vY, "standard_name", "projection_y_coordinate");
-        w.text(vY, "long_name", "northing (UTM zone 50N)");
-        w.text(vY, "units", "m");
-        w.text(vY, "axis", "Y");
-        w.check(nc_def_var(w.id, "x", NC_DOUBLE, 1, &dX, &vX), "var x");
-        w.text(vX, "standard_name", "projection_x_coordinate");
-        w.text(vX, "long_name", "easting (UTM zone 50N)");
-        w.text(vX, "units", "m");
-        w.text(vX, "axis", "X");
+        const GridCoords gc =
+            defineGridCoords(w, "sigma", nk, ny, nx,
+                             {{"standard_name", "time"},
+                              {"long_name", "time"},
+                              {"units", "hours since 2020-07-01 00:00:00"},
+                              {"calendar", "standard"},
+                              {"axis", "T"}},
+                             {{"standard_name", "ocean_sigma_coordinate"},
+                              {"long_name", "sigma at layer midpoints"},
+                              {"units", "1"},
+                              {"positive", "up"},
+                              {"axis", "Z"},
+                              {"formula_terms", "sigma: sigma eta: zeta depth: h"}},
+                             {{"standard_name", "projection_y_coordinate"},
+                              {"long_name", "northing (UTM zone 50N)"},
+                              {"units", "m"},
+                              {"axis", "Y"}},
+                             {{"standard_name", "projection_x_coordinate"},
+                              {"long_name", "easting (UTM zone 50N)"},
+                              {"units", "m"},
+                              {"axis", "X"}});
+        const int dT = gc.dT, dK = gc.dK, dY = gc.dY, dX = gc.dX;
+        int vCrs, vH, vZeta, vChl;
         w.check(nc_def_var(w.id, "crs", NC_INT, 0, nullptr, &vCrs), "var crs");
         w.text(vCrs, "grid_mapping_name", "transverse_mercator");
         w.dbl(vCrs, "longitude_of_central_meridian", 117.0);
@@ -543,11 +579,7 @@ SynthReport writeDemoData(const SynthOptions &o) {
         std::vector<double> tv(nt);
         for (int t = 0; t < nt; ++t) tv[t] = t * o.stepHours;
         const std::size_t s0[4] = {0, 0, 0, 0};
-        const std::size_t cT[1] = {std::size_t(nt)};
-        w.check(nc_put_vara_double(w.id, vT, s0, cT, tv.data()), "time");
-        w.check(nc_put_var_double(w.id, vK, sigma.data()), "sigma");
-        w.check(nc_put_var_double(w.id, vY, ys.data()), "y");
-        w.check(nc_put_var_double(w.id, vX, xs.data()), "x");
+        putGridCoords(w, gc, tv, sigma, ys, xs);
         const int crsValue = 0;
         w.check(nc_put_var_int(w.id, vCrs, &crsValue), "crs");
         w.check(nc_put_var_float(w.id, vH, h.data()), "h");
@@ -696,37 +728,33 @@ Si3dLakeReport writeSi3dLake(const Si3dLakeOptions &o) {
         NcWriter w;
         w.path = rep.datasetPath;
         w.check(nc_create(file.tempPath().c_str(), NC_NETCDF4 | NC_CLOBBER, &w.id), "create");
-        int dT, dK, dY, dX;
-        w.check(nc_def_dim(w.id, "time", NC_UNLIMITED, &dT), "dim time");
-        w.check(nc_def_dim(w.id, "z", std::size_t(nk), &dK), "dim z");
-        w.check(nc_def_dim(w.id, "y", std::size_t(ny), &dY), "dim y");
-        w.check(nc_def_dim(w.id, "x", std::size_t(nx), &dX), "dim x");
-        int vT, vK, vY, vX, vCrs = -1, vH, vMask, vTemp;
-        w.check(nc_def_var(w.id, "time", NC_DOUBLE, 1, &dT, &vT), "var time");
-        w.text(vT, "standard_name", "time");
-        w.text(vT, "units", "hours since 2018-07-01 00:00:00");
-        w.text(vT, "calendar", "standard");
-        w.check(nc_def_var(w.id, "z", NC_DOUBLE, 1, &dK, &vK), "var z");
-        w.text(vK, "standard_name", "depth");
-        w.text(vK, "long_name", "depth of the layer centre below the lake surface");
-        w.text(vK, "units", "m");
-        w.text(vK, "positive", "down");
-        w.text(vK, "axis", "Z");
-        w.check(nc_def_var(w.id, "y", NC_DOUBLE, 1, &dY, &vY), "var y");
-        w.text(vY, "standard_name", "projection_y_coordinate");
-        w.text(vY, "units", "m");
-        w.text(vY, "axis", "Y");
-        w.check(nc_def_var(w.id, "x", NC_DOUBLE, 1, &dX, &vX), "var x");
-        w.text(vX, "standard_name", "projection_x_coordinate");
-        w.text(vX, "units", "m");
-        w.text(vX, "axis", "X");
+        TextAttrs yAttrs{
+            {"standard_name", "projection_y_coordinate"}, {"units", "m"}, {"axis", "Y"}};
+        TextAttrs xAttrs{
+            {"standard_name", "projection_x_coordinate"}, {"units", "m"}, {"axis", "X"}};
+        if (wkt.empty()) {
+            xAttrs.push_back(
+                {"long_name", "metres east of the Si3D grid's south-west corner (no CRS)"});
+            yAttrs.push_back(
+                {"long_name", "metres north of the Si3D grid's south-west corner (no CRS)"});
+        }
+        const GridCoords gc =
+            defineGridCoords(w, "z", nk, ny, nx,
+                             {{"standard_name", "time"},
+                              {"units", "hours since 2018-07-01 00:00:00"},
+                              {"calendar", "standard"}},
+                             {{"standard_name", "depth"},
+                              {"long_name", "depth of the layer centre below the lake surface"},
+                              {"units", "m"},
+                              {"positive", "down"},
+                              {"axis", "Z"}},
+                             yAttrs, xAttrs);
+        const int dT = gc.dT, dK = gc.dK, dY = gc.dY, dX = gc.dX;
+        int vCrs = -1, vH, vMask, vTemp;
         if (!wkt.empty()) {
             w.check(nc_def_var(w.id, "crs", NC_INT, 0, nullptr, &vCrs), "var crs");
             w.text(vCrs, "crs_wkt", wkt);
             w.text(vCrs, "spatial_ref", wkt);
-        } else {
-            w.text(vX, "long_name", "metres east of the Si3D grid's south-west corner (no CRS)");
-            w.text(vY, "long_name", "metres north of the Si3D grid's south-west corner (no CRS)");
         }
         const int dYX[2] = {dY, dX};
         w.check(nc_def_var(w.id, "h", NC_FLOAT, 2, dYX, &vH), "var h");
@@ -767,11 +795,7 @@ Si3dLakeReport writeSi3dLake(const Si3dLakeOptions &o) {
         std::vector<double> tv(nt);
         for (int t = 0; t < nt; ++t) tv[t] = t * o.stepHours;
         const std::size_t s0[4] = {0, 0, 0, 0};
-        const std::size_t cT[1] = {std::size_t(nt)};
-        w.check(nc_put_vara_double(w.id, vT, s0, cT, tv.data()), "time");
-        w.check(nc_put_var_double(w.id, vK, z.data()), "z");
-        w.check(nc_put_var_double(w.id, vY, ys.data()), "y");
-        w.check(nc_put_var_double(w.id, vX, xs.data()), "x");
+        putGridCoords(w, gc, tv, z, ys, xs);
         if (vCrs >= 0) {
             const int crsValue = 0;
             w.check(nc_put_var_int(w.id, vCrs, &crsValue), "crs");

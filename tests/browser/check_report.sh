@@ -12,6 +12,7 @@ if [ -z "$BROWSER" ]; then
   exit 77
 fi
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/lakecast_browser.XXXXXX")
+mkdir -p "$TMP/home"
 trap 'rm -rf "$TMP"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
@@ -21,9 +22,14 @@ browse() {
   cp "$SRC/tests/browser/check_report.js" "$dir/"
   sed 's|</body>|<script src="check_report.js"></script></body>|' "$dir/index.html" >"$dir/check.html"
   grep -q 'check_report.js' "$dir/check.html" || fail "$dir/index.html has no </body>"
-  timeout 300 "$BROWSER" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage \
-    --no-first-run --user-data-dir="$TMP/profile" --autoplay-policy=no-user-gesture-required \
-    --virtual-time-budget=30000 --dump-dom "file://$dir/check.html" 2>"$TMP/browser.log" |
+  # As root on a fresh machine: no sandbox (it refuses root), a private profile, home and
+  # caches in $TMP, no first-run or crash-reporter prompts; never longer than 300 s (then
+  # KILL 10 s after TERM), stdin closed so nothing can wait for input.
+  HOME="$TMP/home" XDG_CONFIG_HOME="$TMP/home/.config" XDG_CACHE_HOME="$TMP/home/.cache" \
+    timeout -k 10 300 "$BROWSER" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage \
+    --no-first-run --no-default-browser-check --disable-crash-reporter --disable-extensions \
+    --user-data-dir="$TMP/profile" --autoplay-policy=no-user-gesture-required \
+    --virtual-time-budget=30000 --dump-dom "file://$dir/check.html" </dev/null 2>"$TMP/browser.log" |
     grep -o 'LAKECAST-[A-Z]*.*' | sed 's|</pre>.*||' || true
 }
 
@@ -48,4 +54,4 @@ first=$(grep -o '<img src="[^"]*"' "$TMP/spoilt/index.html" | head -1 | sed 's/.
 truncate -s 60 "$TMP/spoilt/$first"
 bad=$(browse "$TMP/spoilt")
 echo "$bad" | grep -q "^LAKECAST-FAIL img $first " || fail "a cut $first was not reported"
-echo "OK: $expected images and $videos videos load in $("$BROWSER" --version 2>/dev/null | head -1)"
+echo "OK: $expected images and $videos videos load in $(HOME="$TMP/home" timeout -k 5 30 "$BROWSER" --version </dev/null 2>/dev/null | head -1)"

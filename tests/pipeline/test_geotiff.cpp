@@ -117,3 +117,41 @@ TEST_CASE("render --geotiff: a non-TIFF output or an explicit camera is refused"
     CHECK(lakecast::isTiffPath("a/b.TIFF"));
     CHECK_FALSE(lakecast::isTiffPath("a.tif/b"));
 }
+
+TEST_CASE("render --from-image on a GeoTIFF renders the same GeoTIFF again", "[geotiff][cli]") {
+    TempDir dir("geotiff_again");
+    const std::string a = dir.file("a.tif"), b = dir.file("b.tif"), png = dir.file("b.png");
+    REQUIRE(
+        runLakecast("render " + kDemo + " --geotiff --size 200x80 --time last -q -o " + a).status ==
+        0);
+    const auto r = runLakecast("render --from-image " + a + " -o " + b);
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("geotiff   200 x ") != std::string::npos);
+    // The same pixels, CRS and geotransform
+    CHECK(lakecast::readImage8(a).pixels == lakecast::readImage8(b).pixels);
+    GDALAllRegister();
+    std::string crs[2];
+    double gt[2][6];
+    for (int n = 0; n < 2; ++n) {
+        GDALDatasetH ds = GDALOpen((n ? b : a).c_str(), GA_ReadOnly);
+        REQUIRE(ds != nullptr);
+        crs[n] = GDALGetProjectionRef(ds);
+        REQUIRE(GDALGetGeoTransform(ds, gt[n]) == CE_None);
+        GDALClose(ds);
+    }
+    CHECK(!crs[0].empty());
+    CHECK(crs[0] == crs[1]);
+    for (int k = 0; k < 6; ++k) CHECK(gt[0][k] == gt[1][k]);
+    // To a PNG: the same map without the georeferencing (the same pixels, 8-bit)
+    const auto p = runLakecast("render --from-image " + a + " -o " + png);
+    INFO(p.out);
+    REQUIRE(p.status == 0);
+    CHECK(p.out.find("without georeferencing") != std::string::npos);
+    const lakecast::Image8 p8 = lakecast::readImage8(png), a8 = lakecast::readImage8(a);
+    REQUIRE(p8.pixels.size() == a8.pixels.size());
+    int worst = 0;
+    for (std::size_t i = 0; i < p8.pixels.size(); ++i)
+        worst = std::max(worst, std::abs(int(p8.pixels[i]) - int(a8.pixels[i])));
+    CHECK(worst <= 1);  // 8-bit PNG against the 16-bit TIFF read as 8 bits
+}

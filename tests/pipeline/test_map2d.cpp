@@ -71,3 +71,46 @@ TEST_CASE("render --var zeta: a 2-D field with time picks its step", "[map2d][cl
     CHECK(t.status == 2);
     CHECK(t.out.find("not available for a 2-D field") != std::string::npos);
 }
+
+TEST_CASE("info --var h names the missing layer dimension", "[map2d][cli]") {
+    const auto r = runLakecast("info " + kDemo + " --var h --no-ranges");
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("layer = ,") == std::string::npos);
+    CHECK(r.out.find("layer = (none: a 2-D field, drawn as a map)") != std::string::npos);
+}
+
+TEST_CASE("render --var h --drape: the field coloured on the bed in 3-D", "[map2d][drape][cli]") {
+    TempDir dir("drape");
+    const std::string out = dir.file("h_drape.png"), map = dir.file("h_map.png");
+    const auto r =
+        runLakecast("render " + kDemo + " --var h --drape --size 480x270 --palette deep -o " + out);
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("drawn as a map") == std::string::npos);  // the 3-D view, not the map
+    CHECK(meta(out, "lakecast:variable") == "h");
+    CHECK(meta(out, "lakecast:scene").find("drape = true") != std::string::npos);
+    // Not the plain sand bed: the palette's colours (deep: blue-green) on the bed, and more
+    // than a few of them
+    const lakecast::Image8 img = lakecast::readImage8(out);
+    std::set<int> colours;
+    int bluish = 0;
+    for (std::size_t p = 0; p + 2 < img.pixels.size(); p += img.channels) {
+        const int R = img.pixels[p], G = img.pixels[p + 1], B = img.pixels[p + 2];
+        colours.insert(R << 16 | G << 8 | B);
+        if (B > R + 20 && G > R) ++bluish;
+    }
+    CHECK(colours.size() > 500);
+    CHECK(bluish > 480 * 270 / 20);
+    // Rendered again from the image: the same pixels
+    const std::string again = dir.file("again.png");
+    const auto b = runLakecast("render --from-image " + out + " -q -o " + again);
+    INFO(b.out);
+    REQUIRE(b.status == 0);
+    CHECK(lakecast::readImage8(again).pixels == img.pixels);
+    // A 3-D variable cannot be draped
+    const auto bad = runLakecast("render " + kDemo + " --drape -o " + dir.file("bad.png"));
+    CHECK(bad.status == 2);
+    CHECK(bad.out.find("--drape: expected a 2-D variable") != std::string::npos);
+    CHECK(!std::filesystem::exists(dir.file("bad.png")));
+}

@@ -2,6 +2,7 @@
 // resolved scene, images embed it (with the data file's SHA-256), and `render --from-image`
 // renders it again to the same pixels -- or refuses, naming why.
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -127,4 +128,42 @@ TEST_CASE("the dataset names its shoreline: the demo file renders the same howev
     CHECK(w.status == 0);
     CHECK(w.out.find("its lakecast_shoreline attribute names") != std::string::npos);
     CHECK(w.out.find("the grid's water mask outlines the lake") != std::string::npos);
+}
+
+TEST_CASE("issue 12's check, literally: render --time 2020-07-04, then --from-image, same image",
+          "[pipeline][cli][reproducible]") {
+    // The two commands exactly as the issue gives them (default size, view, TF), in a
+    // folder of their own so the relative names work.
+    TempDir dir("issue12_literal");
+    const std::string cd = "cd '" + dir.path.string() + "' && ";
+    const std::string bin = std::string("'") + LAKECAST_BINARY_PATH + "'";
+    const std::string demo = "'" + fs::absolute(kDemo).string() + "'";
+    REQUIRE(std::system(
+                (cd + bin + " render " + demo + " --time 2020-07-04 -o a.png -q").c_str()) == 0);
+    REQUIRE(std::system((cd + bin + " render --from-image a.png -o b.png -q").c_str()) == 0);
+    const Image8 a = readImage8(dir.file("a.png")), b = readImage8(dir.file("b.png"));
+    CHECK(a.width == b.width);
+    CHECK(a.height == b.height);
+    CHECK(a.pixels == b.pixels);
+    CHECK(metadataValue(dir.file("b.png"), "lakecast:time") == "2020-07-04T00:00:00Z");
+}
+
+TEST_CASE("lakecast shell takes the shoreline the dataset names, as render does",
+          "[pipeline][cli][reproducible]") {
+    // Bare (the demo) and with the demo file given: the same shell from the same GeoJSON,
+    // not the grid-mask outline (issue 12: 78,196 against 93,052 triangles)
+    TempDir dir("shell_named_shoreline");
+    const auto bare = runLakecast("shell -o " + dir.file("a.ply"));
+    const auto given = runLakecast("shell " + kDemo + " -o " + dir.file("b.ply"));
+    INFO(bare.out << "\n---\n" << given.out);
+    REQUIRE(bare.status == 0);
+    REQUIRE(given.status == 0);
+    CHECK(given.out.find("chaohu_shoreline.geojson") != std::string::npos);
+    CHECK(given.out.find("water mask of the grid") == std::string::npos);
+    const auto triangles = [](const std::string &s) {
+        const auto p = s.find("triangles:");
+        return p == std::string::npos ? std::string() : s.substr(p, s.find('\n', p) - p);
+    };
+    CHECK(!triangles(bare.out).empty());
+    CHECK(triangles(bare.out) == triangles(given.out));
 }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,19 @@ std::size_t count(const std::string &s, const std::string &needle) {
     std::size_t n = 0;
     for (std::size_t p = s.find(needle); p != std::string::npos; p = s.find(needle, p + 1)) ++n;
     return n;
+}
+
+/// The stop-color of every gradient stop, in order.
+std::vector<std::string> stopColours(const std::string &svg) {
+    std::vector<std::string> out;
+    const std::string key = "stop-color:";
+    for (std::size_t p = svg.find("<stop "); p != std::string::npos;
+         p = svg.find("<stop ", p + 1)) {
+        const auto c = svg.find(key, p), e = svg.find(';', c);
+        if (c == std::string::npos || e == std::string::npos) break;
+        out.push_back(svg.substr(c + key.size(), e - c - key.size()));
+    }
+    return out;
 }
 
 /// A small XML well-formedness check: every element closed in order, one root element,
@@ -130,7 +144,18 @@ TEST_CASE("histogram, tf and --colour-bar write SVG and PDF by extension", "[vec
     REQUIRE(t.status == 0);
     const std::string band = slurp(dir.file("band.svg"));
     CHECK(xmlRoot(band) == "svg");
-    CHECK(count(band, "fill:rgb(") >= 64);  // one rectangle per level at least
+    // The band is one shape filled with one gradient (no seams between 64 abutting
+    // rectangles): a hard step at each level edge, two stops there, the levels' colours
+    CHECK(count(band, "<linearGradient") == 1);
+    CHECK(count(band, "<stop ") == 2 * 64);
+    CHECK(count(band, "fill:url(#linear") == 1);
+    CHECK(count(band, "fill:rgb(") < 64);
+    const std::vector<std::string> stops = stopColours(band);
+    REQUIRE(stops.size() == 128u);
+    for (std::size_t q = 0; q < 64; ++q) CHECK(stops[2 * q] == stops[2 * q + 1]);
+    CHECK(stops[0] != stops[127]);
+    std::set<std::string> distinct(stops.begin(), stops.end());
+    CHECK(distinct.size() >= 32);
     const std::string bar = slurp(dir.file("bar.pdf"));
     CHECK(bar.rfind("%PDF-", 0) == 0);
     CHECK(pdfPages(bar) == 1);
@@ -140,6 +165,8 @@ TEST_CASE("histogram, tf and --colour-bar write SVG and PDF by extension", "[vec
     REQUIRE(b.status == 0);
     const std::string hbar = slurp(dir.file("bar.svg"));
     CHECK(xmlRoot(hbar) == "svg");
+    CHECK(count(hbar, "<linearGradient") == 1);  // the colour bar: one gradient too
+    CHECK(count(hbar, "<stop ") == 2 * 256);
     CHECK(pdfPages(slurp(dir.file("band.pdf"))) == 1);
 
     // A colour bar that is not a vector figure: refused before any work, nothing written
