@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "render/image_io.h"
 #include "tests/io/nc_fixture.h"
 #include "tests/support/cli.h"
 
@@ -131,6 +132,19 @@ TEST_CASE("data commands take the data positionally and as --data", "[cli]") {
     INFO(h.out);
     CHECK(h.status == 0);
     CHECK(std::filesystem::exists(dir.file("h.png")));
+    // tf and shell too: the same output positionally and with --data
+    const CliRun t1 = runLakecast("tf " + kDemo + " --no-metrics -o " + dir.file("t1.png"));
+    const CliRun t2 = runLakecast("tf --data " + kDemo + " --no-metrics -o " + dir.file("t2.png"));
+    CHECK(t1.status == 0);
+    CHECK(t2.status == 0);
+    CHECK(lakecast::readImage8(dir.file("t1.png")).pixels ==
+          lakecast::readImage8(dir.file("t2.png")).pixels);
+    const CliRun s1 = runLakecast("shell " + kDemo + " -o " + dir.file("s1.ply"));
+    const CliRun s2 = runLakecast("shell --data " + kDemo + " -o " + dir.file("s2.ply"));
+    CHECK(s1.status == 0);
+    CHECK(s2.status == 0);
+    CHECK(std::filesystem::file_size(dir.file("s1.ply")) ==
+          std::filesystem::file_size(dir.file("s2.ply")));
     // a bad flag names the subcommand's help
     const CliRun u = runLakecast("histogram --bogus -o " + dir.file("y.png"));
     CHECK(u.status == 2);
