@@ -574,7 +574,7 @@ CacheKey cacheKey(const FrameSetup &f) {
 
 bool sameKey(const CacheKey &a, const CacheKey &b) {
     const Camera &c = a.camera, &d = b.camera;
-    return c.position == d.position && c.target == d.target && c.up == d.up &&
+    return a.drape == b.drape && c.position == d.position && c.target == d.target && c.up == d.up &&
            c.fovDegrees == d.fovDegrees && c.orthographic == d.orthographic &&
            c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
            a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&
@@ -582,8 +582,7 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
            a.volumeGeometry == b.volumeGeometry && a.shell == b.shell && a.clip == b.clip &&
            (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi)) &&
            a.drawBed == b.drawBed && a.drawWalls == b.drawWalls && a.bedTint == b.bedTint &&
-           a.contourInterval == b.contourInterval && a.sun == b.sun && a.sections == b.sections &&
-           a.drape == b.drape;
+           a.contourInterval == b.contourInterval && a.sun == b.sun && a.sections == b.sections;
 }
 
 }  // namespace

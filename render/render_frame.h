@@ -33,9 +33,6 @@ struct RenderSettings {
     bool drawBed = true;       // opaque shaded lakebed behind the volume
     std::vector<glm::vec3> bedTintLinear;  // bed colour by depth / Hmax; empty = plain sand
     float contourInterval = 0.f;           // bed contour lines every N metres; 0 = off
-    /// A 2-D field draped on the bed (render/drape.h): its TF colour replaces the bed's
-    /// albedo where it has a value, lit as the bed is. Null = none.
-    std::shared_ptr<const BedDrape> drape;
     bool drawWalls = true;
     bool drawWaterSurface = false;
     float waterSurfaceAlpha = 0.08f;
@@ -53,6 +50,9 @@ struct RenderSettings {
     /// Curtains, slices, cut planes and solid cut faces (render/section_surfaces.h). The cut
     /// planes apply with or without `clip`.
     SectionSurfaces sections;
+    /// A 2-D field draped on the bed (render/drape.h): its TF colour replaces the bed's
+    /// albedo where it has a value, lit as the bed is. Null = none.
+    std::shared_ptr<const BedDrape> drape;
     /// Trace only the pixels whose rays can meet the shell (or, without one, the grid box):
     /// its triangles rasterised conservatively at 4 x 4-pixel blocks with a 2-pixel margin;
     /// the other pixels get the background without a ray. Changes no pixel; off only to test
