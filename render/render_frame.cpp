@@ -17,6 +17,7 @@
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
 #include "render/exploded.h"
+#include "render/drape.h"
 #include "render/grid_intervals.h"
 #include "render/render_limits.h"
 #include "render/surface_shading.h"
@@ -703,6 +704,7 @@ struct CacheKey {
     float contourInterval = 0.f, bedRelief = 1.f;
     glm::vec3 sun{0.f};
     SectionSurfaces sections;
+    std::uint64_t drape = 0;  // BedDrape::id(), 0 = none
 };
 
 CacheKey cacheKey(const FrameSetup &f) {
@@ -727,12 +729,13 @@ CacheKey cacheKey(const FrameSetup &f) {
     key.bedRelief = f.s.bedRelief;
     key.sun = f.s.sunDirection;
     key.sections = f.s.sections;
+    key.drape = f.s.drape ? f.s.drape->id() : 0;
     return key;
 }
 
 bool sameKey(const CacheKey &a, const CacheKey &b) {
     const Camera &c = a.camera, &d = b.camera;
-    return c.position == d.position && c.target == d.target && c.up == d.up &&
+    return a.drape == b.drape && c.position == d.position && c.target == d.target && c.up == d.up &&
            c.fovDegrees == d.fovDegrees && c.orthographic == d.orthographic &&
            c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
            a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&

@@ -6,6 +6,7 @@
 
 #include "render/detail/shading_constants.h"
 #include "render/framebuffer.h"
+#include "render/drape.h"
 
 namespace lakecast {
 
@@ -65,7 +66,8 @@ glm::vec3 shadeBed(const Volume &vol, const RenderSettings &s, glm::vec3 p, floa
     const float relief = std::max(s.bedRelief, 0.f);
     const glm::vec3 nLight =
         relief == 1.f ? n : glm::normalize(glm::vec3(relief * n.x, relief * n.y, n.z));
-    const glm::vec3 base = bedAlbedo(vol, s, p, depth);
+    glm::vec3 base = bedAlbedo(vol, s, p, depth);
+    if (s.drape) base = s.drape->albedo(p.x, p.y, base);  // a 2-D field draped on the bed
     glm::vec3 c =
         base * (kAmbient + (1.f - kAmbient) * std::max(0.f, glm::dot(nLight, safeSun(s))));
     if (s.contourInterval > 0.f) {
