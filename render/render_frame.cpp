@@ -655,8 +655,8 @@ void resampleEdges(const FrameSetup &f, const std::vector<int> &edges, Framebuff
         std::vector<SurfaceHit> hits(count);
         std::vector<char> wet(count, 0);
         for (int i = 0; i < count; ++i) {
-            if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, f.waterColour,
-                                 ts.jitter[i], march[i], hits[i]))
+            if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, ts.jitter[i], march[i],
+                                 hits[i]))
                 continue;
             wet[i] = 1;
             applySections(f, ts.rays[i], ts.intervals[i], march[i], hits[i]);
@@ -678,7 +678,7 @@ void resampleEdges(const FrameSetup &f, const std::vector<int> &edges, Framebuff
             ts.samples += ts.results[i].samples;
             SurfaceHit h = hits[i];
             if (h.section) h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
-            sum[ts.pixelOf[i]] += shadeSample(h, ts.results[i], bg);
+            sum[ts.pixelOf[i]] += shadeSample(f, h, ts.results[i], bg);
         }
         for (std::size_t e = e0; e < e1; ++e) {
             glm::vec4 &px = fb.at(edges[e] % f.s.width, edges[e] / f.s.width);
