@@ -32,7 +32,8 @@ add_library(lakecast::render ALIAS lakecast_render)
 target_include_directories(lakecast_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lakecast_render
     PUBLIC  lakecast_geometry glm::glm
-    PRIVATE PNG::PNG TBB::tbb hwy::hwy Freetype::Freetype Fontconfig::Fontconfig ${CMAKE_DL_LIBS}
+    PRIVATE PNG::PNG TBB::tbb "$<$<NOT:$<BOOL:$<TARGET_PROPERTY:LAKECAST_LAZY_LINK>>>:hwy::hwy>"
+            Freetype::Freetype Fontconfig::Fontconfig ${CMAKE_DL_LIBS}
             lakecast_warnings)
 # Where image_io.cpp looks for the OIIO codec module (see render/detail/image_codec.h)
 target_compile_definitions(lakecast_render PRIVATE

@@ -64,12 +64,13 @@ target_link_libraries(lakecast_cmds PUBLIC lakecast_movie lakecast_io lakecast_r
 add_executable(lakecast main.cpp)
 target_link_libraries(lakecast PRIVATE lakecast_cmds CLI11::CLI11 TBB::tbb lakecast_warnings)
 
-# Lazy loading of netCDF, GDAL and Cairo (x86-64 Linux): with their ~110 dependencies the
-# dynamic loader spent most of a `lakecast --version` mapping and relocating them. The
+# Lazy loading of netCDF, GDAL, Cairo and Highway (x86-64 Linux): with their ~110
+# dependencies the dynamic loader spent most of a `lakecast --version` mapping and
+# relocating them. The
 # executable links generated stubs instead (src/lazy/lazy_stubs.sh: one per function the
 # libraries below call), and the first call loads the library (src/lazy/lazy_load.cpp).
 # Elsewhere, or with -DLAKECAST_LAZY_LIBS=OFF, the executable links them as usual.
-option(LAKECAST_LAZY_LIBS "load netCDF, GDAL and Cairo on first use (x86-64 Linux)" ON)
+option(LAKECAST_LAZY_LIBS "load netCDF, GDAL, Cairo and Highway on first use (x86-64 Linux)" ON)
 set(LAKECAST_LAZY_SONAMES "" CACHE INTERNAL "")
 set(LAKECAST_LAZY_LIBRARY_FILES "" CACHE INTERNAL "")
 if(LAKECAST_LAZY_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux"
@@ -78,8 +79,11 @@ if(LAKECAST_LAZY_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux"
   find_library(LAKECAST_LIB_NETCDF NAMES netcdf REQUIRED)
   find_library(LAKECAST_LIB_GDAL NAMES gdal REQUIRED)
   find_library(LAKECAST_LIB_CAIRO NAMES cairo HINTS ${CAIRO_LIBRARY_DIRS} REQUIRED)
+  # Highway: its initialiser measures the timer (hwy::platform::TimerResolution), a few ms of
+  # every start; only the SIMD marcher's dispatch needs the library.
+  find_library(LAKECAST_LIB_HWY NAMES hwy REQUIRED)
   set(_stubs "")
-  foreach(_name netcdf gdal cairo)
+  foreach(_name netcdf gdal cairo hwy)
     string(TOUPPER ${_name} _upper)
     set(_out ${CMAKE_CURRENT_BINARY_DIR}/lazy_${_name}.S)
     add_custom_command(OUTPUT ${_out}

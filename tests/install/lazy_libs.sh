@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ctest lazy_libs: `lakecast --version` maps none of the libraries loaded on first use
-# (netCDF, GDAL, Cairo: src/lazy/), and `lakecast info` on the demo loads netCDF through its
+# (netCDF, GDAL, Cairo, Highway: src/lazy/), and `lakecast info` on the demo loads netCDF through its
 # stubs and prints the same as a binary linking it would (the dataset's dimensions); its CRS
 # facts come from the cache after the first run (no GDAL then), the same text each time,
 # and a corrupt cache entry is recomputed and replaced.
@@ -8,9 +8,9 @@
 set -euo pipefail
 exe=$1 demo=$2
 log=$(LD_DEBUG=files "$exe" --version 2>&1 >/dev/null)
-if grep -E 'file=lib(gdal|netcdf|cairo)\.so' <<<"$log" >/dev/null; then
+if grep -E 'file=lib(gdal|netcdf|cairo|hwy)\.so' <<<"$log" >/dev/null; then
     echo "FAIL: lakecast --version loads a library meant for first use:"
-    grep -E 'file=lib(gdal|netcdf|cairo)\.so' <<<"$log" | head -3
+    grep -E 'file=lib(gdal|netcdf|cairo|hwy)\.so' <<<"$log" | head -3
     exit 1
 fi
 out=$(LAKECAST_TRACE_LAZY=1 "$exe" info "$demo" 2>&1)
