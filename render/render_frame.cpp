@@ -111,9 +111,10 @@ struct FrameSetup {
         mp.earlyExit = s.earlyExit;
         mp.shading = s.shading;
         // Central differences one voxel spacing either side: of the trilinear interpolant
-        // that is the trilinear interpolation of the voxels' own central differences, a
-        // gradient continuous across cell faces (half a spacing gives one constant gradient
-        // per cell: box-shaped facets under --shading).
+        // that is the trilinear interpolation of the voxels' own central differences (the
+        // interpolated, then normalised, voxel gradient), continuous across cell faces with
+        // kinks only at the voxel centres (half a spacing: also continuous, kinks at faces and
+        // centres; a much shorter difference: one constant gradient per cell, facets).
         mp.gradH[0] = v.grid().dx;
         mp.gradH[1] = v.grid().dy;
         mp.gradH[2] = v.verticalSpacing();

@@ -26,7 +26,8 @@ struct RenderSettings {
     int spp = 1;  // samples per pixel, stratified, deterministic for `seed`
     /// Edge anti-aliasing: pixels whose samples, or whose 4-neighbours' samples, met different
     /// surfaces (background, water over the bed, a wall, a section) get this many more
-    /// stratified samples (docs/method.md §4); 0 = off.
+    /// stratified samples (docs/method.md §4), traced anew every frame (not kept in a
+    /// FrameCache); 0 = off.
     int edgeSamples = 0;
     std::uint32_t seed = 1;
     bool jitter = true;        // per-sample offset of the ray's sample grid (no wood grain)
@@ -113,7 +114,7 @@ std::string overflowWarning(const RenderStats &s);
 /// The prepared rays include the shaded bed / wall colour behind each one (camera-fixed too).
 /// The cache is keyed on everything they depend on: the camera, width, height, spp, seed,
 /// jitter, tile size, the water surface (on/off, opacity), the section (clip box), the bed
-/// and wall settings (drawn, tint, contours, sun), the shell (ShellScene::id(), so a rebuilt
+/// and wall settings (drawn, tint, contours, relief, sun), the shell (ShellScene::id(), so a rebuilt
 /// shell at the same address is noticed) and the volume's geometry (Volume::geometryId():
 /// grid, bathymetry, layers, exaggeration). Any change of those rebuilds it automatically on
 /// the next call. It holds no voxel values, so the same cache serves a Volume whose values

@@ -115,6 +115,14 @@ std::vector<ClipPlane> clipPlanesOf(const SceneConfig &scene, const Bounds3 &box
     return planes;
 }
 
+/// The grid with every water column at least minDepth deep (surfaces.min_wall); land stays.
+GridGeometry withMinimumDepth(GridGeometry g, float minDepth) {
+    if (minDepth > 0.f)
+        for (float &h : g.depth)
+            if (std::isfinite(h)) h = std::max(h, minDepth);
+    return g;
+}
+
 glm::vec3 hexToLinear(const std::string &hex) {
     const glm::dvec3 c = parseHexColour(hex, "surfaces.background");
     return {srgbToLinear(float(c.r)), srgbToLinear(float(c.g)), srgbToLinear(float(c.b))};
@@ -196,6 +204,10 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
                                                          scene.datumOffset, scene.georef);
     shellOptions.exaggeration = m.exaggeration;
     shellOptions.meshShoreline = m.data.meshShoreline();
+    // surfaces.min_wall: the shore's walls at least that fraction of the deepest bed tall; the
+    // volume's columns take the same minimum depth below (one bed for both)
+    const float minDepth = float(scene.minWall) * grid.maxDepth();
+    if (minDepth > 0.f) shellOptions.minDepth = minDepth;
     m.shell = buildLakeShellForGrid(grid, shellOptions);
     for (const auto &note : m.shell.bathymetryNotes)
         std::fprintf(stderr, "lakecast: bathymetry %s: %s\n", m.shell.bathymetrySource.c_str(),
@@ -218,12 +230,14 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
     if (!scene.bathymetryPath.empty()) {
         // One lakebed: the volume's columns take the raster's depth, as the shell's bed did
         std::size_t replaced = 0;
-        m.volume =
-            std::make_unique<Volume>(gridWithShellBed(grid, m.shell, &replaced), m.exaggeration);
+        m.volume = std::make_unique<Volume>(
+            withMinimumDepth(gridWithShellBed(grid, m.shell, &replaced), minDepth), m.exaggeration);
         std::fprintf(stderr,
                      "lakecast: bathymetry %s: the bed of %zu of %zu grid columns (sigma "
                      "depths, shading, contours) comes from the raster, as the shell's does\n",
                      scene.bathymetryPath.c_str(), replaced, grid.columnCount());
+    } else if (minDepth > 0.f) {
+        m.volume = std::make_unique<Volume>(withMinimumDepth(grid, minDepth), m.exaggeration);
     } else {
         m.volume = std::make_unique<Volume>(grid, m.exaggeration);
     }

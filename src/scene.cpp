@@ -500,6 +500,12 @@ const std::vector<KeyDef> &keyTable() {
                          numRange(0, 1e4, false, false, "metres"),
                          "bed contour lines every N m, 0 = none"));
         t.push_back(boolean("surfaces", "walls", "--no-walls", &S::walls, "the shore walls"));
+        t.push_back(real("surfaces", "min_wall", "--min-wall", &S::minWall,
+                         numRange(0, 1, false, false, "a fraction"),
+                         "shore walls at least this fraction of the deepest bed tall: shallower "
+                         "water columns (bed, volume and sections) are drawn this deep, so a "
+                         "lake whose shore depth is about 0 shows its sides; 0 = the data's "
+                         "depths"));
         t.push_back(boolean("surfaces", "water_surface", "--water-surface", &S::waterSurface,
                             "a translucent water surface"));
         t.push_back(checked(

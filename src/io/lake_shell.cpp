@@ -176,6 +176,7 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
     // One cell's size (geometric mean of dx, dy): the bed is sampled about once per cell.
     so.maxEdge =
         options.maxEdge > 0.0 ? options.maxEdge : std::sqrt(double(grid.dx) * double(grid.dy));
+    if (options.minDepth > 0.f) so.minDepth = options.minDepth;
     // Through the shell cache (geometry/shell_cache.h): the same inputs give the same shell
     ShellCacheResult cache = ShellCacheResult::Off;
     out.mesh = buildLakeShellCached(out.shoreline, out.bathymetry, so, &out.report, &cache);

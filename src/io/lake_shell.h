@@ -21,6 +21,7 @@ struct LakeShellOptions {
     float exaggeration = 0.f;           // 0 = automaticExaggeration(grid)
     double maxEdge = 0.0;               // metres; 0 = one cell's size, sqrt(dx * dy)
     int smoothing = 3;                  // Chaikin rounds for the water-mask outline
+    float minDepth = 0.f;  // metres: every bed vertex at least this deep; 0 = the builder's own
     /// An unstructured mesh's boundary (Dataset::meshShoreline()): without a shoreline file
     /// it is the shoreline, exactly (no smoothing). nullptr for structured grids.
     const Shoreline *meshShoreline = nullptr;

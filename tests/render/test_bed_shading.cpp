@@ -9,6 +9,8 @@
 #include "render/render_frame.h"
 #include "render/surface_shading.h"
 #include "render/volume.h"
+#include "src/pipeline.h"
+#include "src/scene.h"
 #include "tests/support/render_fixtures.h"
 
 using namespace lakecast;
@@ -232,4 +234,76 @@ TEST_CASE("edge anti-aliasing changes only the pixels it resampled", "[render]")
     CHECK(a2.rgba == aa.rgba);
     s.edgeSamples = -1;
     CHECK_THROWS(renderFrame(scene.volume, tf, nullptr, cam, s));
+}
+
+TEST_CASE("gradient shading is continuous across voxel faces (no facets)", "[render]") {
+    // v = 0.3 k / K + (i / nx)^2: the gradient's vertical part is constant and its x part
+    // grows with x, so under the top view's headlight the shaded colour falls smoothly from
+    // west to east. A gradient that is constant inside each cell (central differences half
+    // a spacing apart) makes it fall in steps at the cell faces, one per 8 pixels here.
+    const GridGeometry grid = test::boxLake(12, 6, 6, 40.f, 5.f);
+    Volume volume(grid, 40.f);
+    volume.setValues(test::fillValues(grid, [](int i, int, int k) {
+        return 0.3f * float(k) / 6.f + (float(i) / 12.f) * (float(i) / 12.f);
+    }));
+    const TfTable tf = test::constantTf(0.05f, glm::vec3(0.8f), volume.smallestSpacing());
+    RenderSettings s;
+    s.width = 96;
+    s.height = 48;
+    s.shading = true;
+    s.drawBed = s.drawWalls = false;
+    s.transparentBackground = true;
+    s.jitter = false;
+    const Camera cam = namedView("top", volume.renderBounds(), 2.f);
+    const Framebuffer fb = renderFrame(volume, tf, nullptr, cam, s);
+    // One row through the middle, over the lake's inner part (away from the blank-free
+    // edges where the differences are one-sided)
+    std::vector<float> row;
+    for (int x = 0; x < s.width; ++x)
+        if (fb.at(x, 24).a > 0.f) row.push_back(fb.at(x, 24).r);
+    REQUIRE(row.size() > 60u);
+    // Adjacent-pixel changes d[x]: smooth shading changes them gradually; a gradient that
+    // is constant per cell makes them jump between ~0 inside a cell and a step at its face
+    std::vector<double> d;
+    for (std::size_t x = 12; x + 13 < row.size(); ++x) d.push_back(double(row[x + 1]) - row[x]);
+    double largest = 0.0, roughest = 0.0;
+    for (std::size_t x = 0; x < d.size(); ++x) {
+        largest = std::max(largest, std::abs(d[x]));
+        if (x + 1 < d.size()) roughest = std::max(roughest, std::abs(d[x + 1] - d[x]));
+    }
+    INFO("largest adjacent-pixel change " << largest << ", largest change of it " << roughest);
+    CHECK(largest > 1e-3);  // the shading does vary across the lake
+    CHECK(roughest < 0.25 * largest);
+}
+
+TEST_CASE("surfaces.min_wall: shore walls at least a fraction of the deepest bed tall",
+          "[pipeline]") {
+    SceneConfig scene;  // the demo lake: shore depth about 0
+    scene.width = 160;
+    scene.height = 90;
+    const ScenePipeline plain(scene);
+    const float hMax = plain.volume().maxDepth();
+    float shallowest = 1e9f;
+    for (float h : plain.volume().grid().depth)
+        if (std::isfinite(h)) shallowest = std::min(shallowest, h);
+    REQUIRE(shallowest < 0.05f * hMax);  // the walls vanish without the option
+
+    scene.minWall = 0.2;
+    const ScenePipeline walled(scene);
+    float lowest = 1e9f;
+    std::size_t raised = 0;
+    const std::vector<float> &before = plain.volume().grid().depth;
+    const std::vector<float> &after = walled.volume().grid().depth;
+    REQUIRE(before.size() == after.size());
+    for (std::size_t c = 0; c < after.size(); ++c) {
+        CHECK(std::isfinite(before[c]) == std::isfinite(after[c]));  // land stays land
+        if (!std::isfinite(after[c])) continue;
+        lowest = std::min(lowest, after[c]);
+        CHECK(after[c] == std::max(before[c], 0.2f * hMax));
+        raised += after[c] != before[c];
+    }
+    CHECK(lowest == Approx(0.2f * hMax));
+    CHECK(raised > 0u);
+    CHECK(walled.volume().maxDepth() == hMax);
+    CHECK_THAT(walled.shellSummary(), Catch::Contains("\"certified\": true"));
 }
