@@ -114,8 +114,8 @@ std::string overflowWarning(const RenderStats &s);
 /// The prepared rays include the shaded bed / wall colour behind each one (camera-fixed too).
 /// The cache is keyed on everything they depend on: the camera, width, height, spp, seed,
 /// jitter, tile size, the water surface (on/off, opacity), the section (clip box), the bed
-/// and wall settings (drawn, tint, contours, relief, sun), the shell (ShellScene::id(), so a rebuilt
-/// shell at the same address is noticed) and the volume's geometry (Volume::geometryId():
+/// and wall settings (drawn, tint, contours, relief, sun), the shell (ShellScene::id(), so a
+/// rebuilt shell at the same address is noticed) and the volume's geometry (Volume::geometryId():
 /// grid, bathymetry, layers, exaggeration). Any change of those rebuilds it automatically on
 /// the next call. It holds no voxel values, so the same cache serves a Volume whose values
 /// change every frame (setValues), another Volume of the same grid, and any TF, step, volume
