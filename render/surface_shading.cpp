@@ -5,7 +5,6 @@
 #include <glm/geometric.hpp>
 
 #include "render/detail/shading_constants.h"
-#include "render/drape.h"
 
 namespace lakecast {
 

@@ -3,6 +3,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "render/drape.h"
 #include "render/render_frame.h"
 
 namespace lakecast {
