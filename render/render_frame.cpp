@@ -16,6 +16,7 @@
 
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
+#include "render/drape.h"
 #include "render/grid_intervals.h"
 #include "render/render_limits.h"
 #include "render/surface_shading.h"

@@ -17,9 +17,9 @@
 
 namespace lakecast {
 
-class BedDrape;
 struct TfTable;
 class ShellScene;
+class BedDrape;
 
 /// Everything about a frame except the camera, the volume and the TF. Colours are linear RGB.
 struct RenderSettings {

@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "render/detail/shading_constants.h"
+#include "render/drape.h"
 
 namespace lakecast {
 

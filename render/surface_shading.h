@@ -3,7 +3,6 @@
 
 #include <glm/vec3.hpp>
 
-#include "render/drape.h"
 #include "render/render_frame.h"
 
 namespace lakecast {

@@ -15,6 +15,7 @@
 #include "geometry/sha256.h"
 #include "geometry/shell_cache.h"
 #include "geometry/shell_scene.h"
+#include "render/drape.h"
 #include "render/exploded.h"
 #include "render/overlay_layout.h"
 #include "render/palette.h"

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "render/camera.h"
-#include "render/drape.h"
 #include "render/framebuffer.h"
 #include "render/image_io.h"
 #include "render/overlay_layout.h"
