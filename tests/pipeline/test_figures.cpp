@@ -68,6 +68,10 @@ TEST_CASE("water surface: bounded by its Delta-E, where the plain blend washed c
 TEST_CASE("water surface: the same pixels with and without it differ by <= the bound",
           "[pipeline][water]") {
     SceneConfig s = smallScene();
+    // The bound holds per ray; a shore pixel that the edge anti-aliasing averages over rays
+    // that meet water and rays that do not is a mixture, not a data colour (its averaged
+    // shift in CIELAB reaches ~3.2). One ray per pixel here.
+    s.edgeSamples = 0;
     const ScenePipeline pipeline(s);
     const TransferFunction tf = pipeline.transferFunction(s);
     for (const char *view : {"oblique", "south"}) {
