@@ -12,6 +12,7 @@
 //   fig2_histogram.png        frequency distribution of the voxels (Fig. 2)
 //   band_{tf}.png, tf_{tf}.json  the colour band and exported LUT of each TF
 //   fig3_{tf}.png             colour expression: plan view, value opacity only (Fig. 3)
+//   fig3_frequency_min_levels.png  (c) with the opt-in --min-levels 8 (not the paper's TF)
 //   fig4_{tf}.png             a vertical section along a transect through the plume (distance x
 //                             true depth, one value per layer, interfaces drawn), coloured by each
 //                             TF, so the layers' colours can be compared (Fig. 4)
@@ -380,6 +381,9 @@ std::vector<glm::dvec2> plumeTransect(const Dataset &d, const Volume &volume, in
 
 /// What the figures share: the pipeline, the base scene, the font, the metrics, and the
 /// renders that appear both alone and in a montage (made once, on first use).
+/// The level floor of the demo's --min-levels figure.
+constexpr int kDemoMinLevels = 8;
+
 struct DemoContext {
     ScenePipeline &pipeline;
     const SceneConfig &base;
@@ -640,6 +644,22 @@ std::vector<DemoSection> demoSections(DemoContext &c) {
                                      const auto &r = c.fig3(k);
                                      writeImage(path, r.image, r.metadata);
                                  }});
+        // The opt-in extension (not the paper's TF): every non-empty bin gets at least
+        // kDemoMinLevels colour levels, so the sparse bloom tail is not one solid colour.
+        s.figures.push_back(
+            {"fig3_frequency_min_levels.png",
+             "(c) with --min-levels " + std::to_string(kDemoMinLevels) +
+                 " (an extension, not the paper's TF): every non-empty bin keeps at least " +
+                 std::to_string(kDemoMinLevels) +
+                 " colour levels, so the plume core's high values show gradations instead of "
+                 "one solid red; compare with (c) above",
+             false, [&c](const std::string &path) {
+                 SceneConfig sc = c.fig3Scene(2);
+                 sc.minLevels = kDemoMinLevels;
+                 sc.title = "(c) Frequency TF, --min-levels " + std::to_string(kDemoMinLevels);
+                 const auto &r = c.render("fig3_frequency_min_levels", sc);
+                 writeImage(path, r.image, r.metadata);
+             }});
         sections.push_back(std::move(s));
     }
 

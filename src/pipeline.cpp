@@ -294,7 +294,7 @@ TransferFunction ScenePipeline::transferFunction(const SceneConfig &scene) const
             "ScenePipeline: bins, range and scope are fixed when the pipeline is built");
     ValueOpacity opacity{scene.alphaMin, scene.alphaMax, scene.gamma};
     return TransferFunction(parseTfKind(scene.tf), setup.histogram, resolvePalette(scene.palette),
-                            scene.levels, opacity, setup.minLevels);
+                            scene.levels, opacity, scene.minLevels);
 }
 
 Camera ScenePipeline::camera(const SceneConfig &scene) const {

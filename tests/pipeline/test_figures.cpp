@@ -392,3 +392,23 @@ TEST_CASE("named views: multi-plane cuts and the exploded view fill the free fra
             CHECK((w >= 0.85 * freeWidth || h >= 0.85 * base.height));
         }
 }
+
+TEST_CASE("the pipeline's TF takes the scene's --min-levels (the demo's min-levels figure)",
+          "[pipeline][tf]") {
+    SceneConfig s = smallScene();
+    s.tf = "frequency";
+    const ScenePipeline pipeline(s);  // built with the paper's allocation (K = 0)
+    const TransferFunction paper = pipeline.transferFunction(s);
+    s.minLevels = 8;
+    const TransferFunction floored = pipeline.transferFunction(s);
+    CHECK(paper.minLevels() == 0);
+    REQUIRE(floored.minLevels() == 8);
+    const Histogram &h = floored.histogram();
+    int starved = 0;  // non-empty bins the paper's rule gives fewer than 8 levels
+    for (int i = 0; i < h.bins(); ++i) {
+        if (h.counts[i] == 0) continue;
+        CHECK(floored.pixels()[i] >= 8);
+        if (paper.pixels()[i] < 8) ++starved;
+    }
+    CHECK(starved > 0);  // the demo data has such bins, so the floor changes the TF
+}
