@@ -16,8 +16,8 @@
 
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
-#include "render/exploded.h"
 #include "render/drape.h"
+#include "render/exploded.h"
 #include "render/grid_intervals.h"
 #include "render/render_limits.h"
 #include "render/surface_shading.h"
@@ -311,16 +311,20 @@ struct TileScratch {
     std::vector<int> wetCount;  // wet samples per pixel of the tile (edge anti-aliasing)
     double intervalMs = 0, marchMs = 0;
     std::uint64_t rays_ = 0, raysInWater = 0, samples = 0, raysOverflowed = 0;
+
+    /// Room for `count` rays with their intervals, jitter and pixel (grows, never shrinks).
+    void reserveRays(int count) {
+        if (int(rays.size()) >= count) return;
+        rays.resize(count);
+        intervals.resize(count);
+        jitter.resize(count);
+        pixelOf.resize(count);
+    }
 };
 
 int generateTileRays(const FrameSetup &f, const TileRect &t, const Coverage &cov, TileScratch &ts) {
     const int count = t.count(f.s.spp);
-    if (int(ts.rays.size()) < count) {
-        ts.rays.resize(count);
-        ts.intervals.resize(count);
-        ts.jitter.resize(count);
-        ts.pixelOf.resize(count);
-    }
+    ts.reserveRays(count);
     int r = 0;
     for (int y = t.y0; y < t.y1; ++y)
         for (int x = t.x0; x < t.x1; ++x) {
@@ -635,12 +639,7 @@ void resampleEdges(const FrameSetup &f, const std::vector<int> &edges, Framebuff
         const std::size_t e0 = std::size_t(c) * kChunk;
         const std::size_t e1 = std::min(edges.size(), e0 + kChunk);
         const int count = int(e1 - e0) * extra;
-        if (int(ts.rays.size()) < count) {
-            ts.rays.resize(count);
-            ts.intervals.resize(count);
-            ts.jitter.resize(count);
-            ts.pixelOf.resize(count);
-        }
+        ts.reserveRays(count);
         int r = 0;
         for (std::size_t e = e0; e < e1; ++e)
             for (int k = 0; k < extra; ++k, ++r) {
