@@ -13,13 +13,16 @@ set(_netcdf_src ${_root}/src/io/dataset.cpp ${_root}/src/io/cf_roles.cpp
     ${_root}/src/io/time_coord.cpp ${_root}/src/io/vertical_coord.cpp
     ${_root}/src/io/water_columns.cpp ${_root}/src/io/crs.cpp ${_root}/render/volume_grid.cpp
     ${_root}/src/io/unstructured_mesh.cpp ${_root}/src/io/unstructured_field.cpp
-    ${_root}/geometry/shoreline.cpp)
+    ${_root}/geometry/shoreline.cpp
+    # the CRS facts cache (src/io/crs.cpp) keeps its entries beside the shell cache
+    ${_root}/geometry/shell_cache.cpp ${_root}/geometry/sha256.cpp
+    ${_root}/geometry/atomic_file.cpp)
 # A scene's validation resolves palettes, ranges, named views and time labels of the data.
 set(_scene_src ${_root}/src/scene.cpp ${_root}/render/camera.cpp ${_root}/render/histogram.cpp
     ${_palette_src} ${_netcdf_src})
 foreach(_t scene palette shoreline netcdf)
   add_executable(fuzz_${_t} fuzz_${_t}.cpp ${_${_t}_src})
-  target_include_directories(fuzz_${_t} PRIVATE ${_root})
+  target_include_directories(fuzz_${_t} PRIVATE ${_root} ${PROJECT_BINARY_DIR}/generated)
   target_link_libraries(fuzz_${_t} PRIVATE glm::glm)
   target_link_options(fuzz_${_t} PRIVATE -fsanitize=fuzzer)
 endforeach()

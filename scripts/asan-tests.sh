@@ -24,7 +24,7 @@ if [ ! -f "$B/build.ninja" ]; then
   cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DCMAKE_CXX_FLAGS="$SAN -fno-omit-frame-pointer" -DCMAKE_C_FLAGS="$SAN" \
-    -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DLAKECAST_BUILD_BENCH=OFF
+    -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DLAKECAST_BUILD_BENCH=OFF -DLAKECAST_LAZY_LIBS=OFF
 fi
 cmake --build "$B" -j "$(nproc)"
 # Leak checking stays off: the third-party libraries (GDAL/PROJ, OIIO, fontconfig, TBB)

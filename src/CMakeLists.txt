@@ -73,8 +73,11 @@ target_link_libraries(lakecast PRIVATE lakecast_cmds CLI11::CLI11 TBB::tbb lakec
 option(LAKECAST_LAZY_LIBS "load netCDF, GDAL, Cairo and Highway on first use (x86-64 Linux)" ON)
 set(LAKECAST_LAZY_SONAMES "" CACHE INTERNAL "")
 set(LAKECAST_LAZY_LIBRARY_FILES "" CACHE INTERNAL "")
+# Not under sanitizers: their instrumentation refers to the libraries' data symbols (e.g.
+# UBSan's vptr check to `typeinfo for OGRSpatialReference`), which the stubs do not provide.
 if(LAKECAST_LAZY_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux"
-   AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+   AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
+   AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   enable_language(ASM)
   find_library(LAKECAST_LIB_NETCDF NAMES netcdf REQUIRED)
   find_library(LAKECAST_LIB_GDAL NAMES gdal REQUIRED)
