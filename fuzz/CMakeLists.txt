@@ -16,7 +16,7 @@ set(_netcdf_src ${_root}/src/io/dataset.cpp ${_root}/src/io/cf_roles.cpp
     ${_root}/geometry/shoreline.cpp
     # the CRS facts cache (src/io/crs.cpp) keeps its entries beside the shell cache
     ${_root}/geometry/shell_cache.cpp ${_root}/geometry/sha256.cpp
-    ${_root}/geometry/atomic_file.cpp)
+    ${_root}/geometry/atomic_file.cpp ${_root}/fuzz/no_shell_builder.cpp)
 # A scene's validation resolves palettes, ranges, named views and time labels of the data.
 set(_scene_src ${_root}/src/scene.cpp ${_root}/render/camera.cpp ${_root}/render/histogram.cpp
     ${_palette_src} ${_netcdf_src})
