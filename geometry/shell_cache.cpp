@@ -343,6 +343,126 @@ ShellMesh buildLakeShellCached(const Shoreline &shoreline, const Bathymetry &bat
 }
 
 // ---------------------------------------------------------------------------------
+// Small entries beside the shells: any file, and shoreline rings
+
+std::optional<std::string> readCacheFile(const std::string &name, const std::string &dirArg) {
+    const std::string dir = dirArg.empty() ? shellCacheDir() : dirArg;
+    std::string bytes;
+    if (dir.empty() || !readWhole(fs::path(dir) / name, bytes)) return std::nullopt;
+    return bytes;
+}
+
+bool storeCacheFile(const std::string &name, std::string_view bytes, const std::string &dirArg) {
+    const std::string dir = dirArg.empty() ? shellCacheDir() : dirArg;
+    if (dir.empty()) return false;
+    try {
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        writeFileAtomically((fs::path(dir) / name).string(), bytes);
+        return true;
+    } catch (const std::exception &) {
+        return false;
+    }
+}
+
+namespace {
+
+constexpr char kRingsMagic[8] = {'L', 'K', 'R', 'I', 'N', 'G', 'S', '\n'};
+constexpr std::uint32_t kRingsFormat = 1;
+
+void putRingPoints(Writer &w, const Ring &r) {
+    w.put(std::uint64_t(r.points.size()));
+    w.raw(r.points.data(), r.points.size() * sizeof(glm::dvec2));
+}
+
+bool getRingPoints(Reader &rd, Ring &r) {
+    std::uint64_t n = 0;
+    if (!rd.get(n) || n > rd.left() / sizeof(glm::dvec2)) return false;
+    r.points.resize(n);
+    return rd.raw(r.points.data(), n * sizeof(glm::dvec2));
+}
+
+bool sameRings(const Shoreline &a, const Shoreline &b) {
+    if (a.polygons.size() != b.polygons.size()) return false;
+    for (std::size_t p = 0; p < a.polygons.size(); ++p) {
+        const LakePolygon &x = a.polygons[p], &y = b.polygons[p];
+        if (x.outer.points != y.outer.points || x.holes.size() != y.holes.size()) return false;
+        for (std::size_t h = 0; h < x.holes.size(); ++h)
+            if (x.holes[h].points != y.holes[h].points) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+std::string encodeShorelineCacheEntry(const std::string &key, const Shoreline &s) {
+    Writer w;
+    w.raw(kRingsMagic, sizeof kRingsMagic);
+    w.put(kByteOrder);
+    w.put(kRingsFormat);
+    w.raw(key.data(), key.size());
+    w.put(std::uint64_t(s.polygons.size()));
+    for (const LakePolygon &p : s.polygons) {
+        putRingPoints(w, p.outer);
+        w.put(std::uint64_t(p.holes.size()));
+        for (const Ring &r : p.holes) putRingPoints(w, r);
+    }
+    Sha256 h;
+    h.update(w.bytes.data(), w.bytes.size());
+    const auto digest = h.finish();
+    w.raw(digest.data(), digest.size());
+    return std::move(w.bytes);
+}
+
+std::optional<Shoreline> decodeShorelineCacheEntry(const std::string &bytes, const std::string &key,
+                                                   std::string *why) {
+    auto fail = [&](const char *reason) {
+        if (why) *why = reason;
+        return std::nullopt;
+    };
+    if (bytes.size() < sizeof kRingsMagic + 8 + key.size() + 8 + 32) return fail("truncated");
+    Sha256 h;
+    h.update(bytes.data(), bytes.size() - 32);
+    const auto digest = h.finish();
+    if (std::memcmp(digest.data(), bytes.data() + bytes.size() - 32, 32) != 0)
+        return fail("checksum mismatch (truncated or damaged)");
+    const std::string body = bytes.substr(0, bytes.size() - 32);
+    Reader rd(body);
+    char magic[sizeof kRingsMagic];
+    std::uint32_t order = 0, format = 0;
+    if (!rd.raw(magic, sizeof magic) || std::memcmp(magic, kRingsMagic, sizeof magic) != 0)
+        return fail("not a lakecast shoreline cache entry");
+    if (!rd.get(order) || order != kByteOrder) return fail("written with another byte order");
+    if (!rd.get(format) || format != kRingsFormat) return fail("another entry format");
+    std::string storedKey(key.size(), '\0');
+    if (!rd.raw(storedKey.data(), storedKey.size()) || storedKey != key)
+        return fail("the entry holds another key");
+    Shoreline s;
+    std::uint64_t np = 0;
+    // every polygon takes at least 16 bytes (its outer ring's and its holes' counts)
+    if (!rd.get(np) || np == 0 || np > rd.left() / 16) return fail("inconsistent counts");
+    s.polygons.resize(np);
+    for (LakePolygon &p : s.polygons) {
+        std::uint64_t nh = 0;
+        if (!getRingPoints(rd, p.outer) || !rd.get(nh) || nh > rd.left() / 8)
+            return fail("inconsistent counts");
+        p.holes.resize(nh);
+        for (Ring &r : p.holes)
+            if (!getRingPoints(rd, r)) return fail("inconsistent counts");
+    }
+    if (rd.left() != 0) return fail("size does not match the counts");
+    // Stored after validateShoreline: valid rings come back from it as they are
+    Shoreline checked = s;
+    try {
+        validateShoreline(checked, "shoreline cache entry");
+    } catch (const std::exception &) {
+        return fail("the rings are not a valid shoreline");
+    }
+    if (!sameRings(checked, s)) return fail("the rings are not in validated form");
+    return s;
+}
+
+// ---------------------------------------------------------------------------------
 // Cached file digests
 
 namespace {

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "geometry/bathymetry.h"
 #include "geometry/sha256.h"
@@ -53,6 +54,23 @@ std::optional<std::pair<ShellMesh, ShellReport>> decodeShellCacheEntry(const std
 ShellMesh buildLakeShellCached(const Shoreline &shoreline, const Bathymetry &bathymetry,
                                const ShellOptions &options, ShellReport *report,
                                ShellCacheResult *result = nullptr, const std::string &dir = "");
+
+/// The bytes of the file `name` in the cache folder `dir` ("" = shellCacheDir()), or
+/// nothing (cache off, no such entry, unreadable). For the small entries kept beside the
+/// shells (CRS facts, shoreline rings); the caller validates what it reads.
+std::optional<std::string> readCacheFile(const std::string &name, const std::string &dir = "");
+/// Writes `bytes` as the file `name` in the cache folder atomically (the folder is created);
+/// false when the cache is off or the write fails (a cache that cannot be written is not
+/// an error: the value is computed again next time).
+bool storeCacheFile(const std::string &name, std::string_view bytes, const std::string &dir = "");
+
+/// Shoreline rings as a cache entry of `key`: magic, byte-order mark, format, key, the
+/// counts, the points (double), then the SHA-256 of every byte before it. decode returns
+/// nothing (and a reason) unless the bytes are a complete entry of `key` whose rings pass
+/// validateShoreline unchanged.
+std::string encodeShorelineCacheEntry(const std::string &key, const Shoreline &shoreline);
+std::optional<Shoreline> decodeShorelineCacheEntry(const std::string &bytes, const std::string &key,
+                                                   std::string *why);
 
 /// sha256File(path, size) through the cache in `dir` ("" = shellCacheDir()): the digest of a
 /// file whose path, size, inode, modification and status-change times are those of a

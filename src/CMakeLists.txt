@@ -1,5 +1,18 @@
+# The shoreline cache's key (src/io/gis.cpp) holds a hash of the code that reads and
+# reprojects a shoreline, as the shell cache's holds the builder's.
+set(_reader_sources ${CMAKE_CURRENT_SOURCE_DIR}/io/gis.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/gis.h
+    ${PROJECT_SOURCE_DIR}/geometry/shoreline.cpp)
+set(_reader_hash_header ${PROJECT_BINARY_DIR}/generated/src/io/shoreline_reader_source.h)
+list(JOIN _reader_sources "|" _reader_sources_arg)
+add_custom_command(OUTPUT ${_reader_hash_header}
+    COMMAND ${CMAKE_COMMAND} "-DSOURCES=${_reader_sources_arg}" -DOUT=${_reader_hash_header}
+            -DMACRO=LAKECAST_SHORELINE_READER_SOURCE_SHA
+            -P ${PROJECT_SOURCE_DIR}/geometry/source_hash.cmake
+    DEPENDS ${_reader_sources} ${PROJECT_SOURCE_DIR}/geometry/source_hash.cmake
+    COMMENT "shoreline reader source hash (shoreline cache key)" VERBATIM)
 # lakecast_io: NetCDF reader, GIS readers, demo data generator, scene file, app glue.
 add_library(lakecast_io STATIC
+    ${_reader_hash_header}
     app_paths.cpp
     tf_setup.cpp
     io/cf_time.cpp
@@ -16,6 +29,7 @@ add_library(lakecast_io STATIC
     io/unstructured_field.cpp
     io/synth.cpp
     io/gis.cpp
+    io/shoreline_cache.cpp
     io/lake_shell.cpp
     scene.cpp
     html_report.cpp

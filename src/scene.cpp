@@ -283,8 +283,9 @@ KeyDef vec(const char *section, const char *key, const char *flag, Vec SceneConf
     return k;
 }
 
-std::vector<std::string> list(std::initializer_list<const char *> v) {
-    return std::vector<std::string>(v.begin(), v.end());
+/// The choices of a key whose values are a fixed list.
+std::function<std::vector<std::string>()> fixedChoices(std::initializer_list<const char *> v) {
+    return [names = std::vector<std::string>(v.begin(), v.end())] { return names; };
 }
 
 const std::vector<KeyDef> &keyTable() {
@@ -317,9 +318,7 @@ const std::vector<KeyDef> &keyTable() {
                         "depth variable"));
         t.push_back(choice(
             "data", "bathymetry_sign", "--bathymetry-sign", &S::bathymetrySign,
-            [] {
-                return list({"auto", "depth", "elevation"});
-            },
+            fixedChoices({"auto", "depth", "elevation"}),
             "raster values: depths positive down, elevations (negative below the datum), or auto "
             "(the sign of most values inside the lake)"));
         t.push_back(checked(
@@ -344,22 +343,15 @@ const std::vector<KeyDef> &keyTable() {
                          "for a file without bathymetry: every water column this deep, a flat "
                          "bed (0 = none; sigma layers are refused without a depth)"));
         // [tf]
-        t.push_back(choice(
-            "tf", "kind", "--tf", &S::tf,
-            [] {
-                return list({"segment", "linear", "frequency"});
-            },
-            "transfer function"));
+        t.push_back(choice("tf", "kind", "--tf", &S::tf,
+                           fixedChoices({"segment", "linear", "frequency"}), "transfer function"));
         t.push_back(
             integer("tf", "bins", "--bins", &S::bins, intRange(1, 1000), "histogram bins N"));
         t.push_back(integer("tf", "levels", "--levels", &S::levels, intRange(1, kMaxLevels),
                             "colour levels P (at least tf.bins)"));
-        t.push_back(choice(
-            "tf", "scale", "--scale", &S::scale,
-            [] {
-                return list({"linear", "log"});
-            },
-            "value scale: log uses v = (ln x - ln lo)/(ln hi - ln lo) (docs/method.md §3)"));
+        t.push_back(
+            choice("tf", "scale", "--scale", &S::scale, fixedChoices({"linear", "log"}),
+                   "value scale: log uses v = (ln x - ln lo)/(ln hi - ln lo) (docs/method.md §3)"));
         t.push_back(integer("tf", "min_levels", "--min-levels", &S::minLevels,
                             intRange(0, kMaxLevels),
                             "frequency TF: at least K colour levels per non-empty bin (0 = the "
@@ -371,13 +363,9 @@ const std::vector<KeyDef> &keyTable() {
         t.push_back(checked("tf", "range", "--range", &S::range, checkRange,
                             "minmax, LO:HI, or percentiles pA:pB (e.g. p1:p99, min:p95)",
                             "value range mapped to the colours"));
-        t.push_back(choice(
-            "tf", "scope", "--scope", &S::scope,
-            [] {
-                return list({"series", "frame"});
-            },
-            "histogram and range over all time steps (colours mean the same in "
-            "every frame) or one frame"));
+        t.push_back(choice("tf", "scope", "--scope", &S::scope, fixedChoices({"series", "frame"}),
+                           "histogram and range over all time steps (colours mean the same in "
+                           "every frame) or one frame"));
         t.push_back(real("tf", "alpha_min", "--alpha-min", &S::alphaMin,
                          numRange(0, 1, false, false), "value opacity at w = 0"));
         t.push_back(real("tf", "alpha_max", "--alpha-max", &S::alphaMax,
@@ -400,12 +388,8 @@ const std::vector<KeyDef> &keyTable() {
         t.push_back(real("camera", "fov", "--fov", &S::fovDegrees,
                          numRange(0, 180, true, true, "degrees"),
                          "vertical field of view (perspective)"));
-        t.push_back(choice(
-            "camera", "projection", "--projection", &S::projection,
-            [] {
-                return list({"perspective", "orthographic"});
-            },
-            "projection"));
+        t.push_back(choice("camera", "projection", "--projection", &S::projection,
+                           fixedChoices({"perspective", "orthographic"}), "projection"));
         // [render]
         t.push_back(integer("render", "width", "--width", &S::width, intRange(1, kMaxImageSide),
                             "image width in pixels (`--size WxH` sets both)"));
@@ -439,12 +423,9 @@ const std::vector<KeyDef> &keyTable() {
                             "gradient Blinn-Phong shading of the volume"));
         t.push_back(real("render", "early_exit", "--early-exit", &S::earlyExit,
                          numRange(0, 1, true, false), "stop a ray at this opacity"));
-        t.push_back(choice(
-            "render", "marcher", "--marcher", &S::marcher,
-            [] {
-                return list({"simd", "scalar"});
-            },
-            "SIMD marcher or the scalar reference"));
+        t.push_back(choice("render", "marcher", "--marcher", &S::marcher,
+                           fixedChoices({"simd", "scalar"}),
+                           "SIMD marcher or the scalar reference"));
         t.push_back(checked(
             "render", "clip", "--clip", &S::clip,
             [](const std::string &s) {
@@ -456,10 +437,7 @@ const std::vector<KeyDef> &keyTable() {
             "what remains",
             ""));
         t.push_back(choice(
-            "render", "cut_face", "--cut-face", &S::cutFace,
-            [] {
-                return list({"solid", "volume"});
-            },
+            "render", "cut_face", "--cut-face", &S::cutFace, fixedChoices({"solid", "volume"}),
             "a cut face drawn as an opaque, outlined section coloured by value (solid) or as the "
             "volume seen through it"));
         t.push_back(checked(
@@ -534,12 +512,8 @@ const std::vector<KeyDef> &keyTable() {
                         "the variable's name"));
         t.push_back(str("overlays", "units", "--units", &S::units,
                         "colour bar units (`none` hides them)", "the file's, pretty-printed"));
-        t.push_back(choice(
-            "overlays", "bar_orientation", "--bar-orientation", &S::barOrientation,
-            [] {
-                return list({"vertical", "horizontal"});
-            },
-            "colour bar orientation"));
+        t.push_back(choice("overlays", "bar_orientation", "--bar-orientation", &S::barOrientation,
+                           fixedChoices({"vertical", "horizontal"}), "colour bar orientation"));
         t.push_back(boolean("overlays", "timestamp", "--no-timestamp", &S::timestamp,
                             "the time step's date"));
         t.push_back(boolean("overlays", "north_arrow", "--north-arrow", &S::northArrow,

@@ -16,6 +16,7 @@ add_executable(lakecast_tests
     io/test_gis.cpp
     io/test_bad_files.cpp
     io/test_crs.cpp
+    io/test_shoreline_cache.cpp
     io/test_unstructured.cpp
     # -- geometry (shoreline, shell, intervals, Embree)
     geometry/test_shoreline.cpp

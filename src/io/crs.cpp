@@ -8,14 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 
-#include "geometry/atomic_file.h"
 #include "geometry/sha256.h"
 #include "geometry/shell_cache.h"
 #include "src/io/cf_roles.h"
@@ -57,11 +54,11 @@ struct Srs {
         std::string r = n ? n : "";
         if (r.empty() || r == "unknown") {
             // A PROJ string of a known CRS (e.g. +proj=utm +zone=33): name it by its match.
-            int n = 0;
+            int count = 0;
             int *confidence = nullptr;
-            OGRSpatialReferenceH *m = OSRFindMatches(h, nullptr, &n, &confidence);
+            OGRSpatialReferenceH *m = OSRFindMatches(h, nullptr, &count, &confidence);
             std::string matched;
-            if (m && n >= 1 && confidence && confidence[0] >= 70) {
+            if (m && count >= 1 && confidence && confidence[0] >= 70) {
                 const char *mn = OSRGetName(m[0]);
                 const char *auth = OSRGetAuthorityName(m[0], nullptr);
                 const char *code = OSRGetAuthorityCode(m[0], nullptr);
@@ -145,30 +142,13 @@ SrsFacts srsFacts(const std::string &text) {
     static std::map<std::string, SrsFacts> memo;
     std::lock_guard<std::mutex> lock(mutex);
     if (auto it = memo.find(text); it != memo.end()) return it->second;
-    const std::string dir = shellCacheDir();
     const std::string key = srsCacheKey(text);
-    const std::filesystem::path path = std::filesystem::path(dir) / ("crs-" + key + ".txt");
+    const std::string name = "crs-" + key + ".txt";
     SrsFacts f;
-    bool found = false;
-    if (!dir.empty()) {
-        std::ifstream in(path, std::ios::binary);
-        if (in) {
-            const std::string bytes((std::istreambuf_iterator<char>(in)),
-                                    std::istreambuf_iterator<char>());
-            found = decodeSrsFacts(bytes, key, f);
-        }
-    }
-    if (!found) {
+    const std::optional<std::string> bytes = readCacheFile(name);
+    if (!bytes || !decodeSrsFacts(*bytes, key, f)) {
         f = computeSrsFacts(text);
-        if (!dir.empty()) {
-            try {
-                std::error_code ec;
-                std::filesystem::create_directories(dir, ec);
-                writeFileAtomically(path.string(), encodeSrsFacts(key, f));
-            } catch (const std::exception &) {
-                // not stored: the next run computes the facts again
-            }
-        }
+        storeCacheFile(name, encodeSrsFacts(key, f));  // not stored: computed again next run
     }
     memo.emplace(text, f);
     return f;

@@ -32,6 +32,15 @@ struct LakeFrame {
 Shoreline readShoreline(const std::string &path, const std::string &feature,
                         const LakeFrame &frame);
 
+/// readShoreline through the cache beside the shell cache (geometry/shell_cache.h, off with
+/// LAKECAST_NO_CACHE): the rings are kept as read, reprojected and validated, keyed by the
+/// source file's bytes (a shapefile's with its sidecar files), the feature filter, the frame
+/// (CRS, origin, grid box) and the versions of the reader, GDAL and PROJ. A hit loads no
+/// GDAL; an entry that does not verify is reported once, read anew and replaced. Errors
+/// are readShoreline's (a failed read is never stored).
+Shoreline readShorelineCached(const std::string &path, const std::string &feature,
+                              const LakeFrame &frame);
+
 /// The shoreline intersected with the box [x0, x1] x [y0, y1] (lake-local metres; GEOS
 /// through OGR). Throws lakecast::Error (naming `what`) when nothing is left or OGR fails.
 Shoreline clipShorelineToBox(const Shoreline &s, double x0, double y0, double x1, double y1,

@@ -183,6 +183,19 @@ double regularFitError(HorizontalGrid &h, const std::vector<float> &lon,
     return worst;
 }
 
+/// The WKT of a PROJ string ("" when OSR cannot read it).
+std::string wktFromProj(const char *proj) {
+    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+    char *wkt = nullptr;
+    std::string text;
+    if (OSRImportFromProj4(srs, proj) == OGRERR_NONE && OSRExportToWkt(srs, &wkt) == OGRERR_NONE &&
+        wkt)
+        text = wkt;
+    if (wkt) CPLFree(wkt);
+    OSRDestroySpatialReference(srs);
+    return text;
+}
+
 /// A lake-local frame whose x axis runs along a grid rotated `angle` degrees from east:
 /// Hotine oblique Mercator (scale 1 on its centre line) about (lon0, lat0). PROJ's sense
 /// of the azimuth depends on its sign, so both candidates are tried and the one in which
@@ -195,14 +208,7 @@ bool rotatedFrame(HorizontalGrid &h, const std::vector<float> &lon, const std::v
                       "+proj=omerc +lat_0=%.8f +lonc=%.8f +alpha=%.8f +gamma=0 +k_0=1 +x_0=0 "
                       "+y_0=0 +R=%.1f +units=m +no_defs",
                       lat0, lon0, alpha, kEarthRadius);
-        OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-        char *wkt = nullptr;
-        std::string text;
-        if (OSRImportFromProj4(srs, proj) == OGRERR_NONE &&
-            OSRExportToWkt(srs, &wkt) == OGRERR_NONE && wkt)
-            text = wkt;
-        if (wkt) CPLFree(wkt);
-        OSRDestroySpatialReference(srs);
+        const std::string text = wktFromProj(proj);
         if (text.empty()) continue;
         HorizontalGrid trial = h;
         double residual = 0;
@@ -573,15 +579,8 @@ std::string localEquirectangularWkt(double lon0, double lat0) {
                   "+proj=eqc +lat_ts=%.8f +lat_0=%.8f +lon_0=%.8f +x_0=0 +y_0=0 +R=%.1f "
                   "+units=m +no_defs",
                   lat0, lat0, lon0, kEarthRadius);
-    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-    char *wkt = nullptr;
-    std::string out = proj;
-    if (OSRImportFromProj4(srs, proj) == OGRERR_NONE && OSRExportToWkt(srs, &wkt) == OGRERR_NONE &&
-        wkt)
-        out = wkt;
-    if (wkt) CPLFree(wkt);
-    OSRDestroySpatialReference(srs);
-    return out;
+    const std::string wkt = wktFromProj(proj);
+    return wkt.empty() ? std::string(proj) : wkt;
 }
 
 }  // namespace lakecast

@@ -143,7 +143,7 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
     for (std::size_t c = 0; c < grid.columnCount(); ++c)
         gridHasLand = gridHasLand || c >= grid.depth.size() || !std::isfinite(grid.depth[c]);
     if (!options.shorelinePath.empty()) {
-        out.shoreline = readShoreline(options.shorelinePath, options.feature, frame);
+        out.shoreline = readShorelineCached(options.shorelinePath, options.feature, frame);
         out.shorelineSource = options.shorelinePath;
         checkInsideGrid(out.shoreline, grid, options.shorelinePath);
     } else {

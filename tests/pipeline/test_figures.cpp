@@ -262,10 +262,7 @@ TEST_CASE("exploded view: a slab covers only what lies inside the outline", "[re
 
 TEST_CASE("comparison colour bar: one value axis, each TF's colours in its strip",
           "[render][colour_bar]") {
-    Histogram h;
-    h.lo = 0.0;
-    h.hi = 10.0;
-    h.counts = {230000, 120000, 30000, 9000, 3000, 900, 300, 90, 20, 5};
+    const Histogram h = test::demoLikeHistogram(0.0, 10.0);
     const Palette pal = resolvePalette("paper");
     const TransferFunction seg(TfKind::Segment, h, pal), lin(TfKind::Linear, h, pal),
         freq(TfKind::Frequency, h, pal);

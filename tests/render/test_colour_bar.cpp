@@ -9,19 +9,13 @@
 #include "render/image_io.h"
 #include "render/text.h"
 #include "src/app_paths.h"
+#include "tests/support/render_fixtures.h"
 
 using namespace lakecast;
 
 namespace {
 
-/// Like the demo lake: most voxels in a narrow low range, a long thin upper tail.
-Histogram demoLike() {
-    Histogram h;
-    h.lo = 10.53;
-    h.hi = 56.3;
-    h.counts = {230000, 120000, 30000, 9000, 3000, 900, 300, 90, 20, 5};
-    return h;
-}
+Histogram demoLike() { return test::demoLikeHistogram(); }
 
 std::string outPath(const std::string &name) {
     const char *env = std::getenv("LAKECAST_TEST_OUT");

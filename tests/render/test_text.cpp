@@ -12,17 +12,15 @@
 #include "render/image_io.h"
 #include "render/text.h"
 #include "src/app_paths.h"
+#include "tests/support/render_fixtures.h"
 
 using namespace lakecast;
 
 namespace {
 
 Histogram skewed() {
-    Histogram h;
-    h.lo = 10.0;
-    h.hi = 55.0;
-    h.counts = {167591, 78146, 29261, 14582, 7538, 4016, 2270, 627, 487, 82};
-    return h;
+    return test::histogramOf(10.0, 55.0,
+                             {167591, 78146, 29261, 14582, 7538, 4016, 2270, 627, 487, 82});
 }
 
 /// Bounding box of pixels that differ from `bg`.

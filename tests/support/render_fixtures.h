@@ -2,11 +2,14 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <glm/vec3.hpp>
 #include <limits>
+#include <utility>
 #include <vector>
 
+#include "render/histogram.h"
 #include "render/tf_table.h"
 #include "render/volume_grid.h"
 
@@ -117,6 +120,20 @@ inline TfTable rampTf(float lo, float hi, float refLength, float depthK = 0.f, i
     tf.depthK = depthK;
     tf.refLength = refLength;
     return tf;
+}
+
+/// A histogram over [lo, hi] with these counts per bin.
+inline Histogram histogramOf(double lo, double hi, std::vector<std::uint64_t> counts) {
+    Histogram h;
+    h.lo = lo;
+    h.hi = hi;
+    h.counts = std::move(counts);
+    return h;
+}
+
+/// Like the demo lake: most voxels in a narrow low range, a long thin upper tail.
+inline Histogram demoLikeHistogram(double lo = 10.53, double hi = 56.3) {
+    return histogramOf(lo, hi, {230000, 120000, 30000, 9000, 3000, 900, 300, 90, 20, 5});
 }
 
 }  // namespace lakecast::test
