@@ -107,11 +107,56 @@ class Reader {
         return true;
     }
     std::size_t left() const { return m_b.size() - m_at; }
+    void skip(std::size_t n) { m_at += std::min(n, left()); }
 
   private:
     const std::string &m_b;
     std::size_t m_at = 0;
 };
+
+/// The head every entry starts with: magic, byte-order mark, format, key.
+void putHead(Writer &w, const char (&magic)[8], std::uint32_t format, const std::string &key) {
+    w.raw(magic, sizeof magic);
+    w.put(kByteOrder);
+    w.put(format);
+    w.raw(key.data(), key.size());
+}
+
+/// The entry's bytes: what `w` holds, then the SHA-256 of it.
+std::string sealed(Writer &w) {
+    Sha256 h;
+    h.update(w.bytes.data(), w.bytes.size());
+    const auto digest = h.finish();
+    w.raw(digest.data(), digest.size());
+    return std::move(w.bytes);
+}
+
+/// Checks the checksum and the head of an entry; on success `body` holds the bytes
+/// between them (read on after skipping the head) and the result is null, else it is
+/// the reason. `minBody` is the least a body after the head can hold.
+const char *openEntry(const std::string &bytes, const char (&magic)[8], std::uint32_t format,
+                      const std::string &key, std::size_t minBody, const char *notOne,
+                      std::string &body) {
+    const std::size_t head = sizeof magic + 8 + key.size();
+    if (bytes.size() < head + minBody + 32) return "truncated";
+    // The checksum first: a flipped bit anywhere fails here
+    Sha256 h;
+    h.update(bytes.data(), bytes.size() - 32);
+    const auto digest = h.finish();
+    if (std::memcmp(digest.data(), bytes.data() + bytes.size() - 32, 32) != 0)
+        return "checksum mismatch (truncated or damaged)";
+    body = bytes.substr(0, bytes.size() - 32);
+    Reader rd(body);
+    char m[sizeof magic];
+    std::uint32_t order = 0, f = 0;
+    if (!rd.raw(m, sizeof m) || std::memcmp(m, magic, sizeof m) != 0) return notOne;
+    if (!rd.get(order) || order != kByteOrder) return "written with another byte order";
+    if (!rd.get(f) || f != format) return "another entry format";
+    std::string storedKey(key.size(), '\0');
+    if (!rd.raw(storedKey.data(), storedKey.size()) || storedKey != key)
+        return "the entry holds another key";
+    return nullptr;
+}
 
 void putReport(Writer &w, const ShellReport &r) {
     w.put(std::uint8_t(r.closed));
@@ -164,10 +209,7 @@ bool getReport(Reader &rd, ShellReport &r) {
 std::string encodeShellCacheEntry(const std::string &key, const ShellMesh &mesh,
                                   const ShellReport &report) {
     Writer w;
-    w.raw(kMagic, sizeof kMagic);
-    w.put(kByteOrder);
-    w.put(kFormat);
-    w.raw(key.data(), key.size());
+    putHead(w, kMagic, kFormat, key);
     w.put(std::uint64_t(mesh.vertices.size()));
     w.put(std::uint64_t(mesh.indices.size()));
     w.put(std::uint64_t(mesh.surface.size()));
@@ -176,11 +218,7 @@ std::string encodeShellCacheEntry(const std::string &key, const ShellMesh &mesh,
     w.raw(mesh.vertices.data(), mesh.vertices.size() * sizeof(glm::vec3));
     w.raw(mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
     w.raw(mesh.surface.data(), mesh.surface.size() * sizeof(Surface));
-    Sha256 h;
-    h.update(w.bytes.data(), w.bytes.size());
-    const auto digest = h.finish();
-    w.raw(digest.data(), digest.size());
-    return std::move(w.bytes);
+    return sealed(w);
 }
 
 std::optional<std::pair<ShellMesh, ShellReport>> decodeShellCacheEntry(const std::string &bytes,
@@ -190,24 +228,12 @@ std::optional<std::pair<ShellMesh, ShellReport>> decodeShellCacheEntry(const std
         if (why) *why = reason;
         return std::nullopt;
     };
-    if (bytes.size() < sizeof kMagic + 8 + key.size() + 32) return fail("truncated");
-    // The checksum first: a flipped bit anywhere fails here
-    Sha256 h;
-    h.update(bytes.data(), bytes.size() - 32);
-    const auto digest = h.finish();
-    if (std::memcmp(digest.data(), bytes.data() + bytes.size() - 32, 32) != 0)
-        return fail("checksum mismatch (truncated or damaged)");
-    const std::string body = bytes.substr(0, bytes.size() - 32);
+    std::string body;
+    if (const char *reason =
+            openEntry(bytes, kMagic, kFormat, key, 0, "not a lakecast shell cache entry", body))
+        return fail(reason);
     Reader rd(body);
-    char magic[sizeof kMagic];
-    std::uint32_t order = 0, format = 0;
-    if (!rd.raw(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
-        return fail("not a lakecast shell cache entry");
-    if (!rd.get(order) || order != kByteOrder) return fail("written with another byte order");
-    if (!rd.get(format) || format != kFormat) return fail("another entry format");
-    std::string storedKey(key.size(), '\0');
-    if (!rd.raw(storedKey.data(), storedKey.size()) || storedKey != key)
-        return fail("the entry holds another key");
+    rd.skip(sizeof kMagic + 8 + key.size());
     std::uint64_t nv = 0, ni = 0, ns = 0;
     ShellMesh mesh;
     ShellReport report;
@@ -397,21 +423,14 @@ bool sameRings(const Shoreline &a, const Shoreline &b) {
 
 std::string encodeShorelineCacheEntry(const std::string &key, const Shoreline &s) {
     Writer w;
-    w.raw(kRingsMagic, sizeof kRingsMagic);
-    w.put(kByteOrder);
-    w.put(kRingsFormat);
-    w.raw(key.data(), key.size());
+    putHead(w, kRingsMagic, kRingsFormat, key);
     w.put(std::uint64_t(s.polygons.size()));
     for (const LakePolygon &p : s.polygons) {
         putRingPoints(w, p.outer);
         w.put(std::uint64_t(p.holes.size()));
         for (const Ring &r : p.holes) putRingPoints(w, r);
     }
-    Sha256 h;
-    h.update(w.bytes.data(), w.bytes.size());
-    const auto digest = h.finish();
-    w.raw(digest.data(), digest.size());
-    return std::move(w.bytes);
+    return sealed(w);
 }
 
 std::optional<Shoreline> decodeShorelineCacheEntry(const std::string &bytes, const std::string &key,
@@ -420,23 +439,12 @@ std::optional<Shoreline> decodeShorelineCacheEntry(const std::string &bytes, con
         if (why) *why = reason;
         return std::nullopt;
     };
-    if (bytes.size() < sizeof kRingsMagic + 8 + key.size() + 8 + 32) return fail("truncated");
-    Sha256 h;
-    h.update(bytes.data(), bytes.size() - 32);
-    const auto digest = h.finish();
-    if (std::memcmp(digest.data(), bytes.data() + bytes.size() - 32, 32) != 0)
-        return fail("checksum mismatch (truncated or damaged)");
-    const std::string body = bytes.substr(0, bytes.size() - 32);
+    std::string body;
+    if (const char *reason = openEntry(bytes, kRingsMagic, kRingsFormat, key, 8,
+                                       "not a lakecast shoreline cache entry", body))
+        return fail(reason);
     Reader rd(body);
-    char magic[sizeof kRingsMagic];
-    std::uint32_t order = 0, format = 0;
-    if (!rd.raw(magic, sizeof magic) || std::memcmp(magic, kRingsMagic, sizeof magic) != 0)
-        return fail("not a lakecast shoreline cache entry");
-    if (!rd.get(order) || order != kByteOrder) return fail("written with another byte order");
-    if (!rd.get(format) || format != kRingsFormat) return fail("another entry format");
-    std::string storedKey(key.size(), '\0');
-    if (!rd.raw(storedKey.data(), storedKey.size()) || storedKey != key)
-        return fail("the entry holds another key");
+    rd.skip(sizeof kRingsMagic + 8 + key.size());
     Shoreline s;
     std::uint64_t np = 0;
     // every polygon takes at least 16 bytes (its outer ring's and its holes' counts)
