@@ -1,24 +1,22 @@
 #!/usr/bin/env bash
-# e2e.sh -- process start to exit, interleaved, for one or two lakecast binaries:
+# e2e.sh -- process start to exit, interleaved, for one or more lakecast binaries:
 #   lakecast --version | lakecast info (demo) | lakecast render (demo, WxH) -o file
 # ROUNDS rounds (default 10); prints the median wall and CPU (user + sys) ms per command
 # and binary. The shell cache of the binaries that have one is warmed first (one render),
 # so `render` is the repeated, cached case; NOCACHE=1 measures the uncached one.
-#   bench/e2e.sh [ROUNDS] [LAKECAST [OTHER_LAKECAST]]
+#   bench/e2e.sh [ROUNDS] [LAKECAST [OTHER_LAKECAST...]]
 #   WIDTH=1280 HEIGHT=720 (defaults)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROUNDS=${1:-10}
-A=${2:-build/src/lakecast}
-B=${3:-}
 WIDTH=${WIDTH:-1280}
 HEIGHT=${HEIGHT:-720}
 OUT=$(mktemp -d /tmp/lakecast_e2e.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
 export LAKECAST_CACHE_DIR="$OUT/cache"
 [ "${NOCACHE:-0}" = 1 ] && export LAKECAST_NO_CACHE=1
-BINS=("$A")
-[ -n "$B" ] && BINS+=("$B")
+BINS=("${@:2}")
+[ ${#BINS[@]} -gt 0 ] || BINS=(build/src/lakecast)
 DATA=data/demo/chaohu_chla.nc
 echo "rounds=$ROUNDS size=${WIDTH}x${HEIGHT} load_before=$(cut -d' ' -f1-3 /proc/loadavg) cores=$(nproc)"
 for b in "${BINS[@]}"; do "$b" render --width "$WIDTH" --height "$HEIGHT" -o "$OUT/warm.png" >/dev/null 2>&1; done
