@@ -2,7 +2,9 @@
 // the grid's CRS once, kept beside the shell cache ("rings-KEY.bin"), so that a repeated
 // render neither loads GDAL (~100 libraries, ~0.1 s CPU) nor reads the file with OGR.
 #include <gdal_version.h>
-#include <proj.h>
+#if __has_include(<proj.h>)
+#include <proj.h>  // its version macros only: PROJ's transformations may change with it
+#endif
 
 #include <algorithm>
 #include <cctype>
@@ -57,6 +59,15 @@ void putText(Sha256 &h, const std::string &s) {
     h.update(s.data(), s.size());
 }
 
+std::string projVersion() {
+#ifdef PROJ_VERSION_MAJOR
+    return std::to_string(PROJ_VERSION_MAJOR) + "." + std::to_string(PROJ_VERSION_MINOR) + "." +
+           std::to_string(PROJ_VERSION_PATCH);
+#else
+    return "(unknown)";
+#endif
+}
+
 /// Everything readShoreline's result depends on: the reader's code and libraries, the
 /// source files' bytes, the feature filter and the frame. "" = not cacheable.
 std::string shorelineCacheKey(const std::string &path, const std::string &feature,
@@ -68,8 +79,7 @@ std::string shorelineCacheKey(const std::string &path, const std::string &featur
     putText(h, std::string(kVersion) +
                    " reader " LAKECAST_SHORELINE_READER_SOURCE_SHA " GDAL " GDAL_RELEASE_NAME
                    " PROJ " +
-                   std::to_string(PROJ_VERSION_MAJOR) + "." + std::to_string(PROJ_VERSION_MINOR) +
-                   "." + std::to_string(PROJ_VERSION_PATCH));
+                   projVersion());
     putText(h, feature);
     putText(h, frame.crsWkt);
     put(h, frame.originX);
