@@ -72,6 +72,18 @@ bool degenerate(const std::vector<float> &v) {
     return !(hi > lo);
 }
 
+/// The mean of the finite values (NaN when there is none).
+double finiteMean(const std::vector<double> &values) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (double v : values)
+        if (std::isfinite(v)) {
+            sum += v;
+            ++n;
+        }
+    return n ? sum / double(n) : NAN;
+}
+
 /// Longitudes continuous across the antimeridian / 0-360 seam, centred on (-180, 180]:
 /// true if any value changed (a note for `info`).
 bool unwrapLongitudes(std::vector<double> &lon) {
@@ -89,14 +101,7 @@ bool unwrapLongitudes(std::vector<double> &lon) {
         changed |= w != v;
         v = w;
     }
-    double sum = 0;
-    std::size_t n = 0;
-    for (double v : lon)
-        if (std::isfinite(v)) {
-            sum += v;
-            ++n;
-        }
-    const double shift = 360.0 * std::round((sum / double(n)) / 360.0);
+    const double shift = 360.0 * std::round(finiteMean(lon) / 360.0);
     if (shift != 0.0) {
         for (double &v : lon) v -= shift;
         changed = true;
@@ -231,17 +236,10 @@ std::string romsAngleNote(const NcFile &f, const HorizontalGrid &h) {
     const NcVar *a = f.find("angle");
     if (!a || a->dims.size() != 2 || a->shape[0] * a->shape[1] != std::size_t(h.nx) * h.ny)
         return "";
-    const auto v = f.readAll(*a);
-    double sum = 0;
-    std::size_t n = 0;
-    for (double x : v)
-        if (std::isfinite(x)) {
-            sum += x;
-            ++n;
-        }
-    if (n == 0) return "";
+    const double mean = finiteMean(f.readAll(*a));
+    if (!std::isfinite(mean)) return "";
     const std::string u = lowerCase(f.attText(*a, "units"));
-    const double deg = sum / double(n) * (startsWith(u, "deg") ? 1.0 : 180.0 / kPi);
+    const double deg = mean * (startsWith(u, "deg") ? 1.0 : 180.0 / kPi);
     return " (the file's '" + a->name + "' says " + fmtNum(deg) + " deg on average)";
 }
 
