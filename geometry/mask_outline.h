@@ -17,8 +17,11 @@ struct CellMask {
 
 /// Outline of the water cells: marching squares at level 1/2 on the cell-centre samples
 /// (the contour runs through the midpoints between a water and a land centre, i.e. on
-/// the cell faces, so it stays within the water cells), with diagonal-only contacts kept
-/// apart, then `smoothing` rounds of Chaikin corner cutting so cells do not show.
+/// the cell faces, except that it cuts across the corner of a land cell with water on three
+/// sides and makes a one-cell island a diamond), with diagonal-only contacts kept apart,
+/// then `smoothing` rounds of Chaikin corner cutting so cells do not show (which also cuts
+/// into the land cells at the water's reflex corners). The volume's columns under those
+/// corners take the shell's bed depth: gridUnderShell (src/io/lake_shell.h).
 /// Islands become holes. Water patches smaller than `minCells` cells are dropped.
 /// If smoothing makes rings touch, fewer rounds are used. The result is validated.
 /// Throws lakecast::Error when the mask has no water.

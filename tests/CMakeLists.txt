@@ -26,6 +26,7 @@ add_executable(lakecast_tests
     geometry/test_shell_cache.cpp
     geometry/test_sha256.cpp
     geometry/test_shoreline_choice.cpp
+    geometry/test_shore_artefacts.cpp
     # -- transfer functions
     render/test_histogram.cpp
     render/test_value_table.cpp
