@@ -20,8 +20,8 @@ struct CellMask {
 /// the cell faces, except that it cuts across the corner of a land cell with water on three
 /// sides and makes a one-cell island a diamond), with diagonal-only contacts kept apart,
 /// then `smoothing` rounds of Chaikin corner cutting so cells do not show (which also cuts
-/// into the land cells at the water's reflex corners). The volume's columns under those
-/// corners take the shell's bed depth: gridUnderShell (src/io/lake_shell.h).
+/// into the land cells at the water's reflex corners). So the shell's water and bed lie over
+/// land columns there, where the volume has no depth (bed shading must not need it).
 /// Islands become holes. Water patches smaller than `minCells` cells are dropped.
 /// If smoothing makes rings touch, fewer rounds are used. The result is validated.
 /// Throws lakecast::Error when the mask has no water.

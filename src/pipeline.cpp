@@ -226,21 +226,20 @@ ScenePipeline::ScenePipeline(const SceneConfig &sceneIn, std::ostream *log)
                                           : ", NOT certified")
              << " (shell cache: " << m.shell.cache << ")\n";
 
-    // The volume's column depths: with a raster its depth, as the shell's bed (one lakebed);
-    // land cells the smoothed shore reaches into take the shell's bed depth there
-    // (gridUnderShell, docs/method.md §2); surfaces.min_wall's minimum depth
-    GridGeometry bed = grid;
     if (!scene.bathymetryPath.empty()) {
+        // One lakebed: the volume's columns take the raster's depth, as the shell's bed did
         std::size_t replaced = 0;
-        bed = gridWithShellBed(grid, m.shell, &replaced);
+        m.volume = std::make_unique<Volume>(
+            withMinimumDepth(gridWithShellBed(grid, m.shell, &replaced), minDepth), m.exaggeration);
         std::fprintf(stderr,
                      "lakecast: bathymetry %s: the bed of %zu of %zu grid columns (sigma "
                      "depths, shading, contours) comes from the raster, as the shell's does\n",
                      scene.bathymetryPath.c_str(), replaced, grid.columnCount());
+    } else if (minDepth > 0.f) {
+        m.volume = std::make_unique<Volume>(withMinimumDepth(grid, minDepth), m.exaggeration);
+    } else {
+        m.volume = std::make_unique<Volume>(grid, m.exaggeration);
     }
-    bed = gridUnderShell(bed, m.shell);
-    if (minDepth > 0.f) bed = withMinimumDepth(std::move(bed), minDepth);
-    m.volume = std::make_unique<Volume>(bed, m.exaggeration);
     // Named views frame the water, not the grid's margins (the reference view keeps the
     // grid box, as docs/method.md §5 defines it).
     m.lakeBounds = lakeFramingBox(m.volume->renderBounds(), m.shell.mesh.vertices);

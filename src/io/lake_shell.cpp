@@ -184,37 +184,6 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
     return out;
 }
 
-namespace {
-
-/// reached[c]: the shoreline's water reaches into column c's cell (a point of one of its
-/// rings lies strictly inside the cell). The rings are walked in steps of at most a quarter
-/// cell, so a smoothed outline cutting across a cell's corner marks that cell; a ring
-/// running along a cell edge (a grid-mask shore not smoothed) marks neither side.
-std::vector<unsigned char> cellsReachedByShore(const GridGeometry &g, const Shoreline &s) {
-    std::vector<unsigned char> reached(g.columnCount(), 0);
-    const double step = 0.25 * std::min(g.dx, g.dy), margin = 1e-3;
-    auto mark = [&](glm::dvec2 q) {
-        const double fi = (q.x - g.x0) / g.dx + 0.5, fj = (q.y - g.y0) / g.dy + 0.5;
-        const double ci = std::floor(fi), cj = std::floor(fj);
-        if (ci < 0.0 || cj < 0.0 || ci >= g.nx || cj >= g.ny) return;
-        const double ui = fi - ci, uj = fj - cj;  // position inside the cell, 0 .. 1
-        if (ui < margin || ui > 1.0 - margin || uj < margin || uj > 1.0 - margin) return;
-        reached[g.columnIndex(int(ci), int(cj))] = 1;
-    };
-    for (const LakePolygon &p : s.polygons)
-        for (int h = -1; h < int(p.holes.size()); ++h) {
-            const auto &pts = (h < 0 ? p.outer : p.holes[std::size_t(h)]).points;
-            for (std::size_t i = 0; i < pts.size(); ++i) {
-                const glm::dvec2 a = pts[i], b = pts[(i + 1) % pts.size()];
-                const int n = std::max(1, int(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / step)));
-                for (int t = 0; t < n; ++t) mark(a + (b - a) * (double(t) / n));
-            }
-        }
-    return reached;
-}
-
-}  // namespace
-
 GridGeometry gridWithShellBed(const GridGeometry &grid, const LakeShell &shell,
                               std::size_t *replaced) {
     GridGeometry g = grid;
@@ -245,32 +214,6 @@ GridGeometry gridWithShellBed(const GridGeometry &grid, const LakeShell &shell,
             }
         }
     if (replaced) *replaced = n;
-    return g;
-}
-
-GridGeometry gridUnderShell(const GridGeometry &grid, const LakeShell &shell) {
-    GridGeometry g = grid;
-    g.depth.resize(g.columnCount(), std::nanf(""));
-    // Land columns whose cell the shell's water reaches into (a smoothed outline cuts the
-    // corners of the mask's staircase): the shell's bed there is the raster filled into its
-    // blanks (fillNoData, as the shell builder samples it), so the column takes that depth
-    // at its centre. Without it the bed over such a corner had no depth in the volume (no
-    // normal, no tint: dark notches) and rays there met no column. Their values stay
-    // blank; the render grid fills them from the water next to them (docs/method.md §2).
-    const std::vector<unsigned char> reached = cellsReachedByShore(g, shell.shoreline);
-    bool anyReachedLand = false;
-    for (std::size_t c = 0; c < reached.size(); ++c)
-        anyReachedLand = anyReachedLand || (reached[c] && !std::isfinite(g.depth[c]));
-    if (anyReachedLand) {
-        const Bathymetry filled = fillNoData(shell.bathymetry);
-        for (int j = 0; j < g.ny; ++j)
-            for (int i = 0; i < g.nx; ++i) {
-                const std::size_t c = g.columnIndex(i, j);
-                if (!reached[c] || std::isfinite(g.depth[c])) continue;
-                const float r = filled.sample(g.x0 + double(i) * g.dx, g.y0 + double(j) * g.dy);
-                if (std::isfinite(r) && r > 0.f) g.depth[c] = r;
-            }
-    }
     return g;
 }
 

@@ -66,13 +66,4 @@ LakeShell buildLakeShellForGrid(const GridGeometry &grid, const LakeShellOptions
 GridGeometry gridWithShellBed(const GridGeometry &grid, const LakeShell &shell,
                               std::size_t *replaced = nullptr);
 
-/// The grid with a depth for every land column whose cell the shoreline's water reaches into
-/// (a ring point strictly inside the cell: the smoothed outline of a grid mask cuts across
-/// the corners of its staircase): the depth the shell's bed has at the cell centre (the
-/// raster with its blanks filled, as the shell builder samples it). The volume's bed there
-/// then has a depth, a normal and a tint like the shell's; the values stay blank (the render
-/// grid fills them from the water beside). Other columns are unchanged. The pipeline applies
-/// it after gridWithShellBed.
-GridGeometry gridUnderShell(const GridGeometry &grid, const LakeShell &shell);
-
 }  // namespace lakecast
