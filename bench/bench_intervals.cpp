@@ -7,6 +7,8 @@
 // AllHits (collect-all filter), Walk (closest-hit walking), Plane (z = 0 analytic, only
 // bed + walls in Embree), Stop (stopAtOpaque: end at the first bed/wall exit, which is all
 // renderFrame uses); Single = one rtcIntersect1 per query, Packet16 = rtcIntersect16.
+// "...Grid": the same walk with its queries answered by the triangle grid
+// (geometry/triangle_grid.h; Single and Packet16 are then the same code).
 // "...Water": only the rays that reach the water (in tile order, 256 per call), close to
 // the rays renderFrame's coverage mask lets through (203 k traced, 189 k in the water at
 // 1920x1080): rays/s there is the per-traced-ray rate of the interval stage.
@@ -36,7 +38,8 @@ struct Fixture {
     std::vector<Ray> rays;  // tile by tile, row-major inside a tile
     std::vector<int> tileStart;
     std::vector<Ray> waterRays;  // the rays with a water interval (walkPlaneStop), in order
-    std::unique_ptr<ShellScene> allHits, walk, walkPlane, walkStop, walkPlaneStop;
+    std::unique_ptr<ShellScene> allHits, walk, walkPlane, walkStop, walkPlaneStop,
+        walkPlaneStopGrid;
 
     Fixture() {
         const Dataset ds = Dataset::open(demoDatasetPath());
@@ -72,6 +75,8 @@ struct Fixture {
         walkStop = std::make_unique<ShellScene>(device, shell.mesh, stop);
         stop.analyticSurface = true;
         walkPlaneStop = std::make_unique<ShellScene>(device, shell.mesh, stop);
+        stop.triangleGrid = true;
+        walkPlaneStopGrid = std::make_unique<ShellScene>(device, shell.mesh, stop);
         {
             std::vector<RayIntervals> iv(rays.size());
             for (std::size_t t = 0; t + 1 < tileStart.size(); ++t)
@@ -152,6 +157,18 @@ void BM_WalkStopPacket16(benchmark::State &s) { run(s, *fixture().walkStop, true
 void BM_WalkPlaneStopSingle(benchmark::State &s) { run(s, *fixture().walkPlaneStop, false); }
 void BM_WalkPlaneStopPacket16(benchmark::State &s) { run(s, *fixture().walkPlaneStop, true); }
 
+void BM_WalkPlaneStopGridSingle(benchmark::State &s) {
+    run(s, *fixture().walkPlaneStopGrid, false);
+}
+void BM_WalkPlaneStopGridPacket16(benchmark::State &s) {
+    run(s, *fixture().walkPlaneStopGrid, true);
+}
+void BM_WalkPlaneStopGridSingleWater(benchmark::State &s) {
+    runWater(s, *fixture().walkPlaneStopGrid, false);
+}
+void BM_WalkPlaneStopGridPacket16Water(benchmark::State &s) {
+    runWater(s, *fixture().walkPlaneStopGrid, true);
+}
 void BM_WalkPlaneStopSingleWater(benchmark::State &s) {
     runWater(s, *fixture().walkPlaneStop, false);
 }
@@ -169,6 +186,10 @@ BENCHMARK(BM_WalkStopSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkStopPacket16)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkPlaneStopSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkPlaneStopPacket16)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WalkPlaneStopGridSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WalkPlaneStopGridPacket16)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WalkPlaneStopGridSingleWater)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WalkPlaneStopGridPacket16Water)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkPlaneStopSingleWater)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkPlaneStopPacket16Water)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 

@@ -33,10 +33,14 @@ add_library(lakecast_geometry STATIC
     ray_intervals.cpp
     embree_device.cpp
     shell_scene.cpp
+    triangle_grid.cpp
     shell_cache.cpp
     sha256.cpp
 )
 add_library(lakecast::geometry ALIAS lakecast_geometry)
+# The grid's triangle loop is branch-free; GCC vectorises it only when comparisons may not
+# trap (the results are the same: no exception flags are read anywhere).
+set_source_files_properties(triangle_grid.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(lakecast_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lakecast_geometry
     PUBLIC  glm::glm

@@ -23,6 +23,7 @@
 #include "geometry/embree_device.h"
 #include "geometry/error.h"
 #include "geometry/shell_mesh.h"
+#include "geometry/triangle_grid.h"
 
 namespace lakecast {
 
@@ -193,6 +194,9 @@ struct ShellScene::Impl {
     SceneData walls;  // bed + walls (Walk with the analytic surface)
     IntervalMethod method = IntervalMethod::AllHits;
     bool plane = false;  // Walk with the analytic surface
+    bool useGrid = false;  // the walk's queries go to `grid` (bed + walls, walls' prim ids)
+    TriangleGrid grid;
+    std::vector<std::uint32_t> wallsToMesh;  // walls scene's primitive -> mesh triangle
     bool stopAtOpaque = false;
     bool lake = false;  // surface at z = 0, nothing above: the origin state is decidable
     glm::vec3 lo{0.f}, hi{0.f};
@@ -443,6 +447,19 @@ struct ShellScene::Impl {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         while (!w.done) {
+            if (useGrid) {
+                const float tfar = searchLimit(w);
+                if (w.tNext > tfar) {
+                    advance(w, false, kInf, 0.f, 0);
+                    continue;
+                }
+                GridHit gh;
+                if (grid.closestHit(w.o, w.d, w.tNext, tfar, gh))
+                    advance(w, true, gh.t, gh.dn, gh.prim);
+                else
+                    advance(w, false, kInf, 0.f, 0);
+                continue;
+            }
             RTCRayHit rh = makeRayHit(w.o, w.d, w.tNext, searchLimit(w));
             if (rh.ray.tnear > rh.ray.tfar) {
                 advance(w, false, kInf, 0.f, 0);
@@ -467,6 +484,10 @@ struct ShellScene::Impl {
     }
 
     void walkN(const Ray *rays, int n, RayIntervals *out) const noexcept {
+        if (useGrid) {  // no packets: each ray walks its own cells
+            for (int i = 0; i < n; ++i) walk1(rays[i], out[i]);
+            return;
+        }
         RTCScene scene = plane ? walls.scene : full.scene;
         alignas(64) RTCRayHit16 rh;
         alignas(64) int valid[kPacket];
@@ -572,6 +593,18 @@ ShellScene::ShellScene(const EmbreeDevice &device, const ShellMesh &mesh,
         m_impl->indices = mesh.indices;
         m_impl->full = buildScene(device, mesh, false);
         if (m_impl->plane) m_impl->walls = buildScene(device, mesh, true);
+        if (m_impl->plane && options.triangleGrid) {
+            std::vector<std::uint32_t> wallIdx;  // in the walls scene's primitive order
+            for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+                if (mesh.surface[t] != Surface::WaterSurface)
+                    for (int c = 0; c < 3; ++c) wallIdx.push_back(mesh.indices[3 * t + c]);
+            m_impl->grid = TriangleGrid(mesh.vertices, wallIdx);
+            m_impl->useGrid = !m_impl->grid.empty();
+        }
+        if (m_impl->plane)
+            for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+                if (mesh.surface[t] != Surface::WaterSurface)
+                    m_impl->wallsToMesh.push_back(std::uint32_t(t));
         m_scene = m_impl->full.scene;
     } catch (...) {
         delete m_impl;
@@ -597,11 +630,35 @@ ShellScene &ShellScene::operator=(ShellScene &&other) noexcept {
 
 IntervalMethod ShellScene::method() const { return m_impl->method; }
 bool ShellScene::analyticSurface() const { return m_impl->plane; }
+bool ShellScene::triangleGrid() const { return m_impl->useGrid; }
 std::uint64_t ShellScene::id() const { return m_impl ? m_impl->id : 0; }
 const std::vector<glm::vec3> &ShellScene::vertices() const { return m_impl->vertices; }
 const std::vector<std::uint32_t> &ShellScene::indices() const { return m_impl->indices; }
 glm::vec3 ShellScene::boundsMin() const { return m_impl->lo; }
 glm::vec3 ShellScene::boundsMax() const { return m_impl->hi; }
+
+bool ShellScene::closestCrossing(const Ray &ray, bool useGrid, BoundaryHit &hit) const noexcept {
+    const Impl &m = *m_impl;
+    if (!m.plane || !(ray.tMin <= ray.tMax)) return false;
+    float t, dn;
+    std::uint32_t prim;
+    if (useGrid) {
+        if (!m.useGrid) return false;
+        GridHit gh;
+        if (!m.grid.closestHit(ray.o, ray.d, ray.tMin, ray.tMax, gh)) return false;
+        t = gh.t, dn = gh.dn, prim = gh.prim;
+    } else {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh = makeRayHit(ray.o, ray.d, ray.tMin, ray.tMax);
+        rtcIntersect1(m.walls.scene, &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+        t = rh.ray.tfar, prim = rh.hit.primID;
+        dn = ray.d.x * rh.hit.Ng_x + ray.d.y * rh.hit.Ng_y + ray.d.z * rh.hit.Ng_z;
+    }
+    hit = BoundaryHit{t, dn < 0.f, m.wallsToMesh[prim], m.walls.tags[prim]};
+    return true;
+}
 
 void ShellScene::intervals(const Ray &ray, RayIntervals &out) const noexcept {
     if (m_impl->method == IntervalMethod::Walk)

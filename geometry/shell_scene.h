@@ -44,6 +44,11 @@ struct ShellSceneOptions {
     /// renderer treats those as opaque): later intervals are not reported, which saves the
     /// queries past the bed. Off: every interval of the ray.
     bool stopAtOpaque = false;
+    /// Walk with the analytic surface: answer its closest-hit queries with a DDA over a 2-D
+    /// grid of the bed + wall triangles (geometry/triangle_grid.h; the same crossings as
+    /// Embree's). Off: Embree, the reference (faster on the demo shell so far: bench/README.md
+    /// "Issue 10, round 5").
+    bool triangleGrid = false;
 };
 
 /// Move-only owner of an Embree scene built over a ShellMesh (RTC_SCENE_FLAG_ROBUST,
@@ -72,9 +77,17 @@ class ShellScene {
     /// Water intervals of n rays, one ray at a time (for measurements and tests).
     void intervalsSingle(const Ray *rays, int n, RayIntervals *out) const noexcept;
 
+    /// Closest bed or wall crossing of the ray with t in [ray.tMin, ray.tMax], from the
+    /// triangle grid (`useGrid`) or from Embree, in a scene with the analytic surface (its
+    /// water surface is no triangle); primId is the mesh's triangle number. For tests and
+    /// measurements that compare the two. False when there is none or no analytic surface.
+    bool closestCrossing(const Ray &ray, bool useGrid, BoundaryHit &hit) const noexcept;
+
     /// The method actually used (Auto resolved) and whether z = 0 is analytic.
     IntervalMethod method() const;
     bool analyticSurface() const;
+    /// Whether the walk's closest-hit queries go to the triangle grid (not Embree).
+    bool triangleGrid() const;
     /// A number unique to this scene among all ShellScenes built by the process (kept when
     /// moved): lets a cache tell a rebuilt scene from the one it was filled with.
     std::uint64_t id() const;

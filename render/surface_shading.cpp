@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <glm/geometric.hpp>
+#include <memory>
+#include <mutex>
 
 #include "render/detail/shading_constants.h"
 #include "render/framebuffer.h"
@@ -34,6 +37,67 @@ glm::vec3 bedNormalAt(const Volume &vol, float x, float y, float h, float relief
     return glm::normalize(glm::vec3(e * gx, e * gy, 1.f));
 }
 
+/// bedNormalAt (relief 1) at the nodes of a grid twice as fine as the columns, over the whole
+/// box (nodes x0 - dx/2 + i dx/2, i = 0 .. 2 nx, and the same in y), for one Volume geometry.
+/// The bed shading interpolates it bilinearly instead of taking five depths per hit.
+struct BedNormalGrid {
+    std::uint64_t geometryId = 0;
+    float x0 = 0.f, y0 = 0.f, invStepX = 1.f, invStepY = 1.f;
+    int nx = 0, ny = 0;
+    std::vector<glm::vec3> n;
+
+    explicit BedNormalGrid(const Volume &vol) : geometryId(vol.geometryId()) {
+        const GridGeometry &g = vol.grid();
+        const float sx = 0.5f * g.dx, sy = 0.5f * g.dy;
+        x0 = g.x0 - sx;
+        y0 = g.y0 - sy;
+        invStepX = 1.f / sx;
+        invStepY = 1.f / sy;
+        nx = 2 * g.nx + 1;
+        ny = 2 * g.ny + 1;
+        n.resize(std::size_t(nx) * std::size_t(ny));
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const float x = x0 + float(i) * sx, y = y0 + float(j) * sy;
+                const float h = vol.depthAt(x, y);
+                // Near land or the box edge the differences are one-sided: no node there (NaN),
+                // the shading takes the exact normal.
+                const bool full = h == h && vol.depthAt(x - sx, y) == vol.depthAt(x - sx, y) &&
+                                  vol.depthAt(x + sx, y) == vol.depthAt(x + sx, y) &&
+                                  vol.depthAt(x, y - sy) == vol.depthAt(x, y - sy) &&
+                                  vol.depthAt(x, y + sy) == vol.depthAt(x, y + sy);
+                n[std::size_t(j) * nx + i] =
+                    full ? bedNormalAt(vol, x, y, h, 1.f) : glm::vec3(detail::nanValue());
+            }
+    }
+
+    /// The interpolated normal, or NaN where a corner node has none.
+    glm::vec3 at(float x, float y) const {
+        const float fx = std::clamp((x - x0) * invStepX, 0.f, float(nx - 1));
+        const float fy = std::clamp((y - y0) * invStepY, 0.f, float(ny - 1));
+        const int i = std::min(int(fx), nx - 2), j = std::min(int(fy), ny - 2);
+        const float tx = fx - float(i), ty = fy - float(j);
+        const glm::vec3 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
+        const glm::vec3 v = (1.f - ty) * ((1.f - tx) * r0[0] + tx * r0[1]) +
+                            ty * ((1.f - tx) * r1[0] + tx * r1[1]);
+        return glm::normalize(v);
+    }
+};
+
+/// The BedNormalGrid of vol's geometry: built once per geometry and process (the latest one
+/// is kept), looked up without a lock while a thread keeps seeing the same geometry.
+const BedNormalGrid &bedNormalGrid(const Volume &vol) {
+    thread_local std::shared_ptr<const BedNormalGrid> mine;
+    if (mine && mine->geometryId == vol.geometryId()) return *mine;
+    static std::mutex mutex;
+    static std::shared_ptr<const BedNormalGrid> latest;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!latest || latest->geometryId != vol.geometryId())
+        latest = std::make_shared<const BedNormalGrid>(vol);
+    mine = latest;
+    return *mine;
+}
+
 }  // namespace
 
 std::vector<glm::vec3> defaultBedTint() {
@@ -60,7 +124,8 @@ glm::vec3 bedAlbedo(const Volume &vol, const RenderSettings &s, glm::vec3 /*p*/,
 
 glm::vec3 shadeBed(const Volume &vol, const RenderSettings &s, glm::vec3 p, float footprint) {
     float depth = vol.depthAt(p.x, p.y);
-    const glm::vec3 n = bedNormalAt(vol, p.x, p.y, depth, 1.f);
+    glm::vec3 n = bedNormalGrid(vol).at(p.x, p.y);
+    if (n.z != n.z) n = bedNormalAt(vol, p.x, p.y, depth, 1.f);
     if (depth != depth) depth = std::max(-p.z / vol.exaggeration(), 0.f);
     // Hillshade: the lighting sees the relief exaggerated by bedRelief (the geometry does not)
     const float relief = std::max(s.bedRelief, 0.f);

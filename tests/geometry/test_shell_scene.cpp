@@ -18,13 +18,24 @@ struct Variant {
     IntervalMethod method;
     bool analytic;
     bool packets;
+    bool grid = false;  // walk+plane: queries by the triangle grid instead of Embree
 };
 const Variant kVariants[] = {{"all-hits single", IntervalMethod::AllHits, false, false},
                              {"all-hits packets", IntervalMethod::AllHits, false, true},
                              {"walk single", IntervalMethod::Walk, false, false},
                              {"walk packets", IntervalMethod::Walk, false, true},
                              {"walk+plane single", IntervalMethod::Walk, true, false},
-                             {"walk+plane packets", IntervalMethod::Walk, true, true}};
+                             {"walk+plane packets", IntervalMethod::Walk, true, true},
+                             {"walk+plane grid single", IntervalMethod::Walk, true, false, true},
+                             {"walk+plane grid packets", IntervalMethod::Walk, true, true, true}};
+
+ShellSceneOptions options(const Variant &v) {
+    ShellSceneOptions so;
+    so.method = v.method;
+    so.analyticSurface = v.analytic;
+    so.triangleGrid = v.grid;
+    return so;
+}
 
 std::vector<RayIntervals> query(const ShellScene &s, const std::vector<Ray> &rays, bool packets) {
     std::vector<RayIntervals> out(rays.size());
@@ -59,10 +70,7 @@ TEST_CASE("unit cube pins the winding: outward CCW => entering when dot(d, Ng) <
     const ShellMesh cube = test::unitCube();
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
-        ShellSceneOptions so;
-        so.method = v.method;
-        so.analyticSurface = v.analytic;
-        const ShellScene scene(device, cube, so);
+        const ShellScene scene(device, cube, options(v));
         CHECK_FALSE(scene.analyticSurface());  // the cube is not a lake: no plane z = 0
         std::vector<Ray> rays;
         Ray r;
@@ -92,8 +100,9 @@ TEST_CASE("a ray across an island gets two intervals", "[embree]") {
         test::islandLake(), [](double, double) { return 2.f; }, opt);
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
-        const ShellScene scene(device, mesh, {v.method, v.analytic});
+        const ShellScene scene(device, mesh, options(v));
         CHECK(scene.analyticSurface() == (v.method == IntervalMethod::Walk && v.analytic));
+        CHECK(scene.triangleGrid() == (scene.analyticSurface() && v.grid));
         std::vector<Ray> rays;
         for (int k = 0; k < 20; ++k) {
             Ray r;  // horizontal, 1 m below the surface (z = -20 render units), west to east
@@ -140,7 +149,7 @@ TEST_CASE("crossing parity for rays aimed exactly at shared vertices and edges",
         {0.f, -3000.f, 2500.f}, {200.f, 100.f, 4000.f}, {-2500.f, 10.f, 10.f}};
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
-        const ShellScene scene(device, mesh, {v.method, v.analytic});
+        const ShellScene scene(device, mesh, options(v));
         for (const glm::vec3 &cam : cams) {
             std::vector<Ray> rays;
             for (const auto &p : targets) rays.push_back(rayThrough(cam, p));
@@ -187,7 +196,7 @@ TEST_CASE("all interval methods agree on random rays", "[embree]") {
     CHECK(nonEmpty > 1000);
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
-        const ShellScene scene(device, mesh, {v.method, v.analytic});
+        const ShellScene scene(device, mesh, options(v));
         const auto got = query(scene, rays, v.packets);
         int mismatches = 0;
         std::ostringstream why;
@@ -223,7 +232,7 @@ TEST_CASE("a camera inside the lake starts its interval at tMin", "[embree]") {
         test::islandLake(), [](double, double) { return 5.f; }, opt);
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
-        const ShellScene scene(device, mesh, {v.method, v.analytic});
+        const ShellScene scene(device, mesh, options(v));
         std::vector<Ray> rays(3);
         rays[0].o = {500.f, 500.f, -25.f};  // mid-depth (bed at -50)
         rays[0].d = {0.f, 0.f, 1.f};        // up: leaves through the surface
@@ -258,7 +267,7 @@ TEST_CASE("grazing rays give sane intervals", "[embree]") {
         test::islandLake(), [](double, double) { return 5.f; }, opt);
     for (const Variant &v : kVariants) {
         CAPTURE(v.name);
-        const ShellScene scene(device, mesh, {v.method, v.analytic});
+        const ShellScene scene(device, mesh, options(v));
         std::vector<Ray> rays;
         for (float z : {0.f, -1e-4f, -50.f, -50.f + 1e-3f}) {
             for (float y : {100.f, 1000.f, 700.f, 0.f}) {
@@ -310,4 +319,65 @@ TEST_CASE("ShellScene is move-only and outlives its device object", "[embree]") 
     ShellMesh bad = test::unitCube();
     bad.indices[0] = 999;
     CHECK_THROWS(ShellScene(device, bad));
+}
+
+TEST_CASE("the triangle grid finds Embree's closest bed and wall crossings", "[embree]") {
+    EmbreeDevice device;
+    ShellOptions opt;
+    opt.maxEdge = 100;
+    opt.exaggeration = 100;
+    const test::Bowl bowl;
+    const ShellMesh meshes[] = {
+        buildLakeShell(
+            test::islandLake(),
+            [](double x, double y) {
+                return float(1.0 + 4.0 * std::sin(x / 700.0) * std::cos(y / 500.0) *
+                                       std::sin(x / 700.0));
+            },
+            opt),
+        buildLakeShell(
+            bowl.shoreline(128), [&](double x, double y) { return bowl.depth(x, y) + 1.f; },
+            opt)};
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    for (const ShellMesh &mesh : meshes) {
+        ShellSceneOptions so{IntervalMethod::Walk, true};
+        so.triangleGrid = true;
+        const ShellScene scene(device, mesh, so);
+        REQUIRE(scene.triangleGrid());
+        const glm::vec3 lo = scene.boundsMin(), hi = scene.boundsMax();
+        int hits = 0, samePrim = 0, walls = 0;
+        const int n = 20000;
+        for (int k = 0; k < n; ++k) {
+            Ray r;  // from above, from the side and from inside, towards a point in the box
+            const glm::vec3 span = hi - lo;
+            r.o = lo + glm::vec3(u(rng) * 1.6f - 0.3f, u(rng) * 1.6f - 0.3f, u(rng) * 3.f - 1.f) *
+                           glm::max(span, glm::vec3(1.f));
+            const glm::vec3 target = lo + glm::vec3(u(rng), u(rng), u(rng)) * span;
+            r.d = target - r.o;  // not unit length
+            r.tMin = u(rng) < 0.3f ? 0.5f * u(rng) : 0.f;
+            r.tMax = u(rng) < 0.2f ? 0.5f + u(rng) : 1e30f;
+            BoundaryHit e, g;
+            const bool he = scene.closestCrossing(r, false, e);
+            const bool hg = scene.closestCrossing(r, true, g);
+            INFO("ray " << k << " o=(" << r.o.x << "," << r.o.y << "," << r.o.z << ") d=("
+                        << r.d.x << "," << r.d.y << "," << r.d.z << ") embree t=" << e.t
+                        << " prim " << e.primId << ", grid t=" << g.t << " prim " << g.primId);
+            REQUIRE(he == hg);
+            if (!he) continue;
+            ++hits;
+            CHECK(g.t == Approx(e.t).epsilon(1e-4));
+            CHECK(g.t >= r.tMin);
+            CHECK(g.t <= r.tMax);
+            CHECK(g.surface == e.surface);
+            CHECK(g.surface == mesh.surface[g.primId]);
+            samePrim += g.primId == e.primId;
+            walls += e.surface == Surface::Wall;
+            if (g.primId == e.primId) CHECK(g.entering == e.entering);
+        }
+        CHECK(hits > n / 4);
+        CHECK(walls > 100);
+        // A different triangle only where the ray meets a shared edge or vertex.
+        CHECK(samePrim >= hits - hits / 1000);
+    }
 }
