@@ -176,6 +176,29 @@ void BM_WalkPlaneStopPacket16Water(benchmark::State &s) {
     runWater(s, *fixture().walkPlaneStop, true);
 }
 
+/// One closest bed/wall crossing per water ray from its water-surface entry: the query
+/// alone (no walk), by the triangle grid or by Embree (rtcIntersect1).
+void runCrossing(benchmark::State &state, bool grid) {
+    Fixture &f = fixture();
+    std::vector<Ray> rays = f.waterRays;
+    for (Ray &r : rays)
+        if (r.d.z < 0.f) r.tMin = std::max(r.tMin, -r.o.z / r.d.z);
+    float sum = 0.f;
+    for (auto _ : state) {
+        for (const Ray &r : rays) {
+            BoundaryHit h;
+            if (f.walkPlaneStopGrid->closestCrossing(r, grid, h)) sum += h.t;
+        }
+        benchmark::DoNotOptimize(sum);
+    }
+    state.counters["rays/s"] =
+        benchmark::Counter(double(rays.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+void BM_CrossingGrid(benchmark::State &s) { runCrossing(s, true); }
+void BM_CrossingEmbreeSingle(benchmark::State &s) { runCrossing(s, false); }
+BENCHMARK(BM_CrossingGrid)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_CrossingEmbreeSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
 BENCHMARK(BM_AllHitsSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_AllHitsPacket16)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_WalkSingle)->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -21,20 +21,18 @@ constexpr double kTrianglesPerCell = 1.0;
 struct Shear {
     int kx, ky, kz;
     float sx, sy, sz;
-    explicit Shear(const glm::vec3 &d) {
+    Shear(const glm::vec3 &d, const glm::vec3 &inv) {
         const glm::vec3 a = glm::abs(d);
         kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
         kx = (kz + 1) % 3;
         ky = (kx + 1) % 3;
         if (d[kz] < 0.f) std::swap(kx, ky);
-        sx = d[kx] / d[kz];
-        sy = d[ky] / d[kz];
-        sz = 1.f / d[kz];
+        sz = inv[kz];
+        sx = d[kx] * sz;
+        sy = d[ky] * sz;
     }
 };
 
-/// References tested per batch of the vectorised loop.
-constexpr int kBatch = 32;
 
 /// Edge functions of a shared edge are equal and opposite only when evaluated the same way:
 /// a reference whose float edge functions include an exact 0 is decided again in double.
@@ -81,7 +79,7 @@ TriangleGrid::TriangleGrid(const std::vector<glm::vec3> &vertices,
     const float margin = 1e-3f * std::min(m_cellX, m_cellY) + 4e-6f * extent;
     m_zMargin = 1e-5f * std::max(m_hi.z - m_lo.z, 1e-6f) + 4e-6f * extent;
 
-    auto cellRange = [&](std::size_t t, int &x0, int &x1, int &y0, int &y1) {
+    auto cellRange = [&](std::size_t t, int &x0, int &x1, int &y0, int &y1) {  // bbox cells
         glm::vec3 lo = vertices[indices[3 * t]], hi = lo;
         for (int c = 1; c < 3; ++c) {
             lo = glm::min(lo, vertices[indices[3 * t + c]]);
@@ -91,7 +89,41 @@ TriangleGrid::TriangleGrid(const std::vector<glm::vec3> &vertices,
         x1 = std::clamp(int(std::floor((hi.x + margin - m_lo.x) / m_cellX)), 0, m_nx - 1);
         y0 = std::clamp(int(std::floor((lo.y - margin - m_lo.y) / m_cellY)), 0, m_ny - 1);
         y1 = std::clamp(int(std::floor((hi.y + margin - m_lo.y) / m_cellY)), 0, m_ny - 1);
-        return std::make_pair(lo.z, hi.z);
+    };
+    // The part of triangle t over cell (x, y) widened by the margin: false if none, else
+    // its z range (the triangle clipped to the cell's column).
+    auto overlap = [&](std::size_t t, int x, int y, float &zLo, float &zHi) {
+        glm::vec3 poly[2][9];
+        int count = 3;
+        for (int c = 0; c < 3; ++c) poly[0][c] = vertices[indices[3 * t + c]];
+        const float bound[4] = {m_lo.x + float(x) * m_cellX - margin,
+                                m_lo.x + float(x + 1) * m_cellX + margin,
+                                m_lo.y + float(y) * m_cellY - margin,
+                                m_lo.y + float(y + 1) * m_cellY + margin};
+        int cur = 0;
+        for (int side = 0; side < 4 && count > 0; ++side) {
+            const int axis = side / 2;
+            const float sign = side % 2 ? -1.f : 1.f;  // keep sign * (p[axis] - bound) >= 0
+            const glm::vec3 *in = poly[cur];
+            glm::vec3 *out = poly[1 - cur];
+            int m = 0;
+            for (int i = 0; i < count; ++i) {
+                const glm::vec3 &a = in[i], &b = in[(i + 1) % count];
+                const float da = sign * (a[axis] - bound[side]), db = sign * (b[axis] - bound[side]);
+                if (da >= 0.f) out[m++] = a;
+                if ((da >= 0.f) != (db >= 0.f)) out[m++] = a + (da / (da - db)) * (b - a);
+            }
+            count = m;
+            cur = 1 - cur;
+        }
+        if (count == 0) return false;
+        zLo = kInf;
+        zHi = -kInf;
+        for (int i = 0; i < count; ++i) {
+            zLo = std::min(zLo, poly[cur][i].z);
+            zHi = std::max(zHi, poly[cur][i].z);
+        }
+        return true;
     };
     const std::size_t nc = std::size_t(m_nx) * std::size_t(m_ny);
     m_cellStart.assign(nc + 1, 0);
@@ -99,13 +131,15 @@ TriangleGrid::TriangleGrid(const std::vector<glm::vec3> &vertices,
     m_zHi.assign(nc, -kInf);
     for (std::size_t t = 0; t < n; ++t) {
         int x0, x1, y0, y1;
-        const auto z = cellRange(t, x0, x1, y0, y1);
+        cellRange(t, x0, x1, y0, y1);
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {
+                float zLo, zHi;
+                if (!overlap(t, x, y, zLo, zHi)) continue;
                 const std::size_t c = std::size_t(y) * m_nx + x;
                 ++m_cellStart[c + 1];
-                m_zLo[c] = std::min(m_zLo[c], z.first);
-                m_zHi[c] = std::max(m_zHi[c], z.second);
+                m_zLo[c] = std::min(m_zLo[c], zLo);
+                m_zHi[c] = std::max(m_zHi[c], zHi);
             }
     }
     for (std::size_t c = 0; c < nc; ++c) m_cellStart[c + 1] += m_cellStart[c];
@@ -115,23 +149,37 @@ TriangleGrid::TriangleGrid(const std::vector<glm::vec3> &vertices,
         int x0, x1, y0, y1;
         cellRange(t, x0, x1, y0, y1);
         for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) m_refs[fill[std::size_t(y) * m_nx + x]++] = std::uint32_t(t);
+            for (int x = x0; x <= x1; ++x) {
+                float zLo, zHi;
+                if (overlap(t, x, y, zLo, zHi))
+                    m_refs[fill[std::size_t(y) * m_nx + x]++] = std::uint32_t(t);
+            }
     }
-    const std::size_t refs = m_refs.size();
-    m_soa.resize(9 * refs);
-    m_prim = m_refs;
-    for (std::size_t r = 0; r < refs; ++r)
-        for (int k = 0; k < 3; ++k) {
-            const glm::vec3 &v = vertices[indices[3 * m_refs[r] + k]];
-            for (int a = 0; a < 3; ++a) m_soa[std::size_t(3 * k + a) * refs + r] = v[a];
+    // Each cell's references padded to whole blocks of kLanes; NaN vertices never hit.
+    std::vector<std::uint32_t> start(nc + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c) {
+        const std::uint32_t k = m_cellStart[c + 1] - m_cellStart[c];
+        start[c + 1] = start[c] + (k + kLanes - 1) / kLanes * kLanes;
+    }
+    m_prim.assign(start[nc], ~0u);
+    m_blocks.assign(std::size_t(start[nc]) * 9, kNaN);
+    for (std::size_t c = 0; c < nc; ++c)
+        for (std::uint32_t i = 0; i < m_cellStart[c + 1] - m_cellStart[c]; ++i) {
+            const std::uint32_t r = start[c] + i, tri = m_refs[m_cellStart[c] + i];
+            m_prim[r] = tri;
+            float *blk = &m_blocks[std::size_t(r / kLanes) * 9 * kLanes];
+            for (int k = 0; k < 3; ++k) {
+                const glm::vec3 &v = vertices[indices[3 * tri + k]];
+                for (int a = 0; a < 3; ++a) blk[(3 * k + a) * kLanes + r % kLanes] = v[a];
+            }
         }
-    m_refs.clear();
-    m_refs.shrink_to_fit();
+    m_cellStart = std::move(start);
 }
 
 bool TriangleGrid::closestHit(const glm::vec3 &o, const glm::vec3 &d, float tnear, float tfar,
                               GridHit &hit) const noexcept {
     if (m_prim.empty() || !(tnear <= tfar)) return false;
+    const glm::vec3 inv = 1.f / d;  // +-inf on an axis d does not move along
     // Clip to the grid's box (widened like the bins).
     float t0 = tnear, t1 = tfar;
     const glm::vec3 pad(m_cellX * 1e-3f + m_zMargin, m_cellY * 1e-3f + m_zMargin, m_zMargin);
@@ -141,8 +189,7 @@ bool TriangleGrid::closestHit(const glm::vec3 &o, const glm::vec3 &d, float tnea
             if (o[a] < lo || o[a] > hi) return false;
             continue;
         }
-        const float inv = 1.f / d[a];
-        float ta = (lo - o[a]) * inv, tb = (hi - o[a]) * inv;
+        float ta = (lo - o[a]) * inv[a], tb = (hi - o[a]) * inv[a];
         if (ta > tb) std::swap(ta, tb);
         t0 = std::max(t0, ta);
         t1 = std::min(t1, tb);
@@ -156,31 +203,28 @@ bool TriangleGrid::closestHit(const glm::vec3 &o, const glm::vec3 &d, float tnea
     const int stepY = d.y > 0.f ? 1 : (d.y < 0.f ? -1 : 0);
     float tMaxX = kInf, tMaxY = kInf, tDeltaX = kInf, tDeltaY = kInf;
     if (stepX != 0) {
-        const float inv = 1.f / d.x;
-        tMaxX = (m_lo.x + float(ix + (stepX > 0)) * m_cellX - o.x) * inv;
-        tDeltaX = m_cellX * std::fabs(inv);
+        tMaxX = (m_lo.x + float(ix + (stepX > 0)) * m_cellX - o.x) * inv.x;
+        tDeltaX = m_cellX * std::fabs(inv.x);
     }
     if (stepY != 0) {
-        const float inv = 1.f / d.y;
-        tMaxY = (m_lo.y + float(iy + (stepY > 0)) * m_cellY - o.y) * inv;
-        tDeltaY = m_cellY * std::fabs(inv);
+        tMaxY = (m_lo.y + float(iy + (stepY > 0)) * m_cellY - o.y) * inv.y;
+        tDeltaY = m_cellY * std::fabs(inv.y);
     }
 
-    const Shear s(d);
-    const std::size_t R = m_prim.size();
-    const float *px[3], *py[3], *pz[3];
+    const Shear s(d, inv);
+    int off[9];  // block offsets of the sheared coordinates (x, y, z of v0, v1, v2)
     for (int k = 0; k < 3; ++k) {
-        px[k] = m_soa.data() + std::size_t(3 * k + s.kx) * R;
-        py[k] = m_soa.data() + std::size_t(3 * k + s.ky) * R;
-        pz[k] = m_soa.data() + std::size_t(3 * k + s.kz) * R;
+        off[3 * k] = (3 * k + s.kx) * kLanes;
+        off[3 * k + 1] = (3 * k + s.ky) * kLanes;
+        off[3 * k + 2] = (3 * k + s.kz) * kLanes;
     }
     const float ox = o[s.kx], oy = o[s.ky], oz = o[s.kz];
     const float sx = s.sx, sy = s.sy, sz = s.sz;
     float best = tfar;
     std::uint32_t bestRef = ~0u;
     float ta = t0;
-    alignas(64) float tHit[kBatch];
-    alignas(64) int edge[kBatch];
+    alignas(64) float tHit[kLanes];
+    alignas(64) int edge[kLanes];
     for (;;) {
         const float tb = std::min({tMaxX, tMaxY, t1});
         const std::size_t cell = std::size_t(iy) * m_nx + ix;
@@ -188,12 +232,13 @@ bool TriangleGrid::closestHit(const glm::vec3 &o, const glm::vec3 &d, float tnea
         if (std::min(za, zb) <= m_zHi[cell] + m_zMargin &&
             std::max(za, zb) >= m_zLo[cell] - m_zMargin) {
             for (std::uint32_t b0 = m_cellStart[cell], e = m_cellStart[cell + 1]; b0 < e;
-                 b0 += kBatch) {
-                const int m = int(std::min<std::uint32_t>(kBatch, e - b0));
-                const float *x0 = px[0] + b0, *x1 = px[1] + b0, *x2 = px[2] + b0;
-                const float *y0 = py[0] + b0, *y1 = py[1] + b0, *y2 = py[2] + b0;
-                const float *z0 = pz[0] + b0, *z1 = pz[1] + b0, *z2 = pz[2] + b0;
-                for (int r = 0; r < m; ++r) {  // vectorised: no branches
+                 b0 += kLanes) {
+                const float *blk = &m_blocks[std::size_t(b0 / kLanes) * 9 * kLanes];
+                const float *x0 = blk + off[0], *y0 = blk + off[1], *z0 = blk + off[2];
+                const float *x1 = blk + off[3], *y1 = blk + off[4], *z1 = blk + off[5];
+                const float *x2 = blk + off[6], *y2 = blk + off[7], *z2 = blk + off[8];
+                int candidates = 0;
+                for (int r = 0; r < kLanes; ++r) {  // vectorised: no branches
                     const float az = z0[r] - oz, bz = z1[r] - oz, cz = z2[r] - oz;
                     const float ax = (x0[r] - ox) - sx * az, ay = (y0[r] - oy) - sy * az;
                     const float bx = (x1[r] - ox) - sx * bz, by = (y1[r] - oy) - sy * bz;
@@ -203,22 +248,22 @@ bool TriangleGrid::closestHit(const glm::vec3 &o, const glm::vec3 &d, float tnea
                     const bool neg = (u < 0.f) | (v < 0.f) | (w < 0.f);
                     const bool pos = (u > 0.f) | (v > 0.f) | (w > 0.f);
                     const float det = u + v + w;
-                    const float t = sz * (u * az + v * bz + w * cz) / det;
-                    edge[r] = (u == 0.f) | (v == 0.f) | (w == 0.f);
-                    tHit[r] = (neg & pos) | (det == 0.f) ? kNaN : t;
+                    const int onEdge = (u == 0.f) | (v == 0.f) | (w == 0.f);
+                    const int inside = !(neg & pos) & (det != 0.f);
+                    edge[r] = onEdge;
+                    tHit[r] = inside ? sz * (u * az + v * bz + w * cz) / det : kNaN;
+                    candidates += inside | onEdge;
                 }
-                for (int r = 0; r < m; ++r) {
+                if (candidates == 0) continue;  // the usual case: every lane missed
+                for (int r = 0; r < kLanes; ++r) {
                     float t = tHit[r];
                     const std::uint32_t ref = b0 + std::uint32_t(r);
                     if (edge[r]) {
-                        const glm::vec3 v[3] = {{px[0][ref], py[0][ref], pz[0][ref]},
-                                                {px[1][ref], py[1][ref], pz[1][ref]},
-                                                {px[2][ref], py[2][ref], pz[2][ref]}};
                         glm::vec3 w[3];  // back from the sheared axes to x, y, z
                         for (int k = 0; k < 3; ++k) {
-                            w[k][s.kx] = v[k].x;
-                            w[k][s.ky] = v[k].y;
-                            w[k][s.kz] = v[k].z;
+                            w[k][s.kx] = blk[off[3 * k] + r];
+                            w[k][s.ky] = blk[off[3 * k + 1] + r];
+                            w[k][s.kz] = blk[off[3 * k + 2] + r];
                         }
                         t = intersectDouble(s, o, w);
                     }
@@ -247,8 +292,9 @@ bool TriangleGrid::closestHit(const glm::vec3 &o, const glm::vec3 &d, float tnea
     }
     if (bestRef == ~0u) return false;
     glm::vec3 v[3];
+    const float *blk = &m_blocks[std::size_t(bestRef / kLanes) * 9 * kLanes];
     for (int k = 0; k < 3; ++k)
-        for (int a = 0; a < 3; ++a) v[k][a] = m_soa[std::size_t(3 * k + a) * R + bestRef];
+        for (int a = 0; a < 3; ++a) v[k][a] = blk[(3 * k + a) * kLanes + bestRef % kLanes];
     hit.t = best;
     hit.dn = glm::dot(d, glm::cross(v[1] - v[0], v[2] - v[0]));
     hit.prim = m_prim[bestRef];

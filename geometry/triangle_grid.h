@@ -37,15 +37,19 @@ class TriangleGrid {
     bool empty() const { return m_prim.empty(); }
     int cellsX() const { return m_nx; }
     int cellsY() const { return m_ny; }
-    /// Triangle references over all cells (a triangle is listed in every cell it may touch).
+    /// Triangle references over all cells, padding included (a triangle is listed in every
+    /// cell it may touch).
     std::size_t references() const { return m_prim.size(); }
 
   private:
-    /// Vertex coordinates of every reference, structure of arrays (so a cell's triangles
-    /// are tested in a loop the compiler vectorises): coordinate c (v0.x, v0.y, v0.z,
-    /// v1.x, ...) of reference r at m_soa[c * references() + r].
-    std::vector<float> m_soa;
-    std::vector<std::uint32_t> m_prim;       // per reference: the triangle number
+    /// References per block: each cell's references are padded to whole blocks.
+    static constexpr int kLanes = 4;
+    /// Vertex coordinates of every reference in blocks of kLanes references, structure of
+    /// arrays inside a block (a cell's triangles are tested in a loop the compiler
+    /// vectorises): coordinate c (v0.x, v0.y, v0.z, v1.x, ...) of reference r at
+    /// m_blocks[(r / kLanes) * 9 * kLanes + c * kLanes + r % kLanes]; padding is NaN.
+    std::vector<float> m_blocks;
+    std::vector<std::uint32_t> m_prim;       // per reference: the triangle number (~0u: pad)
     std::vector<std::uint32_t> m_cellStart;  // m_nx * m_ny + 1 offsets into the references
     std::vector<float> m_zLo, m_zHi;         // per cell: z range of its triangles
     glm::vec3 m_lo{0.f}, m_hi{0.f};
