@@ -307,3 +307,47 @@ TEST_CASE("surfaces.min_wall: shore walls at least a fraction of the deepest bed
     CHECK(walled.volume().maxDepth() == hMax);
     CHECK_THAT(walled.shellSummary(), Catch::Contains("\"certified\": true"));
 }
+
+TEST_CASE("bed shading: the cached normal grid lights the bed like the exact normal", "[render]") {
+    // shadeBed interpolates bedNormal from a half-cell grid built once per Volume geometry
+    // (exact near land and the box edge). Against the exact normal at random points of the
+    // island lake's bed: the lit colour agrees to 2 % of the albedo (measured: 0.97 %, where
+    // the bilinear depth has a kink at a column line), and differs at all on many points
+    // (the grid is in use).
+    const GridGeometry grid = test::islandLake(40, 28, 5, 40.f, 5.f);
+    const float e = 40.f;
+    Volume volume(grid, e);
+    RenderSettings s;
+    s.sunDirection = glm::vec3(-0.4f, 0.7f, 0.6f);
+    s.contourInterval = 0.f;
+    const glm::vec3 sun = glm::normalize(s.sunDirection);
+    std::uint32_t state = 12345u;
+    auto uniform = [&state]() {
+        state = state * 1664525u + 1013904223u;
+        return float(state >> 8) / float(1u << 24);
+    };
+    const Bounds3 box = volume.renderBounds();
+    int tested = 0, differs = 0;
+    float worst = 0.f;
+    for (int k = 0; k < 20000; ++k) {
+        const float x = box.lo.x + uniform() * (box.hi.x - box.lo.x);
+        const float y = box.lo.y + uniform() * (box.hi.y - box.lo.y);
+        const float depth = volume.depthAt(x, y);
+        if (!(depth == depth)) continue;
+        const glm::vec3 p(x, y, -e * depth);
+        const glm::vec3 albedo = bedAlbedo(volume, s, p, depth);
+        const glm::vec3 n = bedNormal(volume, x, y);
+        const glm::vec3 expect =
+            albedo * (0.35f + 0.65f * std::max(0.f, glm::dot(n, sun)));
+        const glm::vec3 got = shadeBed(volume, s, p, 1.f);
+        const float err = std::abs(got.r - expect.r) / albedo.r;
+        worst = std::max(worst, err);
+        differs += err > 1e-5f;
+        ++tested;
+    }
+    INFO("points " << tested << ", interpolated (not exact) " << differs << ", worst "
+                   << worst);
+    REQUIRE(tested > 5000);
+    CHECK(worst <= 0.02f);
+    CHECK(differs > tested / 10);
+}
