@@ -193,7 +193,7 @@ struct ShellScene::Impl {
     SceneData full;   // every triangle (AllHits, fallback)
     SceneData walls;  // bed + walls (Walk with the analytic surface)
     IntervalMethod method = IntervalMethod::AllHits;
-    bool plane = false;  // Walk with the analytic surface
+    bool plane = false;    // Walk with the analytic surface
     bool useGrid = false;  // the walk's queries go to `grid` (bed + walls, walls' prim ids)
     TriangleGrid grid;
     std::vector<std::uint32_t> wallsToMesh;  // walls scene's primitive -> mesh triangle

@@ -33,7 +33,6 @@ struct Shear {
     }
 };
 
-
 /// Edge functions of a shared edge are equal and opposite only when evaluated the same way:
 /// a reference whose float edge functions include an exact 0 is decided again in double.
 inline float intersectDouble(const Shear &s, const glm::vec3 &o, const glm::vec3 *v) noexcept {
@@ -46,10 +45,9 @@ inline float intersectDouble(const Shear &s, const glm::vec3 &o, const glm::vec3
     }
     const double u = x[2] * y[1] - y[2] * x[1], v_ = x[0] * y[2] - y[0] * x[2],
                  w = x[1] * y[0] - y[1] * x[0];
-    if ((u < 0 || v_ < 0 || w < 0) && (u > 0 || v_ > 0 || w > 0))
-        return std::numeric_limits<float>::quiet_NaN();
+    if ((u < 0 || v_ < 0 || w < 0) && (u > 0 || v_ > 0 || w > 0)) return kNaN;
     const double det = u + v_ + w;
-    if (det == 0) return std::numeric_limits<float>::quiet_NaN();
+    if (det == 0) return kNaN;
     return float((u * z[0] + v_ * z[1] + w * z[2]) / det);
 }
 
@@ -96,10 +94,9 @@ TriangleGrid::TriangleGrid(const std::vector<glm::vec3> &vertices,
         glm::vec3 poly[2][9];
         int count = 3;
         for (int c = 0; c < 3; ++c) poly[0][c] = vertices[indices[3 * t + c]];
-        const float bound[4] = {m_lo.x + float(x) * m_cellX - margin,
-                                m_lo.x + float(x + 1) * m_cellX + margin,
-                                m_lo.y + float(y) * m_cellY - margin,
-                                m_lo.y + float(y + 1) * m_cellY + margin};
+        const float bound[4] = {
+            m_lo.x + float(x) * m_cellX - margin, m_lo.x + float(x + 1) * m_cellX + margin,
+            m_lo.y + float(y) * m_cellY - margin, m_lo.y + float(y + 1) * m_cellY + margin};
         int cur = 0;
         for (int side = 0; side < 4 && count > 0; ++side) {
             const int axis = side / 2;
@@ -109,7 +106,8 @@ TriangleGrid::TriangleGrid(const std::vector<glm::vec3> &vertices,
             int m = 0;
             for (int i = 0; i < count; ++i) {
                 const glm::vec3 &a = in[i], &b = in[(i + 1) % count];
-                const float da = sign * (a[axis] - bound[side]), db = sign * (b[axis] - bound[side]);
+                const float da = sign * (a[axis] - bound[side]),
+                            db = sign * (b[axis] - bound[side]);
                 if (da >= 0.f) out[m++] = a;
                 if ((da >= 0.f) != (db >= 0.f)) out[m++] = a + (da / (da - db)) * (b - a);
             }
@@ -243,8 +241,7 @@ bool TriangleGrid::closestHit(const glm::vec3 &o, const glm::vec3 &d, float tnea
                     const float ax = (x0[r] - ox) - sx * az, ay = (y0[r] - oy) - sy * az;
                     const float bx = (x1[r] - ox) - sx * bz, by = (y1[r] - oy) - sy * bz;
                     const float cx = (x2[r] - ox) - sx * cz, cy = (y2[r] - oy) - sy * cz;
-                    const float u = cx * by - cy * bx, v = ax * cy - ay * cx,
-                                w = bx * ay - by * ax;
+                    const float u = cx * by - cy * bx, v = ax * cy - ay * cx, w = bx * ay - by * ax;
                     const bool neg = (u < 0.f) | (v < 0.f) | (w < 0.f);
                     const bool pos = (u > 0.f) | (v > 0.f) | (w > 0.f);
                     const float det = u + v + w;
@@ -268,8 +265,9 @@ bool TriangleGrid::closestHit(const glm::vec3 &o, const glm::vec3 &d, float tnea
                         t = intersectDouble(s, o, w);
                     }
                     // The nearest; ties go to the lower triangle number (deterministic).
-                    if (t >= tnear && (t < best || (t == best && (bestRef == ~0u ||
-                                                                  m_prim[ref] < m_prim[bestRef])))) {
+                    if (t >= tnear &&
+                        (t < best ||
+                         (t == best && (bestRef == ~0u || m_prim[ref] < m_prim[bestRef])))) {
                         best = t;
                         bestRef = ref;
                     }

@@ -17,13 +17,15 @@ struct GridHit {
     std::uint32_t prim = 0;  // index of the triangle in the list the grid was built from
 };
 
-/// The triangles binned by their x-y bounding box (widened by a small margin) into a 2-D
-/// grid with a z range per cell. A query walks the cells the ray's x-y projection crosses in
-/// order (Amanatides-Woo DDA), skips a cell when the ray is above or below all of its
-/// triangles there, and tests the cell's triangles with a watertight ray-triangle test
-/// (the ray-space shear of Woop, Benthin and Wald 2013; edge functions of a shared edge are
-/// exact negatives, so a ray through an edge or vertex of a closed mesh meets at least one
-/// of the triangles there). It stops when the nearest hit so far lies before the next cell.
+/// The triangles binned into a 2-D grid: each is listed in the cells its x-y projection
+/// reaches (the triangle clipped to the cell's column widened by a small margin), and each
+/// cell keeps the z range of the clipped parts. A query walks the cells the ray's x-y
+/// projection crosses in order (Amanatides-Woo DDA), skips a cell when the ray is above or
+/// below all of its triangles there, and tests the cell's triangles with a watertight
+/// ray-triangle test (the ray-space shear of Woop, Benthin and Wald 2013; edge functions of
+/// a shared edge are exact negatives, so a ray through an edge or vertex of a closed mesh
+/// meets at least one of the triangles there). It stops when the nearest hit so far lies
+/// before the next cell.
 class TriangleGrid {
   public:
     TriangleGrid() = default;

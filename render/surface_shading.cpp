@@ -78,8 +78,8 @@ struct BedNormalGrid {
         const int i = std::min(int(fx), nx - 2), j = std::min(int(fy), ny - 2);
         const float tx = fx - float(i), ty = fy - float(j);
         const glm::vec3 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
-        const glm::vec3 v = (1.f - ty) * ((1.f - tx) * r0[0] + tx * r0[1]) +
-                            ty * ((1.f - tx) * r1[0] + tx * r1[1]);
+        const glm::vec3 v =
+            (1.f - ty) * ((1.f - tx) * r0[0] + tx * r0[1]) + ty * ((1.f - tx) * r1[0] + tx * r1[1]);
         return glm::normalize(v);
     }
 };

@@ -331,13 +331,12 @@ TEST_CASE("the triangle grid finds Embree's closest bed and wall crossings", "[e
         buildLakeShell(
             test::islandLake(),
             [](double x, double y) {
-                return float(1.0 + 4.0 * std::sin(x / 700.0) * std::cos(y / 500.0) *
-                                       std::sin(x / 700.0));
+                return float(1.0 +
+                             4.0 * std::sin(x / 700.0) * std::cos(y / 500.0) * std::sin(x / 700.0));
             },
             opt),
         buildLakeShell(
-            bowl.shoreline(128), [&](double x, double y) { return bowl.depth(x, y) + 1.f; },
-            opt)};
+            bowl.shoreline(128), [&](double x, double y) { return bowl.depth(x, y) + 1.f; }, opt)};
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(0.f, 1.f);
     for (const ShellMesh &mesh : meshes) {
@@ -360,9 +359,9 @@ TEST_CASE("the triangle grid finds Embree's closest bed and wall crossings", "[e
             BoundaryHit e, g;
             const bool he = scene.closestCrossing(r, false, e);
             const bool hg = scene.closestCrossing(r, true, g);
-            INFO("ray " << k << " o=(" << r.o.x << "," << r.o.y << "," << r.o.z << ") d=("
-                        << r.d.x << "," << r.d.y << "," << r.d.z << ") embree t=" << e.t
-                        << " prim " << e.primId << ", grid t=" << g.t << " prim " << g.primId);
+            INFO("ray " << k << " o=(" << r.o.x << "," << r.o.y << "," << r.o.z << ") d=(" << r.d.x
+                        << "," << r.d.y << "," << r.d.z << ") embree t=" << e.t << " prim "
+                        << e.primId << ", grid t=" << g.t << " prim " << g.primId);
             REQUIRE(he == hg);
             if (!he) continue;
             ++hits;

@@ -337,16 +337,14 @@ TEST_CASE("bed shading: the cached normal grid lights the bed like the exact nor
         const glm::vec3 p(x, y, -e * depth);
         const glm::vec3 albedo = bedAlbedo(volume, s, p, depth);
         const glm::vec3 n = bedNormal(volume, x, y);
-        const glm::vec3 expect =
-            albedo * (0.35f + 0.65f * std::max(0.f, glm::dot(n, sun)));
+        const glm::vec3 expect = albedo * (0.35f + 0.65f * std::max(0.f, glm::dot(n, sun)));
         const glm::vec3 got = shadeBed(volume, s, p, 1.f);
         const float err = std::abs(got.r - expect.r) / albedo.r;
         worst = std::max(worst, err);
         differs += err > 1e-5f;
         ++tested;
     }
-    INFO("points " << tested << ", interpolated (not exact) " << differs << ", worst "
-                   << worst);
+    INFO("points " << tested << ", interpolated (not exact) " << differs << ", worst " << worst);
     REQUIRE(tested > 5000);
     CHECK(worst <= 0.02f);
     CHECK(differs > tested / 10);
