@@ -124,9 +124,11 @@ glm::vec3 bedAlbedo(const Volume &vol, const RenderSettings &s, glm::vec3 /*p*/,
 
 glm::vec3 shadeBed(const Volume &vol, const RenderSettings &s, glm::vec3 p, float footprint) {
     float depth = vol.depthAt(p.x, p.y);
+    // Over a land column (a smoothed grid-mask shoreline cuts across land-cell corners) the
+    // volume has no depth: take the hit point's own, before the normal needs it
+    if (depth != depth) depth = std::max(-p.z / vol.exaggeration(), 0.f);
     glm::vec3 n = bedNormalGrid(vol).at(p.x, p.y);
     if (n.z != n.z) n = bedNormalAt(vol, p.x, p.y, depth, 1.f);
-    if (depth != depth) depth = std::max(-p.z / vol.exaggeration(), 0.f);
     // Hillshade: the lighting sees the relief exaggerated by bedRelief (the geometry does not)
     const float relief = std::max(s.bedRelief, 0.f);
     const glm::vec3 nLight =
