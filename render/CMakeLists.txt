@@ -22,6 +22,7 @@ add_library(lakecast_render STATIC
     marcher_scalar.cpp
     marcher_simd.cpp
     surface_shading.cpp
+    bed_occlusion.cpp
     drape.cpp
     render_frame.cpp
     # -- sections and slices

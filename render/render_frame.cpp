@@ -16,6 +16,7 @@
 
 #include "geometry/error.h"
 #include "geometry/shell_scene.h"
+#include "render/bed_occlusion.h"
 #include "render/drape.h"
 #include "render/exploded.h"
 #include "render/grid_intervals.h"
@@ -705,6 +706,7 @@ struct CacheKey {
     glm::vec3 sun{0.f};
     SectionSurfaces sections;
     std::uint64_t drape = 0;  // BedDrape::id(), 0 = none
+    std::uint64_t bedOcclusion = 0;  // BedOcclusion::id(), 0 = none
 };
 
 CacheKey cacheKey(const FrameSetup &f) {
@@ -730,12 +732,13 @@ CacheKey cacheKey(const FrameSetup &f) {
     key.sun = f.s.sunDirection;
     key.sections = f.s.sections;
     key.drape = f.s.drape ? f.s.drape->id() : 0;
+    key.bedOcclusion = f.s.bedOcclusion ? f.s.bedOcclusion->id() : 0;
     return key;
 }
 
 bool sameKey(const CacheKey &a, const CacheKey &b) {
     const Camera &c = a.camera, &d = b.camera;
-    return a.drape == b.drape && c.position == d.position && c.target == d.target && c.up == d.up &&
+    return a.drape == b.drape && a.bedOcclusion == b.bedOcclusion && c.position == d.position && c.target == d.target && c.up == d.up &&
            c.fovDegrees == d.fovDegrees && c.orthographic == d.orthographic &&
            c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
            a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&

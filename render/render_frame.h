@@ -21,6 +21,7 @@ struct TfTable;
 class ShellScene;
 class ExplodedCache;
 class BedDrape;
+class BedOcclusion;
 
 /// Everything about a frame except the camera, the volume and the TF. Colours are linear RGB.
 struct RenderSettings {
@@ -68,6 +69,9 @@ struct RenderSettings {
     /// A 2-D field draped on the bed (render/drape.h): its TF colour replaces the bed's
     /// albedo where it has a value, lit as the bed is. Null = none.
     std::shared_ptr<const BedDrape> drape;
+    /// Ambient occlusion of the bed (render/bed_occlusion.h): its factor multiplies the bed's
+    /// lighting. Null = none.
+    std::shared_ptr<const BedOcclusion> bedOcclusion;
     /// Trace only the pixels whose rays can meet the shell (or, without one, the grid box):
     /// its triangles rasterised conservatively at 4 x 4-pixel blocks with a 2-pixel margin;
     /// the other pixels get the background without a ray. Changes no pixel; off only to test

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
+#include "render/bed_occlusion.h"
 #include "render/detail/shading_constants.h"
 #include "render/framebuffer.h"
 #include "render/drape.h"
@@ -70,6 +71,7 @@ glm::vec3 shadeBed(const Volume &vol, const RenderSettings &s, glm::vec3 p, floa
     if (s.drape) base = s.drape->albedo(p.x, p.y, base);  // a 2-D field draped on the bed
     glm::vec3 c =
         base * (kAmbient + (1.f - kAmbient) * std::max(0.f, glm::dot(nLight, safeSun(s))));
+    if (s.bedOcclusion) c *= s.bedOcclusion->factorAt(p.x, p.y);  // ambient occlusion
     if (s.contourInterval > 0.f) {
         // Distance to the nearest contour, converted to a horizontal distance by the slope
         const float level = std::round(depth / s.contourInterval);

@@ -23,7 +23,8 @@ glm::vec3 bedAlbedo(const Volume &volume, const RenderSettings &s, glm::vec3 p, 
 
 /// Shaded colour (linear RGB) of the lakebed at render-space point p: albedo times a
 /// hillshade (Lambert + ambient under the sun, normal from the bathymetry gradient with its
-/// relief exaggerated by RenderSettings::bedRelief for the lighting only), optional contour
+/// relief exaggerated by RenderSettings::bedRelief for the lighting only), times the
+/// ambient occlusion factor (RenderSettings::bedOcclusion) when set, optional contour
 /// lines. `footprint` is the pixel size at p (render units), for the contour line width.
 glm::vec3 shadeBed(const Volume &volume, const RenderSettings &s, glm::vec3 p, float footprint);
 

@@ -16,6 +16,7 @@
 #include "geometry/sha256.h"
 #include "geometry/shell_cache.h"
 #include "geometry/shell_scene.h"
+#include "render/bed_occlusion.h"
 #include "render/contours.h"
 #include "render/drape.h"
 #include "render/exploded.h"
@@ -60,6 +61,19 @@ struct ScenePipeline::Impl {
     std::string frameLabel;  // set by setFrameValues; empty = the step's label
     std::vector<glm::vec3> bedTint;
     std::function<void(std::uint64_t, std::uint64_t)> progress;  // RenderSettings::progress
+    /// The bed's ambient occlusion for the last (strength, relief) asked for: built once per
+    /// pipeline, not per frame (the volume's geometry does not change).
+    mutable std::mutex occlusionMutex;
+    mutable std::shared_ptr<const BedOcclusion> occlusion;
+    std::shared_ptr<const BedOcclusion> bedOcclusion(float strength, float relief) const {
+        std::lock_guard<std::mutex> lock(occlusionMutex);
+        if (!occlusion || occlusion->strength() != strength || occlusionRelief != relief) {
+            occlusion = std::make_shared<const BedOcclusion>(*volume, strength, relief);
+            occlusionRelief = relief;
+        }
+        return occlusion;
+    }
+    mutable float occlusionRelief = 0.f;
 
     Impl(const SceneConfig &scene, std::string path)
         : base(scene),
@@ -451,6 +465,8 @@ ScenePipeline::Prepared ScenePipeline::prepare(const SceneConfig &scene,
     p.settings = renderSettingsFromScene(scene);
     p.settings.progress = m.progress;
     if (scene.bedTint) p.settings.bedTintLinear = m.bedTint;
+    if (scene.bed && scene.bedAo > 0)
+        p.settings.bedOcclusion = m.bedOcclusion(float(scene.bedAo), float(scene.bedRelief));
     if (scene.drape) {
         // The 2-D field coloured on the bed (render/drape.h); the water itself stays clear
         if (!m.data.layout().layerDim.empty())

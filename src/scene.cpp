@@ -504,6 +504,11 @@ const std::vector<KeyDef> &keyTable() {
                          "hillshade of the bed: its lighting sees the slopes this many times "
                          "steeper than drawn (sun from the north-west, 53 degrees up); 1 = as "
                          "drawn, 0 = flat lighting"));
+        t.push_back(real("surfaces", "bed_ao", "--bed-ao", &S::bedAo,
+                         numRange(0, 16, false, false, "a strength"),
+                         "ambient occlusion of the bed: the foot of slopes and trenches darker, "
+                         "by the share of sky the bed's own relief hides there, to this power "
+                         "(docs/method.md §4); 0 = off"));
         t.push_back(real("surfaces", "contours", "--contours", &S::contours,
                          numRange(0, 1e4, false, false, "metres"),
                          "bed depth contours every N m, drawn over the image at the water "

@@ -72,6 +72,7 @@ struct SceneConfig {
     bool bed = true;
     bool bedTint = true;
     double bedRelief = 4.0;  // hillshade z-factor of the bed's lighting
+    double bedAo = 2.0;      // ambient occlusion strength of the bed (exponent); 0 = off
     double minWall = 0.0;    // walls at least this fraction of the deepest bed tall; 0 = as data
     double contours = 0.0;   // contour interval in m, 0 = none
     bool walls = true;

@@ -44,6 +44,7 @@ add_executable(lakecast_tests
     render/test_marcher.cpp
     render/test_render_frame.cpp
     render/test_bed_shading.cpp
+    render/test_bed_occlusion.cpp
     render/test_simd.cpp
     render/test_section.cpp
     render/test_section_surfaces.cpp

@@ -1,0 +1,108 @@
+#include "render/bed_occlusion.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <tbb/parallel_for.h>
+
+#include "render/volume.h"
+
+namespace lakecast {
+
+namespace {
+std::atomic<std::uint64_t> nextOcclusionId{1};
+constexpr float kTwoPi = 6.28318530717958647692f;
+}  // namespace
+
+BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, float radius)
+    : m_strength(strength), m_id(nextOcclusionId++) {
+    if (!(strength >= 0.f)) throw std::invalid_argument("BedOcclusion: negative strength");
+    const GridGeometry &g = volume.grid();
+    m_nx = g.nx;
+    m_ny = g.ny;
+    m_x0 = g.x0;
+    m_y0 = g.y0;
+    m_dx = g.dx;
+    m_dy = g.dy;
+    const float cell = std::max(g.dx, g.dy);
+    const float extent = std::max(float(g.nx) * g.dx, float(g.ny) * g.dy);
+    m_radius = radius > 0.f ? radius : std::max(0.05f * extent, 2.f * cell);
+    // Samples about half a cell apart along each direction, at most 32
+    const int steps =
+        std::clamp(int(std::ceil(2.f * m_radius / std::min(g.dx, g.dy))), 4, 32);
+    const float scale = volume.exaggeration() * std::max(relief, 0.f);
+    float cosA[kDirections], sinA[kDirections];
+    for (int d = 0; d < kDirections; ++d) {
+        const float a = kTwoPi * (float(d) + 0.5f) / float(kDirections);
+        cosA[d] = std::cos(a);
+        sinA[d] = std::sin(a);
+    }
+    m_open.assign(g.columnCount(), 1.f);
+    m_factor.assign(g.columnCount(), std::nanf(""));
+    tbb::parallel_for(0, g.ny, [&](int j) {
+        for (int i = 0; i < g.nx; ++i) {
+            const float h0 = g.depth[g.columnIndex(i, j)];
+            if (!std::isfinite(h0)) continue;  // land
+            const float x = g.x0 + float(i) * g.dx, y = g.y0 + float(j) * g.dy;
+            const float z0 = -scale * h0;
+            // The bed's own slope at the centre (central differences half a cell either
+            // side, one-sided next to land): only relief above the tangent plane occludes
+            auto height = [&](float px, float py) {
+                const float h = volume.depthAt(px, py);
+                return std::isfinite(h) ? -scale * h : 0.f;  // land: the rim
+            };
+            auto slope = [&](float ex, float ey, float step) {
+                const float hm = volume.depthAt(x - ex, y - ey), hp = volume.depthAt(x + ex, y + ey);
+                const bool m = std::isfinite(hm), pp = std::isfinite(hp);
+                if (m && pp) return -scale * (hp - hm) / (2.f * step);
+                if (pp) return -scale * (hp - h0) / step;
+                if (m) return -scale * (h0 - hm) / step;
+                return 0.f;
+            };
+            const float gx = slope(0.5f * g.dx, 0.f, 0.5f * g.dx);
+            const float gy = slope(0.f, 0.5f * g.dy, 0.5f * g.dy);
+            float sum = 0.f;
+            for (int d = 0; d < kDirections; ++d) {
+                const float tanT = gx * cosA[d] + gy * sinA[d];  // the tangent's elevation
+                float best = 0.f;  // the horizon's rise above the tangent (tan), weighted
+                for (int s = 1; s <= steps; ++s) {
+                    const float t = m_radius * float(s) / float(steps);
+                    const float z = height(x + t * cosA[d], y + t * sinA[d]);
+                    const float u = t / m_radius;
+                    best = std::max(best, ((z - z0) / t - tanT) * (1.f - u * u));
+                }
+                const float tanH = tanT + best;
+                // sin of the horizon angle minus sin of the tangent's
+                sum += tanH / std::sqrt(1.f + tanH * tanH) - tanT / std::sqrt(1.f + tanT * tanT);
+            }
+            const float open = std::clamp(1.f - sum / float(kDirections), 0.f, 1.f);
+            m_open[g.columnIndex(i, j)] = open;
+            m_factor[g.columnIndex(i, j)] = strength == 0.f ? 1.f : std::pow(open, strength);
+        }
+    });
+}
+
+float BedOcclusion::factorAt(float x, float y) const {
+    if (m_nx < 1 || m_ny < 1) return 1.f;
+    const float fi = std::clamp((x - m_x0) / m_dx, 0.f, float(m_nx - 1));
+    const float fj = std::clamp((y - m_y0) / m_dy, 0.f, float(m_ny - 1));
+    const int i0 = std::min(int(fi), std::max(m_nx - 2, 0)), i1 = std::min(i0 + 1, m_nx - 1);
+    const int j0 = std::min(int(fj), std::max(m_ny - 2, 0)), j1 = std::min(j0 + 1, m_ny - 1);
+    const float ti = fi - float(i0), tj = fj - float(j0);
+    const int is[2] = {i0, i1}, js[2] = {j0, j1};
+    const float wi[2] = {1.f - ti, ti}, wj[2] = {1.f - tj, tj};
+    float sum = 0.f, weight = 0.f;
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            const float f = m_factor[std::size_t(js[b]) * m_nx + is[a]];
+            const float w = wi[a] * wj[b];
+            if (f == f && w > 0.f) {
+                sum += w * f;
+                weight += w;
+            }
+        }
+    return weight > 0.f ? std::clamp(sum / weight, 0.f, 1.f) : 1.f;
+}
+
+}  // namespace lakecast
