@@ -195,7 +195,8 @@ ContourDrawing drawContours(Framebuffer &fb, const Camera &camera,
     }
 
     // Labels: along each run every minLabelSpacing pixels (one at the middle of a shorter
-    // run that can hold it), not overlapping other labels, `avoid` or the image edge
+    // run that can hold it), moved along the line to a straight stretch nearby, not
+    // overlapping other labels, `avoid` or the image edge
     std::vector<PixelRect> placed;
     const PixelRect image{0, 0, fb.width, fb.height};
     for (const auto &[l, pts] : runs) {
@@ -209,26 +210,58 @@ ContourDrawing drawContours(Framebuffer &fb, const Camera &camera,
         if (total < need) continue;
         const float spacing = style.minLabelSpacing * scale;
         const int count = std::max(1, int(total / spacing));
-        for (int c = 0; c < count; ++c) {
-            const float s = total * (float(c) + 0.5f) / float(count);
+        // The point at arc length s along the run
+        auto pointAt = [&](float s) {
             const std::size_t k = std::min<std::size_t>(
                 std::upper_bound(along.begin(), along.end(), s) - along.begin(), pts.size() - 1);
             const float t = k > 0 && along[k] > along[k - 1]
                                 ? (s - along[k - 1]) / (along[k] - along[k - 1])
                                 : 0.f;
-            const glm::vec2 at = k > 0 ? pts[k - 1] + t * (pts[k] - pts[k - 1]) : pts[0];
-            PixelRect r{int(at.x) - e.width / 2 - pad, int(at.y) - e.height() / 2 - pad,
-                        e.width + 2 * pad, e.height() + 2 * pad};
-            if (r.x < 0 || r.y < 0 || r.x + r.w > image.w || r.y + r.h > image.h) continue;
-            // Labels keep a label's height apart from one another
-            const int gap = e.height();
-            const PixelRect wide{r.x - gap, r.y - gap, r.w + 2 * gap, r.h + 2 * gap};
-            bool free = true;
-            for (const PixelRect &q : placed) free = free && !overlaps(q, wide);
-            for (const PixelRect &q : avoid) free = free && !overlaps(q, r);
-            if (!free) continue;
-            placed.push_back(r);
-            out.labels.push_back({text, r});
+            return k > 0 ? pts[k - 1] + t * (pts[k] - pts[k - 1]) : pts[0];
+        };
+        // A horizontal label reads as belonging to its line where the line runs straight
+        // under it: every vertex within the label's half-width (plus a label height) of s
+        // lies within a quarter of the label's height of the chord through the stretch
+        const float half = 0.5f * float(e.width + 2 * pad) + float(e.height());
+        auto straight = [&](float s) {
+            if (s - half < 0.f || s + half > total) return false;
+            const glm::vec2 a = pointAt(s - half), b = pointAt(s + half);
+            const glm::vec2 ab = b - a;
+            const float len = glm::length(ab);
+            if (len < 1.f) return false;
+            for (std::size_t k = 0; k < pts.size(); ++k) {
+                if (along[k] <= s - half || along[k] >= s + half) continue;
+                const glm::vec2 q = pts[k] - a;
+                if (std::abs(ab.x * q.y - ab.y * q.x) / len > 0.25f * float(e.height()))
+                    return false;
+            }
+            return true;
+        };
+        for (int c = 0; c < count; ++c) {
+            // Candidates from the evenly spaced place outwards, within a third of the
+            // spacing (or the run): the first straight, free one is taken
+            const float s0 = total * (float(c) + 0.5f) / float(count);
+            const float reach = std::min(spacing, total / float(count)) / 3.f;
+            const int tries = 12;
+            for (int tI = 0; tI <= 2 * tries; ++tI) {
+                const float off = reach * float((tI + 1) / 2) / float(tries) * (tI % 2 ? 1.f : -1.f);
+                const float s = s0 + off;
+                if (!straight(s)) continue;
+                const glm::vec2 at = pointAt(s);
+                PixelRect r{int(at.x) - e.width / 2 - pad, int(at.y) - e.height() / 2 - pad,
+                            e.width + 2 * pad, e.height() + 2 * pad};
+                if (r.x < 0 || r.y < 0 || r.x + r.w > image.w || r.y + r.h > image.h) continue;
+                // Labels keep a label's height apart from one another
+                const int gap = e.height();
+                const PixelRect wide{r.x - gap, r.y - gap, r.w + 2 * gap, r.h + 2 * gap};
+                bool free = true;
+                for (const PixelRect &q : placed) free = free && !overlaps(q, wide);
+                for (const PixelRect &q : avoid) free = free && !overlaps(q, r);
+                if (!free) continue;
+                placed.push_back(r);
+                out.labels.push_back({text, r});
+                break;
+            }
         }
     }
 

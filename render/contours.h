@@ -53,7 +53,8 @@ struct ContourDrawing {
 
 /// Projects the lines at z = 0 through the camera and strokes them over fb (linear
 /// premultiplied), halo first, with a label ("2 m") every minLabelSpacing pixels along each
-/// line long enough, in a gap of the line; labels do not overlap one another or `avoid`.
+/// line long enough, in a gap of the line where it runs straight (moved along the line up to a
+/// third of the spacing to find such a stretch); labels do not overlap one another or `avoid`.
 /// `keep` (may be empty) says which render-space points are drawn (e.g. inside a clip).
 ContourDrawing drawContours(Framebuffer &fb, const Camera &camera,
                             const std::vector<ContourLine> &lines, const Font &font,

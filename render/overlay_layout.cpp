@@ -48,6 +48,95 @@ std::string formatDistance(double metres) {
     return buf;
 }
 
+namespace {
+
+std::vector<std::pair<std::string, float>> titleLines(const OverlayLayout &layout,
+                                                      const OverlayContent &content) {
+    std::vector<std::pair<std::string, float>> lines;
+    if (!content.title.empty()) lines.emplace_back(content.title, layout.titlePx());
+    if (!content.timeLabel.empty()) lines.emplace_back(content.timeLabel, layout.timePx());
+    return lines;
+}
+
+ColourBarOptions placedColourBar(const OverlayLayout &layout, const OverlayContent &content,
+                                 const TransferFunction &tf, const Font &font) {
+    ColourBarOptions o = layout.colourBar(tf, font, content.colourBarTitle);
+    if (content.colourBarHorizontal) {  // bottom right, 40 % of the width
+        o.vertical = false;
+        o.length = int(layout.width() * 0.4f);
+        const PixelRect r = colourBarExtent(tf, font, o);
+        o.x = layout.width() - r.w - layout.margin();
+        o.y = layout.height() - r.h - layout.margin();
+    }
+    return o;
+}
+
+struct ScaleBarPlacement {
+    PixelRect box{0, 0, 0, 0};  // w = 0: none (no scale to show)
+    int barPixels = 0;
+    std::string label;
+};
+
+/// Bottom left: exact for orthographic views, at the view centre otherwise.
+ScaleBarPlacement placedScaleBar(const OverlayLayout &layout, const Camera &camera,
+                                 const Font &font) {
+    ScaleBarPlacement b;
+    const int w = layout.width(), h = layout.height();
+    double metresPerPixel = 0.0;
+    if (camera.orthographic)
+        metresPerPixel = camera.orthoHeight / h;
+    else
+        metresPerPixel = 2.0 * glm::length(camera.target - camera.position) *
+                         std::tan(glm::radians(double(camera.fovDegrees)) / 2.0) / h;
+    if (!(metresPerPixel > 0)) return b;
+    const double len = niceLength(metresPerPixel * w * 0.18);
+    b.barPixels = int(std::lround(len / metresPerPixel));
+    b.label = formatDistance(len) + (camera.orthographic ? "" : " (at view centre)");
+    const TextExtent e = measureText(font, b.label, layout.labelPx());
+    const float scale = layout.scale();
+    const int pad = int(8 * scale), barH = std::max(3, int(5 * scale));
+    const int boxW = std::max(b.barPixels, e.width) + 2 * pad,
+              boxH = e.height() + barH + 3 * pad;
+    b.box = PixelRect{layout.margin(), h - layout.margin() - boxH, boxW, boxH};
+    return b;
+}
+
+}  // namespace
+
+OverlayRects overlayRects(const OverlayLayout &layout, const OverlayContent &content,
+                          const TransferFunction &tf, const Camera &camera, const Font &font) {
+    OverlayRects r;
+    const float scale = layout.scale();
+    const auto lines = titleLines(layout, content);
+    if (!lines.empty()) {
+        int w = 0, h = 0;
+        for (const auto &[text, px] : lines) {
+            const TextExtent e = measureText(font, text, px);
+            w = std::max(w, e.width);
+            h += e.height() + int(4 * scale);
+        }
+        const int pad = int(8 * scale);
+        r.title = PixelRect{layout.margin(), layout.margin(), w + 2 * pad,
+                            h + 2 * pad - int(4 * scale)};
+    }
+    if (content.colourBar) {
+        const ColourBarOptions o = placedColourBar(layout, content, tf, font);
+        const PixelRect e = colourBarExtent(tf, font, o);
+        r.colourBar = PixelRect{o.x, o.y, e.w, e.h};
+    }
+    if (content.northArrow && glm::length(northOnImage(camera, layout.width(), layout.height())) > 0.f)
+        r.northArrow = northArrowBox(layout);
+    if (content.scaleBar) r.scaleBar = placedScaleBar(layout, camera, font).box;
+    return r;
+}
+
+std::vector<PixelRect> OverlayRects::all() const {
+    std::vector<PixelRect> out;
+    for (const PixelRect &q : {title, colourBar, northArrow, scaleBar})
+        if (q.w > 0 && q.h > 0) out.push_back(q);
+    return out;
+}
+
 void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayContent &content,
                   const TransferFunction &tf, const Camera &camera, const Font &font) {
     if (fb.width != layout.width() || fb.height != layout.height())
@@ -60,20 +149,12 @@ void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayCon
     const int margin = layout.margin();
 
     // Title and time stamp, top left on a translucent panel
-    std::vector<std::pair<std::string, float>> lines;
-    if (!content.title.empty()) lines.emplace_back(content.title, layout.titlePx());
-    if (!content.timeLabel.empty()) lines.emplace_back(content.timeLabel, layout.timePx());
-    if (!lines.empty()) {
-        int w = 0, h = 0;
-        for (const auto &[text, px] : lines) {
-            const TextExtent e = measureText(font, text, px);
-            w = std::max(w, e.width);
-            h += e.height() + int(4 * scale);
-        }
+    const OverlayRects rects = overlayRects(layout, content, tf, camera, font);
+    if (rects.title.w > 0) {
+        fillRect(fb, rects.title.x, rects.title.y, rects.title.w, rects.title.h, panel);
         const int pad = int(8 * scale);
-        fillRect(fb, margin, margin, w + 2 * pad, h + 2 * pad - int(4 * scale), panel);
         int y = margin + pad;
-        for (const auto &[text, px] : lines) {
+        for (const auto &[text, px] : titleLines(layout, content)) {
             drawText(fb, font, margin + pad, y, text, px, white);
             y += measureText(font, text, px).height() + int(4 * scale);
         }
@@ -81,15 +162,7 @@ void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayCon
 
     // Colour bar, right edge
     if (content.colourBar) {
-        ColourBarOptions o = layout.colourBar(tf, font, content.colourBarTitle);
-        if (content.colourBarHorizontal) {  // bottom right, 40 % of the width
-            o.vertical = false;
-            o.length = int(fb.width * 0.4f);
-            const PixelRect r = colourBarExtent(tf, font, o);
-            o.x = fb.width - r.w - layout.margin();
-            o.y = fb.height - r.h - layout.margin();
-        }
-        drawColourBar(fb, tf, font, o);
+        drawColourBar(fb, tf, font, placedColourBar(layout, content, tf, font));
     }
 
     // North arrow, top right (above the colour bar)
@@ -133,25 +206,13 @@ void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayCon
 
     // Scale bar, bottom left: exact for orthographic views, at the view centre otherwise
     if (content.scaleBar) {
-        double metresPerPixel = 0.0;
-        if (camera.orthographic)
-            metresPerPixel = camera.orthoHeight / fb.height;
-        else
-            metresPerPixel = 2.0 * glm::length(camera.target - camera.position) *
-                             std::tan(glm::radians(double(camera.fovDegrees)) / 2.0) / fb.height;
-        if (metresPerPixel > 0) {
-            const double len = niceLength(metresPerPixel * fb.width * 0.18);
-            const int px = int(std::lround(len / metresPerPixel));
-            const std::string label =
-                formatDistance(len) + (camera.orthographic ? "" : " (at view centre)");
-            const float fontPx = layout.labelPx();
-            const TextExtent e = measureText(font, label, fontPx);
+        const ScaleBarPlacement b = placedScaleBar(layout, camera, font);
+        if (b.box.w > 0) {
             const int pad = int(8 * scale), barH = std::max(3, int(5 * scale));
-            const int boxW = std::max(px, e.width) + 2 * pad, boxH = e.height() + barH + 3 * pad;
-            const int x0 = margin, y0 = fb.height - margin - boxH;
-            fillRect(fb, x0, y0, boxW, boxH, panel);
-            fillRect(fb, x0 + pad, y0 + pad, px, barH, white);
-            drawText(fb, font, x0 + pad, y0 + 2 * pad + barH, label, fontPx, white);
+            fillRect(fb, b.box.x, b.box.y, b.box.w, b.box.h, panel);
+            fillRect(fb, b.box.x + pad, b.box.y + pad, b.barPixels, barH, white);
+            drawText(fb, font, b.box.x + pad, b.box.y + 2 * pad + barH, b.label,
+                     layout.labelPx(), white);
         }
     }
 }

@@ -5,6 +5,7 @@
 
 #include <glm/vec2.hpp>
 #include <string>
+#include <vector>
 
 #include "render/camera.h"
 #include "render/colour_bar.h"
@@ -62,6 +63,19 @@ class OverlayLayout {
     float m_scale = 1.f;
     int m_margin = 16;
 };
+
+/// The pixel boxes (x, y, w, h) drawOverlays fills for `content` (w = 0: not drawn), so that
+/// other marks (contour labels) can keep clear of them.
+struct OverlayRects {
+    PixelRect title{0, 0, 0, 0};  // the title / time stamp panel, top left
+    PixelRect colourBar{0, 0, 0, 0};
+    PixelRect northArrow{0, 0, 0, 0};
+    PixelRect scaleBar{0, 0, 0, 0};
+    /// The drawn ones.
+    std::vector<PixelRect> all() const;
+};
+OverlayRects overlayRects(const OverlayLayout &layout, const OverlayContent &content,
+                          const TransferFunction &tf, const Camera &camera, const Font &font);
 
 /// Draws the overlays onto an image of the layout's size rendered with `camera`: title and
 /// time stamp top left on a translucent panel, the colour bar of `tf` at the right edge, a

@@ -636,7 +636,15 @@ void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
                 if (glm::dot(pl.n, p) > pl.w) return false;
             return true;
         };
-        drawContours(fb, camera, depthContours(*m_impl->volume, scene.contours), font, {}, keep);
+        // Labels keep clear of the overlays drawn next (title, colour bar, arrow, scale bar)
+        const std::vector<PixelRect> avoid =
+            content.any()
+                ? overlayRects(OverlayLayout(fb.width, fb.height, scene.colourBar), content, tf,
+                               camera, font)
+                      .all()
+                : std::vector<PixelRect>{};
+        drawContours(fb, camera, depthContours(*m_impl->volume, scene.contours), font, {}, keep,
+                     avoid);
     }
     if (!content.any()) return;
     lakecast::drawOverlays(fb, OverlayLayout(fb.width, fb.height, scene.colourBar), content, tf,

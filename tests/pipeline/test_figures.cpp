@@ -157,6 +157,58 @@ TEST_CASE("depth contours: drawn over the volume and labelled with their depth",
     }
 }
 
+TEST_CASE("depth contours: labels keep clear of the title, colour bar, north arrow and scale "
+          "bar",
+          "[pipeline][contours]") {
+    SceneConfig s = smallScene();
+    s.width = 640;
+    s.height = 360;
+    s.view = "top";
+    s.title = "Chaohu chlorophyll-a";
+    s.colourBar = true;
+    s.scaleBar = true;
+    s.northArrow = true;
+    const ScenePipeline pipeline(s);
+    const TransferFunction tf = pipeline.transferFunction(s);
+    // Closer than the framing, so the lake (and its contours) runs under every overlay
+    Camera cam = pipeline.camera(s);
+    cam.orthoHeight *= 0.45f;
+    cam.position = cam.target + 0.45f * (cam.position - cam.target);
+    const Framebuffer plain = pipeline.renderVolume(s, tf, cam);
+    const Font font(fontPath());
+    const std::vector<ContourLine> lines = depthContours(pipeline.volume(), 0.5);
+    const OverlayContent content = pipeline.overlayContent(s);
+    const std::vector<PixelRect> rects =
+        overlayRects(OverlayLayout(s.width, s.height, true), content, tf, cam, font).all();
+    REQUIRE(rects.size() == 4);
+    auto overlapsAny = [&](const PixelRect &r) {
+        for (const PixelRect &q : rects)
+            if (r.x < q.x + q.w && q.x < r.x + r.w && r.y < q.y + q.h && q.y < r.y + r.h)
+                return true;
+        return false;
+    };
+    // Without the rectangles some label lands under an overlay (the case is a real one) ...
+    Framebuffer a = plain;
+    const ContourDrawing free = drawContours(a, cam, lines, font);
+    int under = 0;
+    for (const ContourLabel &l : free.labels) under += overlapsAny(l.rect);
+    CHECK(under > 0);
+    // ... with them, none does, and labels are still drawn
+    Framebuffer b = plain;
+    const ContourDrawing kept = drawContours(b, cam, lines, font, {}, {}, rects);
+    CHECK(kept.labels.size() >= 3);
+    for (const ContourLabel &l : kept.labels) {
+        CAPTURE(l.text, l.rect.x, l.rect.y);
+        CHECK(!overlapsAny(l.rect));
+    }
+    // The pipeline passes its overlays' rectangles: its picture is that one plus the overlays
+    s.contours = 0.5;
+    Framebuffer viaPipeline = plain;
+    pipeline.drawOverlays(viaPipeline, s, tf, cam);
+    drawOverlays(b, OverlayLayout(s.width, s.height, true), content, tf, cam, font);
+    CHECK(viaPipeline.rgba == b.rgba);
+}
+
 TEST_CASE("curtain: the volume in front is thinned only on the curtain's pixels",
           "[pipeline][curtain]") {
     SceneConfig s = smallScene();
