@@ -473,7 +473,7 @@ const std::vector<KeyDef> &keyTable() {
                          numRange(0, 1, false, false, "a fraction"),
                          "the volume between the camera and the curtain keeps this fraction of "
                          "its opacity, so the curtain shows through; 1 = as elsewhere",
-                         "0.3"));
+                         "0.1"));
         t.push_back(checked(
             "render", "slice", "--slice", &S::slice,
             [](const std::string &s) {

@@ -63,7 +63,7 @@ struct SceneConfig {
     std::string clip;               // cuts: "" | "x<F" | "x+y<1; z>0.5" ... (see parseClipList)
     std::string cutFace = "solid";  // solid | volume: how a cut face is drawn
     std::string curtain;            // 3-D curtain along "x0,y0;x1,y1[;...]" or a LineString file
-    double curtainFront = 0.3;      // opacity of the volume in front of the curtain (fraction)
+    double curtainFront = 0.1;      // opacity of the volume in front of the curtain (fraction)
     std::string slice;              // 3-D horizontal slice: "" | "depth:D" (metres) | "layer:K"
     bool layerLines = false;        // layer interfaces as faint lines on cut faces and curtains
     double exploded = 0.0;  // > 0: exploded view, slab gap as a fraction of the lake's extent

@@ -3,11 +3,15 @@
 // curtain is thinned only where the curtain is; the exploded view reports its work, caches
 // it for movies and follows the shoreline; a montage's comparison bar shows each TF's colours
 // on one value axis.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <cmath>
 #include <glm/geometric.hpp>
 
+#include "render/color_metrics.h"
 #include "render/colour_bar.h"
+#include "render/camera.h"
 #include "render/contours.h"
 #include "render/exploded.h"
 #include "render/image_io.h"
@@ -209,6 +213,57 @@ TEST_CASE("depth contours: labels keep clear of the title, colour bar, north arr
     CHECK(viaPipeline.rgba == b.rgba);
 }
 
+TEST_CASE("curtain: at the default opacity its pixels show the TF colour of the section",
+          "[pipeline][curtain]") {
+    // An east-west curtain across the demo lake seen from the south (looking north, square
+    // on): every pixel the curtain changes, away from its outline and layer lines, is
+    // compared with the TF colour of the value where its ray meets the curtain's plane
+    SceneConfig s = smallScene();
+    s.width = 640;
+    s.height = 360;
+    s.view = "south";
+    const ScenePipeline pipeline(s);
+    const TransferFunction tf = pipeline.transferFunction(s);
+    const Framebuffer none = pipeline.renderVolume(s, tf);
+    const Volume &volume = pipeline.volume();
+    const GridGeometry &g = volume.grid();
+    const float yLocal = g.y0 + 0.45f * float(g.ny - 1) * g.dy;
+    const float xa = g.x0 + 0.2f * float(g.nx - 1) * g.dx, xb = g.x0 + 0.7f * float(g.nx - 1) * g.dx;
+    char spec[160];
+    std::snprintf(spec, sizeof spec, "%.3f,%.3f;%.3f,%.3f", double(xa) + g.originX,
+                  double(yLocal) + g.originY, double(xb) + g.originX, double(yLocal) + g.originY);
+    s.curtain = spec;
+    const Framebuffer fb = pipeline.renderVolume(s, tf);
+    const CameraRays rays(pipeline.camera(s), s.width, s.height);
+    std::vector<double> dE;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            if (none.at(x, y) == fb.at(x, y)) continue;
+            glm::vec3 o, d;
+            rays.ray(x + 0.5f, y + 0.5f, o, d);
+            if (std::abs(d.y) < 1e-6f) continue;
+            const glm::vec3 p = o + (yLocal - o.y) / d.y * d;
+            // inside the curtain, two cells from its ends and a layer from the surface / bed
+            const float h = volume.depthAt(p.x, p.y), E = volume.exaggeration();
+            if (!(h > 0.f) || p.x < xa + 2 * g.dx || p.x > xb - 2 * g.dx ||
+                p.z > -0.2f * h * E || p.z < -0.8f * h * E)
+                continue;
+            const float v = volume.sample(p);
+            if (v != v) continue;
+            dE.push_back(deltaE76(glm::dvec3(srgbOf(fb.at(x, y))), tf.colour(tf.normalise(v))));
+        }
+    REQUIRE(dE.size() > 300);
+    std::sort(dE.begin(), dE.end());
+    const double median = dE[dE.size() / 2], p90 = dE[dE.size() * 9 / 10];
+    CAPTURE(dE.size(), median, p90);
+    // The soft light (0.84..1; ~7 on its own) and the thinned volume in front (10 % of its
+    // opacity) shift the colour a little (measured: median 8.0, p90 15.7; at the old
+    // default 0.3: 10.1 and 34)
+    CHECK(median < 9.0);
+    CHECK(p90 < 18.0);
+    WARN("curtain dE76 vs TF colour: median " << median << ", p90 " << p90 << ", n " << dE.size());
+}
+
 TEST_CASE("curtain: the volume in front is thinned only on the curtain's pixels",
           "[pipeline][curtain]") {
     SceneConfig s = smallScene();
@@ -236,7 +291,7 @@ TEST_CASE("curtain: the volume in front is thinned only on the curtain's pixels"
     CAPTURE(curtain, dFull / curtain, dThin / curtain);
     REQUIRE(curtain > 200);
     CHECK(dThin > 2.0 * dFull);
-    CHECK(SceneConfig{}.curtainFront == 0.3);  // the default
+    CHECK(SceneConfig{}.curtainFront == 0.1);  // the default (docs/method.md §8)
 }
 
 TEST_CASE("exploded view: stats, a cache for movies, slabs cut to the shoreline",
