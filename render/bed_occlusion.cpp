@@ -1,10 +1,11 @@
 #include "render/bed_occlusion.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
-#include <tbb/parallel_for.h>
 
 #include "render/volume.h"
 
@@ -16,21 +17,21 @@ constexpr float kTwoPi = 6.28318530717958647692f;
 }  // namespace
 
 BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, float radius)
-    : m_strength(strength), m_id(nextOcclusionId++) {
+    : m_nx(volume.grid().nx),
+      m_ny(volume.grid().ny),
+      m_x0(volume.grid().x0),
+      m_y0(volume.grid().y0),
+      m_dx(volume.grid().dx),
+      m_dy(volume.grid().dy),
+      m_strength(strength),
+      m_id(nextOcclusionId++) {
     if (!(strength >= 0.f)) throw std::invalid_argument("BedOcclusion: negative strength");
     const GridGeometry &g = volume.grid();
-    m_nx = g.nx;
-    m_ny = g.ny;
-    m_x0 = g.x0;
-    m_y0 = g.y0;
-    m_dx = g.dx;
-    m_dy = g.dy;
     const float cell = std::max(g.dx, g.dy);
     const float extent = std::max(float(g.nx) * g.dx, float(g.ny) * g.dy);
     m_radius = radius > 0.f ? radius : std::max(0.05f * extent, 2.f * cell);
     // Samples about half a cell apart along each direction, at most 32
-    const int steps =
-        std::clamp(int(std::ceil(2.f * m_radius / std::min(g.dx, g.dy))), 4, 32);
+    const int steps = std::clamp(int(std::ceil(2.f * m_radius / std::min(g.dx, g.dy))), 4, 32);
     const float scale = volume.exaggeration() * std::max(relief, 0.f);
     float cosA[kDirections], sinA[kDirections];
     for (int d = 0; d < kDirections; ++d) {
@@ -53,7 +54,8 @@ BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, f
                 return std::isfinite(h) ? -scale * h : 0.f;  // land: the rim
             };
             auto slope = [&](float ex, float ey, float step) {
-                const float hm = volume.depthAt(x - ex, y - ey), hp = volume.depthAt(x + ex, y + ey);
+                const float hm = volume.depthAt(x - ex, y - ey),
+                            hp = volume.depthAt(x + ex, y + ey);
                 const bool m = std::isfinite(hm), pp = std::isfinite(hp);
                 if (m && pp) return -scale * (hp - hm) / (2.f * step);
                 if (pp) return -scale * (hp - h0) / step;

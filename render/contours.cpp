@@ -244,7 +244,8 @@ ContourDrawing drawContours(Framebuffer &fb, const Camera &camera,
             const float reach = std::min(spacing, total / float(count)) / 3.f;
             const int tries = 12;
             for (int tI = 0; tI <= 2 * tries; ++tI) {
-                const float off = reach * float((tI + 1) / 2) / float(tries) * (tI % 2 ? 1.f : -1.f);
+                const float off =
+                    reach * float((tI + 1) / 2) / float(tries) * (tI % 2 ? 1.f : -1.f);
                 const float s = s0 + off;
                 if (!straight(s)) continue;
                 const glm::vec2 at = pointAt(s);

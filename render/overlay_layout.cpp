@@ -95,8 +95,7 @@ ScaleBarPlacement placedScaleBar(const OverlayLayout &layout, const Camera &came
     const TextExtent e = measureText(font, b.label, layout.labelPx());
     const float scale = layout.scale();
     const int pad = int(8 * scale), barH = std::max(3, int(5 * scale));
-    const int boxW = std::max(b.barPixels, e.width) + 2 * pad,
-              boxH = e.height() + barH + 3 * pad;
+    const int boxW = std::max(b.barPixels, e.width) + 2 * pad, boxH = e.height() + barH + 3 * pad;
     b.box = PixelRect{layout.margin(), h - layout.margin() - boxH, boxW, boxH};
     return b;
 }
@@ -116,15 +115,16 @@ OverlayRects overlayRects(const OverlayLayout &layout, const OverlayContent &con
             h += e.height() + int(4 * scale);
         }
         const int pad = int(8 * scale);
-        r.title = PixelRect{layout.margin(), layout.margin(), w + 2 * pad,
-                            h + 2 * pad - int(4 * scale)};
+        r.title =
+            PixelRect{layout.margin(), layout.margin(), w + 2 * pad, h + 2 * pad - int(4 * scale)};
     }
     if (content.colourBar) {
         const ColourBarOptions o = placedColourBar(layout, content, tf, font);
         const PixelRect e = colourBarExtent(tf, font, o);
         r.colourBar = PixelRect{o.x, o.y, e.w, e.h};
     }
-    if (content.northArrow && glm::length(northOnImage(camera, layout.width(), layout.height())) > 0.f)
+    if (content.northArrow &&
+        glm::length(northOnImage(camera, layout.width(), layout.height())) > 0.f)
         r.northArrow = northArrowBox(layout);
     if (content.scaleBar) r.scaleBar = placedScaleBar(layout, camera, font).box;
     return r;
@@ -211,8 +211,8 @@ void drawOverlays(Framebuffer &fb, const OverlayLayout &layout, const OverlayCon
             const int pad = int(8 * scale), barH = std::max(3, int(5 * scale));
             fillRect(fb, b.box.x, b.box.y, b.box.w, b.box.h, panel);
             fillRect(fb, b.box.x + pad, b.box.y + pad, b.barPixels, barH, white);
-            drawText(fb, font, b.box.x + pad, b.box.y + 2 * pad + barH, b.label,
-                     layout.labelPx(), white);
+            drawText(fb, font, b.box.x + pad, b.box.y + 2 * pad + barH, b.label, layout.labelPx(),
+                     white);
         }
     }
 }

@@ -706,7 +706,7 @@ struct CacheKey {
     glm::vec3 sun{0.f};
     SectionSurfaces sections;
     std::uint64_t drape = 0;  // BedDrape::id(), 0 = none
-    std::uint64_t bedOcclusion = 0;  // BedOcclusion::id(), 0 = none
+    std::uint64_t bedOcclusion = 0;  // BedOcclusion::id(), 0 = none (render/bed_occlusion.h)
 };
 
 CacheKey cacheKey(const FrameSetup &f) {
@@ -738,7 +738,8 @@ CacheKey cacheKey(const FrameSetup &f) {
 
 bool sameKey(const CacheKey &a, const CacheKey &b) {
     const Camera &c = a.camera, &d = b.camera;
-    return a.drape == b.drape && a.bedOcclusion == b.bedOcclusion && c.position == d.position && c.target == d.target && c.up == d.up &&
+    if (a.bedOcclusion != b.bedOcclusion) return false;
+    return a.drape == b.drape && c.position == d.position && c.target == d.target && c.up == d.up &&
            c.fovDegrees == d.fovDegrees && c.orthographic == d.orthographic &&
            c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
            a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&

@@ -638,11 +638,10 @@ void ScenePipeline::drawOverlays(Framebuffer &fb, const SceneConfig &scene,
         };
         // Labels keep clear of the overlays drawn next (title, colour bar, arrow, scale bar)
         const std::vector<PixelRect> avoid =
-            content.any()
-                ? overlayRects(OverlayLayout(fb.width, fb.height, scene.colourBar), content, tf,
-                               camera, font)
-                      .all()
-                : std::vector<PixelRect>{};
+            content.any() ? overlayRects(OverlayLayout(fb.width, fb.height, scene.colourBar),
+                                         content, tf, camera, font)
+                                .all()
+                          : std::vector<PixelRect>{};
         drawContours(fb, camera, depthContours(*m_impl->volume, scene.contours), font, {}, keep,
                      avoid);
     }

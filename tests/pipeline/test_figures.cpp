@@ -5,13 +5,13 @@
 // on one value axis.
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 
+#include "render/camera.h"
 #include "render/color_metrics.h"
 #include "render/colour_bar.h"
-#include "render/camera.h"
 #include "render/contours.h"
 #include "render/exploded.h"
 #include "render/image_io.h"
@@ -38,6 +38,15 @@ SceneConfig smallScene() {
     s.timestamp = false;
     s.scaleBar = false;
     s.colourBar = false;
+    return s;
+}
+
+/// smallScene at 640 x 360 from a named view.
+SceneConfig largerScene(const char *view) {
+    SceneConfig s = smallScene();
+    s.width = 640;
+    s.height = 360;
+    s.view = view;
     return s;
 }
 
@@ -119,10 +128,7 @@ TEST_CASE("depth contours: isolines of a ramp lie where the depth equals the lev
 
 TEST_CASE("depth contours: drawn over the volume and labelled with their depth",
           "[pipeline][contours]") {
-    SceneConfig s = smallScene();
-    s.width = 640;
-    s.height = 360;
-    s.view = "top";
+    SceneConfig s = largerScene("top");
     const ScenePipeline pipeline(s);
     const Framebuffer plain = pipeline.render(s);
     s.contours = 1.0;
@@ -161,13 +167,11 @@ TEST_CASE("depth contours: drawn over the volume and labelled with their depth",
     }
 }
 
-TEST_CASE("depth contours: labels keep clear of the title, colour bar, north arrow and scale "
-          "bar",
-          "[pipeline][contours]") {
-    SceneConfig s = smallScene();
-    s.width = 640;
-    s.height = 360;
-    s.view = "top";
+TEST_CASE(
+    "depth contours: labels keep clear of the title, colour bar, north arrow and scale "
+    "bar",
+    "[pipeline][contours]") {
+    SceneConfig s = largerScene("top");
     s.title = "Chaohu chlorophyll-a";
     s.colourBar = true;
     s.scaleBar = true;
@@ -218,17 +222,15 @@ TEST_CASE("curtain: at the default opacity its pixels show the TF colour of the 
     // An east-west curtain across the demo lake seen from the south (looking north, square
     // on): every pixel the curtain changes, away from its outline and layer lines, is
     // compared with the TF colour of the value where its ray meets the curtain's plane
-    SceneConfig s = smallScene();
-    s.width = 640;
-    s.height = 360;
-    s.view = "south";
+    SceneConfig s = largerScene("south");
     const ScenePipeline pipeline(s);
     const TransferFunction tf = pipeline.transferFunction(s);
     const Framebuffer none = pipeline.renderVolume(s, tf);
     const Volume &volume = pipeline.volume();
     const GridGeometry &g = volume.grid();
     const float yLocal = g.y0 + 0.45f * float(g.ny - 1) * g.dy;
-    const float xa = g.x0 + 0.2f * float(g.nx - 1) * g.dx, xb = g.x0 + 0.7f * float(g.nx - 1) * g.dx;
+    const float xa = g.x0 + 0.2f * float(g.nx - 1) * g.dx,
+                xb = g.x0 + 0.7f * float(g.nx - 1) * g.dx;
     char spec[160];
     std::snprintf(spec, sizeof spec, "%.3f,%.3f;%.3f,%.3f", double(xa) + g.originX,
                   double(yLocal) + g.originY, double(xb) + g.originX, double(yLocal) + g.originY);
@@ -245,8 +247,8 @@ TEST_CASE("curtain: at the default opacity its pixels show the TF colour of the 
             const glm::vec3 p = o + (yLocal - o.y) / d.y * d;
             // inside the curtain, two cells from its ends and a layer from the surface / bed
             const float h = volume.depthAt(p.x, p.y), E = volume.exaggeration();
-            if (!(h > 0.f) || p.x < xa + 2 * g.dx || p.x > xb - 2 * g.dx ||
-                p.z > -0.2f * h * E || p.z < -0.8f * h * E)
+            if (!(h > 0.f) || p.x < xa + 2 * g.dx || p.x > xb - 2 * g.dx || p.z > -0.2f * h * E ||
+                p.z < -0.8f * h * E)
                 continue;
             const float v = volume.sample(p);
             if (v != v) continue;

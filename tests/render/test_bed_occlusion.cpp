@@ -26,9 +26,10 @@ GridGeometry stepLake(bool trench) {
 
 }  // namespace
 
-TEST_CASE("bed ambient occlusion: open on a flat bed, darker at the foot of a slope and in a "
-          "trench",
-          "[render][bed_ao]") {
+TEST_CASE(
+    "bed ambient occlusion: open on a flat bed, darker at the foot of a slope and in a "
+    "trench",
+    "[render][bed_ao]") {
     const GridGeometry grid = stepLake(true);
     const Volume volume(grid, 2.f);
     const BedOcclusion ao(volume, 1.f, 1.f, kRadius);
