@@ -451,7 +451,7 @@ const std::vector<KeyDef> &keyTable() {
                          numRange(0, 1, false, false, "a fraction"),
                          "the volume between the camera and the curtain keeps this fraction of "
                          "its opacity, so the curtain shows through; 1 = as elsewhere",
-                         "0.3"));
+                         "0.1"));
         t.push_back(checked(
             "render", "slice", "--slice", &S::slice,
             [](const std::string &s) {
@@ -482,6 +482,11 @@ const std::vector<KeyDef> &keyTable() {
                          "hillshade of the bed: its lighting sees the slopes this many times "
                          "steeper than drawn (sun from the north-west, 53 degrees up); 1 = as "
                          "drawn, 0 = flat lighting"));
+        t.push_back(real("surfaces", "bed_ao", "--bed-ao", &S::bedAo,
+                         numRange(0, 16, false, false, "a strength"),
+                         "ambient occlusion of the bed: the foot of slopes and trenches darker, "
+                         "by the share of sky the bed's own relief hides there, to this power "
+                         "(docs/method.md §4); 0 = off"));
         t.push_back(real("surfaces", "contours", "--contours", &S::contours,
                          numRange(0, 1e4, false, false, "metres"),
                          "bed depth contours every N m, drawn over the image at the water "

@@ -63,7 +63,7 @@ struct SceneConfig {
     std::string clip;               // cuts: "" | "x<F" | "x+y<1; z>0.5" ... (see parseClipList)
     std::string cutFace = "solid";  // solid | volume: how a cut face is drawn
     std::string curtain;            // 3-D curtain along "x0,y0;x1,y1[;...]" or a LineString file
-    double curtainFront = 0.3;      // opacity of the volume in front of the curtain (fraction)
+    double curtainFront = 0.1;      // opacity of the volume in front of the curtain (fraction)
     std::string slice;              // 3-D horizontal slice: "" | "depth:D" (metres) | "layer:K"
     bool layerLines = false;        // layer interfaces as faint lines on cut faces and curtains
     double exploded = 0.0;  // > 0: exploded view, slab gap as a fraction of the lake's extent
@@ -72,6 +72,7 @@ struct SceneConfig {
     bool bed = true;
     bool bedTint = true;
     double bedRelief = 4.0;  // hillshade z-factor of the bed's lighting
+    double bedAo = 2.0;      // ambient occlusion strength of the bed (exponent); 0 = off
     double minWall = 0.0;    // walls at least this fraction of the deepest bed tall; 0 = as data
     double contours = 0.0;   // contour interval in m, 0 = none
     bool walls = true;

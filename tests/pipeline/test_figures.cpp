@@ -3,10 +3,14 @@
 // curtain is thinned only where the curtain is; the exploded view reports its work, caches
 // it for movies and follows the shoreline; a montage's comparison bar shows each TF's colours
 // on one value axis.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 
+#include "render/camera.h"
+#include "render/color_metrics.h"
 #include "render/colour_bar.h"
 #include "render/contours.h"
 #include "render/exploded.h"
@@ -34,6 +38,15 @@ SceneConfig smallScene() {
     s.timestamp = false;
     s.scaleBar = false;
     s.colourBar = false;
+    return s;
+}
+
+/// smallScene at 640 x 360 from a named view.
+SceneConfig largerScene(const char *view) {
+    SceneConfig s = smallScene();
+    s.width = 640;
+    s.height = 360;
+    s.view = view;
     return s;
 }
 
@@ -115,10 +128,7 @@ TEST_CASE("depth contours: isolines of a ramp lie where the depth equals the lev
 
 TEST_CASE("depth contours: drawn over the volume and labelled with their depth",
           "[pipeline][contours]") {
-    SceneConfig s = smallScene();
-    s.width = 640;
-    s.height = 360;
-    s.view = "top";
+    SceneConfig s = largerScene("top");
     const ScenePipeline pipeline(s);
     const Framebuffer plain = pipeline.render(s);
     s.contours = 1.0;
@@ -157,6 +167,105 @@ TEST_CASE("depth contours: drawn over the volume and labelled with their depth",
     }
 }
 
+TEST_CASE(
+    "depth contours: labels keep clear of the title, colour bar, north arrow and scale "
+    "bar",
+    "[pipeline][contours]") {
+    SceneConfig s = largerScene("top");
+    s.title = "Chaohu chlorophyll-a";
+    s.colourBar = true;
+    s.scaleBar = true;
+    s.northArrow = true;
+    const ScenePipeline pipeline(s);
+    const TransferFunction tf = pipeline.transferFunction(s);
+    // Closer than the framing, so the lake (and its contours) runs under every overlay
+    Camera cam = pipeline.camera(s);
+    cam.orthoHeight *= 0.45f;
+    cam.position = cam.target + 0.45f * (cam.position - cam.target);
+    const Framebuffer plain = pipeline.renderVolume(s, tf, cam);
+    const Font font(fontPath());
+    const std::vector<ContourLine> lines = depthContours(pipeline.volume(), 0.5);
+    const OverlayContent content = pipeline.overlayContent(s);
+    const std::vector<PixelRect> rects =
+        overlayRects(OverlayLayout(s.width, s.height, true), content, tf, cam, font).all();
+    REQUIRE(rects.size() == 4);
+    auto overlapsAny = [&](const PixelRect &r) {
+        for (const PixelRect &q : rects)
+            if (r.x < q.x + q.w && q.x < r.x + r.w && r.y < q.y + q.h && q.y < r.y + r.h)
+                return true;
+        return false;
+    };
+    // Without the rectangles some label lands under an overlay (the case is a real one) ...
+    Framebuffer a = plain;
+    const ContourDrawing free = drawContours(a, cam, lines, font);
+    int under = 0;
+    for (const ContourLabel &l : free.labels) under += overlapsAny(l.rect);
+    CHECK(under > 0);
+    // ... with them, none does, and labels are still drawn
+    Framebuffer b = plain;
+    const ContourDrawing kept = drawContours(b, cam, lines, font, {}, {}, rects);
+    CHECK(kept.labels.size() >= 3);
+    for (const ContourLabel &l : kept.labels) {
+        CAPTURE(l.text, l.rect.x, l.rect.y);
+        CHECK(!overlapsAny(l.rect));
+    }
+    // The pipeline passes its overlays' rectangles: its picture is that one plus the overlays
+    s.contours = 0.5;
+    Framebuffer viaPipeline = plain;
+    pipeline.drawOverlays(viaPipeline, s, tf, cam);
+    drawOverlays(b, OverlayLayout(s.width, s.height, true), content, tf, cam, font);
+    CHECK(viaPipeline.rgba == b.rgba);
+}
+
+TEST_CASE("curtain: at the default opacity its pixels show the TF colour of the section",
+          "[pipeline][curtain]") {
+    // An east-west curtain across the demo lake seen from the south (looking north, square
+    // on): every pixel the curtain changes, away from its outline and layer lines, is
+    // compared with the TF colour of the value where its ray meets the curtain's plane
+    SceneConfig s = largerScene("south");
+    const ScenePipeline pipeline(s);
+    const TransferFunction tf = pipeline.transferFunction(s);
+    const Framebuffer none = pipeline.renderVolume(s, tf);
+    const Volume &volume = pipeline.volume();
+    const GridGeometry &g = volume.grid();
+    const float yLocal = g.y0 + 0.45f * float(g.ny - 1) * g.dy;
+    const float xa = g.x0 + 0.2f * float(g.nx - 1) * g.dx,
+                xb = g.x0 + 0.7f * float(g.nx - 1) * g.dx;
+    char spec[160];
+    std::snprintf(spec, sizeof spec, "%.3f,%.3f;%.3f,%.3f", double(xa) + g.originX,
+                  double(yLocal) + g.originY, double(xb) + g.originX, double(yLocal) + g.originY);
+    s.curtain = spec;
+    const Framebuffer fb = pipeline.renderVolume(s, tf);
+    const CameraRays rays(pipeline.camera(s), s.width, s.height);
+    std::vector<double> dE;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            if (none.at(x, y) == fb.at(x, y)) continue;
+            glm::vec3 o, d;
+            rays.ray(x + 0.5f, y + 0.5f, o, d);
+            if (std::abs(d.y) < 1e-6f) continue;
+            const glm::vec3 p = o + (yLocal - o.y) / d.y * d;
+            // inside the curtain, two cells from its ends and a layer from the surface / bed
+            const float h = volume.depthAt(p.x, p.y), E = volume.exaggeration();
+            if (!(h > 0.f) || p.x < xa + 2 * g.dx || p.x > xb - 2 * g.dx || p.z > -0.2f * h * E ||
+                p.z < -0.8f * h * E)
+                continue;
+            const float v = volume.sample(p);
+            if (v != v) continue;
+            dE.push_back(deltaE76(glm::dvec3(srgbOf(fb.at(x, y))), tf.colour(tf.normalise(v))));
+        }
+    REQUIRE(dE.size() > 300);
+    std::sort(dE.begin(), dE.end());
+    const double median = dE[dE.size() / 2], p90 = dE[dE.size() * 9 / 10];
+    CAPTURE(dE.size(), median, p90);
+    // The soft light (0.84..1; ~7 on its own) and the thinned volume in front (10 % of its
+    // opacity) shift the colour a little (measured: median 8.0, p90 15.7; at the old
+    // default 0.3: 10.1 and 34)
+    CHECK(median < 9.0);
+    CHECK(p90 < 18.0);
+    WARN("curtain dE76 vs TF colour: median " << median << ", p90 " << p90 << ", n " << dE.size());
+}
+
 TEST_CASE("curtain: the volume in front is thinned only on the curtain's pixels",
           "[pipeline][curtain]") {
     SceneConfig s = smallScene();
@@ -184,7 +293,7 @@ TEST_CASE("curtain: the volume in front is thinned only on the curtain's pixels"
     CAPTURE(curtain, dFull / curtain, dThin / curtain);
     REQUIRE(curtain > 200);
     CHECK(dThin > 2.0 * dFull);
-    CHECK(SceneConfig{}.curtainFront == 0.3);  // the default
+    CHECK(SceneConfig{}.curtainFront == 0.1);  // the default (docs/method.md §8)
 }
 
 TEST_CASE("exploded view: stats, a cache for movies, slabs cut to the shoreline",
