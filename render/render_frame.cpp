@@ -609,7 +609,8 @@ void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
 // Edge anti-aliasing: the pixels whose samples met different things (or met something else
 // than a 4-neighbour's did) -- shores against the background, the bed against a wall, a
 // section's outline -- get RenderSettings::edgeSamples more samples, traced through the same
-// stages (uncached), and average them with the first ones.
+// stages, and average them with the first ones. The edge pixels and the prepared extra rays
+// are camera-fixed: a FrameCache keeps them (EdgeRays), so a cached frame only marches them.
 
 std::vector<int> edgePixelsOf(const FrameSetup &f, const std::vector<std::uint8_t> &kinds) {
     const int w = f.s.width, h = f.s.height;
@@ -627,70 +628,121 @@ std::vector<int> edgePixelsOf(const FrameSetup &f, const std::vector<std::uint8_
     return edges;
 }
 
-void resampleEdges(const FrameSetup &f, const std::vector<int> &edges, Framebuffer &fb,
-                   tbb::enumerable_thread_specific<TileScratch> &scratch) {
+/// The prepared extra rays of one chunk of edge pixels (camera-fixed, kept in a FrameCache):
+/// the rays that meet the water or a surface (WetRays, pixel = index within the chunk) and,
+/// in ray order (pixel by pixel, sample by sample), whether each one does.
+struct EdgeChunk {
+    WetRays wet;
+    std::vector<std::uint8_t> isWet;
+};
+
+/// The edge anti-aliasing of a frame: its edge pixels and their chunks of prepared rays.
+struct EdgeRays {
+    static constexpr int kChunk = 32;  // pixels per chunk (one task)
+    std::vector<int> pixels;           // image pixel indices, row by row
+    std::vector<EdgeChunk> chunks;     // filled when kept in a FrameCache
+    void clear() {
+        pixels.clear();
+        chunks.clear();
+    }
+};
+
+/// Prepare for edge pixels [e0, e1): trace their `extra` rays each, intervals, march spans
+/// and the shaded surface behind (as prepareTile does for the first samples).
+void prepareEdgeChunk(const FrameSetup &f, const std::vector<int> &edges, std::size_t e0,
+                      std::size_t e1, TileScratch &ts, EdgeChunk &chunk) {
     const int extra = f.s.edgeSamples;
-    constexpr int kChunk = 32;  // pixels per task
-    const int chunks = int((edges.size() + kChunk - 1) / kChunk);
+    const int count = int(e1 - e0) * extra;
+    ts.reserveRays(count);
+    int r = 0;
+    for (std::size_t e = e0; e < e1; ++e)
+        for (int k = 0; k < extra; ++k, ++r) {
+            f.edgeRay(edges[e] % f.s.width, edges[e] / f.s.width, k, extra, ts.rays[r],
+                      ts.jitter[r]);
+            ts.pixelOf[r] = int(e - e0);
+        }
+    ts.rays_ += std::uint64_t(count);
+    const auto t0 = Clock::now();
+    intervalsOf(f, ts.rays.data(), count, ts.intervals.data());
+    ts.intervalMs += msSince(t0);
+    WetRays &wet = chunk.wet;
+    wet.clear();
+    chunk.isWet.assign(std::size_t(count), 0);
+    for (int i = 0; i < count; ++i) {
+        detail::MarchRay mr;
+        SurfaceHit hit;
+        if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, ts.jitter[i], mr, hit))
+            continue;
+        chunk.isWet[std::size_t(i)] = 1;
+        applySections(f, ts.rays[i], ts.intervals[i], mr, hit);
+        shadeSurface(f, mr, hit);
+        wet.march.push_back(mr);
+        wet.hits.push_back(hit);
+        wet.pixel.push_back(ts.pixelOf[i]);
+    }
+}
+
+/// March and shade a prepared chunk of edge pixels [e0, e1) and average their extra samples
+/// with the pixels' first ones. Only the wet rays are marched (the marcher's lanes are
+/// independent, so a ray's result does not depend on the others in the batch); the sums run
+/// in ray order, so a cached frame adds exactly what an uncached one does.
+void marchEdgeChunk(const FrameSetup &f, const std::vector<int> &edges, std::size_t e0,
+                    std::size_t e1, const EdgeChunk &chunk, TileScratch &ts, Framebuffer &fb) {
+    const int extra = f.s.edgeSamples;
     const float wOld = float(f.s.spp) / float(f.s.spp + extra);
     const float wNew = 1.f / float(f.s.spp + extra);
+    const WetRays &wet = chunk.wet;
+    const int nWet = int(wet.march.size());
+    if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
+    const auto t1 = Clock::now();
+    marchRays(f, wet.march.data(), nWet, ts.results.data());
+    ts.marchMs += msSince(t1);
+    ts.raysInWater += std::uint64_t(nWet);
+    int i = 0, w = 0;
+    for (std::size_t e = e0; e < e1; ++e) {
+        const int x = edges[e] % f.s.width, y = edges[e] / f.s.width;
+        const glm::vec4 bg = f.background(y);
+        glm::vec4 sum(0.f);
+        for (int k = 0; k < extra; ++k, ++i) {
+            if (!chunk.isWet[std::size_t(i)]) {
+                sum += bg;
+                continue;
+            }
+            const detail::MarchResult &res = ts.results[std::size_t(w)];
+            ts.samples += res.samples;
+            SurfaceHit h = wet.hits[std::size_t(w)];
+            ++w;
+            if (h.section) h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
+            sum += shadeSample(f, h, res, bg);
+        }
+        glm::vec4 &px = fb.at(x, y);
+        px = wOld * px + wNew * sum;
+    }
+}
+
+/// Re-samples the edge pixels: prepares their chunks (into `keep` when given, else into
+/// per-thread scratch) unless `reuse` (then `keep` holds them from an earlier frame), marches
+/// and shades them.
+void resampleEdges(const FrameSetup &f, EdgeRays &edges, bool reuse, bool keep, Framebuffer &fb,
+                   tbb::enumerable_thread_specific<TileScratch> &scratch) {
+    constexpr int kChunk = EdgeRays::kChunk;
+    const int chunks = int((edges.pixels.size() + kChunk - 1) / kChunk);
+    if (keep && !reuse) edges.chunks.assign(std::size_t(chunks), EdgeChunk{});
+    tbb::enumerable_thread_specific<EdgeChunk> local;
     tbb::parallel_for(0, chunks, [&](int c) {
         TileScratch &ts = scratch.local();
         const std::size_t e0 = std::size_t(c) * kChunk;
-        const std::size_t e1 = std::min(edges.size(), e0 + kChunk);
-        const int count = int(e1 - e0) * extra;
-        ts.reserveRays(count);
-        int r = 0;
-        for (std::size_t e = e0; e < e1; ++e)
-            for (int k = 0; k < extra; ++k, ++r) {
-                f.edgeRay(edges[e] % f.s.width, edges[e] / f.s.width, k, extra, ts.rays[r],
-                          ts.jitter[r]);
-                ts.pixelOf[r] = int(e - e0);
-            }
-        ts.rays_ += std::uint64_t(count);
-        const auto t0 = Clock::now();
-        intervalsOf(f, ts.rays.data(), count, ts.intervals.data());
-        ts.intervalMs += msSince(t0);
-        std::vector<detail::MarchRay> march(count);
-        std::vector<SurfaceHit> hits(count);
-        std::vector<char> wet(count, 0);
-        for (int i = 0; i < count; ++i) {
-            if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, ts.jitter[i], march[i],
-                                 hits[i]))
-                continue;
-            wet[i] = 1;
-            applySections(f, ts.rays[i], ts.intervals[i], march[i], hits[i]);
-            shadeSurface(f, march[i], hits[i]);
-            ++ts.raysInWater;
-        }
-        if (int(ts.results.size()) < count) ts.results.resize(count);
-        const auto t1 = Clock::now();
-        marchRays(f, march.data(), count, ts.results.data());
-        ts.marchMs += msSince(t1);
-        std::vector<glm::vec4> sum(e1 - e0, glm::vec4(0.f));
-        for (int i = 0; i < count; ++i) {
-            const int pix = edges[e0 + ts.pixelOf[i]];
-            const glm::vec4 bg = f.background(pix / f.s.width);
-            if (!wet[i]) {
-                sum[ts.pixelOf[i]] += bg;
-                continue;
-            }
-            ts.samples += ts.results[i].samples;
-            SurfaceHit h = hits[i];
-            if (h.section) h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
-            sum[ts.pixelOf[i]] += shadeSample(f, h, ts.results[i], bg);
-        }
-        for (std::size_t e = e0; e < e1; ++e) {
-            glm::vec4 &px = fb.at(edges[e] % f.s.width, edges[e] / f.s.width);
-            px = wOld * px + wNew * sum[e - e0];
-        }
+        const std::size_t e1 = std::min(edges.pixels.size(), e0 + kChunk);
+        EdgeChunk &chunk = keep ? edges.chunks[std::size_t(c)] : local.local();
+        if (!reuse) prepareEdgeChunk(f, edges.pixels, e0, e1, ts, chunk);
+        marchEdgeChunk(f, edges.pixels, e0, e1, chunk, ts, fb);
     });
 }
 
 /// Everything the prepare stage's output depends on (the FrameCache key).
 struct CacheKey {
     Camera camera;
-    int width = 0, height = 0, spp = 0, tileSize = 0;
+    int width = 0, height = 0, spp = 0, tileSize = 0, edgeSamples = 0;
     std::uint32_t seed = 0;
     bool jitter = false, drawWaterSurface = false;
     float waterSurfaceAlpha = 0.f;
@@ -713,6 +765,7 @@ CacheKey cacheKey(const FrameSetup &f) {
     key.width = f.s.width;
     key.height = f.s.height;
     key.spp = f.s.spp;
+    key.edgeSamples = f.s.edgeSamples;
     key.tileSize = f.s.tileSize;
     key.seed = f.s.seed;
     key.jitter = f.s.jitter;
@@ -738,7 +791,7 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
     return a.drape == b.drape && c.position == d.position && c.target == d.target && c.up == d.up &&
            c.fovDegrees == d.fovDegrees && c.orthographic == d.orthographic &&
            c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
-           a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&
+           a.spp == b.spp && a.edgeSamples == b.edgeSamples && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&
            a.drawWaterSurface == b.drawWaterSurface && a.waterSurfaceAlpha == b.waterSurfaceAlpha &&
            a.volumeGeometry == b.volumeGeometry && a.shell == b.shell && a.clip == b.clip &&
            (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi)) &&
@@ -753,6 +806,7 @@ struct FrameCache::Impl {
     bool valid = false;
     CacheKey key;
     std::vector<WetRays> tiles;
+    EdgeRays edges;  // the edge anti-aliasing's pixels and extra rays
     ExplodedCache exploded;
 };
 
@@ -764,13 +818,18 @@ bool FrameCache::valid() const { return m_impl->valid; }
 void FrameCache::clear() {
     m_impl->valid = false;
     m_impl->tiles.clear();
+    m_impl->edges.clear();
 }
 ExplodedCache &FrameCache::exploded() { return m_impl->exploded; }
 std::size_t FrameCache::memoryBytes() const {
     std::size_t bytes = m_impl->exploded.memoryBytes();
-    for (const WetRays &w : m_impl->tiles)
-        bytes += w.march.capacity() * sizeof(detail::MarchRay) +
-                 w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int);
+    const auto wetBytes = [](const WetRays &w) {
+        return w.march.capacity() * sizeof(detail::MarchRay) +
+               w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int);
+    };
+    for (const WetRays &w : m_impl->tiles) bytes += wetBytes(w);
+    bytes += m_impl->edges.pixels.capacity() * sizeof(int);
+    for (const EdgeChunk &c : m_impl->edges.chunks) bytes += wetBytes(c.wet) + c.isWet.capacity();
     return bytes;
 }
 
@@ -812,12 +871,15 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         cached->valid = false;
         cached->key = key;
         cached->tiles.assign(std::size_t(f.tilesX) * f.tilesY, WetRays{});
+        cached->edges.clear();
     }
     const Coverage cov = reuse ? Coverage{} : coverageOf(f);
 
     Framebuffer fb(s.width, s.height);
-    std::vector<std::uint8_t> kinds;  // what each pixel's samples met (edge anti-aliasing)
-    if (s.edgeSamples > 0) kinds.resize(std::size_t(s.width) * s.height);
+    // What each pixel's samples met (edge anti-aliasing; camera-fixed, so a cached frame
+    // reuses the edge pixels found from it)
+    std::vector<std::uint8_t> kinds;
+    if (s.edgeSamples > 0 && !reuse) kinds.resize(std::size_t(s.width) * s.height);
     tbb::enumerable_thread_specific<TileScratch> scratch;
     tbb::enumerable_thread_specific<WetRays> uncached;
     const std::uint64_t tileCount = std::uint64_t(f.tilesX) * std::uint64_t(f.tilesY);
@@ -842,16 +904,18 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         ts.marchMs += msSince(t1);
 
         shadeTile(f, t, wet, ts.results.data(), fb, ts);
-        recordKinds(f, t, wet, ts, kinds.empty() ? nullptr : kinds.data());
+        if (!reuse) recordKinds(f, t, wet, ts, kinds.empty() ? nullptr : kinds.data());
         if (s.progress) s.progress(++tilesDone, tileCount);
     });
-    if (cached) cached->valid = true;
     std::uint64_t edgePixels = 0;
     if (s.edgeSamples > 0) {
-        const std::vector<int> edges = edgePixelsOf(f, kinds);
-        edgePixels = edges.size();
-        resampleEdges(f, edges, fb, scratch);
+        EdgeRays uncachedEdges;
+        EdgeRays &edges = cached ? cached->edges : uncachedEdges;
+        if (!reuse) edges.pixels = edgePixelsOf(f, kinds);
+        edgePixels = edges.pixels.size();
+        resampleEdges(f, edges, reuse, cached != nullptr, fb, scratch);
     }
+    if (cached) cached->valid = true;
 
     if (stats) {
         RenderStats st;

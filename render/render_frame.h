@@ -28,8 +28,8 @@ struct RenderSettings {
     int spp = 1;  // samples per pixel, stratified, deterministic for `seed`
     /// Edge anti-aliasing: pixels whose samples, or whose 4-neighbours' samples, met different
     /// surfaces (background, water over the bed, a wall, a section) get this many more
-    /// stratified samples (docs/method.md §4), traced anew every frame (not kept in a
-    /// FrameCache); 0 = off.
+    /// stratified samples (docs/method.md §4); with a FrameCache the edge pixels and their
+    /// extra rays are kept with the others, so a cached frame only marches them; 0 = off.
     int edgeSamples = 0;
     std::uint32_t seed = 1;
     bool jitter = true;        // per-sample offset of the ray's sample grid (no wood grain)
@@ -122,9 +122,10 @@ std::string overflowWarning(const RenderStats &s);
 ///         Framebuffer fb = renderFrame(volume, tf, shell, camera, settings, &stats, &cache);
 ///     }
 ///
-/// The prepared rays include the shaded bed / wall colour behind each one (camera-fixed too).
+/// The prepared rays include the shaded bed / wall colour behind each one (camera-fixed too),
+/// and the edge anti-aliasing's pixels with their extra rays (RenderSettings::edgeSamples).
 /// The cache is keyed on everything they depend on: the camera, width, height, spp, seed,
-/// jitter, tile size, the water surface (on/off, opacity), the section (clip box), the bed
+/// jitter, tile size, edge samples, the water surface (on/off, opacity), the section (clip box), the bed
 /// and wall settings (drawn, tint, contours, relief, sun), the shell (ShellScene::id(), so a
 /// rebuilt shell at the same address is noticed) and the volume's geometry (Volume::geometryId():
 /// grid, bathymetry, layers, exaggeration). Any change of those rebuilds it automatically on

@@ -469,6 +469,66 @@ TEST_CASE("tracePixel through a shell equals renderFrame's pixel", "[render][emb
     CHECK(wet > 30);
 }
 
+TEST_CASE("a FrameCache keeps the edge anti-aliasing's rays: cached frames equal uncached ones",
+          "[render]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 48;
+    s.height = 36;
+    s.spp = 2;
+    s.edgeSamples = 6;
+    s.drawWaterSurface = true;
+    const Camera cam = namedView("oblique", scene.volume.renderBounds(), 4.f / 3.f);
+    FrameCache cache;
+    RenderStats st;
+    const Framebuffer first = renderFrame(scene.volume, scene.tf, nullptr, cam, s, &st, &cache);
+    REQUIRE(!st.cachedRays);
+    const std::uint64_t edgePixels = st.edgePixels;
+    CHECK(edgePixels > 0u);
+    // The fill frame traces the first samples and the edge pixels' extra ones
+    CHECK(st.rays > std::uint64_t(s.width) * std::uint64_t(s.height) / 4u);
+    const std::uint64_t inWater = st.raysInWater, samples = st.samples;
+    // The same values through the cache: nothing traced, the same pixels and counts
+    const Framebuffer again = renderFrame(scene.volume, scene.tf, nullptr, cam, s, &st, &cache);
+    CHECK(st.cachedRays);
+    CHECK(st.rays == 0u);
+    CHECK(st.intervalMs == 0.0);
+    CHECK(st.edgePixels == edgePixels);
+    CHECK(st.raysInWater == inWater);
+    CHECK(st.samples == samples);
+    CHECK(again.rgba == first.rgba);
+    // Other values (another time step): equal to a render without the cache, bit for bit
+    Volume next = scene.volume;
+    next.setValues(test::fillValues(scene.grid, [](int i, int j, int k) {
+        return 0.5f + 0.4f * std::sin(0.3f * float(i + j + k));
+    }));
+    const Framebuffer viaCache = renderFrame(next, scene.tf, nullptr, cam, s, &st, &cache);
+    CHECK(st.cachedRays);
+    RenderStats direct;
+    const Framebuffer fresh = renderFrame(next, scene.tf, nullptr, cam, s, &direct);
+    CHECK(viaCache.rgba == fresh.rgba);
+    CHECK(viaCache.rgba != first.rgba);
+    CHECK(st.edgePixels == direct.edgePixels);
+    CHECK(st.samples == direct.samples);
+    // The edge pixels are resampled: without edge AA the picture differs exactly there
+    RenderSettings plain = s;
+    plain.edgeSamples = 0;
+    const Framebuffer noAa = renderFrame(next, scene.tf, nullptr, cam, plain);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < noAa.rgba.size(); ++i) differ += noAa.rgba[i] != fresh.rgba[i];
+    CHECK(differ > 0u);
+    CHECK(differ <= edgePixels);
+    // Another edge sample count rebuilds the cache (its extra rays are part of it)
+    RenderSettings more = s;
+    more.edgeSamples = 9;
+    const Framebuffer m1 = renderFrame(next, scene.tf, nullptr, cam, more, &st, &cache);
+    CHECK(!st.cachedRays);
+    CHECK(m1.rgba == renderFrame(next, scene.tf, nullptr, cam, more).rgba);
+    const Framebuffer m2 = renderFrame(next, scene.tf, nullptr, cam, more, &st, &cache);
+    CHECK(st.cachedRays);
+    CHECK(m2.rgba == m1.rgba);
+}
+
 TEST_CASE("a FrameCache is keyed on the volume's geometry and the shell, not its values",
           "[render][embree]") {
     GoldenScene scene;
