@@ -292,6 +292,13 @@ struct TileRect {
     int count(int spp) const { return (x1 - x0) * (y1 - y0) * spp; }
 };
 
+/// A pixel within its tile (tiles are at most 256 pixels wide, RenderSettings::tileSize) as
+/// one int: dy * 256 + dx, so that shading finds it without a division.
+constexpr int kTileShift = 8;
+int tilePixel(int dx, int dy) { return (dy << kTileShift) | dx; }
+int tilePixelX(int p) { return p & ((1 << kTileShift) - 1); }
+int tilePixelY(int p) { return p >> kTileShift; }
+
 TileRect tileRect(const FrameSetup &f, int tileIndex) {
     TileRect t;
     t.x0 = (tileIndex % f.tilesX) * f.s.tileSize;
@@ -306,7 +313,7 @@ struct TileScratch {
     std::vector<Ray> rays;
     std::vector<RayIntervals> intervals;
     std::vector<float> jitter;
-    std::vector<int> pixelOf;  // pixel index within the tile per ray
+    std::vector<int> pixelOf;  // pixel within the tile per ray (tilePixel)
     std::vector<detail::MarchResult> results;
     std::vector<int> wetCount;  // wet samples per pixel of the tile (edge anti-aliasing)
     double intervalMs = 0, marchMs = 0;
@@ -331,7 +338,7 @@ int generateTileRays(const FrameSetup &f, const TileRect &t, const Coverage &cov
             if (!cov.pixel(x, y)) continue;
             for (int k = 0; k < f.s.spp; ++k, ++r) {
                 f.sampleRay(x, y, k, ts.rays[r], ts.jitter[r]);
-                ts.pixelOf[r] = (y - t.y0) * t.width() + (x - t.x0);
+                ts.pixelOf[r] = tilePixel(x - t.x0, y - t.y0);
             }
         }
     return r;
@@ -386,7 +393,9 @@ bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
 struct WetRays {
     std::vector<detail::MarchRay> march;
     std::vector<SurfaceHit> hits;
-    std::vector<int> pixel;  // sample's pixel index within the tile
+    /// Each sample's pixel within the tile (tilePixel); in an EdgeChunk its edge pixel's
+    /// index within the chunk.
+    std::vector<int> pixel;
     /// Rays that crossed more than RayIntervals::kMaxIntervals water intervals (their last
     /// interval was extended over the rest, so they march through land in between).
     std::uint64_t overflowed = 0;
@@ -563,37 +572,39 @@ std::uint8_t kindBit(const SurfaceHit &h) {
     return kMetWater;
 }
 
-/// Records in `kinds` (one byte per image pixel, or nullptr) what the tile's samples met.
+/// Records in `kinds` (one byte per image pixel, zero before, or nullptr) what the tile's
+/// samples met.
 void recordKinds(const FrameSetup &f, const TileRect &t, const WetRays &wet, TileScratch &ts,
                  std::uint8_t *kinds) {
     if (!kinds) return;
     const int tw = t.width();
     ts.wetCount.assign(std::size_t(tw) * (t.y1 - t.y0), 0);
-    for (std::size_t y = t.y0; y < std::size_t(t.y1); ++y)
-        for (int x = t.x0; x < t.x1; ++x) kinds[y * f.s.width + x] = 0;
     for (std::size_t i = 0; i < wet.march.size(); ++i) {
-        const int p = wet.pixel[i];
-        ++ts.wetCount[p];
-        kinds[std::size_t(t.y0 + p / tw) * f.s.width + t.x0 + p % tw] |= kindBit(wet.hits[i]);
+        const int dx = tilePixelX(wet.pixel[i]), dy = tilePixelY(wet.pixel[i]);
+        ++ts.wetCount[std::size_t(dy) * tw + dx];
+        kinds[std::size_t(t.y0 + dy) * f.s.width + t.x0 + dx] |= kindBit(wet.hits[i]);
     }
-    for (std::size_t p = 0; p < ts.wetCount.size(); ++p)
-        if (ts.wetCount[p] < f.s.spp)
-            kinds[std::size_t(t.y0 + int(p) / tw) * f.s.width + t.x0 + int(p) % tw] |= kMetNothing;
+    for (int dy = 0; dy < t.y1 - t.y0; ++dy) {
+        std::uint8_t *row = kinds + std::size_t(t.y0 + dy) * f.s.width + t.x0;
+        const int *count = ts.wetCount.data() + std::size_t(dy) * tw;
+        for (int dx = 0; dx < tw; ++dx)
+            if (count[dx] < f.s.spp) row[dx] |= kMetNothing;
+    }
 }
 
+/// The tile's pixels: the background plus its wet samples.
 void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
                const detail::MarchResult *results, Framebuffer &fb, TileScratch &ts) {
     for (int y = t.y0; y < t.y1; ++y) {
         const glm::vec4 bg = f.background(y);
-        for (int x = t.x0; x < t.x1; ++x) fb.at(x, y) = bg;
+        glm::vec4 *row = &fb.at(t.x0, y);
+        for (int x = 0; x < t.x1 - t.x0; ++x) row[x] = bg;
     }
     // Each wet sample replaces one background sample of its pixel
     const float invSpp = 1.f / float(f.s.spp);
-    const int tw = t.width();
     for (std::size_t i = 0; i < wet.march.size(); ++i) {
         ts.samples += results[i].samples;
-        const int p = wet.pixel[i];
-        const int px = t.x0 + p % tw, py = t.y0 + p / tw;
+        const int px = t.x0 + tilePixelX(wet.pixel[i]), py = t.y0 + tilePixelY(wet.pixel[i]);
         const glm::vec4 bg = f.background(py);
         if (wet.hits[i].section) {
             SurfaceHit h = wet.hits[i];
@@ -612,19 +623,34 @@ void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
 // stages, and average them with the first ones. The edge pixels and the prepared extra rays
 // are camera-fixed: a FrameCache keeps them (EdgeRays), so a cached frame only marches them.
 
+/// The edge pixels, row by row (bands of rows in parallel, joined in order).
 std::vector<int> edgePixelsOf(const FrameSetup &f, const std::vector<std::uint8_t> &kinds) {
     const int w = f.s.width, h = f.s.height;
-    std::vector<int> edges;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const std::uint8_t k = kinds[std::size_t(y) * w + x];
-            bool edge = (k & (k - 1)) != 0;  // more than one kind inside the pixel
-            if (!edge && x > 0) edge = kinds[std::size_t(y) * w + x - 1] != k;
-            if (!edge && x + 1 < w) edge = kinds[std::size_t(y) * w + x + 1] != k;
-            if (!edge && y > 0) edge = kinds[std::size_t(y - 1) * w + x] != k;
-            if (!edge && y + 1 < h) edge = kinds[std::size_t(y + 1) * w + x] != k;
-            if (edge) edges.push_back(y * w + x);
+    constexpr int kBand = 32;  // rows per task
+    const int bands = (h + kBand - 1) / kBand;
+    std::vector<std::vector<int>> found(static_cast<std::size_t>(bands));
+    tbb::parallel_for(0, bands, [&](int b) {
+        std::vector<int> &edges = found[std::size_t(b)];
+        for (int y = b * kBand; y < std::min(h, (b + 1) * kBand); ++y) {
+            const std::uint8_t *row = kinds.data() + std::size_t(y) * w;
+            const std::uint8_t *up = y > 0 ? row - w : nullptr;
+            const std::uint8_t *down = y + 1 < h ? row + w : nullptr;
+            for (int x = 0; x < w; ++x) {
+                const std::uint8_t k = row[x];
+                bool edge = (k & (k - 1)) != 0;  // more than one kind inside the pixel
+                if (!edge && x > 0) edge = row[x - 1] != k;
+                if (!edge && x + 1 < w) edge = row[x + 1] != k;
+                if (!edge && up) edge = up[x] != k;
+                if (!edge && down) edge = down[x] != k;
+                if (edge) edges.push_back(y * w + x);
+            }
         }
+    });
+    std::size_t total = 0;
+    for (const std::vector<int> &e : found) total += e.size();
+    std::vector<int> edges;
+    edges.reserve(total);
+    for (const std::vector<int> &e : found) edges.insert(edges.end(), e.begin(), e.end());
     return edges;
 }
 

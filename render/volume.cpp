@@ -1,5 +1,7 @@
 #include "render/volume.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -254,11 +256,12 @@ void Volume::buildRenderGrid() {
     const std::size_t layer = m_grid.columnCount();
     const float *levels = m_grid.levels.data();
     const bool sigma = m_grid.vertical == VerticalKind::Sigma;
-    std::vector<float> column(static_cast<std::size_t>(nz));
     // valid[c]: column c holds values at every node (after the column pass a column is either
-    // wholly valid or wholly blank)
+    // wholly valid or wholly blank). Rows of columns in parallel: each column writes only its
+    // own nodes and flag.
     std::vector<unsigned char> valid(layer, 0);
-    for (int j = 0; j < ny; ++j)
+    tbb::parallel_for(0, ny, [&](int j) {
+        std::vector<float> column(static_cast<std::size_t>(nz));
         for (int i = 0; i < nx; ++i) {
             const std::size_t c = m_grid.columnIndex(i, j);
             float *dst = m_render.data() + std::size_t(j) * m_rnx + i;
@@ -303,16 +306,18 @@ void Volume::buildRenderGrid() {
             for (int kz = 0; kz < nz; ++kz) dst[std::size_t(kz) * plane] = column[kz];
             valid[c] = 1;
         }
+    });
     // Blank columns next to valid ones take the mean of their valid 8-neighbours, node by
     // node: one ring for every blank column, a second one for land columns only. Then the
     // trilinear corners of every point over water are filled, and a blank water column stays
-    // transparent about where the model sampler would find all its corners blank.
+    // transparent about where the model sampler would find all its corners blank. In
+    // parallel by rows: a pass writes only columns blank before it and reads only valid ones.
     std::vector<unsigned char> before;
-    std::vector<int> nb;
-    nb.reserve(8);
     for (int pass = 0; pass < 2; ++pass) {
         before = valid;
-        for (int j = 0; j < ny; ++j)
+        tbb::parallel_for(0, ny, [&](int j) {
+            std::vector<int> nb;
+            nb.reserve(8);
             for (int i = 0; i < nx; ++i) {
                 const std::size_t c = m_grid.columnIndex(i, j);
                 if (before[c]) continue;
@@ -332,6 +337,7 @@ void Volume::buildRenderGrid() {
                 }
                 valid[c] = 1;
             }
+        });
     }
     // A single column or row is stored twice
     for (int kz = 0; kz < nz; ++kz) {
