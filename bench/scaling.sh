@@ -5,12 +5,17 @@
 #   2. time against grid size: the demo grid and 2x2 / 4x4 finer synthetic grids
 #      (`lakecast synth --refine N`: 4x and 16x the columns), 1920x1080
 #   3. time against threads (1, 2), 1920x1080, plain and --cached
+# The pixel table has a --cached row (fixed-camera movie frame) per size too.
 # Prints markdown tables (median wall ms/frame and process CPU ms/frame).
 #   bench/scaling.sh [FRAMES]        (default 5)
+#   LAKECAST_OLD=/path/to/old/lakecast bench/scaling.sh   (every row also for the old binary,
+#                                     run just before the new one: old and new interleaved)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FRAMES=${1:-5}
 LAKECAST=${LAKECAST:-build/src/lakecast}
+LAKECAST_OLD=${LAKECAST_OLD:-}
+export LAKECAST_DATA=${LAKECAST_DATA:-$PWD/data}  # for a lakecast outside the build tree
 OUT=$(mktemp -d /tmp/lakecast_scaling.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
 export LAKECAST_CACHE_DIR="$OUT/cache"
@@ -35,6 +40,19 @@ print("| %s | %d | %d | %d | %.1f | %.1f | %.1f | %.1f |" % (sys.argv[1], r["ray
       r["interval_ms"], r["march_ms"]))
 PYEOF
 }
+bench_row() {  # bench_row LABEL BENCH_ARGS... : one row per binary (old first when set)
+    local label=$1
+    shift
+    if [ -n "$LAKECAST_OLD" ]; then
+        "$LAKECAST_OLD" bench "$@" -o "$OUT/row.json" 2>/dev/null
+        row "$label (old)" "$OUT/row.json"
+        "$LAKECAST" bench "$@" -o "$OUT/row.json" 2>/dev/null
+        row "$label (new)" "$OUT/row.json"
+    else
+        "$LAKECAST" bench "$@" -o "$OUT/row.json" 2>/dev/null
+        row "$label" "$OUT/row.json"
+    fi
+}
 HEAD="| run | rays traced | rays in water | samples | CPU ms/frame | wall ms/frame | interval ms (sum) | march ms (sum) |
 |---|---|---|---|---|---|---|---|"
 echo "load_before=$(cut -d' ' -f1-3 /proc/loadavg) cores=$(nproc) frames=$FRAMES"
@@ -46,21 +64,20 @@ for n in 2 4; do
 done
 echo; echo "### Pixels (demo grid 330 x 66 x 5)"; echo "$HEAD"
 for s in 480x270 960x540 1920x1080 3840x2160; do
-    "$LAKECAST" bench --scene "$OUT/g1.toml" --marcher simd --frames "$FRAMES" \
-        --width "${s%x*}" --height "${s#*x}" -o "$OUT/p.json" 2>/dev/null
-    row "$s" "$OUT/p.json"
+    bench_row "$s" --scene "$OUT/g1.toml" --marcher simd --frames "$FRAMES" \
+        --width "${s%x*}" --height "${s#*x}"
+    bench_row "$s, --cached" --scene "$OUT/g1.toml" --marcher simd --frames "$FRAMES" \
+        --width "${s%x*}" --height "${s#*x}" --cached
 done
 echo; echo "### Grid size (1920x1080)"; echo "$HEAD"
 for g in 1 2 4; do
-    "$LAKECAST" bench --scene "$OUT/g$g.toml" --marcher simd --frames "$FRAMES" -o "$OUT/g.json" 2>/dev/null
     case $g in 1) label="330 x 66 x 5 (demo)";; 2) label="660 x 132 x 5 (4x)";; 4) label="1320 x 264 x 5 (16x)";; esac
-    row "$label" "$OUT/g.json"
+    bench_row "$label" --scene "$OUT/g$g.toml" --marcher simd --frames "$FRAMES"
 done
 echo; echo "### Threads (1920x1080, demo grid)"; echo "$HEAD"
 for t in 1 2; do
-    "$LAKECAST" bench --scene "$OUT/g1.toml" --marcher simd --frames "$FRAMES" --threads "$t" -o "$OUT/t.json" 2>/dev/null
-    row "$t thread(s)" "$OUT/t.json"
-    "$LAKECAST" bench --scene "$OUT/g1.toml" --marcher simd --frames "$FRAMES" --threads "$t" --cached -o "$OUT/t.json" 2>/dev/null
-    row "$t thread(s), --cached" "$OUT/t.json"
+    bench_row "$t thread(s)" --scene "$OUT/g1.toml" --marcher simd --frames "$FRAMES" --threads "$t"
+    bench_row "$t thread(s), --cached" --scene "$OUT/g1.toml" --marcher simd --frames "$FRAMES" \
+        --threads "$t" --cached
 done
 echo "load_after=$(cut -d' ' -f1-3 /proc/loadavg)"

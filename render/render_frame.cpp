@@ -200,8 +200,10 @@ struct Coverage {
         return false;
     }
 
-    /// Marks the blocks a screen triangle (pixels) widened by kMargin can touch.
-    void rasterise(const glm::vec2 &p0, const glm::vec2 &p1, const glm::vec2 &p2) {
+    /// Marks the blocks of rows [rowLo, rowHi) that a screen triangle (pixels) widened by
+    /// kMargin can touch.
+    void rasterise(const glm::vec2 &p0, const glm::vec2 &p1, const glm::vec2 &p2, int rowLo,
+                   int rowHi) {
         const float lo[2] = {std::min({p0.x, p1.x, p2.x}) - kMargin,
                              std::min({p0.y, p1.y, p2.y}) - kMargin};
         const float hi[2] = {std::max({p0.x, p1.x, p2.x}) + kMargin,
@@ -209,9 +211,10 @@ struct Coverage {
         const float B = float(kBlock);
         if (!(hi[0] >= 0.f && hi[1] >= 0.f && lo[0] < B * bw && lo[1] < B * bh)) return;
         const int bx0 = std::max(0, int(std::floor(lo[0] / B)));
-        const int by0 = std::max(0, int(std::floor(lo[1] / B)));
+        const int by0 = std::max(rowLo, int(std::floor(lo[1] / B)));
         const int bx1 = std::min(bw - 1, int(std::floor(hi[0] / B)));
-        const int by1 = std::min(bh - 1, int(std::floor(hi[1] / B)));
+        const int by1 = std::min(rowHi - 1, int(std::floor(hi[1] / B)));
+        if (by0 > by1) return;
         // Edge lines with unit inward normals: distance n . (q - a) >= -kMargin inside
         const glm::vec2 v[3] = {p0, p1, p2};
         const float area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
@@ -267,18 +270,34 @@ Coverage coverageOf(const FrameSetup &f) {
         verts = &boxVerts;
         idx = &boxIdx;
     }
+    // Project the vertices, then rasterise in bands of block rows (each band its own blocks,
+    // every triangle clipped to it), both in parallel
     std::vector<glm::vec2> screen(verts->size());
-    for (std::size_t v = 0; v < verts->size(); ++v) {
-        float px, py;
-        if (!f.cam.project((*verts)[v], px, py) || !std::isfinite(px) || !std::isfinite(py))
-            return cov;  // behind the camera: trace everything
-        screen[v] = glm::vec2(px, py);
-    }
+    std::atomic<bool> behind{false};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, verts->size(), 4096),
+                      [&](const tbb::blocked_range<std::size_t> &r) {
+                          for (std::size_t v = r.begin(); v != r.end(); ++v) {
+                              float px, py;
+                              if (!f.cam.project((*verts)[v], px, py) || !std::isfinite(px) ||
+                                  !std::isfinite(py))
+                                  behind = true;
+                              screen[v] = glm::vec2(px, py);
+                          }
+                      });
+    if (behind) return cov;  // a vertex behind the camera: trace everything
     cov.bw = (f.s.width + Coverage::kBlock - 1) / Coverage::kBlock;
     cov.bh = (f.s.height + Coverage::kBlock - 1) / Coverage::kBlock;
     cov.blocks.assign(std::size_t(cov.bw) * cov.bh, 0);
-    for (std::size_t t = 0; t + 2 < idx->size(); t += 3)
-        cov.rasterise(screen[(*idx)[t]], screen[(*idx)[t + 1]], screen[(*idx)[t + 2]]);
+    // A few bands only: each one tests every triangle's box against its rows
+    constexpr int kBands = 8;
+    const int bandRows = (cov.bh + kBands - 1) / kBands;
+    const int bands = (cov.bh + bandRows - 1) / bandRows;
+    tbb::parallel_for(0, bands, [&](int b) {
+        const int rowLo = b * bandRows, rowHi = std::min(cov.bh, rowLo + bandRows);
+        for (std::size_t t = 0; t + 2 < idx->size(); t += 3)
+            cov.rasterise(screen[(*idx)[t]], screen[(*idx)[t + 1]], screen[(*idx)[t + 2]], rowLo,
+                          rowHi);
+    });
     cov.active = true;
     return cov;
 }
@@ -901,7 +920,8 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
     }
     const Coverage cov = reuse ? Coverage{} : coverageOf(f);
 
-    Framebuffer fb(s.width, s.height);
+    // Every pixel is written by its tile's shadeTile (background first), on the worker threads
+    Framebuffer fb(s.width, s.height, Framebuffer::Unwritten{});
     // What each pixel's samples met (edge anti-aliasing; camera-fixed, so a cached frame
     // reuses the edge pixels found from it)
     std::vector<std::uint8_t> kinds;
@@ -924,10 +944,12 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         ts.raysOverflowed += wet.overflowed;
 
         const int nWet = int(wet.march.size());
-        if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
-        const auto t1 = Clock::now();
-        marchRays(f, wet.march.data(), nWet, ts.results.data());
-        ts.marchMs += msSince(t1);
+        if (nWet > 0) {
+            if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
+            const auto t1 = Clock::now();
+            marchRays(f, wet.march.data(), nWet, ts.results.data());
+            ts.marchMs += msSince(t1);
+        }
 
         shadeTile(f, t, wet, ts.results.data(), fb, ts);
         if (!reuse) recordKinds(f, t, wet, ts, kinds.empty() ? nullptr : kinds.data());
