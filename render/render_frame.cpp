@@ -200,10 +200,8 @@ struct Coverage {
         return false;
     }
 
-    /// Marks the blocks of rows [rowLo, rowHi) that a screen triangle (pixels) widened by
-    /// kMargin can touch.
-    void rasterise(const glm::vec2 &p0, const glm::vec2 &p1, const glm::vec2 &p2, int rowLo,
-                   int rowHi) {
+    /// Marks the blocks a screen triangle (pixels) widened by kMargin can touch.
+    void rasterise(const glm::vec2 &p0, const glm::vec2 &p1, const glm::vec2 &p2) {
         const float lo[2] = {std::min({p0.x, p1.x, p2.x}) - kMargin,
                              std::min({p0.y, p1.y, p2.y}) - kMargin};
         const float hi[2] = {std::max({p0.x, p1.x, p2.x}) + kMargin,
@@ -211,10 +209,9 @@ struct Coverage {
         const float B = float(kBlock);
         if (!(hi[0] >= 0.f && hi[1] >= 0.f && lo[0] < B * bw && lo[1] < B * bh)) return;
         const int bx0 = std::max(0, int(std::floor(lo[0] / B)));
-        const int by0 = std::max(rowLo, int(std::floor(lo[1] / B)));
+        const int by0 = std::max(0, int(std::floor(lo[1] / B)));
         const int bx1 = std::min(bw - 1, int(std::floor(hi[0] / B)));
-        const int by1 = std::min(rowHi - 1, int(std::floor(hi[1] / B)));
-        if (by0 > by1) return;
+        const int by1 = std::min(bh - 1, int(std::floor(hi[1] / B)));
         // Edge lines with unit inward normals: distance n . (q - a) >= -kMargin inside
         const glm::vec2 v[3] = {p0, p1, p2};
         const float area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
@@ -270,34 +267,18 @@ Coverage coverageOf(const FrameSetup &f) {
         verts = &boxVerts;
         idx = &boxIdx;
     }
-    // Project the vertices, then rasterise in bands of block rows (each band its own blocks,
-    // every triangle clipped to it), both in parallel
     std::vector<glm::vec2> screen(verts->size());
-    std::atomic<bool> behind{false};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, verts->size(), 4096),
-                      [&](const tbb::blocked_range<std::size_t> &r) {
-                          for (std::size_t v = r.begin(); v != r.end(); ++v) {
-                              float px, py;
-                              if (!f.cam.project((*verts)[v], px, py) || !std::isfinite(px) ||
-                                  !std::isfinite(py))
-                                  behind = true;
-                              screen[v] = glm::vec2(px, py);
-                          }
-                      });
-    if (behind) return cov;  // a vertex behind the camera: trace everything
+    for (std::size_t v = 0; v < verts->size(); ++v) {
+        float px, py;
+        if (!f.cam.project((*verts)[v], px, py) || !std::isfinite(px) || !std::isfinite(py))
+            return cov;  // behind the camera: trace everything
+        screen[v] = glm::vec2(px, py);
+    }
     cov.bw = (f.s.width + Coverage::kBlock - 1) / Coverage::kBlock;
     cov.bh = (f.s.height + Coverage::kBlock - 1) / Coverage::kBlock;
     cov.blocks.assign(std::size_t(cov.bw) * cov.bh, 0);
-    // A few bands only: each one tests every triangle's box against its rows
-    constexpr int kBands = 8;
-    const int bandRows = (cov.bh + kBands - 1) / kBands;
-    const int bands = (cov.bh + bandRows - 1) / bandRows;
-    tbb::parallel_for(0, bands, [&](int b) {
-        const int rowLo = b * bandRows, rowHi = std::min(cov.bh, rowLo + bandRows);
-        for (std::size_t t = 0; t + 2 < idx->size(); t += 3)
-            cov.rasterise(screen[(*idx)[t]], screen[(*idx)[t + 1]], screen[(*idx)[t + 2]], rowLo,
-                          rowHi);
-    });
+    for (std::size_t t = 0; t + 2 < idx->size(); t += 3)
+        cov.rasterise(screen[(*idx)[t]], screen[(*idx)[t + 1]], screen[(*idx)[t + 2]]);
     cov.active = true;
     return cov;
 }
