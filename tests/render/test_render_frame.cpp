@@ -37,6 +37,15 @@ struct GoldenScene {
     }
 };
 
+/// The golden scene's volume with other values: another time step of the same grid.
+Volume otherTimeStep(const GoldenScene &scene) {
+    Volume next = scene.volume;
+    next.setValues(test::fillValues(scene.grid, [](int i, int j, int k) {
+        return 0.5f + 0.4f * std::sin(0.3f * float(i + j + k));
+    }));
+    return next;
+}
+
 /// Renders, writes the PNG, compares it with data/test/golden/<name>.png: at most 1 % of the
 /// pixels may differ by more than 3/255 in any channel. LAKECAST_UPDATE_GOLDEN=1 rewrites the
 /// reference instead; a failure writes <name>.diff.png (|difference| x 8) next to the render.
@@ -165,11 +174,7 @@ TEST_CASE("a FrameCache reuses the rays across time steps and notices a new came
     CHECK(!st.cachedRays);
     CHECK(cache.memoryBytes() > 0u);
     // Another time step through the cache equals a render without it
-    Volume next = scene.volume;
-    std::vector<float> values = test::fillValues(scene.grid, [](int i, int j, int k) {
-        return 0.5f + 0.4f * std::sin(0.3f * float(i + j + k));
-    });
-    next.setValues(values);
+    const Volume next = otherTimeStep(scene);
     const Framebuffer viaCache = renderFrame(next, scene.tf, nullptr, cam, s, &st, &cache);
     CHECK(st.cachedRays);
     CHECK(st.intervalMs == 0.0);
@@ -498,10 +503,7 @@ TEST_CASE("a FrameCache keeps the edge anti-aliasing's rays: cached frames equal
     CHECK(st.samples == samples);
     CHECK(again.rgba == first.rgba);
     // Other values (another time step): equal to a render without the cache, bit for bit
-    Volume next = scene.volume;
-    next.setValues(test::fillValues(scene.grid, [](int i, int j, int k) {
-        return 0.5f + 0.4f * std::sin(0.3f * float(i + j + k));
-    }));
+    const Volume next = otherTimeStep(scene);
     const Framebuffer viaCache = renderFrame(next, scene.tf, nullptr, cam, s, &st, &cache);
     CHECK(st.cachedRays);
     RenderStats direct;
