@@ -11,7 +11,8 @@
 // Only the volume is timed (no overlays, no image output). interval_ms and march_ms are
 // summed over the worker threads; ms_per_frame is wall time, cpu_ms_per_frame the process's
 // CPU time (less sensitive to other load on a shared machine). --cached renders a movie:
-// successive time steps through one FrameCache (fixed camera: rays and intervals reused).
+// successive time steps through one FrameCache (fixed camera: rays, intervals, surface hits
+// and the edge anti-aliasing's extra rays reused; "rays" is then 0, nothing is traced).
 #include <tbb/global_control.h>
 #include <time.h>
 
@@ -182,6 +183,7 @@ void addBenchCommand(CLI::App &app) {
                << ", \"cache_hit\": " << (last.cachedRays ? "true" : "false")
                << ", \"samples_per_frame\": " << last.samples << ", \"rays\": " << last.rays
                << ", \"rays_in_water\": " << last.raysInWater
+               << ", \"edge_pixels\": " << last.edgePixels
                << ", \"interval_ms\": " << num(median(interval))
                << ", \"march_ms\": " << num(marchMs)
                << ", \"msamples_per_s\": " << num(ms > 0 ? double(last.samples) / (ms * 1e3) : 0.0)
