@@ -46,6 +46,16 @@ Volume otherTimeStep(const GoldenScene &scene) {
     return next;
 }
 
+/// The volume's grid box as a shell: bed below, water surface on top, walls around.
+ShellMesh boxShell(const Volume &volume) {
+    ShellMesh mesh = test::unitCube();
+    const Bounds3 b = volume.renderBounds();
+    for (glm::vec3 &v : mesh.vertices) v = b.lo + v * (b.hi - b.lo);
+    mesh.surface[0] = mesh.surface[1] = Surface::Bed;
+    mesh.surface[2] = mesh.surface[3] = Surface::WaterSurface;
+    return mesh;
+}
+
 /// Renders, writes the PNG, compares it with data/test/golden/<name>.png: at most 1 % of the
 /// pixels may differ by more than 3/255 in any channel. LAKECAST_UPDATE_GOLDEN=1 rewrites the
 /// reference instead; a failure writes <name>.diff.png (|difference| x 8) next to the render.
@@ -531,6 +541,29 @@ TEST_CASE("a FrameCache keeps the edge anti-aliasing's rays: cached frames equal
     CHECK(m2.rgba == m1.rgba);
 }
 
+TEST_CASE("a FrameCache keeps the edge rays' shell intervals: cached equals uncached",
+          "[render][embree]") {
+    GoldenScene scene;
+    RenderSettings s;
+    s.width = 40;
+    s.height = 30;
+    s.edgeSamples = 4;
+    const EmbreeDevice device;
+    const ShellScene shell(device, boxShell(scene.volume));
+    FrameCache cache;
+    RenderStats st;
+    const Camera cam = namedView("oblique", scene.volume.renderBounds(), 4.f / 3.f);
+    renderFrame(scene.volume, scene.tf, &shell, cam, s, &st, &cache);
+    REQUIRE(!st.cachedRays);
+    CHECK(st.edgePixels > 0u);
+    const Volume next = otherTimeStep(scene);
+    RenderStats direct;
+    CHECK(renderFrame(next, scene.tf, &shell, cam, s, &st, &cache).rgba ==
+          renderFrame(next, scene.tf, &shell, cam, s, &direct).rgba);
+    CHECK((st.cachedRays && st.rays == 0u && direct.rays > 0u));
+    CHECK((st.edgePixels == direct.edgePixels && st.samples == direct.samples));
+}
+
 TEST_CASE("a FrameCache is keyed on the volume's geometry and the shell, not its values",
           "[render][embree]") {
     GoldenScene scene;
@@ -569,11 +602,7 @@ TEST_CASE("a FrameCache is keyed on the volume's geometry and the shell, not its
     CHECK(!st.cachedRays);
     CHECK(viaCache.rgba == renderFrame(reshaped, scene.tf, nullptr, cam, s).rgba);
     // A new shell scene (even at the same address) rebuilds it
-    ShellMesh mesh = test::unitCube();
-    const Bounds3 b = scene.volume.renderBounds();
-    for (glm::vec3 &v : mesh.vertices) v = b.lo + v * (b.hi - b.lo);
-    mesh.surface[0] = mesh.surface[1] = Surface::Bed;
-    mesh.surface[2] = mesh.surface[3] = Surface::WaterSurface;
+    const ShellMesh mesh = boxShell(scene.volume);
     const EmbreeDevice device;
     auto shell = std::make_unique<ShellScene>(device, mesh);
     renderFrame(scene.volume, scene.tf, shell.get(), cam, s, &st, &cache);
