@@ -293,6 +293,13 @@ struct TileRect {
     int count(int spp) const { return (x1 - x0) * (y1 - y0) * spp; }
 };
 
+/// A pixel within its tile (tiles are at most 256 pixels wide, RenderSettings::tileSize) as
+/// one int: dy * 256 + dx, so that shading finds it without a division.
+constexpr int kTileShift = 8;
+int tilePixel(int dx, int dy) { return (dy << kTileShift) | dx; }
+int tilePixelX(int p) { return p & ((1 << kTileShift) - 1); }
+int tilePixelY(int p) { return p >> kTileShift; }
+
 TileRect tileRect(const FrameSetup &f, int tileIndex) {
     TileRect t;
     t.x0 = (tileIndex % f.tilesX) * f.s.tileSize;
@@ -307,7 +314,7 @@ struct TileScratch {
     std::vector<Ray> rays;
     std::vector<RayIntervals> intervals;
     std::vector<float> jitter;
-    std::vector<int> pixelOf;  // pixel index within the tile per ray
+    std::vector<int> pixelOf;  // pixel within the tile per ray (tilePixel)
     std::vector<detail::MarchResult> results;
     std::vector<int> wetCount;  // wet samples per pixel of the tile (edge anti-aliasing)
     double intervalMs = 0, marchMs = 0;
@@ -332,7 +339,7 @@ int generateTileRays(const FrameSetup &f, const TileRect &t, const Coverage &cov
             if (!cov.pixel(x, y)) continue;
             for (int k = 0; k < f.s.spp; ++k, ++r) {
                 f.sampleRay(x, y, k, ts.rays[r], ts.jitter[r]);
-                ts.pixelOf[r] = (y - t.y0) * t.width() + (x - t.x0);
+                ts.pixelOf[r] = tilePixel(x - t.x0, y - t.y0);
             }
         }
     return r;
@@ -387,7 +394,9 @@ bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
 struct WetRays {
     std::vector<detail::MarchRay> march;
     std::vector<SurfaceHit> hits;
-    std::vector<int> pixel;  // sample's pixel index within the tile
+    /// Each sample's pixel within the tile (tilePixel); in an EdgeChunk its edge pixel's
+    /// index within the chunk.
+    std::vector<int> pixel;
     /// Rays that crossed more than RayIntervals::kMaxIntervals water intervals (their last
     /// interval was extended over the rest, so they march through land in between).
     std::uint64_t overflowed = 0;
@@ -564,37 +573,39 @@ std::uint8_t kindBit(const SurfaceHit &h) {
     return kMetWater;
 }
 
-/// Records in `kinds` (one byte per image pixel, or nullptr) what the tile's samples met.
+/// Records in `kinds` (one byte per image pixel, zero before, or nullptr) what the tile's
+/// samples met.
 void recordKinds(const FrameSetup &f, const TileRect &t, const WetRays &wet, TileScratch &ts,
                  std::uint8_t *kinds) {
     if (!kinds) return;
     const int tw = t.width();
     ts.wetCount.assign(std::size_t(tw) * (t.y1 - t.y0), 0);
-    for (std::size_t y = t.y0; y < std::size_t(t.y1); ++y)
-        for (int x = t.x0; x < t.x1; ++x) kinds[y * f.s.width + x] = 0;
     for (std::size_t i = 0; i < wet.march.size(); ++i) {
-        const int p = wet.pixel[i];
-        ++ts.wetCount[p];
-        kinds[std::size_t(t.y0 + p / tw) * f.s.width + t.x0 + p % tw] |= kindBit(wet.hits[i]);
+        const int dx = tilePixelX(wet.pixel[i]), dy = tilePixelY(wet.pixel[i]);
+        ++ts.wetCount[std::size_t(dy) * tw + dx];
+        kinds[std::size_t(t.y0 + dy) * f.s.width + t.x0 + dx] |= kindBit(wet.hits[i]);
     }
-    for (std::size_t p = 0; p < ts.wetCount.size(); ++p)
-        if (ts.wetCount[p] < f.s.spp)
-            kinds[std::size_t(t.y0 + int(p) / tw) * f.s.width + t.x0 + int(p) % tw] |= kMetNothing;
+    for (int dy = 0; dy < t.y1 - t.y0; ++dy) {
+        std::uint8_t *row = kinds + std::size_t(t.y0 + dy) * f.s.width + t.x0;
+        const int *count = ts.wetCount.data() + std::size_t(dy) * tw;
+        for (int dx = 0; dx < tw; ++dx)
+            if (count[dx] < f.s.spp) row[dx] |= kMetNothing;
+    }
 }
 
+/// The tile's pixels: the background plus its wet samples.
 void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
                const detail::MarchResult *results, Framebuffer &fb, TileScratch &ts) {
     for (int y = t.y0; y < t.y1; ++y) {
         const glm::vec4 bg = f.background(y);
-        for (int x = t.x0; x < t.x1; ++x) fb.at(x, y) = bg;
+        glm::vec4 *row = &fb.at(t.x0, y);
+        for (int x = 0; x < t.x1 - t.x0; ++x) row[x] = bg;
     }
     // Each wet sample replaces one background sample of its pixel
     const float invSpp = 1.f / float(f.s.spp);
-    const int tw = t.width();
     for (std::size_t i = 0; i < wet.march.size(); ++i) {
         ts.samples += results[i].samples;
-        const int p = wet.pixel[i];
-        const int px = t.x0 + p % tw, py = t.y0 + p / tw;
+        const int px = t.x0 + tilePixelX(wet.pixel[i]), py = t.y0 + tilePixelY(wet.pixel[i]);
         const glm::vec4 bg = f.background(py);
         if (wet.hits[i].section) {
             SurfaceHit h = wet.hits[i];
@@ -610,88 +621,155 @@ void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
 // Edge anti-aliasing: the pixels whose samples met different things (or met something else
 // than a 4-neighbour's did) -- shores against the background, the bed against a wall, a
 // section's outline -- get RenderSettings::edgeSamples more samples, traced through the same
-// stages (uncached), and average them with the first ones.
+// stages, and average them with the first ones. The edge pixels and the prepared extra rays
+// are camera-fixed: a FrameCache keeps them (EdgeRays), so a cached frame only marches them.
 
+/// The edge pixels, row by row (bands of rows in parallel, joined in order).
 std::vector<int> edgePixelsOf(const FrameSetup &f, const std::vector<std::uint8_t> &kinds) {
     const int w = f.s.width, h = f.s.height;
-    std::vector<int> edges;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const std::uint8_t k = kinds[std::size_t(y) * w + x];
-            bool edge = (k & (k - 1)) != 0;  // more than one kind inside the pixel
-            if (!edge && x > 0) edge = kinds[std::size_t(y) * w + x - 1] != k;
-            if (!edge && x + 1 < w) edge = kinds[std::size_t(y) * w + x + 1] != k;
-            if (!edge && y > 0) edge = kinds[std::size_t(y - 1) * w + x] != k;
-            if (!edge && y + 1 < h) edge = kinds[std::size_t(y + 1) * w + x] != k;
-            if (edge) edges.push_back(y * w + x);
+    constexpr int kBand = 32;  // rows per task
+    const int bands = (h + kBand - 1) / kBand;
+    std::vector<std::vector<int>> found(static_cast<std::size_t>(bands));
+    tbb::parallel_for(0, bands, [&](int b) {
+        std::vector<int> &edges = found[std::size_t(b)];
+        for (int y = b * kBand; y < std::min(h, (b + 1) * kBand); ++y) {
+            const std::uint8_t *row = kinds.data() + std::size_t(y) * w;
+            const std::uint8_t *up = y > 0 ? row - w : nullptr;
+            const std::uint8_t *down = y + 1 < h ? row + w : nullptr;
+            for (int x = 0; x < w; ++x) {
+                const std::uint8_t k = row[x];
+                bool edge = (k & (k - 1)) != 0;  // more than one kind inside the pixel
+                if (!edge && x > 0) edge = row[x - 1] != k;
+                if (!edge && x + 1 < w) edge = row[x + 1] != k;
+                if (!edge && up) edge = up[x] != k;
+                if (!edge && down) edge = down[x] != k;
+                if (edge) edges.push_back(y * w + x);
+            }
         }
+    });
+    std::size_t total = 0;
+    for (const std::vector<int> &e : found) total += e.size();
+    std::vector<int> edges;
+    edges.reserve(total);
+    for (const std::vector<int> &e : found) edges.insert(edges.end(), e.begin(), e.end());
     return edges;
 }
 
-void resampleEdges(const FrameSetup &f, const std::vector<int> &edges, Framebuffer &fb,
-                   tbb::enumerable_thread_specific<TileScratch> &scratch) {
+/// The prepared extra rays of one chunk of edge pixels (camera-fixed, kept in a FrameCache):
+/// the rays that meet the water or a surface (WetRays, pixel = index within the chunk) and,
+/// in ray order (pixel by pixel, sample by sample), whether each one does.
+struct EdgeChunk {
+    WetRays wet;
+    std::vector<std::uint8_t> isWet;
+};
+
+/// The edge anti-aliasing of a frame: its edge pixels and their chunks of prepared rays.
+struct EdgeRays {
+    static constexpr int kChunk = 32;  // pixels per chunk (one task)
+    std::vector<int> pixels;           // image pixel indices, row by row
+    std::vector<EdgeChunk> chunks;     // filled when kept in a FrameCache
+    void clear() {
+        pixels.clear();
+        chunks.clear();
+    }
+};
+
+/// Prepare for edge pixels [e0, e1): trace their `extra` rays each, intervals, march spans
+/// and the shaded surface behind (as prepareTile does for the first samples).
+void prepareEdgeChunk(const FrameSetup &f, const std::vector<int> &edges, std::size_t e0,
+                      std::size_t e1, TileScratch &ts, EdgeChunk &chunk) {
     const int extra = f.s.edgeSamples;
-    constexpr int kChunk = 32;  // pixels per task
-    const int chunks = int((edges.size() + kChunk - 1) / kChunk);
+    const int count = int(e1 - e0) * extra;
+    ts.reserveRays(count);
+    int r = 0;
+    for (std::size_t e = e0; e < e1; ++e)
+        for (int k = 0; k < extra; ++k, ++r) {
+            f.edgeRay(edges[e] % f.s.width, edges[e] / f.s.width, k, extra, ts.rays[r],
+                      ts.jitter[r]);
+            ts.pixelOf[r] = int(e - e0);
+        }
+    ts.rays_ += std::uint64_t(count);
+    const auto t0 = Clock::now();
+    intervalsOf(f, ts.rays.data(), count, ts.intervals.data());
+    ts.intervalMs += msSince(t0);
+    WetRays &wet = chunk.wet;
+    wet.clear();
+    chunk.isWet.assign(std::size_t(count), 0);
+    for (int i = 0; i < count; ++i) {
+        detail::MarchRay mr;
+        SurfaceHit hit;
+        if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, ts.jitter[i], mr, hit))
+            continue;
+        chunk.isWet[std::size_t(i)] = 1;
+        applySections(f, ts.rays[i], ts.intervals[i], mr, hit);
+        shadeSurface(f, mr, hit);
+        wet.march.push_back(mr);
+        wet.hits.push_back(hit);
+        wet.pixel.push_back(ts.pixelOf[i]);
+    }
+}
+
+/// March and shade a prepared chunk of edge pixels [e0, e1) and average their extra samples
+/// with the pixels' first ones. Only the wet rays are marched (the marcher's lanes are
+/// independent, so a ray's result does not depend on the others in the batch); the sums run
+/// in ray order, so a cached frame adds exactly what an uncached one does.
+void marchEdgeChunk(const FrameSetup &f, const std::vector<int> &edges, std::size_t e0,
+                    std::size_t e1, const EdgeChunk &chunk, TileScratch &ts, Framebuffer &fb) {
+    const int extra = f.s.edgeSamples;
     const float wOld = float(f.s.spp) / float(f.s.spp + extra);
     const float wNew = 1.f / float(f.s.spp + extra);
+    const WetRays &wet = chunk.wet;
+    const int nWet = int(wet.march.size());
+    if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
+    const auto t1 = Clock::now();
+    marchRays(f, wet.march.data(), nWet, ts.results.data());
+    ts.marchMs += msSince(t1);
+    ts.raysInWater += std::uint64_t(nWet);
+    int i = 0, w = 0;
+    for (std::size_t e = e0; e < e1; ++e) {
+        const int x = edges[e] % f.s.width, y = edges[e] / f.s.width;
+        const glm::vec4 bg = f.background(y);
+        glm::vec4 sum(0.f);
+        for (int k = 0; k < extra; ++k, ++i) {
+            if (!chunk.isWet[std::size_t(i)]) {
+                sum += bg;
+                continue;
+            }
+            const detail::MarchResult &res = ts.results[std::size_t(w)];
+            ts.samples += res.samples;
+            SurfaceHit h = wet.hits[std::size_t(w)];
+            ++w;
+            if (h.section) h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
+            sum += shadeSample(f, h, res, bg);
+        }
+        glm::vec4 &px = fb.at(x, y);
+        px = wOld * px + wNew * sum;
+    }
+}
+
+/// Re-samples the edge pixels: prepares their chunks (into `keep` when given, else into
+/// per-thread scratch) unless `reuse` (then `keep` holds them from an earlier frame), marches
+/// and shades them.
+void resampleEdges(const FrameSetup &f, EdgeRays &edges, bool reuse, bool keep, Framebuffer &fb,
+                   tbb::enumerable_thread_specific<TileScratch> &scratch) {
+    constexpr int kChunk = EdgeRays::kChunk;
+    const int chunks = int((edges.pixels.size() + kChunk - 1) / kChunk);
+    if (keep && !reuse) edges.chunks.assign(std::size_t(chunks), EdgeChunk{});
+    tbb::enumerable_thread_specific<EdgeChunk> local;
     tbb::parallel_for(0, chunks, [&](int c) {
         TileScratch &ts = scratch.local();
         const std::size_t e0 = std::size_t(c) * kChunk;
-        const std::size_t e1 = std::min(edges.size(), e0 + kChunk);
-        const int count = int(e1 - e0) * extra;
-        ts.reserveRays(count);
-        int r = 0;
-        for (std::size_t e = e0; e < e1; ++e)
-            for (int k = 0; k < extra; ++k, ++r) {
-                f.edgeRay(edges[e] % f.s.width, edges[e] / f.s.width, k, extra, ts.rays[r],
-                          ts.jitter[r]);
-                ts.pixelOf[r] = int(e - e0);
-            }
-        ts.rays_ += std::uint64_t(count);
-        const auto t0 = Clock::now();
-        intervalsOf(f, ts.rays.data(), count, ts.intervals.data());
-        ts.intervalMs += msSince(t0);
-        std::vector<detail::MarchRay> march(count);
-        std::vector<SurfaceHit> hits(count);
-        std::vector<char> wet(count, 0);
-        for (int i = 0; i < count; ++i) {
-            if (!prepareMarchRay(ts.rays[i], ts.intervals[i], f.box, f.s, ts.jitter[i], march[i],
-                                 hits[i]))
-                continue;
-            wet[i] = 1;
-            applySections(f, ts.rays[i], ts.intervals[i], march[i], hits[i]);
-            shadeSurface(f, march[i], hits[i]);
-            ++ts.raysInWater;
-        }
-        if (int(ts.results.size()) < count) ts.results.resize(count);
-        const auto t1 = Clock::now();
-        marchRays(f, march.data(), count, ts.results.data());
-        ts.marchMs += msSince(t1);
-        std::vector<glm::vec4> sum(e1 - e0, glm::vec4(0.f));
-        for (int i = 0; i < count; ++i) {
-            const int pix = edges[e0 + ts.pixelOf[i]];
-            const glm::vec4 bg = f.background(pix / f.s.width);
-            if (!wet[i]) {
-                sum[ts.pixelOf[i]] += bg;
-                continue;
-            }
-            ts.samples += ts.results[i].samples;
-            SurfaceHit h = hits[i];
-            if (h.section) h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
-            sum[ts.pixelOf[i]] += shadeSample(f, h, ts.results[i], bg);
-        }
-        for (std::size_t e = e0; e < e1; ++e) {
-            glm::vec4 &px = fb.at(edges[e] % f.s.width, edges[e] / f.s.width);
-            px = wOld * px + wNew * sum[e - e0];
-        }
+        const std::size_t e1 = std::min(edges.pixels.size(), e0 + kChunk);
+        EdgeChunk &chunk = keep ? edges.chunks[std::size_t(c)] : local.local();
+        if (!reuse) prepareEdgeChunk(f, edges.pixels, e0, e1, ts, chunk);
+        marchEdgeChunk(f, edges.pixels, e0, e1, chunk, ts, fb);
     });
 }
 
 /// Everything the prepare stage's output depends on (the FrameCache key).
 struct CacheKey {
     Camera camera;
-    int width = 0, height = 0, spp = 0, tileSize = 0;
+    int width = 0, height = 0, spp = 0, tileSize = 0, edgeSamples = 0;
     std::uint32_t seed = 0;
     bool jitter = false, drawWaterSurface = false;
     float waterSurfaceAlpha = 0.f;
@@ -715,6 +793,7 @@ CacheKey cacheKey(const FrameSetup &f) {
     key.width = f.s.width;
     key.height = f.s.height;
     key.spp = f.s.spp;
+    key.edgeSamples = f.s.edgeSamples;
     key.tileSize = f.s.tileSize;
     key.seed = f.s.seed;
     key.jitter = f.s.jitter;
@@ -742,7 +821,7 @@ bool sameKey(const CacheKey &a, const CacheKey &b) {
     return a.drape == b.drape && c.position == d.position && c.target == d.target && c.up == d.up &&
            c.fovDegrees == d.fovDegrees && c.orthographic == d.orthographic &&
            c.orthoHeight == d.orthoHeight && a.width == b.width && a.height == b.height &&
-           a.spp == b.spp && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&
+           a.spp == b.spp && a.edgeSamples == b.edgeSamples && a.tileSize == b.tileSize && a.seed == b.seed && a.jitter == b.jitter &&
            a.drawWaterSurface == b.drawWaterSurface && a.waterSurfaceAlpha == b.waterSurfaceAlpha &&
            a.volumeGeometry == b.volumeGeometry && a.shell == b.shell && a.clip == b.clip &&
            (!a.clip || (a.clipBox.lo == b.clipBox.lo && a.clipBox.hi == b.clipBox.hi)) &&
@@ -757,6 +836,7 @@ struct FrameCache::Impl {
     bool valid = false;
     CacheKey key;
     std::vector<WetRays> tiles;
+    EdgeRays edges;  // the edge anti-aliasing's pixels and extra rays
     ExplodedCache exploded;
 };
 
@@ -768,13 +848,18 @@ bool FrameCache::valid() const { return m_impl->valid; }
 void FrameCache::clear() {
     m_impl->valid = false;
     m_impl->tiles.clear();
+    m_impl->edges.clear();
 }
 ExplodedCache &FrameCache::exploded() { return m_impl->exploded; }
 std::size_t FrameCache::memoryBytes() const {
     std::size_t bytes = m_impl->exploded.memoryBytes();
-    for (const WetRays &w : m_impl->tiles)
-        bytes += w.march.capacity() * sizeof(detail::MarchRay) +
-                 w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int);
+    const auto wetBytes = [](const WetRays &w) {
+        return w.march.capacity() * sizeof(detail::MarchRay) +
+               w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int);
+    };
+    for (const WetRays &w : m_impl->tiles) bytes += wetBytes(w);
+    bytes += m_impl->edges.pixels.capacity() * sizeof(int);
+    for (const EdgeChunk &c : m_impl->edges.chunks) bytes += wetBytes(c.wet) + c.isWet.capacity();
     return bytes;
 }
 
@@ -816,12 +901,16 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         cached->valid = false;
         cached->key = key;
         cached->tiles.assign(std::size_t(f.tilesX) * f.tilesY, WetRays{});
+        cached->edges.clear();
     }
     const Coverage cov = reuse ? Coverage{} : coverageOf(f);
 
-    Framebuffer fb(s.width, s.height);
-    std::vector<std::uint8_t> kinds;  // what each pixel's samples met (edge anti-aliasing)
-    if (s.edgeSamples > 0) kinds.resize(std::size_t(s.width) * s.height);
+    // Every pixel is written by its tile's shadeTile (background first), on the worker threads
+    Framebuffer fb(s.width, s.height, Framebuffer::Unwritten{});
+    // What each pixel's samples met (edge anti-aliasing; camera-fixed, so a cached frame
+    // reuses the edge pixels found from it)
+    std::vector<std::uint8_t> kinds;
+    if (s.edgeSamples > 0 && !reuse) kinds.resize(std::size_t(s.width) * s.height);
     tbb::enumerable_thread_specific<TileScratch> scratch;
     tbb::enumerable_thread_specific<WetRays> uncached;
     const std::uint64_t tileCount = std::uint64_t(f.tilesX) * std::uint64_t(f.tilesY);
@@ -840,22 +929,26 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         ts.raysOverflowed += wet.overflowed;
 
         const int nWet = int(wet.march.size());
-        if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
-        const auto t1 = Clock::now();
-        marchRays(f, wet.march.data(), nWet, ts.results.data());
-        ts.marchMs += msSince(t1);
+        if (nWet > 0) {
+            if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
+            const auto t1 = Clock::now();
+            marchRays(f, wet.march.data(), nWet, ts.results.data());
+            ts.marchMs += msSince(t1);
+        }
 
         shadeTile(f, t, wet, ts.results.data(), fb, ts);
-        recordKinds(f, t, wet, ts, kinds.empty() ? nullptr : kinds.data());
+        if (!reuse) recordKinds(f, t, wet, ts, kinds.empty() ? nullptr : kinds.data());
         if (s.progress) s.progress(++tilesDone, tileCount);
     });
-    if (cached) cached->valid = true;
     std::uint64_t edgePixels = 0;
     if (s.edgeSamples > 0) {
-        const std::vector<int> edges = edgePixelsOf(f, kinds);
-        edgePixels = edges.size();
-        resampleEdges(f, edges, fb, scratch);
+        EdgeRays uncachedEdges;
+        EdgeRays &edges = cached ? cached->edges : uncachedEdges;
+        if (!reuse) edges.pixels = edgePixelsOf(f, kinds);
+        edgePixels = edges.pixels.size();
+        resampleEdges(f, edges, reuse, cached != nullptr, fb, scratch);
     }
+    if (cached) cached->valid = true;
 
     if (stats) {
         RenderStats st;
