@@ -32,7 +32,8 @@ class PreparedTf {
   private:
     void buildLut(float maxDepthM);
     std::vector<float> m_data;
-    std::vector<float> m_lut;
+    std::vector<float> m_lut;             // lambda, lutRows per entry
+    std::vector<std::uint64_t> m_lutRgb;  // packed colour per entry
     TfView m_view;
 };
 

@@ -64,17 +64,16 @@ void PreparedTf::buildLut(float maxDepthM) {
         rows = std::clamp(int(std::ceil(u / kLutRowStep)) + 1, 2, kLutMaxRows);
         rowScale = float(rows - 1) / dMax;
     }
-    m_lut.assign(std::size_t(n) * std::size_t(3 + rows), 0.f);
-    float *r = m_lut.data(), *g = r + n, *b = g + n, *l = b + n;
+    m_lut.assign(std::size_t(n) * std::size_t(rows), 0.f);
+    m_lutRgb.assign(std::size_t(n), 0);
+    float *l = m_lut.data();
     for (int e = 0; e < n; ++e) {
         const float ve = (float(e) + 0.5f) / float(n);
         int bin;
         float t;
         tfBin<ScalarMath>(v.bins, ve, bin, t);
         const int q = tfColourIndex<ScalarMath>(v.colBase, v.colSlope, v.bins, v.colours, bin, t);
-        r[e] = v.r[q];
-        g[e] = v.g[q];
-        b[e] = v.b[q];
+        m_lutRgb[std::size_t(e)] = packLutColour(v.r[q], v.g[q], v.b[q]);
         const float av =
             tfValueAlpha<ScalarMath>(v.alphaMin, v.alphaMax, v.gamma,
                                      tfWeight<ScalarMath>(v.wBase, v.wSlope, v.bins, bin, t));
@@ -89,9 +88,7 @@ void PreparedTf::buildLut(float maxDepthM) {
     v.lutRows = rows;
     v.lutRowScale = rowScale;
     v.invRange = v.hi > v.lo ? 1.f / (v.hi - v.lo) : 0.f;
-    v.lutR = r;
-    v.lutG = g;
-    v.lutB = b;
+    v.lutRgb = m_lutRgb.data();
     v.lutL = l;
 }
 

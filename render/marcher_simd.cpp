@@ -5,7 +5,7 @@
 // step, and only when a lane's span is done is it spilled: the lane takes its ray's next span,
 // or writes its ray's result (spans exhausted or alpha >= earlyExit) and takes the next ray.
 // The vector part samples the render grid (four x-adjacent pair gathers, plain trilinear),
-// classifies through the TF lookup table (three colour gathers, one lambda gather or pair, one
+// classifies through the TF lookup table (one packed-colour gather, one lambda gather or pair, one
 // exp) and composites exactly as marchScalar does; only the rounding of exp differs (bounded
 // by kSimdTolerance, tested per target).
 #include <algorithm>
@@ -144,9 +144,24 @@ HWY_INLINE void ClassifyLut(const TfView &tf, VF x, VF depthM, VF &r, VF &g, VF 
             : hn::Set(df, 0.5f);
     const VI e = hn::Min(hn::ConvertTo(di, hn::Mul(v, hn::Set(df, float(tf.lutSize)))),
                          hn::Set(di, tf.lutSize - 1));
-    r = hn::GatherIndex(df, tf.lutR, e);
-    g = hn::GatherIndex(df, tf.lutG, e);
-    b = hn::GatherIndex(df, tf.lutB, e);
+    {
+        // The packed colour word of every lane (one 64-bit gather), unpacked as
+        // unpackLutColour does
+        const hn::RebindToUnsigned<DF> du;
+        VF loF, hiF;
+        GatherPair(reinterpret_cast<const float *>(tf.lutRgb), hn::ShiftLeft<1>(e), loF, hiF);
+        const auto lo = hn::BitCast(du, loF), hi = hn::BitCast(du, hiF);
+        const auto mask = hn::Set(du, kLutColourMask);
+        const auto qr = hn::And(lo, mask);
+        const auto qg =
+            hn::Or(hn::ShiftRight<kLutColourBits>(lo),
+                   hn::ShiftLeft<32 - kLutColourBits>(hn::And(hi, hn::Set(du, 0x3ffu))));
+        const auto qb = hn::ShiftRight<2 * kLutColourBits - 32>(hi);
+        const VF scale = hn::Set(df, kLutColourScale);
+        r = hn::Mul(hn::ConvertTo(df, hn::BitCast(di, qr)), scale);
+        g = hn::Mul(hn::ConvertTo(df, hn::BitCast(di, qg)), scale);
+        b = hn::Mul(hn::ConvertTo(df, hn::BitCast(di, qb)), scale);
+    }
     if (tf.lutRows == 1) {
         lambda = hn::GatherIndex(df, tf.lutL, e);
         return;
@@ -201,10 +216,11 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
             for (int s = 0; s < ray.spanCount; ++s) {
                 const float a = ray.spans[s].t0, b = ray.spans[s].t1;
                 int n0 = int(std::ceil((a - ray.tGrid) / p.dt - ray.jitter));
-                if (ray.tGrid + (float(n0) + ray.jitter) * p.dt < a) ++n0;
+                n0 += int(ray.tGrid + (float(n0) + ray.jitter) * p.dt < a);
                 const float tFirst = ray.tGrid + (float(n0) + ray.jitter) * p.dt;
                 const bool single = !(tFirst < b);
-                if (single && !(b > a)) continue;  // no sample in this span
+                // Written without branches on the span (their outcome is data dependent): a
+                // span with no sample is written and then overwritten by the next one
                 float *f = tk.f.data() + count * MarchTasks::kFields;
                 f[MarchTasks::kOx] = ray.o.x, f[MarchTasks::kOy] = ray.o.y;
                 f[MarchTasks::kOz] = ray.o.z, f[MarchTasks::kDx] = ray.d.x;
@@ -214,7 +230,7 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
                 f[MarchTasks::kSingle] = single ? 1.f : 0.f;
                 tk.ray[count] = r;
                 tk.last[count] = 0;
-                ++count;
+                count += std::size_t(!single || b > a);
             }
         }
         if (count == before) {  // nothing to march: the result is what is in front

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace lakecast::detail {
 
@@ -23,15 +24,39 @@ struct TfView {
     float invRefLength = 1.f;
     // The lookup table the marchers classify with (docs/method.md §3, "Lookup table"):
     // lutSize entries over v in [0, 1] (entry e = min(floor(v * lutSize), lutSize - 1) holds the
-    // TF at v_e = (e + 0.5) / lutSize): linear colour lutR/G/B[e], and the log transmittance
+    // TF at v_e = (e + 0.5) / lutSize): linear colour lutRgb[e] (packLutColour: one 64-bit word,
+    // so a vector marcher fetches it with one gather), and the log transmittance
     // per render unit lambda = ln(1 - alpha) / refLength at true depth r / lutRowScale in
     // lutL[e * lutRows + r] (one row when depthK = 0), linear between rows.
     int lutSize = 0;  // 0: none (PreparedTf always builds one)
     int lutRows = 1;
     float lutRowScale = 0.f;  // rows per true metre
     float invRange = 0.f;     // 1 / (hi - lo); 0 when hi <= lo (v = 0.5)
-    const float *lutR = nullptr, *lutG = nullptr, *lutB = nullptr, *lutL = nullptr;
+    const std::uint64_t *lutRgb = nullptr;
+    const float *lutL = nullptr;
 };
+
+/// The lookup table's colours: r, g and b in [0, 1] as 21-bit fixed point in one 64-bit word
+/// (r in bits 0-20, g in 21-41, b in 42-62), i.e. within 2.4e-7 of the float colour.
+constexpr int kLutColourBits = 21;
+constexpr std::uint32_t kLutColourMask = (1u << kLutColourBits) - 1u;
+constexpr float kLutColourScale = 1.f / float(kLutColourMask);
+
+inline std::uint64_t packLutColour(float r, float g, float b) {
+    const auto q = [](float c) {
+        return std::uint64_t(std::lround(double(std::clamp(c, 0.f, 1.f)) * kLutColourMask));
+    };
+    return q(r) | q(g) << kLutColourBits | q(b) << (2 * kLutColourBits);
+}
+
+/// The colour of a packed word, from its low and high 32 bits (as the vector marcher splits
+/// it). Integer fields converted and scaled exactly as its vector twin does.
+inline void unpackLutColour(std::uint32_t lo, std::uint32_t hi, float &r, float &g, float &b) {
+    r = float(std::int32_t(lo & kLutColourMask)) * kLutColourScale;
+    g = float(std::int32_t((lo >> kLutColourBits) | (hi & 0x3ffu) << (32 - kLutColourBits))) *
+        kLutColourScale;
+    b = float(std::int32_t(hi >> (2 * kLutColourBits - 32))) * kLutColourScale;
+}
 
 /// Entries of the classification lookup table, and the depth step of its rows in units of
 /// depthK * d (a finer row spacing for a TF whose opacity falls off faster with depth).
@@ -82,9 +107,8 @@ inline void classifyLut(const TfView &tf, float x, float depthM, float &r, float
     const float v =
         tf.invRange > 0.f ? std::min(std::max((x - tf.lo) * tf.invRange, 0.f), 1.f) : 0.5f;
     const int e = std::min(int(v * float(tf.lutSize)), tf.lutSize - 1);
-    r = tf.lutR[e];
-    g = tf.lutG[e];
-    b = tf.lutB[e];
+    const std::uint64_t w = tf.lutRgb[e];
+    unpackLutColour(std::uint32_t(w), std::uint32_t(w >> 32), r, g, b);
     if (tf.lutRows == 1) {
         lambda = tf.lutL[e];
     } else {

@@ -386,3 +386,47 @@ TEST_CASE(
         }
     }
 }
+
+TEST_CASE("the lookup table's packed colours are the TF's within half a 21-bit step",
+          "[render][tf]") {
+    const float bound = 0.5f * detail::kLutColourScale + 1e-7f;  // fixed point plus float rounding
+    const auto roundTrip = [](float r, float g, float b) {
+        const std::uint64_t w = detail::packLutColour(r, g, b);
+        CHECK(w >> 63 == 0u);
+        glm::vec3 c;
+        detail::unpackLutColour(std::uint32_t(w), std::uint32_t(w >> 32), c.r, c.g, c.b);
+        return c;
+    };
+    SECTION("the ends are exact, each channel lands in its own field, out of range clamps") {
+        CHECK(roundTrip(0.f, 0.f, 0.f) == glm::vec3(0.f));
+        CHECK(roundTrip(1.f, 1.f, 1.f) == glm::vec3(1.f));
+        CHECK(roundTrip(1.f, 0.f, 0.f) == glm::vec3(1.f, 0.f, 0.f));
+        CHECK(roundTrip(0.f, 1.f, 0.f) == glm::vec3(0.f, 1.f, 0.f));
+        CHECK(roundTrip(0.f, 0.f, 1.f) == glm::vec3(0.f, 0.f, 1.f));
+        CHECK(roundTrip(-0.5f, 1.5f, 2.f) == glm::vec3(0.f, 1.f, 1.f));
+    }
+    SECTION("random colours, the darkest sRGB step included") {
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<float> U(0.f, 1.f);
+        for (int k = 0; k < 20000; ++k) {
+            const glm::vec3 want = k == 0 ? glm::vec3(1.f / 255.f / 12.92f, 0.5f, 0.999999f)
+                                          : glm::vec3(U(rng), U(rng), U(rng));
+            const glm::vec3 got = roundTrip(want.r, want.g, want.b);
+            CHECK(std::abs(got.r - want.r) <= bound);
+            CHECK(std::abs(got.g - want.g) <= bound);
+            CHECK(std::abs(got.b - want.b) <= bound);
+        }
+    }
+    SECTION("classifyLut returns the TF's colour") {
+        const glm::vec3 colour(0.0003f, 0.61f, 0.93f);
+        const detail::PreparedTf prepared(test::constantTf(0.3f, colour, 15.f));
+        for (float x : {-1.f, 0.f, 0.5f, 2.f}) {
+            float r, g, b, lambda;
+            detail::classifyLut(prepared.view(), x, 1.f, r, g, b, lambda);
+            CHECK(std::abs(r - colour.r) <= bound);
+            CHECK(std::abs(g - colour.g) <= bound);
+            CHECK(std::abs(b - colour.b) <= bound);
+            CHECK(lambda == Approx(std::log(1.f - 0.3f) / 15.f).epsilon(1e-5));
+        }
+    }
+}
