@@ -1,9 +1,9 @@
 // marcher_simd.cpp -- the Highway marcher: Lanes() rays marched together as SoA, with runtime
 // dispatch over every target Highway compiles (foreach_target). The spans of the batch are
 // first flattened into tasks (their first grid sample found once, as SampleCursor finds it);
-// the lane state (position, direction, span, colour) stays in vector registers while the lanes
-// step, and only when a lane's span is done is it spilled: the lane takes its ray's next span,
-// or writes its ray's result (spans exhausted or alpha >= earlyExit) and takes the next ray.
+// the lane state (position, direction, span, colour) stays in vector registers; when a lane's
+// span is done it takes its ray's next span, or writes its ray's result (spans exhausted or
+// alpha >= earlyExit) and takes the next ray, by masked broadcasts into the lane.
 // The vector part samples the render grid (four x-adjacent pair gathers, plain trilinear),
 // classifies through the TF lookup table (one packed-colour gather, one lambda gather or pair, one
 // exp) and composites exactly as marchScalar does; only the rounding of exp differs (bounded
@@ -249,12 +249,8 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
 #endif
 constexpr std::size_t kRefillDiv = LC_REFILL_DIV;
 
-/// The state of every lane, spilled to memory only when lanes change rays.
+/// What a refill reads of every lane (its task, colour and sample count), stored once per refill.
 struct LaneState {
-    HWY_ALIGN float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes];
-    HWY_ALIGN float dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
-    HWY_ALIGN float tg[kMaxLanes], jit[kMaxLanes], a[kMaxLanes], b[kMaxLanes], n[kMaxLanes];
-    HWY_ALIGN float single[kMaxLanes];
     HWY_ALIGN float cr[kMaxLanes], cg[kMaxLanes], cb[kMaxLanes], ca[kMaxLanes];
     HWY_ALIGN std::int32_t samples[kMaxLanes], task[kMaxLanes];
 };
@@ -300,15 +296,13 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         if (!hn::AllTrue(df, go) &&
             (hn::CountTrue(df, go) + refillAt <= lanes || hn::AllFalse(df, go))) {
             // Refill: a lane whose span is done takes its ray's next span, or, when the ray is
-            // done (last span or early exit), writes the result and takes the next ray.
+            // done (last span or early exit), writes the result and takes the next ray. Only the
+            // refilled lanes change, each by masked broadcasts of its task's fields (a new span
+            // of the same ray: its four span fields; a new ray: all of them), so the state
+            // stays in registers; what the results need is stored once.
             const MF need = hn::AndNot(go, live);
-            hn::Store(task, di, st.task);
             if (!hn::AllFalse(df, need) || nextRay < rayCount) {
-                hn::Store(ox, df, st.ox), hn::Store(oy, df, st.oy), hn::Store(oz, df, st.oz);
-                hn::Store(dX, df, st.dx), hn::Store(dY, df, st.dy), hn::Store(dZ, df, st.dz);
-                hn::Store(tg, df, st.tg), hn::Store(jit, df, st.jit);
-                hn::Store(spanA, df, st.a), hn::Store(spanB, df, st.b), hn::Store(nv, df, st.n);
-                hn::Store(singleF, df, st.single);
+                hn::Store(task, di, st.task);
                 hn::Store(cr, df, st.cr), hn::Store(cg, df, st.cg), hn::Store(cb, df, st.cb);
                 hn::Store(ca, df, st.ca);
                 hn::Store(samples, di, st.samples);
@@ -318,9 +312,11 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                 for (std::size_t byte = 0; byte < (lanes + 7) / 8; ++byte)
                     todo |= std::uint64_t(goBits[byte]) << (8 * byte);
                 todo = ~todo & (lanes >= 64 ? ~0ull : ((1ull << lanes) - 1));
+                const VI iota = hn::Iota(di, 0);
                 for (; todo != 0; todo &= todo - 1) {
-                    const std::size_t l = std::size_t(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
+                    const int l = int(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
                     int k = st.task[l];
+                    bool newRay = false;
                     if (k >= 0 && (tasks.last[k] || !(st.ca[l] < p.earlyExit))) {
                         MarchResult &res = out[tasks.ray[k]];
                         res.c = glm::vec3(st.cr[l], st.cg[l], st.cb[l]);
@@ -330,30 +326,32 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                     } else if (k >= 0) {
                         ++k;  // the ray's next span; the composited colour carries on
                     }
+                    const MF lane = hn::RebindMask(df, hn::Eq(iota, hn::Set(di, l)));
                     if (k < 0 && nextRay < rayCount) {
                         k = tasks.firstOfRay[nextRay++];
+                        newRay = true;
                         const MarchRay &r = rays[tasks.ray[k]];
-                        st.cr[l] = r.c.r, st.cg[l] = r.c.g, st.cb[l] = r.c.b, st.ca[l] = r.a;
-                        st.samples[l] = 0;
+                        cr = hn::IfThenElse(lane, hn::Set(df, r.c.r), cr);
+                        cg = hn::IfThenElse(lane, hn::Set(df, r.c.g), cg);
+                        cb = hn::IfThenElse(lane, hn::Set(df, r.c.b), cb);
+                        ca = hn::IfThenElse(lane, hn::Set(df, r.a), ca);
+                        samples = hn::IfThenElse(hn::RebindMask(di, lane), hn::Zero(di), samples);
                     }
-                    st.task[l] = k;
+                    task = hn::IfThenElse(hn::RebindMask(di, lane), hn::Set(di, k), task);
                     if (k < 0) continue;
                     const float *f = tf_ + std::size_t(k) * MarchTasks::kFields;
-                    st.ox[l] = f[MarchTasks::kOx], st.oy[l] = f[MarchTasks::kOy];
-                    st.oz[l] = f[MarchTasks::kOz], st.dx[l] = f[MarchTasks::kDx];
-                    st.dy[l] = f[MarchTasks::kDy], st.dz[l] = f[MarchTasks::kDz];
-                    st.tg[l] = f[MarchTasks::kTg], st.jit[l] = f[MarchTasks::kJit];
-                    st.a[l] = f[MarchTasks::kA], st.b[l] = f[MarchTasks::kB];
-                    st.n[l] = f[MarchTasks::kN0], st.single[l] = f[MarchTasks::kSingle];
+                    const auto put = [&](VF &vec, int field) {
+                        vec = hn::IfThenElse(lane, hn::Set(df, f[field]), vec);
+                    };
+                    if (newRay) {
+                        put(ox, MarchTasks::kOx), put(oy, MarchTasks::kOy);
+                        put(oz, MarchTasks::kOz), put(dX, MarchTasks::kDx);
+                        put(dY, MarchTasks::kDy), put(dZ, MarchTasks::kDz);
+                        put(tg, MarchTasks::kTg), put(jit, MarchTasks::kJit);
+                    }
+                    put(spanA, MarchTasks::kA), put(spanB, MarchTasks::kB);
+                    put(nv, MarchTasks::kN0), put(singleF, MarchTasks::kSingle);
                 }
-                ox = hn::Load(df, st.ox), oy = hn::Load(df, st.oy), oz = hn::Load(df, st.oz);
-                dX = hn::Load(df, st.dx), dY = hn::Load(df, st.dy), dZ = hn::Load(df, st.dz);
-                tg = hn::Load(df, st.tg), jit = hn::Load(df, st.jit);
-                spanA = hn::Load(df, st.a), spanB = hn::Load(df, st.b), nv = hn::Load(df, st.n);
-                singleF = hn::Load(df, st.single);
-                cr = hn::Load(df, st.cr), cg = hn::Load(df, st.cg), cb = hn::Load(df, st.cb);
-                ca = hn::Load(df, st.ca);
-                samples = hn::Load(di, st.samples), task = hn::Load(di, st.task);
                 tFast = hn::Add(tg, hn::Mul(hn::Add(nv, jit), dtV));
                 live = hn::RebindMask(df, task > hn::Set(di, -1));
                 go = hn::And(live, hn::Or(singleF > zero, tFast < spanB));
