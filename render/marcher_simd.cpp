@@ -26,6 +26,9 @@
 
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
+#if HWY_ARCH_X86
+#include <immintrin.h>
+#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace lakecast {
@@ -77,6 +80,24 @@ HWY_INLINE void GatherPair(const float *base, VI idx, VF &first, VF &second) {
 #if HWY_TARGET == HWY_SCALAR
     first = hn::GatherIndex(df, base, idx);
     second = hn::GatherIndex(df, base, hn::Add(idx, hn::Set(DI(), 1)));
+#elif HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2
+    // vpgatherdq with scale 4: the 32-bit float indices address the 64-bit pairs directly
+    // (Highway 1.0.3 has no gather of 64-bit lanes by 32-bit indices), which saves the
+    // promotion to 64 bits and the shift of every half
+    const auto *b64 = reinterpret_cast<const long long *>(base);
+#if HWY_TARGET == HWY_AVX2
+    const __m128i iLo = _mm256_castsi256_si128(idx.raw);
+    const __m128i iHi = _mm256_extracti128_si256(idx.raw, 1);
+    const VF lo{_mm256_castsi256_ps(_mm256_i32gather_epi64(b64, iLo, 4))};
+    const VF hi{_mm256_castsi256_ps(_mm256_i32gather_epi64(b64, iHi, 4))};
+#else
+    const __m256i iLo = _mm512_castsi512_si256(idx.raw);
+    const __m256i iHi = _mm512_extracti64x4_epi64(idx.raw, 1);
+    const VF lo{_mm512_castsi512_ps(_mm512_i32gather_epi64(iLo, b64, 4))};
+    const VF hi{_mm512_castsi512_ps(_mm512_i32gather_epi64(iHi, b64, 4))};
+#endif
+    first = hn::ConcatEven(df, hi, lo);
+    second = hn::ConcatOdd(df, hi, lo);
 #else
     const hn::Repartition<std::int64_t, DF> d64;
     const hn::Half<DI> dh;
