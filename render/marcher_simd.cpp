@@ -207,8 +207,9 @@ HWY_INLINE VF CentralDifference(VF vm, VF v, VF vp, float h) {
                           hn::IfThenElse(okP, onlyP, hn::IfThenElseZero(okM, onlyM)));
 }
 
-/// The spans of a batch flattened into "tasks" (one per span that yields a sample), in SoA so
-/// that lanes refill from them with plain loads. A task's first sample index n0 is found once,
+/// The spans of a batch flattened into "tasks" (one per span that yields a sample: its ends,
+/// its first sample and whether it is single; the ray's origin, direction and grid are read
+/// from the MarchRay when a lane takes a new ray). A task's first sample index n0 is found once,
 /// as SampleCursor does it; a span too short for a grid point is a `single` task (one sample
 /// at its middle, of length b - a); a span that yields no sample is dropped.
 struct MarchTasks {
@@ -216,7 +217,7 @@ struct MarchTasks {
     std::vector<int> ray;            // ray of each task
     std::vector<std::uint8_t> last;  // the last task of its ray
     std::vector<int> firstOfRay;     // first task of each ray that has one, in ray order
-    enum { kOx, kOy, kOz, kDx, kDy, kDz, kTg, kJit, kA, kB, kN0, kSingle, kFields };
+    enum { kA, kB, kN0, kSingle, kFields };
 };
 
 void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult *out,
@@ -243,10 +244,6 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
                 // Written without branches on the span (their outcome is data dependent): a
                 // span with no sample is written and then overwritten by the next one
                 float *f = tk.f.data() + count * MarchTasks::kFields;
-                f[MarchTasks::kOx] = ray.o.x, f[MarchTasks::kOy] = ray.o.y;
-                f[MarchTasks::kOz] = ray.o.z, f[MarchTasks::kDx] = ray.d.x;
-                f[MarchTasks::kDy] = ray.d.y, f[MarchTasks::kDz] = ray.d.z;
-                f[MarchTasks::kTg] = ray.tGrid, f[MarchTasks::kJit] = ray.jitter;
                 f[MarchTasks::kA] = a, f[MarchTasks::kB] = b, f[MarchTasks::kN0] = float(n0);
                 f[MarchTasks::kSingle] = single ? 1.f : 0.f;
                 tk.ray[count] = r;
@@ -337,7 +334,7 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                 for (; todo != 0; todo &= todo - 1) {
                     const int l = int(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
                     int k = st.task[l];
-                    bool newRay = false;
+                    const MarchRay *newRay = nullptr;
                     if (k >= 0 && (tasks.last[k] || !(st.ca[l] < p.earlyExit))) {
                         MarchResult &res = out[tasks.ray[k]];
                         res.c = glm::vec3(st.cr[l], st.cg[l], st.cb[l]);
@@ -350,8 +347,8 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                     const MF lane = hn::RebindMask(df, hn::Eq(iota, hn::Set(di, l)));
                     if (k < 0 && nextRay < rayCount) {
                         k = tasks.firstOfRay[nextRay++];
-                        newRay = true;
                         const MarchRay &r = rays[tasks.ray[k]];
+                        newRay = &r;
                         cr = hn::IfThenElse(lane, hn::Set(df, r.c.r), cr);
                         cg = hn::IfThenElse(lane, hn::Set(df, r.c.g), cg);
                         cb = hn::IfThenElse(lane, hn::Set(df, r.c.b), cb);
@@ -361,17 +358,16 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                     task = hn::IfThenElse(hn::RebindMask(di, lane), hn::Set(di, k), task);
                     if (k < 0) continue;
                     const float *f = tf_ + std::size_t(k) * MarchTasks::kFields;
-                    const auto put = [&](VF &vec, int field) {
-                        vec = hn::IfThenElse(lane, hn::Set(df, f[field]), vec);
+                    const auto put = [&](VF &vec, float x) {
+                        vec = hn::IfThenElse(lane, hn::Set(df, x), vec);
                     };
                     if (newRay) {
-                        put(ox, MarchTasks::kOx), put(oy, MarchTasks::kOy);
-                        put(oz, MarchTasks::kOz), put(dX, MarchTasks::kDx);
-                        put(dY, MarchTasks::kDy), put(dZ, MarchTasks::kDz);
-                        put(tg, MarchTasks::kTg), put(jit, MarchTasks::kJit);
+                        put(ox, newRay->o.x), put(oy, newRay->o.y), put(oz, newRay->o.z);
+                        put(dX, newRay->d.x), put(dY, newRay->d.y), put(dZ, newRay->d.z);
+                        put(tg, newRay->tGrid), put(jit, newRay->jitter);
                     }
-                    put(spanA, MarchTasks::kA), put(spanB, MarchTasks::kB);
-                    put(nv, MarchTasks::kN0), put(singleF, MarchTasks::kSingle);
+                    put(spanA, f[MarchTasks::kA]), put(spanB, f[MarchTasks::kB]);
+                    put(nv, f[MarchTasks::kN0]), put(singleF, f[MarchTasks::kSingle]);
                 }
                 tFast = hn::Add(tg, hn::Mul(hn::Add(nv, jit), dtV));
                 live = hn::RebindMask(df, task > hn::Set(di, -1));
