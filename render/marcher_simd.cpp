@@ -91,10 +91,13 @@ HWY_INLINE void GatherPair(const float *base, VI idx, VF &first, VF &second) {
     const VF lo{_mm256_castsi256_ps(_mm256_i32gather_epi64(b64, iLo, 4))};
     const VF hi{_mm256_castsi256_ps(_mm256_i32gather_epi64(b64, iHi, 4))};
 #else
-    const __m256i iLo = _mm512_castsi512_si256(idx.raw);
-    const __m256i iHi = _mm512_extracti64x4_epi64(idx.raw, 1);
-    const VF lo{_mm512_castsi512_ps(_mm512_i32gather_epi64(iLo, b64, 4))};
-    const VF hi{_mm512_castsi512_ps(_mm512_i32gather_epi64(iHi, b64, 4))};
+    // (the zero-masked / merge-masked forms: the plain ones start from GCC 12's
+    // _mm512_undefined_*, which -Wmaybe-uninitialized reports)
+    const __m256i iLo = _mm512_maskz_extracti64x4_epi64(0xF, idx.raw, 0);
+    const __m256i iHi = _mm512_maskz_extracti64x4_epi64(0xF, idx.raw, 1);
+    const __m512i zero = _mm512_setzero_si512();
+    const VF lo{_mm512_castsi512_ps(_mm512_mask_i32gather_epi64(zero, 0xFF, iLo, b64, 4))};
+    const VF hi{_mm512_castsi512_ps(_mm512_mask_i32gather_epi64(zero, 0xFF, iHi, b64, 4))};
 #endif
     first = hn::ConcatEven(df, hi, lo);
     second = hn::ConcatOdd(df, hi, lo);
@@ -151,6 +154,28 @@ HWY_INLINE VF SampleRender(const VolumeView &v, VF x, VF y, VF z) {
     const VF e1 = hn::Add(c10, hn::Mul(tj, hn::Sub(c11, c10)));
     const VF value = hn::Add(e0, hn::Mul(tk, hn::Sub(e1, e0)));
     return hn::IfThenElse(ok, value, hn::Set(df, nanValue()));
+}
+
+/// e^x for x <= 0: x log2(e) = n + f with n an integer and |f| <= 1/2, 2^f by its Taylor
+/// polynomial of degree 6, 2^n into the exponent bits; below x = -87 the value at -87 (about
+/// 1.6e-38). Against std::exp (checked over 10^-9 <= -x <= 87 in steps of 10^-6 in log10):
+/// at most 1.5e-7 absolute, 6.5e-7 relative for x > -10, 3.9e-6 relative near -85 (the
+/// rounding of x log2(e)). About half the instructions of hn::Exp, which also handles x > 0.
+HWY_INLINE VF ExpNonPositive(VF x) {
+    const DF df;
+    const DI di;
+    const VF t = hn::Mul(hn::Max(x, hn::Set(df, -87.f)), hn::Set(df, 1.44269504088896341f));
+    const VF n = hn::Round(t);
+    const VF f = hn::Mul(hn::Sub(t, n), hn::Set(df, 0.693147180559945309f));
+    VF p = hn::Set(df, 1.f / 720.f);
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f / 120.f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f / 24.f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f / 6.f));
+    p = hn::MulAdd(p, f, hn::Set(df, 0.5f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f));
+    const VI scale = hn::ShiftLeft<23>(hn::Add(hn::ConvertTo(di, n), hn::Set(di, 127)));
+    return hn::Mul(p, hn::BitCast(df, scale));
 }
 
 /// classifyLut, vectorised: colour and lambda of every lane (x not NaN, depthM >= 0).
@@ -431,7 +456,7 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         }
 
         // Opacity correction for the sample's length, then composite front to back
-        const VF as = hn::Sub(oneF, hn::Exp(df, hn::Mul(ds, lambda)));
+        const VF as = hn::Sub(oneF, ExpNonPositive(hn::Mul(ds, lambda)));
         const VF wgt = hn::IfThenElseZero(active, hn::Mul(hn::Sub(oneF, ca), as));
         cr = hn::Add(cr, hn::Mul(wgt, sr));
         cg = hn::Add(cg, hn::Mul(wgt, sg));
