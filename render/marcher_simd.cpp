@@ -6,8 +6,8 @@
 // alpha >= earlyExit) and takes the next ray, by masked broadcasts into the lane.
 // The vector part samples the render grid (four x-adjacent pair gathers, plain trilinear),
 // classifies through the TF lookup table (one packed-colour gather, one lambda gather or pair, one
-// exp) and composites exactly as marchScalar does; only the rounding of exp differs (bounded
-// by kSimdTolerance, tested per target).
+// exp) and composites exactly as marchScalar does; only exp differs (ExpNonPositive, within
+// 1.5e-7 of std::exp; the marchers agree within kSimdTolerance, tested per target).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
