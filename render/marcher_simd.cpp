@@ -1,13 +1,13 @@
 // marcher_simd.cpp -- the Highway marcher: Lanes() rays marched together as SoA, with runtime
 // dispatch over every target Highway compiles (foreach_target). The spans of the batch are
 // first flattened into tasks (their first grid sample found once, as SampleCursor finds it);
-// the lane state (position, direction, span, colour) stays in vector registers while the lanes
-// step, and only when a lane's span is done is it spilled: the lane takes its ray's next span,
-// or writes its ray's result (spans exhausted or alpha >= earlyExit) and takes the next ray.
+// the lane state (position, direction, span, colour) stays in vector registers; when a lane's
+// span is done it takes its ray's next span, or writes its ray's result (spans exhausted or
+// alpha >= earlyExit) and takes the next ray, by masked broadcasts into the lane.
 // The vector part samples the render grid (four x-adjacent pair gathers, plain trilinear),
-// classifies through the TF lookup table (three colour gathers, one lambda gather or pair, one
-// exp) and composites exactly as marchScalar does; only the rounding of exp differs (bounded
-// by kSimdTolerance, tested per target).
+// classifies through the TF lookup table (one packed-colour gather, one lambda gather or pair, one
+// exp) and composites exactly as marchScalar does; only exp differs (ExpNonPositive, within
+// 1.5e-7 of std::exp; the marchers agree within kSimdTolerance, tested per target).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -26,6 +26,9 @@
 
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
+#if HWY_ARCH_X86
+#include <immintrin.h>
+#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace lakecast {
@@ -77,6 +80,27 @@ HWY_INLINE void GatherPair(const float *base, VI idx, VF &first, VF &second) {
 #if HWY_TARGET == HWY_SCALAR
     first = hn::GatherIndex(df, base, idx);
     second = hn::GatherIndex(df, base, hn::Add(idx, hn::Set(DI(), 1)));
+#elif HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2
+    // vpgatherdq with scale 4: the 32-bit float indices address the 64-bit pairs directly
+    // (Highway 1.0.3 has no gather of 64-bit lanes by 32-bit indices), which saves the
+    // promotion to 64 bits and the shift of every half
+    const auto *b64 = reinterpret_cast<const long long *>(base);
+#if HWY_TARGET == HWY_AVX2
+    const __m128i iLo = _mm256_castsi256_si128(idx.raw);
+    const __m128i iHi = _mm256_extracti128_si256(idx.raw, 1);
+    const VF lo{_mm256_castsi256_ps(_mm256_i32gather_epi64(b64, iLo, 4))};
+    const VF hi{_mm256_castsi256_ps(_mm256_i32gather_epi64(b64, iHi, 4))};
+#else
+    // (the zero-masked / merge-masked forms: the plain ones start from GCC 12's
+    // _mm512_undefined_*, which -Wmaybe-uninitialized reports)
+    const __m256i iLo = _mm512_maskz_extracti64x4_epi64(0xF, idx.raw, 0);
+    const __m256i iHi = _mm512_maskz_extracti64x4_epi64(0xF, idx.raw, 1);
+    const __m512i zero = _mm512_setzero_si512();
+    const VF lo{_mm512_castsi512_ps(_mm512_mask_i32gather_epi64(zero, 0xFF, iLo, b64, 4))};
+    const VF hi{_mm512_castsi512_ps(_mm512_mask_i32gather_epi64(zero, 0xFF, iHi, b64, 4))};
+#endif
+    first = hn::ConcatEven(df, hi, lo);
+    second = hn::ConcatOdd(df, hi, lo);
 #else
     const hn::Repartition<std::int64_t, DF> d64;
     const hn::Half<DI> dh;
@@ -132,6 +156,28 @@ HWY_INLINE VF SampleRender(const VolumeView &v, VF x, VF y, VF z) {
     return hn::IfThenElse(ok, value, hn::Set(df, nanValue()));
 }
 
+/// e^x for x <= 0: x log2(e) = n + f with n an integer and |f| <= 1/2, 2^f by its Taylor
+/// polynomial of degree 6, 2^n into the exponent bits; below x = -87 the value at -87 (about
+/// 1.6e-38). Against std::exp (checked over 10^-9 <= -x <= 87 in steps of 10^-6 in log10):
+/// at most 1.5e-7 absolute, 6.5e-7 relative for x > -10, 3.9e-6 relative near -85 (the
+/// rounding of x log2(e)). About half the instructions of hn::Exp, which also handles x > 0.
+HWY_INLINE VF ExpNonPositive(VF x) {
+    const DF df;
+    const DI di;
+    const VF t = hn::Mul(hn::Max(x, hn::Set(df, -87.f)), hn::Set(df, 1.44269504088896341f));
+    const VF n = hn::Round(t);
+    const VF f = hn::Mul(hn::Sub(t, n), hn::Set(df, 0.693147180559945309f));
+    VF p = hn::Set(df, 1.f / 720.f);
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f / 120.f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f / 24.f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f / 6.f));
+    p = hn::MulAdd(p, f, hn::Set(df, 0.5f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.f));
+    const VI scale = hn::ShiftLeft<23>(hn::Add(hn::ConvertTo(di, n), hn::Set(di, 127)));
+    return hn::Mul(p, hn::BitCast(df, scale));
+}
+
 /// classifyLut, vectorised: colour and lambda of every lane (x not NaN, depthM >= 0).
 HWY_INLINE void ClassifyLut(const TfView &tf, VF x, VF depthM, VF &r, VF &g, VF &b, VF &lambda) {
     const DF df;
@@ -144,9 +190,24 @@ HWY_INLINE void ClassifyLut(const TfView &tf, VF x, VF depthM, VF &r, VF &g, VF 
             : hn::Set(df, 0.5f);
     const VI e = hn::Min(hn::ConvertTo(di, hn::Mul(v, hn::Set(df, float(tf.lutSize)))),
                          hn::Set(di, tf.lutSize - 1));
-    r = hn::GatherIndex(df, tf.lutR, e);
-    g = hn::GatherIndex(df, tf.lutG, e);
-    b = hn::GatherIndex(df, tf.lutB, e);
+    {
+        // The packed colour word of every lane (one 64-bit gather), unpacked as
+        // unpackLutColour does
+        const hn::RebindToUnsigned<DF> du;
+        VF loF, hiF;
+        GatherPair(reinterpret_cast<const float *>(tf.lutRgb), hn::ShiftLeft<1>(e), loF, hiF);
+        const auto lo = hn::BitCast(du, loF), hi = hn::BitCast(du, hiF);
+        const auto mask = hn::Set(du, kLutColourMask);
+        const auto qr = hn::And(lo, mask);
+        const auto qg =
+            hn::Or(hn::ShiftRight<kLutColourBits>(lo),
+                   hn::ShiftLeft<32 - kLutColourBits>(hn::And(hi, hn::Set(du, 0x3ffu))));
+        const auto qb = hn::ShiftRight<2 * kLutColourBits - 32>(hi);
+        const VF scale = hn::Set(df, kLutColourScale);
+        r = hn::Mul(hn::ConvertTo(df, hn::BitCast(di, qr)), scale);
+        g = hn::Mul(hn::ConvertTo(df, hn::BitCast(di, qg)), scale);
+        b = hn::Mul(hn::ConvertTo(df, hn::BitCast(di, qb)), scale);
+    }
     if (tf.lutRows == 1) {
         lambda = hn::GatherIndex(df, tf.lutL, e);
         return;
@@ -171,8 +232,9 @@ HWY_INLINE VF CentralDifference(VF vm, VF v, VF vp, float h) {
                           hn::IfThenElse(okP, onlyP, hn::IfThenElseZero(okM, onlyM)));
 }
 
-/// The spans of a batch flattened into "tasks" (one per span that yields a sample), in SoA so
-/// that lanes refill from them with plain loads. A task's first sample index n0 is found once,
+/// The spans of a batch flattened into "tasks" (one per span that yields a sample: its ends,
+/// its first sample and whether it is single; the ray's origin, direction and grid are read
+/// from the MarchRay when a lane takes a new ray). A task's first sample index n0 is found once,
 /// as SampleCursor does it; a span too short for a grid point is a `single` task (one sample
 /// at its middle, of length b - a); a span that yields no sample is dropped.
 struct MarchTasks {
@@ -180,7 +242,7 @@ struct MarchTasks {
     std::vector<int> ray;            // ray of each task
     std::vector<std::uint8_t> last;  // the last task of its ray
     std::vector<int> firstOfRay;     // first task of each ray that has one, in ray order
-    enum { kOx, kOy, kOz, kDx, kDy, kDz, kTg, kJit, kA, kB, kN0, kSingle, kFields };
+    enum { kA, kB, kN0, kSingle, kFields };
 };
 
 void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult *out,
@@ -201,20 +263,17 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
             for (int s = 0; s < ray.spanCount; ++s) {
                 const float a = ray.spans[s].t0, b = ray.spans[s].t1;
                 int n0 = int(std::ceil((a - ray.tGrid) / p.dt - ray.jitter));
-                if (ray.tGrid + (float(n0) + ray.jitter) * p.dt < a) ++n0;
+                n0 += int(ray.tGrid + (float(n0) + ray.jitter) * p.dt < a);
                 const float tFirst = ray.tGrid + (float(n0) + ray.jitter) * p.dt;
                 const bool single = !(tFirst < b);
-                if (single && !(b > a)) continue;  // no sample in this span
+                // Written without branches on the span (their outcome is data dependent): a
+                // span with no sample is written and then overwritten by the next one
                 float *f = tk.f.data() + count * MarchTasks::kFields;
-                f[MarchTasks::kOx] = ray.o.x, f[MarchTasks::kOy] = ray.o.y;
-                f[MarchTasks::kOz] = ray.o.z, f[MarchTasks::kDx] = ray.d.x;
-                f[MarchTasks::kDy] = ray.d.y, f[MarchTasks::kDz] = ray.d.z;
-                f[MarchTasks::kTg] = ray.tGrid, f[MarchTasks::kJit] = ray.jitter;
                 f[MarchTasks::kA] = a, f[MarchTasks::kB] = b, f[MarchTasks::kN0] = float(n0);
                 f[MarchTasks::kSingle] = single ? 1.f : 0.f;
                 tk.ray[count] = r;
                 tk.last[count] = 0;
-                ++count;
+                count += std::size_t(!single || b > a);
             }
         }
         if (count == before) {  // nothing to march: the result is what is in front
@@ -233,12 +292,8 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
 #endif
 constexpr std::size_t kRefillDiv = LC_REFILL_DIV;
 
-/// The state of every lane, spilled to memory only when lanes change rays.
+/// What a refill reads of every lane (its task, colour and sample count), stored once per refill.
 struct LaneState {
-    HWY_ALIGN float ox[kMaxLanes], oy[kMaxLanes], oz[kMaxLanes];
-    HWY_ALIGN float dx[kMaxLanes], dy[kMaxLanes], dz[kMaxLanes];
-    HWY_ALIGN float tg[kMaxLanes], jit[kMaxLanes], a[kMaxLanes], b[kMaxLanes], n[kMaxLanes];
-    HWY_ALIGN float single[kMaxLanes];
     HWY_ALIGN float cr[kMaxLanes], cg[kMaxLanes], cb[kMaxLanes], ca[kMaxLanes];
     HWY_ALIGN std::int32_t samples[kMaxLanes], task[kMaxLanes];
 };
@@ -284,15 +339,13 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         if (!hn::AllTrue(df, go) &&
             (hn::CountTrue(df, go) + refillAt <= lanes || hn::AllFalse(df, go))) {
             // Refill: a lane whose span is done takes its ray's next span, or, when the ray is
-            // done (last span or early exit), writes the result and takes the next ray.
+            // done (last span or early exit), writes the result and takes the next ray. Only the
+            // refilled lanes change, each by masked broadcasts of its task's fields (a new span
+            // of the same ray: its four span fields; a new ray: all of them), so the state
+            // stays in registers; what the results need is stored once.
             const MF need = hn::AndNot(go, live);
-            hn::Store(task, di, st.task);
             if (!hn::AllFalse(df, need) || nextRay < rayCount) {
-                hn::Store(ox, df, st.ox), hn::Store(oy, df, st.oy), hn::Store(oz, df, st.oz);
-                hn::Store(dX, df, st.dx), hn::Store(dY, df, st.dy), hn::Store(dZ, df, st.dz);
-                hn::Store(tg, df, st.tg), hn::Store(jit, df, st.jit);
-                hn::Store(spanA, df, st.a), hn::Store(spanB, df, st.b), hn::Store(nv, df, st.n);
-                hn::Store(singleF, df, st.single);
+                hn::Store(task, di, st.task);
                 hn::Store(cr, df, st.cr), hn::Store(cg, df, st.cg), hn::Store(cb, df, st.cb);
                 hn::Store(ca, df, st.ca);
                 hn::Store(samples, di, st.samples);
@@ -302,9 +355,11 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                 for (std::size_t byte = 0; byte < (lanes + 7) / 8; ++byte)
                     todo |= std::uint64_t(goBits[byte]) << (8 * byte);
                 todo = ~todo & (lanes >= 64 ? ~0ull : ((1ull << lanes) - 1));
+                const VI iota = hn::Iota(di, 0);
                 for (; todo != 0; todo &= todo - 1) {
-                    const std::size_t l = std::size_t(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
+                    const int l = int(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
                     int k = st.task[l];
+                    const MarchRay *newRay = nullptr;
                     if (k >= 0 && (tasks.last[k] || !(st.ca[l] < p.earlyExit))) {
                         MarchResult &res = out[tasks.ray[k]];
                         res.c = glm::vec3(st.cr[l], st.cg[l], st.cb[l]);
@@ -314,30 +369,31 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                     } else if (k >= 0) {
                         ++k;  // the ray's next span; the composited colour carries on
                     }
+                    const MF lane = hn::RebindMask(df, hn::Eq(iota, hn::Set(di, l)));
                     if (k < 0 && nextRay < rayCount) {
                         k = tasks.firstOfRay[nextRay++];
                         const MarchRay &r = rays[tasks.ray[k]];
-                        st.cr[l] = r.c.r, st.cg[l] = r.c.g, st.cb[l] = r.c.b, st.ca[l] = r.a;
-                        st.samples[l] = 0;
+                        newRay = &r;
+                        cr = hn::IfThenElse(lane, hn::Set(df, r.c.r), cr);
+                        cg = hn::IfThenElse(lane, hn::Set(df, r.c.g), cg);
+                        cb = hn::IfThenElse(lane, hn::Set(df, r.c.b), cb);
+                        ca = hn::IfThenElse(lane, hn::Set(df, r.a), ca);
+                        samples = hn::IfThenElse(hn::RebindMask(di, lane), hn::Zero(di), samples);
                     }
-                    st.task[l] = k;
+                    task = hn::IfThenElse(hn::RebindMask(di, lane), hn::Set(di, k), task);
                     if (k < 0) continue;
                     const float *f = tf_ + std::size_t(k) * MarchTasks::kFields;
-                    st.ox[l] = f[MarchTasks::kOx], st.oy[l] = f[MarchTasks::kOy];
-                    st.oz[l] = f[MarchTasks::kOz], st.dx[l] = f[MarchTasks::kDx];
-                    st.dy[l] = f[MarchTasks::kDy], st.dz[l] = f[MarchTasks::kDz];
-                    st.tg[l] = f[MarchTasks::kTg], st.jit[l] = f[MarchTasks::kJit];
-                    st.a[l] = f[MarchTasks::kA], st.b[l] = f[MarchTasks::kB];
-                    st.n[l] = f[MarchTasks::kN0], st.single[l] = f[MarchTasks::kSingle];
+                    const auto put = [&](VF &vec, float x) {
+                        vec = hn::IfThenElse(lane, hn::Set(df, x), vec);
+                    };
+                    if (newRay) {
+                        put(ox, newRay->o.x), put(oy, newRay->o.y), put(oz, newRay->o.z);
+                        put(dX, newRay->d.x), put(dY, newRay->d.y), put(dZ, newRay->d.z);
+                        put(tg, newRay->tGrid), put(jit, newRay->jitter);
+                    }
+                    put(spanA, f[MarchTasks::kA]), put(spanB, f[MarchTasks::kB]);
+                    put(nv, f[MarchTasks::kN0]), put(singleF, f[MarchTasks::kSingle]);
                 }
-                ox = hn::Load(df, st.ox), oy = hn::Load(df, st.oy), oz = hn::Load(df, st.oz);
-                dX = hn::Load(df, st.dx), dY = hn::Load(df, st.dy), dZ = hn::Load(df, st.dz);
-                tg = hn::Load(df, st.tg), jit = hn::Load(df, st.jit);
-                spanA = hn::Load(df, st.a), spanB = hn::Load(df, st.b), nv = hn::Load(df, st.n);
-                singleF = hn::Load(df, st.single);
-                cr = hn::Load(df, st.cr), cg = hn::Load(df, st.cg), cb = hn::Load(df, st.cb);
-                ca = hn::Load(df, st.ca);
-                samples = hn::Load(di, st.samples), task = hn::Load(di, st.task);
                 tFast = hn::Add(tg, hn::Mul(hn::Add(nv, jit), dtV));
                 live = hn::RebindMask(df, task > hn::Set(di, -1));
                 go = hn::And(live, hn::Or(singleF > zero, tFast < spanB));
@@ -400,7 +456,7 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
         }
 
         // Opacity correction for the sample's length, then composite front to back
-        const VF as = hn::Sub(oneF, hn::Exp(df, hn::Mul(ds, lambda)));
+        const VF as = hn::Sub(oneF, ExpNonPositive(hn::Mul(ds, lambda)));
         const VF wgt = hn::IfThenElseZero(active, hn::Mul(hn::Sub(oneF, ca), as));
         cr = hn::Add(cr, hn::Mul(wgt, sr));
         cg = hn::Add(cg, hn::Mul(wgt, sg));
