@@ -127,32 +127,29 @@ TriangleGrid::TriangleGrid(const std::vector<glm::vec3> &vertices,
     m_cellStart.assign(nc + 1, 0);
     m_zLo.assign(nc, kInf);
     m_zHi.assign(nc, -kInf);
-    for (std::size_t t = 0; t < n; ++t) {
-        int x0, x1, y0, y1;
-        cellRange(t, x0, x1, y0, y1);
-        for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) {
-                float zLo, zHi;
-                if (!overlap(t, x, y, zLo, zHi)) continue;
-                const std::size_t c = std::size_t(y) * m_nx + x;
-                ++m_cellStart[c + 1];
-                m_zLo[c] = std::min(m_zLo[c], zLo);
-                m_zHi[c] = std::max(m_zHi[c], zHi);
-            }
-    }
+    // Calls fn(t, cell, zLo, zHi) for every triangle t and every cell its clipped part meets
+    const auto forEachOverlap = [&](auto &&fn) {
+        for (std::size_t t = 0; t < n; ++t) {
+            int x0, x1, y0, y1;
+            cellRange(t, x0, x1, y0, y1);
+            for (int y = y0; y <= y1; ++y)
+                for (int x = x0; x <= x1; ++x) {
+                    float zLo, zHi;
+                    if (overlap(t, x, y, zLo, zHi)) fn(t, std::size_t(y) * m_nx + x, zLo, zHi);
+                }
+        }
+    };
+    forEachOverlap([&](std::size_t, std::size_t c, float zLo, float zHi) {
+        ++m_cellStart[c + 1];
+        m_zLo[c] = std::min(m_zLo[c], zLo);
+        m_zHi[c] = std::max(m_zHi[c], zHi);
+    });
     for (std::size_t c = 0; c < nc; ++c) m_cellStart[c + 1] += m_cellStart[c];
     std::vector<std::uint32_t> fill(m_cellStart.begin(), m_cellStart.end() - 1);
-    std::vector<std::uint32_t> m_refs(m_cellStart[nc]);  // triangle number per reference
-    for (std::size_t t = 0; t < n; ++t) {
-        int x0, x1, y0, y1;
-        cellRange(t, x0, x1, y0, y1);
-        for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) {
-                float zLo, zHi;
-                if (overlap(t, x, y, zLo, zHi))
-                    m_refs[fill[std::size_t(y) * m_nx + x]++] = std::uint32_t(t);
-            }
-    }
+    std::vector<std::uint32_t> refs(m_cellStart[nc]);  // triangle number per reference
+    forEachOverlap([&](std::size_t t, std::size_t c, float, float) {
+        refs[fill[c]++] = std::uint32_t(t);
+    });
     // Each cell's references padded to whole blocks of kLanes; NaN vertices never hit.
     std::vector<std::uint32_t> start(nc + 1, 0);
     for (std::size_t c = 0; c < nc; ++c) {
@@ -163,7 +160,7 @@ TriangleGrid::TriangleGrid(const std::vector<glm::vec3> &vertices,
     m_blocks.assign(std::size_t(start[nc]) * 9, kNaN);
     for (std::size_t c = 0; c < nc; ++c)
         for (std::uint32_t i = 0; i < m_cellStart[c + 1] - m_cellStart[c]; ++i) {
-            const std::uint32_t r = start[c] + i, tri = m_refs[m_cellStart[c] + i];
+            const std::uint32_t r = start[c] + i, tri = refs[m_cellStart[c] + i];
             m_prim[r] = tri;
             float *blk = &m_blocks[std::size_t(r / kLanes) * 9 * kLanes];
             for (int k = 0; k < 3; ++k) {
