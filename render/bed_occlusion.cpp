@@ -21,8 +21,8 @@ BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, f
       m_ny(volume.grid().ny),
       m_x0(volume.grid().x0),
       m_y0(volume.grid().y0),
-      m_dx(volume.grid().dx),
-      m_dy(volume.grid().dy),
+      m_invDx(1.f / volume.grid().dx),
+      m_invDy(1.f / volume.grid().dy),
       m_strength(strength),
       m_id(nextOcclusionId++) {
     if (!(strength >= 0.f)) throw std::invalid_argument("BedOcclusion: negative strength");
@@ -87,22 +87,24 @@ BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, f
 
 float BedOcclusion::factorAt(float x, float y) const {
     if (m_nx < 1 || m_ny < 1) return 1.f;
-    const float fi = std::clamp((x - m_x0) / m_dx, 0.f, float(m_nx - 1));
-    const float fj = std::clamp((y - m_y0) / m_dy, 0.f, float(m_ny - 1));
+    const float fi = std::clamp((x - m_x0) * m_invDx, 0.f, float(m_nx - 1));
+    const float fj = std::clamp((y - m_y0) * m_invDy, 0.f, float(m_ny - 1));
     const int i0 = std::min(int(fi), std::max(m_nx - 2, 0)), i1 = std::min(i0 + 1, m_nx - 1);
     const int j0 = std::min(int(fj), std::max(m_ny - 2, 0)), j1 = std::min(j0 + 1, m_ny - 1);
     const float ti = fi - float(i0), tj = fj - float(j0);
-    const int is[2] = {i0, i1}, js[2] = {j0, j1};
-    const float wi[2] = {1.f - ti, ti}, wj[2] = {1.f - tj, tj};
+    const float *r0 = &m_factor[std::size_t(j0) * m_nx], *r1 = &m_factor[std::size_t(j1) * m_nx];
+    const float f00 = r0[i0], f10 = r0[i1], f01 = r1[i0], f11 = r1[i1];
+    if (f00 == f00 && f10 == f10 && f01 == f01 && f11 == f11)  // all four columns wet
+        return std::clamp((1.f - tj) * ((1.f - ti) * f00 + ti * f10) +
+                              tj * ((1.f - ti) * f01 + ti * f11),
+                          0.f, 1.f);
+    const float f[4] = {f00, f10, f01, f11};
+    const float w[4] = {(1.f - ti) * (1.f - tj), ti * (1.f - tj), (1.f - ti) * tj, ti * tj};
     float sum = 0.f, weight = 0.f;
-    for (int b = 0; b < 2; ++b)
-        for (int a = 0; a < 2; ++a) {
-            const float f = m_factor[std::size_t(js[b]) * m_nx + is[a]];
-            const float w = wi[a] * wj[b];
-            if (f == f && w > 0.f) {
-                sum += w * f;
-                weight += w;
-            }
+    for (int c = 0; c < 4; ++c)
+        if (f[c] == f[c] && w[c] > 0.f) {
+            sum += w[c] * f[c];
+            weight += w[c];
         }
     return weight > 0.f ? std::clamp(sum / weight, 0.f, 1.f) : 1.f;
 }

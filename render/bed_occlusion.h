@@ -45,7 +45,7 @@ class BedOcclusion {
 
   private:
     int m_nx = 0, m_ny = 0;
-    float m_x0 = 0.f, m_y0 = 0.f, m_dx = 1.f, m_dy = 1.f;
+    float m_x0 = 0.f, m_y0 = 0.f, m_invDx = 1.f, m_invDy = 1.f;
     float m_strength = 0.f, m_radius = 0.f;
     std::vector<float> m_open;    // per column, 1 on land
     std::vector<float> m_factor;  // openness ^ strength, NaN on land (skipped in factorAt)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <glm/geometric.hpp>
+#include <glm/vec4.hpp>
 #include <memory>
 #include <mutex>
 
@@ -38,14 +39,18 @@ glm::vec3 bedNormalAt(const Volume &vol, float x, float y, float h, float relief
     return glm::normalize(glm::vec3(e * gx, e * gy, 1.f));
 }
 
-/// bedNormalAt (relief 1) at the nodes of a grid twice as fine as the columns, over the whole
-/// box (nodes x0 - dx/2 + i dx/2, i = 0 .. 2 nx, and the same in y), for one Volume geometry.
-/// The bed shading interpolates it bilinearly instead of taking five depths per hit.
+/// bedNormalAt (relief 1) and the depth at the nodes of a grid twice as fine as the columns,
+/// over the whole box (nodes x0 - dx/2 + i dx/2, i = 0 .. 2 nx, and the same in y), for one
+/// Volume geometry. The bed shading interpolates it bilinearly instead of taking five depths
+/// per hit: in a "pure" cell (its four nodes have a normal and the four columns of the column
+/// cell it lies in all have a depth) Volume::depthAt is bilinear in the columns, so the
+/// bilinear interpolation of the node depths is the same function (to float rounding).
 struct BedNormalGrid {
     std::uint64_t geometryId = 0;
     float x0 = 0.f, y0 = 0.f, invStepX = 1.f, invStepY = 1.f;
     int nx = 0, ny = 0;
-    std::vector<glm::vec3> n;
+    std::vector<glm::vec4> n;         // unit normal (xyz), depth (w); NaN normal: none
+    std::vector<std::uint8_t> pure;   // per cell (nx - 1) x (ny - 1)
 
     explicit BedNormalGrid(const Volume &vol) : geometryId(vol.geometryId()) {
         const GridGeometry &g = vol.grid();
@@ -67,8 +72,27 @@ struct BedNormalGrid {
                                   vol.depthAt(x + sx, y) == vol.depthAt(x + sx, y) &&
                                   vol.depthAt(x, y - sy) == vol.depthAt(x, y - sy) &&
                                   vol.depthAt(x, y + sy) == vol.depthAt(x, y + sy);
-                n[std::size_t(j) * nx + i] =
+                const glm::vec3 nn =
                     full ? bedNormalAt(vol, x, y, h, 1.f) : glm::vec3(detail::nanValue());
+                n[std::size_t(j) * nx + i] = glm::vec4(nn, h);
+            }
+        // Fine cell i spans column coordinates [(i - 1) / 2, i / 2]: inside the column grid
+        // for 1 <= i <= 2 (g.nx - 1), in column cell (i - 1) / 2.
+        pure.assign(std::size_t(nx - 1) * std::size_t(ny - 1), 0);
+        auto wet = [&](int ci, int cj) {
+            const float h = g.depth[g.columnIndex(ci, cj)];
+            return h == h;
+        };
+        for (int j = 1; j <= 2 * (g.ny - 1); ++j)
+            for (int i = 1; i <= 2 * (g.nx - 1); ++i) {
+                const int ci = (i - 1) / 2, cj = (j - 1) / 2;
+                if (!(wet(ci, cj) && wet(ci + 1, cj) && wet(ci, cj + 1) && wet(ci + 1, cj + 1)))
+                    continue;
+                const glm::vec4 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
+                if (r0[0].z == r0[0].z && r0[1].z == r0[1].z && r1[0].z == r1[0].z &&
+                    r1[1].z == r1[1].z && r0[0].w == r0[0].w && r0[1].w == r0[1].w &&
+                    r1[0].w == r1[0].w && r1[1].w == r1[1].w)
+                    pure[std::size_t(j) * (nx - 1) + i] = 1;
             }
     }
 
@@ -78,10 +102,23 @@ struct BedNormalGrid {
         const float fy = std::clamp((y - y0) * invStepY, 0.f, float(ny - 1));
         const int i = std::min(int(fx), nx - 2), j = std::min(int(fy), ny - 2);
         const float tx = fx - float(i), ty = fy - float(j);
-        const glm::vec3 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
-        const glm::vec3 v =
+        const glm::vec4 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
+        const glm::vec4 v =
             (1.f - ty) * ((1.f - tx) * r0[0] + tx * r0[1]) + ty * ((1.f - tx) * r1[0] + tx * r1[1]);
-        return glm::normalize(v);
+        return glm::normalize(glm::vec3(v));
+    }
+
+    /// In a pure cell: the interpolated (not normalised) normal in xyz and the depth in w;
+    /// false elsewhere (outside the grid, near land).
+    bool pureAt(float x, float y, glm::vec4 &out) const {
+        const float fx = (x - x0) * invStepX, fy = (y - y0) * invStepY;
+        if (!(fx >= 0.f && fy >= 0.f && fx < float(nx - 1) && fy < float(ny - 1))) return false;
+        const int i = int(fx), j = int(fy);
+        if (!pure[std::size_t(j) * (nx - 1) + i]) return false;
+        const float tx = fx - float(i), ty = fy - float(j);
+        const glm::vec4 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
+        out = (1.f - ty) * ((1.f - tx) * r0[0] + tx * r0[1]) + ty * ((1.f - tx) * r1[0] + tx * r1[1]);
+        return true;
     }
 };
 
@@ -97,6 +134,16 @@ const BedNormalGrid &bedNormalGrid(const Volume &vol) {
         latest = std::make_shared<const BedNormalGrid>(vol);
     mine = latest;
     return *mine;
+}
+
+/// safeSun(s), kept per thread while the sun direction stays the same.
+glm::vec3 unitSun(const RenderSettings &s) {
+    thread_local glm::vec3 raw(0.f), unit(0.f, 0.f, 1.f);
+    if (!(s.sunDirection == raw)) {
+        unit = safeSun(s);
+        raw = s.sunDirection;
+    }
+    return unit;
 }
 
 }  // namespace
@@ -124,20 +171,33 @@ glm::vec3 bedAlbedo(const Volume &vol, const RenderSettings &s, glm::vec3 /*p*/,
 }
 
 glm::vec3 shadeBed(const Volume &vol, const RenderSettings &s, glm::vec3 p, float footprint) {
-    float depth = vol.depthAt(p.x, p.y);
-    // Over a land column (a smoothed grid-mask shoreline cuts across land-cell corners) the
-    // volume has no depth: take the hit point's own, before the normal needs it
-    if (depth != depth) depth = std::max(-p.z / vol.exaggeration(), 0.f);
-    glm::vec3 n = bedNormalGrid(vol).at(p.x, p.y);
-    if (n.z != n.z) n = bedNormalAt(vol, p.x, p.y, depth, 1.f);
-    // Hillshade: the lighting sees the relief exaggerated by bedRelief (the geometry does not)
+    const BedNormalGrid &grid = bedNormalGrid(vol);
     const float relief = std::max(s.bedRelief, 0.f);
-    const glm::vec3 nLight =
-        relief == 1.f ? n : glm::normalize(glm::vec3(relief * n.x, relief * n.y, n.z));
+    float depth, lambert;
+    glm::vec3 n;  // the unit normal (for the contours)
+    glm::vec4 v;
+    if (grid.pureAt(p.x, p.y, v)) {
+        // normalize(relief * n.xy, n.z) of n = normalize(v.xyz) is normalize(relief * v.xy, v.z)
+        depth = v.w;
+        const glm::vec3 w(relief * v.x, relief * v.y, v.z);
+        const float d = glm::dot(w, unitSun(s));
+        lambert = d > 0.f ? d / std::sqrt(glm::dot(w, w)) : 0.f;
+        if (s.contourInterval > 0.f) n = glm::normalize(glm::vec3(v));
+    } else {
+        depth = vol.depthAt(p.x, p.y);
+        // Over a land column (a smoothed grid-mask shoreline cuts across land-cell corners) the
+        // volume has no depth: take the hit point's own, before the normal needs it
+        if (depth != depth) depth = std::max(-p.z / vol.exaggeration(), 0.f);
+        n = grid.at(p.x, p.y);
+        if (n.z != n.z) n = bedNormalAt(vol, p.x, p.y, depth, 1.f);
+        // Hillshade: the lighting sees the relief exaggerated by bedRelief (the geometry does not)
+        const glm::vec3 nLight =
+            relief == 1.f ? n : glm::normalize(glm::vec3(relief * n.x, relief * n.y, n.z));
+        lambert = std::max(0.f, glm::dot(nLight, unitSun(s)));
+    }
     glm::vec3 base = bedAlbedo(vol, s, p, depth);
     if (s.drape) base = s.drape->albedo(p.x, p.y, base);  // a 2-D field draped on the bed
-    glm::vec3 c =
-        base * (kAmbient + (1.f - kAmbient) * std::max(0.f, glm::dot(nLight, safeSun(s))));
+    glm::vec3 c = base * (kAmbient + (1.f - kAmbient) * lambert);
     if (s.bedOcclusion) c *= s.bedOcclusion->factorAt(p.x, p.y);  // ambient occlusion
     if (s.contourInterval > 0.f) {
         // Distance to the nearest contour, converted to a horizontal distance by the slope
@@ -157,7 +217,7 @@ glm::vec3 shadeWall(const RenderSettings &s, glm::vec3 d) {
     glm::vec3 n(-d.x, -d.y, 0.f);
     const float l = glm::length(n);
     n = l > 1e-6f ? n / l : glm::vec3(0, 0, 1);
-    return kWall * (kAmbient + (1.f - kAmbient) * std::max(0.f, glm::dot(n, safeSun(s))));
+    return kWall * (kAmbient + (1.f - kAmbient) * std::max(0.f, glm::dot(n, unitSun(s))));
 }
 
 glm::vec3 waterSurfaceColour() { return glm::vec3(0.55f, 0.72f, 0.85f); }
