@@ -14,6 +14,21 @@ namespace lakecast {
 namespace {
 std::atomic<std::uint64_t> nextOcclusionId{1};
 constexpr float kTwoPi = 6.28318530717958647692f;
+
+/// Volume::depthAt, without the renormalising division where all four columns are wet
+/// (the same bilinear depth to float rounding): the occlusion samples it 512 times a column.
+float wetDepth(const detail::VolumeView &v, float x, float y) {
+    float fi, fj;
+    if (!detail::columnCoords(v, x, y, fi, fj)) return detail::nanValue();
+    const int i0 = std::min(int(fi), std::max(v.nx - 2, 0)), i1 = std::min(i0 + 1, v.nx - 1);
+    const int j0 = std::min(int(fj), std::max(v.ny - 2, 0)), j1 = std::min(j0 + 1, v.ny - 1);
+    const float h00 = v.depth[j0 * v.nx + i0], h10 = v.depth[j0 * v.nx + i1],
+                h01 = v.depth[j1 * v.nx + i0], h11 = v.depth[j1 * v.nx + i1];
+    if (!(h00 == h00 && h10 == h10 && h01 == h01 && h11 == h11))
+        return detail::bilinearDepth(v, fi, fj);
+    const float ti = fi - float(i0), tj = fj - float(j0);
+    return (1.f - tj) * ((1.f - ti) * h00 + ti * h10) + tj * ((1.f - ti) * h01 + ti * h11);
+}
 }  // namespace
 
 BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, float radius)
@@ -39,6 +54,15 @@ BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, f
         cosA[d] = std::cos(a);
         sinA[d] = std::sin(a);
     }
+    // Per step: the distance t, 1 / t and the fade 1 - (t / radius)^2
+    float dist[33], invDist[33], fade[33];
+    for (int s = 1; s <= steps; ++s) {
+        dist[s] = m_radius * float(s) / float(steps);
+        invDist[s] = 1.f / dist[s];
+        const float u = dist[s] / m_radius;
+        fade[s] = 1.f - u * u;
+    }
+    const detail::VolumeView &view = volume.view();
     m_open.assign(g.columnCount(), 1.f);
     m_factor.assign(g.columnCount(), std::nanf(""));
     tbb::parallel_for(0, g.ny, [&](int j) {
@@ -50,7 +74,7 @@ BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, f
             // The bed's own slope at the centre (central differences half a cell either
             // side, one-sided next to land): only relief above the tangent plane occludes
             auto height = [&](float px, float py) {
-                const float h = volume.depthAt(px, py);
+                const float h = wetDepth(view, px, py);
                 return std::isfinite(h) ? -scale * h : 0.f;  // land: the rim
             };
             auto slope = [&](float ex, float ey, float step) {
@@ -69,10 +93,9 @@ BedOcclusion::BedOcclusion(const Volume &volume, float strength, float relief, f
                 const float tanT = gx * cosA[d] + gy * sinA[d];  // the tangent's elevation
                 float best = 0.f;  // the horizon's rise above the tangent (tan), weighted
                 for (int s = 1; s <= steps; ++s) {
-                    const float t = m_radius * float(s) / float(steps);
+                    const float t = dist[s];
                     const float z = height(x + t * cosA[d], y + t * sinA[d]);
-                    const float u = t / m_radius;
-                    best = std::max(best, ((z - z0) / t - tanT) * (1.f - u * u));
+                    best = std::max(best, ((z - z0) * invDist[s] - tanT) * fade[s]);
                 }
                 const float tanH = tanT + best;
                 // sin of the horizon angle minus sin of the tangent's

@@ -264,18 +264,6 @@ CameraRays::CameraRays(const Camera &camera, int width, int height) {
     m_invH = 2.f / float(std::max(height, 1));
 }
 
-void CameraRays::ray(float px, float py, glm::vec3 &o, glm::vec3 &d) const {
-    const float sx = (px * m_invW - 1.f) * m_halfW;
-    const float sy = (1.f - py * m_invH) * m_halfH;
-    if (m_ortho) {
-        o = m_origin + sx * m_right + sy * m_up;
-        d = m_forward;
-    } else {
-        o = m_origin;
-        d = glm::normalize(m_forward + sx * m_right + sy * m_up);
-    }
-}
-
 bool CameraRays::project(glm::vec3 p, float &px, float &py) const {
     const glm::vec3 v = p - m_origin;
     float sx = glm::dot(v, m_right), sy = glm::dot(v, m_up);

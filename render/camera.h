@@ -1,6 +1,7 @@
 // camera.h -- pinhole / orthographic camera, camera rays, and named views framed on a box.
 #pragma once
 
+#include <cmath>
 #include <glm/vec3.hpp>
 #include <ostream>
 #include <string>
@@ -78,8 +79,21 @@ class CameraRays {
   public:
     CameraRays(const Camera &camera, int width, int height);
     /// Ray through image point (px, py) in pixels (0,0 = top-left corner of the image):
-    /// origin and unit direction.
-    void ray(float px, float py, glm::vec3 &o, glm::vec3 &d) const;
+    /// origin and unit direction. Inline: it runs once per pixel sample.
+    void ray(float px, float py, glm::vec3 &o, glm::vec3 &d) const {
+        const float sx = (px * m_invW - 1.f) * m_halfW;
+        const float sy = (1.f - py * m_invH) * m_halfH;
+        if (m_ortho) {
+            o = m_origin + sx * m_right + sy * m_up;
+            d = m_forward;
+        } else {
+            o = m_origin;
+            // glm::normalize: v * inversesqrt(dot(v, v)), spelt out to keep glm's
+            // geometric header out of this one
+            const glm::vec3 v = m_forward + sx * m_right + sy * m_up;
+            d = v * (1.f / std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z));
+        }
+    }
     /// Image position (pixels, as ray() takes them) where render-space point p appears;
     /// false if p is not in front of a perspective camera.
     bool project(glm::vec3 p, float &px, float &py) const;

@@ -62,26 +62,41 @@ struct BedNormalGrid {
         nx = 2 * g.nx + 1;
         ny = 2 * g.ny + 1;
         n.resize(std::size_t(nx) * std::size_t(ny));
+        // The node depths first: a node's neighbours half a cell away are nodes too
+        std::vector<float> h(std::size_t(nx) * std::size_t(ny));
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+                h[std::size_t(j) * nx + i] = vol.depthAt(x0 + float(i) * sx, y0 + float(j) * sy);
+        // depthAt(px, py) at node (i, j)'s neighbour (px, py): the stored node depth where the
+        // neighbour's position is bit for bit the node's, else computed
+        auto depth = [&](int i, int j, float px, float py) {
+            if (i >= 0 && i < nx && j >= 0 && j < ny && px == x0 + float(i) * sx &&
+                py == y0 + float(j) * sy)
+                return h[std::size_t(j) * nx + i];
+            return vol.depthAt(px, py);
+        };
+        const float e = vol.exaggeration();
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i) {
+                const float hc = h[std::size_t(j) * nx + i];
                 const float x = x0 + float(i) * sx, y = y0 + float(j) * sy;
-                const float h = vol.depthAt(x, y);
+                const float hw = depth(i - 1, j, x - sx, y), he = depth(i + 1, j, x + sx, y),
+                            hs = depth(i, j - 1, x, y - sy), hn = depth(i, j + 1, x, y + sy);
                 // Near land or the box edge the differences are one-sided: no node there (NaN),
-                // the shading takes the exact normal.
-                const bool full = h == h && vol.depthAt(x - sx, y) == vol.depthAt(x - sx, y) &&
-                                  vol.depthAt(x + sx, y) == vol.depthAt(x + sx, y) &&
-                                  vol.depthAt(x, y - sy) == vol.depthAt(x, y - sy) &&
-                                  vol.depthAt(x, y + sy) == vol.depthAt(x, y + sy);
+                // the shading takes the exact normal. Else bedNormalAt's central differences.
+                const bool full = hc == hc && hw == hw && he == he && hs == hs && hn == hn;
                 const glm::vec3 nn =
-                    full ? bedNormalAt(vol, x, y, h, 1.f) : glm::vec3(detail::nanValue());
-                n[std::size_t(j) * nx + i] = glm::vec4(nn, h);
+                    full ? glm::normalize(glm::vec3(e * ((he - hw) / (2.f * sx)),
+                                                    e * ((hn - hs) / (2.f * sy)), 1.f))
+                         : glm::vec3(detail::nanValue());
+                n[std::size_t(j) * nx + i] = glm::vec4(nn, hc);
             }
         // Fine cell i spans column coordinates [(i - 1) / 2, i / 2]: inside the column grid
         // for 1 <= i <= 2 (g.nx - 1), in column cell (i - 1) / 2.
         pure.assign(std::size_t(nx - 1) * std::size_t(ny - 1), 0);
         auto wet = [&](int ci, int cj) {
-            const float h = g.depth[g.columnIndex(ci, cj)];
-            return h == h;
+            const float hc = g.depth[g.columnIndex(ci, cj)];
+            return hc == hc;
         };
         for (int j = 1; j <= 2 * (g.ny - 1); ++j)
             for (int i = 1; i <= 2 * (g.nx - 1); ++i) {
