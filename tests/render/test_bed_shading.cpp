@@ -1,5 +1,6 @@
 // Bed tint, hillshade and edge anti-aliasing (issue 11, items 5 and 6).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -348,4 +349,48 @@ TEST_CASE("bed shading: the cached normal grid lights the bed like the exact nor
     REQUIRE(tested > 5000);
     CHECK(worst <= 0.02f);
     CHECK(differs > tested / 10);
+}
+
+TEST_CASE("bed shading: the tint follows the bilinear column depth (the node grid's depth)",
+          "[render]") {
+    // shadeBed reads the depth from its half-cell node grid away from land (one bilinear
+    // lookup with the normal). With a tint whose red channel encodes the tint index and green
+    // is 1, red / green recovers the index shadeBed used: it must be the one of
+    // Volume::depthAt (docs/method.md §4: the tint by depth / Hmax), up to float rounding at
+    // an index boundary.
+    const GridGeometry grid = test::islandLake(40, 28, 5, 40.f, 5.f);
+    const float e = 40.f;
+    Volume volume(grid, e);
+    RenderSettings s;
+    s.contourInterval = 0.f;
+    s.bedTintLinear.resize(256);
+    for (int i = 0; i < 256; ++i) s.bedTintLinear[i] = glm::vec3(float(i + 1) / 256.f, 1.f, 1.f);
+    std::uint32_t state = 777u;
+    auto uniform = [&state]() {
+        state = state * 1664525u + 1013904223u;
+        return float(state >> 8) / float(1u << 24);
+    };
+    const Bounds3 box = volume.renderBounds();
+    int tested = 0, equal = 0, worst = 0;
+    std::vector<int> seen(256, 0);
+    for (int k = 0; k < 20000; ++k) {
+        const float x = box.lo.x + uniform() * (box.hi.x - box.lo.x);
+        const float y = box.lo.y + uniform() * (box.hi.y - box.lo.y);
+        const float depth = volume.depthAt(x, y);
+        if (!(depth == depth)) continue;
+        const glm::vec3 got = shadeBed(volume, s, glm::vec3(x, y, -e * depth), 1.f);
+        const int index = int(std::lround(got.r / got.g * 256.f)) - 1;
+        const int expect = std::clamp(int(depth / volume.maxDepth() * 256.f), 0, 255);
+        worst = std::max(worst, std::abs(index - expect));
+        equal += index == expect;
+        seen[std::size_t(std::clamp(expect, 0, 255))] = 1;
+        ++tested;
+    }
+    INFO("points " << tested << ", equal " << equal << ", worst index difference " << worst);
+    REQUIRE(tested > 5000);
+    CHECK(worst <= 1);
+    CHECK(equal >= tested - tested / 200);
+    int distinct = 0;
+    for (int v : seen) distinct += v;
+    CHECK(distinct > 100);  // the points span most of the ramp
 }
