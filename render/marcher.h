@@ -72,6 +72,32 @@ struct MarchParams {
     bool reference = false;
 };
 
+/// The spans of a batch of rays flattened into "tasks", as marchSimd marches them (one per
+/// span that yields a sample: its ends, its first sample and whether it is single) and the rays
+/// that have tasks (origin, direction, grid, colour in front: what a lane takes with a new ray,
+/// so marching reads these compact rows and not the MarchRays). A
+/// task's first sample index n0 is found once, as SampleCursor does it; a span too short for a
+/// grid point is a `single` task (one sample at its middle, of length b - a); a span that
+/// yields no sample is dropped. They depend on the rays, the step and the early exit only, so
+/// a caller that marches the same rays again (a FrameCache) keeps them: marchSimd rebuilds
+/// them when the ray count, dt, earlyExit or the dispatched target differ from what they were
+/// built with; the caller sets `valid = false` when it changes the rays.
+struct MarchTasks {
+    std::vector<float> f;            // kFields floats per task
+    std::vector<int> ray;            // ray of each task
+    std::vector<std::uint8_t> last;  // the last task of its ray
+    std::vector<int> firstOfRay;     // first task of each ray that has one, in ray order
+    std::vector<float> rayF;         // kRayFields floats per ray that has a task, in ray order
+    std::vector<int> empty;          // the rays with no task (their result is what is in front)
+    enum { kA, kB, kN0, kSingle, kFields };
+    enum { kOx, kOy, kOz, kDx, kDy, kDz, kTGrid, kJitter, kCr, kCg, kCb, kCa, kRayFields };
+    bool valid = false;  // built for the rays below (set by marchSimd when kept)
+    int rays = 0;
+    float dt = 0.f, earlyExit = 0.f;
+    std::int64_t target = 0;
+    std::size_t memoryBytes() const;
+};
+
 /// Walks the samples of one ray: the global grid t_n, restricted to the spans. Each sample
 /// stands for the stretch between the midpoints to its neighbours, cut at the span ends, so
 /// the lengths of a span's samples add up to its length exactly. A span too short to hold a
@@ -145,9 +171,11 @@ void marchScalar(const VolumeView &vol, const TfView &tf, const MarchParams &p,
                  const MarchRay *rays, int n, MarchResult *out, SampleObserver *observer = nullptr);
 
 /// Highway marcher: Lanes() rays at once as SoA, lanes refilled as rays finish. Agrees with
-/// marchScalar within kSimdTolerance per channel on every compiled target.
+/// marchScalar within kSimdTolerance per channel on every compiled target. `keep`: the rays'
+/// tasks kept between calls (built when not valid for these rays and parameters), or nullptr
+/// (built in per-thread scratch every call); the results are the same bit for bit.
 void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p, const MarchRay *rays,
-               int n, MarchResult *out);
+               int n, MarchResult *out, MarchTasks *keep = nullptr);
 
 /// classify and stepOpacity on the dispatched Highway target, n values at a time (tests:
 /// the vector instantiation of the same formulas).

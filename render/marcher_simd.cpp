@@ -232,21 +232,8 @@ HWY_INLINE VF CentralDifference(VF vm, VF v, VF vp, float h) {
                           hn::IfThenElse(okP, onlyP, hn::IfThenElseZero(okM, onlyM)));
 }
 
-/// The spans of a batch flattened into "tasks" (one per span that yields a sample: its ends,
-/// its first sample and whether it is single; the ray's origin, direction and grid are read
-/// from the MarchRay when a lane takes a new ray). A task's first sample index n0 is found once,
-/// as SampleCursor does it; a span too short for a grid point is a `single` task (one sample
-/// at its middle, of length b - a); a span that yields no sample is dropped.
-struct MarchTasks {
-    std::vector<float> f;            // kFields floats per task
-    std::vector<int> ray;            // ray of each task
-    std::vector<std::uint8_t> last;  // the last task of its ray
-    std::vector<int> firstOfRay;     // first task of each ray that has one, in ray order
-    enum { kA, kB, kN0, kSingle, kFields };
-};
-
-void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult *out,
-                  MarchTasks &tk) {
+/// Flattens the spans of the batch into tk (MarchTasks, render/marcher.h).
+void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchTasks &tk) {
     std::size_t most = 0;
     for (int r = 0; r < n; ++r) most += std::size_t(std::max(rays[r].spanCount, 0));
     if (tk.ray.size() < most) {
@@ -255,6 +242,8 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
         tk.last.resize(most);
     }
     tk.firstOfRay.clear();
+    tk.rayF.clear();
+    tk.empty.clear();
     std::size_t count = 0;
     for (int r = 0; r < n; ++r) {
         const MarchRay &ray = rays[r];
@@ -277,13 +266,15 @@ void PrepareTasks(const MarchParams &p, const MarchRay *rays, int n, MarchResult
             }
         }
         if (count == before) {  // nothing to march: the result is what is in front
-            out[r].c = ray.c;
-            out[r].a = ray.a;
-            out[r].samples = 0;
+            tk.empty.push_back(r);
             continue;
         }
         tk.last[count - 1] = 1;
         tk.firstOfRay.push_back(int(before));
+        const float fields[MarchTasks::kRayFields] = {ray.o.x, ray.o.y, ray.o.z, ray.d.x,
+                                                      ray.d.y, ray.d.z, ray.tGrid, ray.jitter,
+                                                      ray.c.r, ray.c.g, ray.c.b, ray.a};
+        tk.rayF.insert(tk.rayF.end(), fields, fields + MarchTasks::kRayFields);
     }
 }
 
@@ -299,14 +290,30 @@ struct LaneState {
 };
 
 void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p,
-                   const MarchRay *rays, int n, MarchResult *out) {
+                   const MarchRay *rays, int n, MarchResult *out, MarchTasks *keep) {
     const DF df;
     const DI di;
     const std::size_t lanes = hn::Lanes(df);
     const std::size_t refillAt = std::max<std::size_t>(1, lanes / kRefillDiv);
-    thread_local MarchTasks tasks;
-    PrepareTasks(p, rays, n, out, tasks);
+    thread_local MarchTasks scratch;
+    MarchTasks &tasks = keep ? *keep : scratch;
+    // Kept tasks serve while what they were built from is the same (the caller keeps the rays)
+    if (!(keep && tasks.valid && tasks.rays == n && tasks.dt == p.dt &&
+          tasks.earlyExit == p.earlyExit && tasks.target == std::int64_t(HWY_TARGET))) {
+        PrepareTasks(p, rays, n, tasks);
+        tasks.valid = keep != nullptr;
+        tasks.rays = n;
+        tasks.dt = p.dt;
+        tasks.earlyExit = p.earlyExit;
+        tasks.target = std::int64_t(HWY_TARGET);
+    }
+    for (const int r : tasks.empty) {  // nothing to march: the result is what is in front
+        out[r].c = rays[r].c;
+        out[r].a = rays[r].a;
+        out[r].samples = 0;
+    }
     const float *tf_ = tasks.f.data();
+    const float *rayF_ = tasks.rayF.data();
     const int rayCount = int(tasks.firstOfRay.size());
     int nextRay = 0;
 
@@ -359,7 +366,7 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                 for (; todo != 0; todo &= todo - 1) {
                     const int l = int(hwy::Num0BitsBelowLS1Bit_Nonzero64(todo));
                     int k = st.task[l];
-                    const MarchRay *newRay = nullptr;
+                    const float *newRay = nullptr;  // its kRayFields
                     if (k >= 0 && (tasks.last[k] || !(st.ca[l] < p.earlyExit))) {
                         MarchResult &res = out[tasks.ray[k]];
                         res.c = glm::vec3(st.cr[l], st.cg[l], st.cb[l]);
@@ -371,13 +378,12 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                     }
                     const MF lane = hn::RebindMask(df, hn::Eq(iota, hn::Set(di, l)));
                     if (k < 0 && nextRay < rayCount) {
-                        k = tasks.firstOfRay[nextRay++];
-                        const MarchRay &r = rays[tasks.ray[k]];
-                        newRay = &r;
-                        cr = hn::IfThenElse(lane, hn::Set(df, r.c.r), cr);
-                        cg = hn::IfThenElse(lane, hn::Set(df, r.c.g), cg);
-                        cb = hn::IfThenElse(lane, hn::Set(df, r.c.b), cb);
-                        ca = hn::IfThenElse(lane, hn::Set(df, r.a), ca);
+                        k = tasks.firstOfRay[nextRay];
+                        newRay = rayF_ + std::size_t(nextRay++) * MarchTasks::kRayFields;
+                        cr = hn::IfThenElse(lane, hn::Set(df, newRay[MarchTasks::kCr]), cr);
+                        cg = hn::IfThenElse(lane, hn::Set(df, newRay[MarchTasks::kCg]), cg);
+                        cb = hn::IfThenElse(lane, hn::Set(df, newRay[MarchTasks::kCb]), cb);
+                        ca = hn::IfThenElse(lane, hn::Set(df, newRay[MarchTasks::kCa]), ca);
                         samples = hn::IfThenElse(hn::RebindMask(di, lane), hn::Zero(di), samples);
                     }
                     task = hn::IfThenElse(hn::RebindMask(di, lane), hn::Set(di, k), task);
@@ -387,9 +393,10 @@ void MarchSimdImpl(const VolumeView &vol, const TfView &tf, const MarchParams &p
                         vec = hn::IfThenElse(lane, hn::Set(df, x), vec);
                     };
                     if (newRay) {
-                        put(ox, newRay->o.x), put(oy, newRay->o.y), put(oz, newRay->o.z);
-                        put(dX, newRay->d.x), put(dY, newRay->d.y), put(dZ, newRay->d.z);
-                        put(tg, newRay->tGrid), put(jit, newRay->jitter);
+                        put(ox, newRay[MarchTasks::kOx]), put(oy, newRay[MarchTasks::kOy]);
+                        put(oz, newRay[MarchTasks::kOz]), put(dX, newRay[MarchTasks::kDx]);
+                        put(dY, newRay[MarchTasks::kDy]), put(dZ, newRay[MarchTasks::kDz]);
+                        put(tg, newRay[MarchTasks::kTGrid]), put(jit, newRay[MarchTasks::kJitter]);
                     }
                     put(spanA, f[MarchTasks::kA]), put(spanB, f[MarchTasks::kB]);
                     put(nv, f[MarchTasks::kN0]), put(singleF, f[MarchTasks::kSingle]);
@@ -538,9 +545,15 @@ void stepOpacitySimd(const float *alpha, const float *ds, float invRefLength, in
 }
 
 void marchSimd(const VolumeView &vol, const TfView &tf, const MarchParams &p, const MarchRay *rays,
-               int n, MarchResult *out) {
+               int n, MarchResult *out, MarchTasks *keep) {
     if (p.reference) return marchScalar(vol, tf, p, rays, n, out);
-    HWY_DYNAMIC_DISPATCH(MarchSimdImpl)(vol, tf, p, rays, n, out);
+    HWY_DYNAMIC_DISPATCH(MarchSimdImpl)(vol, tf, p, rays, n, out, keep);
+}
+
+std::size_t MarchTasks::memoryBytes() const {
+    return f.capacity() * sizeof(float) + ray.capacity() * sizeof(int) + last.capacity() +
+           (firstOfRay.capacity() + empty.capacity()) * sizeof(int) +
+           rayF.capacity() * sizeof(float);
 }
 
 std::vector<std::int64_t> supportedSimdTargets() { return hwy::SupportedAndGeneratedTargets(); }

@@ -400,11 +400,15 @@ struct WetRays {
     /// Rays that crossed more than RayIntervals::kMaxIntervals water intervals (their last
     /// interval was extended over the rest, so they march through land in between).
     std::uint64_t overflowed = 0;
+    /// The SIMD marcher's tasks of `march` (built by the first frame that marches them; kept
+    /// with the rays in a FrameCache, so a cached frame skips building them).
+    detail::MarchTasks tasks;
     void clear() {
         march.clear();
         hits.clear();
         pixel.clear();
         overflowed = 0;
+        tasks.valid = false;
     }
 };
 
@@ -527,12 +531,13 @@ void prepareTile(const FrameSetup &f, const TileRect &t, const Coverage &cov, Ti
 // ---------------------------------------------------------------------------------
 // Stage 5: march
 
+/// `keep`: the rays' march tasks, kept between frames (a FrameCache), or nullptr.
 void marchRays(const FrameSetup &f, const detail::MarchRay *rays, int n, detail::MarchResult *out,
-               detail::SampleObserver *observer = nullptr) {
+               detail::MarchTasks *keep, detail::SampleObserver *observer = nullptr) {
     const detail::TfView &tfv = f.prepared.view();
     const detail::VolumeView &vol = f.volume.view();
     if (f.simd && !observer)
-        detail::marchSimd(vol, tfv, f.mp, rays, n, out);
+        detail::marchSimd(vol, tfv, f.mp, rays, n, out, keep);
     else
         detail::marchScalar(vol, tfv, f.mp, rays, n, out, observer);
 }
@@ -593,28 +598,40 @@ void recordKinds(const FrameSetup &f, const TileRect &t, const WetRays &wet, Til
     }
 }
 
-/// The tile's pixels: the background plus its wet samples.
+/// The tile's pixels: the background plus its wet samples. One pass, row by row: a pixel
+/// without wet samples is the row's background; a pixel with some starts from it and each wet
+/// sample replaces one background sample (the wet samples are in pixel order, so a pixel's
+/// are consecutive), summed in a register and written once.
 void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
                const detail::MarchResult *results, Framebuffer &fb, TileScratch &ts) {
-    for (int y = t.y0; y < t.y1; ++y) {
-        const glm::vec4 bg = f.background(y);
-        glm::vec4 *row = &fb.at(t.x0, y);
-        for (int x = 0; x < t.x1 - t.x0; ++x) row[x] = bg;
-    }
-    // Each wet sample replaces one background sample of its pixel
     const float invSpp = 1.f / float(f.s.spp);
-    for (std::size_t i = 0; i < wet.march.size(); ++i) {
-        ts.samples += results[i].samples;
-        const int px = t.x0 + tilePixelX(wet.pixel[i]), py = t.y0 + tilePixelY(wet.pixel[i]);
-        const glm::vec4 bg = f.background(py);
-        if (wet.hits[i].section) {
-            SurfaceHit h = wet.hits[i];
-            h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
-            fb.at(px, py) += invSpp * (shadeSample(f, h, results[i], bg) - bg);
-            continue;
+    const std::size_t n = wet.march.size();
+    const int w = t.x1 - t.x0;
+    std::size_t i = 0;
+    std::uint64_t samples = 0;
+    for (int dy = 0; dy < t.y1 - t.y0; ++dy) {
+        const glm::vec4 bg = f.background(t.y0 + dy);
+        glm::vec4 *row = &fb.at(t.x0, t.y0 + dy);
+        int x = 0;
+        while (i < n && tilePixelY(wet.pixel[i]) == dy) {
+            const int pixel = wet.pixel[i], wetX = tilePixelX(pixel);
+            for (; x < wetX; ++x) row[x] = bg;
+            glm::vec4 sum = bg;
+            for (; i < n && wet.pixel[i] == pixel; ++i) {
+                samples += results[i].samples;
+                if (wet.hits[i].section) {
+                    SurfaceHit h = wet.hits[i];
+                    h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
+                    sum += invSpp * (shadeSample(f, h, results[i], bg) - bg);
+                } else {
+                    sum += invSpp * (shadeSample(f, wet.hits[i], results[i], bg) - bg);
+                }
+            }
+            row[x++] = sum;
         }
-        fb.at(px, py) += invSpp * (shadeSample(f, wet.hits[i], results[i], bg) - bg);
+        for (; x < w; ++x) row[x] = bg;
     }
+    ts.samples += samples;
 }
 
 // ---------------------------------------------------------------------------------
@@ -714,15 +731,15 @@ void prepareEdgeChunk(const FrameSetup &f, const std::vector<int> &edges, std::s
 /// independent, so a ray's result does not depend on the others in the batch); the sums run
 /// in ray order, so a cached frame adds exactly what an uncached one does.
 void marchEdgeChunk(const FrameSetup &f, const std::vector<int> &edges, std::size_t e0,
-                    std::size_t e1, const EdgeChunk &chunk, TileScratch &ts, Framebuffer &fb) {
+                    std::size_t e1, EdgeChunk &chunk, bool keep, TileScratch &ts, Framebuffer &fb) {
     const int extra = f.s.edgeSamples;
     const float wOld = float(f.s.spp) / float(f.s.spp + extra);
     const float wNew = 1.f / float(f.s.spp + extra);
-    const WetRays &wet = chunk.wet;
+    WetRays &wet = chunk.wet;
     const int nWet = int(wet.march.size());
     if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
     const auto t1 = Clock::now();
-    marchRays(f, wet.march.data(), nWet, ts.results.data());
+    marchRays(f, wet.march.data(), nWet, ts.results.data(), keep ? &wet.tasks : nullptr);
     ts.marchMs += msSince(t1);
     ts.raysInWater += std::uint64_t(nWet);
     int i = 0, w = 0;
@@ -762,7 +779,7 @@ void resampleEdges(const FrameSetup &f, EdgeRays &edges, bool reuse, bool keep, 
         const std::size_t e1 = std::min(edges.pixels.size(), e0 + kChunk);
         EdgeChunk &chunk = keep ? edges.chunks[std::size_t(c)] : local.local();
         if (!reuse) prepareEdgeChunk(f, edges.pixels, e0, e1, ts, chunk);
-        marchEdgeChunk(f, edges.pixels, e0, e1, chunk, ts, fb);
+        marchEdgeChunk(f, edges.pixels, e0, e1, chunk, keep, ts, fb);
     });
 }
 
@@ -855,7 +872,8 @@ std::size_t FrameCache::memoryBytes() const {
     std::size_t bytes = m_impl->exploded.memoryBytes();
     const auto wetBytes = [](const WetRays &w) {
         return w.march.capacity() * sizeof(detail::MarchRay) +
-               w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int);
+               w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int) +
+               w.tasks.memoryBytes();
     };
     for (const WetRays &w : m_impl->tiles) bytes += wetBytes(w);
     bytes += m_impl->edges.pixels.capacity() * sizeof(int);
@@ -932,7 +950,8 @@ Framebuffer renderFrame(const Volume &volume, const TfTable &tf, const ShellScen
         if (nWet > 0) {
             if (int(ts.results.size()) < nWet) ts.results.resize(nWet);
             const auto t1 = Clock::now();
-            marchRays(f, wet.march.data(), nWet, ts.results.data());
+            marchRays(f, wet.march.data(), nWet, ts.results.data(),
+                      cached ? &wet.tasks : nullptr);
             ts.marchMs += msSince(t1);
         }
 
@@ -1036,7 +1055,7 @@ PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const She
         // The scalar marcher itself, reporting every sample (shading included)
         TraceWriter writer(os);
         detail::MarchResult res;
-        marchRays(f, &mr, 1, &res, &writer);
+        marchRays(f, &mr, 1, &res, nullptr, &writer);
         trace.volumeColour = res.c;
         trace.volumeAlpha = res.a;
         trace.samples = res.samples;

@@ -168,6 +168,74 @@ TEST_CASE("the SIMD marcher matches the scalar marcher on every target", "[rende
     }
 }
 
+namespace {
+
+bool sameBits(const std::vector<detail::MarchResult> &a, const std::vector<detail::MarchResult> &b) {
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i].c != b[i].c || a[i].a != b[i].a || a[i].samples != b[i].samples) return false;
+    return a.size() == b.size();
+}
+
+}  // namespace
+
+TEST_CASE("kept march tasks give the SIMD marcher's results bit for bit and follow the step",
+          "[render][simd]") {
+    // What a FrameCache does: the same rays marched frame after frame with the tasks kept.
+    // The kept tasks must give what building them afresh gives, also for the rays with
+    // nothing to march (their results are written from the rays each time), and must be
+    // rebuilt when the step, the early exit or the target changes.
+    std::vector<SimdCase> cases = simdCases();
+    SimdCase &sc = cases.front();
+    Volume vol(sc.grid, 12.f);
+    vol.setValues(sc.values);
+    sc.tf.refLength = vol.smallestSpacing();
+    const detail::PreparedTf prepared(sc.tf);
+    std::vector<detail::MarchRay> rays = randomRays(vol, 301, 5);
+    // Some rays with nothing to march (no spans; already opaque in front)
+    for (std::size_t i = 0; i < rays.size(); i += 17) {
+        rays[i].spanCount = 0;
+        rays[i].c = glm::vec3(0.25f, 0.5f, float(i) / 1000.f);
+        rays[i].a = 0.5f;
+    }
+    rays[5].a = 0.999f;
+    const int n = int(rays.size());
+    const auto march = [&](const detail::MarchParams &p, detail::MarchTasks *keep) {
+        std::vector<detail::MarchResult> out(rays.size());
+        for (detail::MarchResult &r : out) r.c = glm::vec3(-1.f), r.a = -1.f, r.samples = 7;
+        detail::marchSimd(vol.view(), prepared.view(), p, rays.data(), n, out.data(), keep);
+        return out;
+    };
+    detail::MarchParams p;
+    p.dt = 0.37f * vol.smallestSpacing();
+    p.earlyExit = 0.99f;
+    detail::MarchTasks keep;  // kept across the targets too
+    for (const std::int64_t target : detail::supportedSimdTargets()) {
+        const detail::ScopedSimdTarget scoped(target);
+        CAPTURE(detail::simdTargetName(target));
+        const std::vector<detail::MarchResult> fresh = march(p, nullptr);
+        CHECK(fresh[0].samples == 0);
+        CHECK(fresh[0].a == 0.5f);
+        CHECK(fresh[5].samples == 0);
+        const std::vector<detail::MarchResult> first = march(p, &keep);
+        CHECK(keep.valid);
+        CHECK(sameBits(first, fresh));
+        CHECK(sameBits(march(p, &keep), fresh));
+        // Another step, then another early exit, with the same kept tasks
+        detail::MarchParams p2 = p;
+        p2.dt = 0.61f * vol.smallestSpacing();
+        const std::vector<detail::MarchResult> fresh2 = march(p2, nullptr);
+        CHECK(!sameBits(fresh2, fresh));
+        CHECK(sameBits(march(p2, &keep), fresh2));
+        CHECK(sameBits(march(p2, &keep), fresh2));
+        detail::MarchParams p3 = p;
+        p3.earlyExit = 0.2f;
+        const std::vector<detail::MarchResult> fresh3 = march(p3, nullptr);
+        CHECK(!sameBits(fresh3, fresh));
+        CHECK(sameBits(march(p3, &keep), fresh3));
+        CHECK(sameBits(march(p, &keep), fresh));
+    }
+}
+
 TEST_CASE("the SIMD targets are reported", "[render][simd]") {
     const auto compiled = compiledSimdTargets();
     CHECK(!compiled.empty());
