@@ -68,6 +68,26 @@ struct SurfaceHit {
     float frontOpacity = 1.f;
 };
 
+/// What the shade stage reads of a SurfaceHit (28 of its 60 bytes), kept per wet ray: a cached
+/// frame streams these for every wet ray.
+struct ShadeHit {
+    glm::vec3 colour{0.f};  // the surface's colour; a section's: its point p
+    float shade = 1.f;      // a section's shade
+    float waterAlpha = 0.f;
+    float frontOpacity = 1.f;
+    Surface kind = Surface::None;
+    bool section = false;
+
+    ShadeHit() = default;
+    explicit ShadeHit(const SurfaceHit &h)
+        : colour(h.section ? h.p : h.colour),
+          shade(h.shade),
+          waterAlpha(h.waterAlpha),
+          frontOpacity(h.frontOpacity),
+          kind(h.kind),
+          section(h.section) {}
+};
+
 // ---------------------------------------------------------------------------------
 // Stage 1: validate
 
@@ -393,7 +413,7 @@ bool prepareMarchRay(const Ray &ray, const RayIntervals &ri, const Bounds3 &box,
 /// the prepare stage, and what a FrameCache keeps per tile.
 struct WetRays {
     std::vector<detail::MarchRay> march;
-    std::vector<SurfaceHit> hits;
+    std::vector<ShadeHit> hits;
     /// Each sample's pixel within the tile (tilePixel); in an EdgeChunk its edge pixel's
     /// index within the chunk.
     std::vector<int> pixel;
@@ -523,7 +543,7 @@ void prepareTile(const FrameSetup &f, const TileRect &t, const Coverage &cov, Ti
         applySections(f, ts.rays[i], ts.intervals[i], mr, hit);
         shadeSurface(f, mr, hit);
         wet.march.push_back(mr);
-        wet.hits.push_back(hit);
+        wet.hits.emplace_back(hit);
         wet.pixel.push_back(ts.pixelOf[i]);
     }
 }
@@ -545,7 +565,9 @@ void marchRays(const FrameSetup &f, const detail::MarchRay *rays, int n, detail:
 // ---------------------------------------------------------------------------------
 // Stage 6: shade -- the opaque surface behind the volume, else the background.
 
-glm::vec4 shadeSample(const FrameSetup &f, const SurfaceHit &hit, const detail::MarchResult &res,
+/// The sample's colour over what is behind: `hit` as ShadeHit has it, but a section's
+/// colour already looked up (sectionShaded).
+glm::vec4 shadeSample(const FrameSetup &f, const ShadeHit &hit, const detail::MarchResult &res,
                       const glm::vec4 &bg) {
     glm::vec3 c = hit.frontOpacity * res.c;
     float a = hit.frontOpacity * res.a;
@@ -571,7 +593,14 @@ enum KindBits : std::uint8_t {
     kMetSection = 16
 };
 
-std::uint8_t kindBit(const SurfaceHit &h) {
+/// A section hit with its colour for this frame's values: the TF's at its point, shaded.
+ShadeHit sectionShaded(const FrameSetup &f, const ShadeHit &hit) {
+    ShadeHit h = hit;
+    h.colour = h.shade * sectionColour(f.volume, f.tf, hit.colour);
+    return h;
+}
+
+std::uint8_t kindBit(const ShadeHit &h) {
     if (h.section) return kMetSection;
     if (h.kind == Surface::Bed) return kMetBed;
     if (h.kind == Surface::Wall) return kMetWall;
@@ -619,13 +648,11 @@ void shadeTile(const FrameSetup &f, const TileRect &t, const WetRays &wet,
             glm::vec4 sum = bg;
             for (; i < n && wet.pixel[i] == pixel; ++i) {
                 samples += results[i].samples;
-                if (wet.hits[i].section) {
-                    SurfaceHit h = wet.hits[i];
-                    h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
+                const ShadeHit &h = wet.hits[i];
+                if (h.section)
+                    sum += invSpp * (shadeSample(f, sectionShaded(f, h), results[i], bg) - bg);
+                else
                     sum += invSpp * (shadeSample(f, h, results[i], bg) - bg);
-                } else {
-                    sum += invSpp * (shadeSample(f, wet.hits[i], results[i], bg) - bg);
-                }
             }
             row[x++] = sum;
         }
@@ -721,7 +748,7 @@ void prepareEdgeChunk(const FrameSetup &f, const std::vector<int> &edges, std::s
         applySections(f, ts.rays[i], ts.intervals[i], mr, hit);
         shadeSurface(f, mr, hit);
         wet.march.push_back(mr);
-        wet.hits.push_back(hit);
+        wet.hits.emplace_back(hit);
         wet.pixel.push_back(ts.pixelOf[i]);
     }
 }
@@ -754,10 +781,9 @@ void marchEdgeChunk(const FrameSetup &f, const std::vector<int> &edges, std::siz
             }
             const detail::MarchResult &res = ts.results[std::size_t(w)];
             ts.samples += res.samples;
-            SurfaceHit h = wet.hits[std::size_t(w)];
+            const ShadeHit &h = wet.hits[std::size_t(w)];
             ++w;
-            if (h.section) h.colour = h.shade * sectionColour(f.volume, f.tf, h.p);
-            sum += shadeSample(f, h, res, bg);
+            sum += shadeSample(f, h.section ? sectionShaded(f, h) : h, res, bg);
         }
         glm::vec4 &px = fb.at(x, y);
         px = wOld * px + wNew * sum;
@@ -872,7 +898,7 @@ std::size_t FrameCache::memoryBytes() const {
     std::size_t bytes = m_impl->exploded.memoryBytes();
     const auto wetBytes = [](const WetRays &w) {
         return w.march.capacity() * sizeof(detail::MarchRay) +
-               w.hits.capacity() * sizeof(SurfaceHit) + w.pixel.capacity() * sizeof(int) +
+               w.hits.capacity() * sizeof(ShadeHit) + w.pixel.capacity() * sizeof(int) +
                w.tasks.memoryBytes();
     };
     for (const WetRays &w : m_impl->tiles) bytes += wetBytes(w);
@@ -1060,7 +1086,9 @@ PixelTrace tracePixelDetailed(const Volume &volume, const TfTable &tf, const She
         trace.volumeAlpha = res.a;
         trace.samples = res.samples;
         if (hit.section) hit.colour = hit.shade * sectionColour(f.volume, f.tf, hit.p);
-        trace.pixel = shadeSample(f, hit, res, bg);
+        ShadeHit h(hit);
+        h.colour = hit.colour;  // (a section's looked up above)
+        trace.pixel = shadeSample(f, h, res, bg);
     }
     os << "surface behind: "
        << (hit.section            ? "section"
