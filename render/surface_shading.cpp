@@ -116,11 +116,7 @@ struct BedNormalGrid {
         const float fx = std::clamp((x - x0) * invStepX, 0.f, float(nx - 1));
         const float fy = std::clamp((y - y0) * invStepY, 0.f, float(ny - 1));
         const int i = std::min(int(fx), nx - 2), j = std::min(int(fy), ny - 2);
-        const float tx = fx - float(i), ty = fy - float(j);
-        const glm::vec4 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
-        const glm::vec4 v =
-            (1.f - ty) * ((1.f - tx) * r0[0] + tx * r0[1]) + ty * ((1.f - tx) * r1[0] + tx * r1[1]);
-        return glm::normalize(glm::vec3(v));
+        return glm::normalize(glm::vec3(bilinear(i, j, fx - float(i), fy - float(j))));
     }
 
     /// In a pure cell: the interpolated (not normalised) normal in xyz and the depth in w;
@@ -130,10 +126,15 @@ struct BedNormalGrid {
         if (!(fx >= 0.f && fy >= 0.f && fx < float(nx - 1) && fy < float(ny - 1))) return false;
         const int i = int(fx), j = int(fy);
         if (!pure[std::size_t(j) * (nx - 1) + i]) return false;
-        const float tx = fx - float(i), ty = fy - float(j);
-        const glm::vec4 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
-        out = (1.f - ty) * ((1.f - tx) * r0[0] + tx * r0[1]) + ty * ((1.f - tx) * r1[0] + tx * r1[1]);
+        out = bilinear(i, j, fx - float(i), fy - float(j));
         return true;
+    }
+
+    /// The nodes of fine cell (i, j) interpolated at (tx, ty) in [0, 1]^2.
+    glm::vec4 bilinear(int i, int j, float tx, float ty) const {
+        const glm::vec4 *r0 = &n[std::size_t(j) * nx + i], *r1 = r0 + nx;
+        return (1.f - ty) * ((1.f - tx) * r0[0] + tx * r0[1]) +
+               ty * ((1.f - tx) * r1[0] + tx * r1[1]);
     }
 };
 
